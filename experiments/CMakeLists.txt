@@ -1,0 +1,15 @@
+# articover_experiments wires everything: the closed loop, logs, sweeps, reports.
+# The `articover` executable is the command line; each subcommand is one cli/cmd_*.cpp that
+# registers itself (compiled into the executable, so static registration is never dropped).
+file(GLOB ARTICOVER_EXP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(articover_experiments STATIC ${ARTICOVER_EXP_SOURCES})
+target_include_directories(articover_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(articover_experiments PUBLIC articover_planner articover_gpu articover_sim
+                      nlohmann_json::nlohmann_json)
+target_compile_definitions(articover_experiments PRIVATE ARTICOVER_GIT_REV="${ARTICOVER_GIT_REV}")
+
+file(GLOB ARTICOVER_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(articover ${ARTICOVER_CLI_SOURCES})
+target_include_directories(articover PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+target_link_libraries(articover PRIVATE articover_experiments CLI11::CLI11)
+set_target_properties(articover PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

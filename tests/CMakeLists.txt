@@ -1,0 +1,26 @@
+# Test tiers by label: "cpu" tests need nothing, "gl" tests need a GLES 3.2 context (llvmpipe in
+# CI). A GL test that cannot get a context FAILS; it never skips.
+#   articover_add_test(NAME <name> SOURCES <files...> LIBS <targets...> [GL])
+function(articover_add_test)
+  cmake_parse_arguments(ARG "GL" "NAME" "SOURCES;LIBS" ${ARGN})
+  add_executable(${ARG_NAME} ${ARG_SOURCES})
+  target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${ARG_NAME} PRIVATE
+    ARTICOVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ARTICOVER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  if(ARG_GL)
+    set(_label gl)
+  else()
+    set(_label cpu)
+  endif()
+  gtest_discover_tests(${ARG_NAME} PROPERTIES LABELS ${_label} DISCOVERY_TIMEOUT 60
+                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endfunction()
+
+file(GLOB _test_dirs LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/*)
+list(SORT _test_dirs)
+foreach(_d IN LISTS _test_dirs)
+  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${_d} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_d}/CMakeLists.txt)
+    add_subdirectory(${_d})
+  endif()
+endforeach()
