@@ -13,3 +13,7 @@ add_executable(articover ${ARTICOVER_CLI_SOURCES})
 target_include_directories(articover PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(articover PRIVATE articover_experiments CLI11::CLI11)
 set_target_properties(articover PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+if(ARTICOVER_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,66 @@
+#pragma once
+// Alg. 1: occupancy -> distance to the nearest obstacle -> nav2-style inflation costmap.
+// Backends: "cpu-edt" (exact Felzenszwalb-Huttenlocher EDT), "gles-jfa" (jump flood, ceil(log2 n)
+// passes), "gles-jfa-bounded" (radius-bounded JFA: only jumps up to the inflation radius matter).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "articover/gpu/grid.h"
+
+namespace articover::gpu {
+
+class GlContext;
+
+/// nav2 inflation semantics and parameter names. Costs (uint8, as nav2's costmap_2d):
+///   254 lethal (an obstacle cell, distance 0),
+///   253 inscribed (distance <= inscribed_radius),
+///   252 * exp(-cost_scaling_factor * (d - inscribed_radius)) for d <= inflation_radius
+///   (rounded to nearest, as nav2 does),
+///   0 beyond inflation_radius.
+struct InflationParams {
+  double inscribed_radius_m = 0.3;
+  double inflation_radius_m = 0.55;
+  double cost_scaling_factor = 10.0;
+};
+
+constexpr uint8_t kLethalCost = 254;
+constexpr uint8_t kInscribedCost = 253;
+constexpr uint8_t kMaxFreeCost = 252;
+
+/// Result of a distance transform: per cell the Euclidean distance (metres, cell centres) to
+/// the nearest obstacle cell and that cell's index (-1 where there is no obstacle at all;
+/// distance is then +inf).
+struct DistanceField {
+  Grid<float> distance_m;
+  Grid<int32_t> nearest;
+  int passes = 0;  // shader passes (GLES) or 2 (separable EDT)
+};
+
+struct Costmap {
+  DistanceField distance;
+  Grid<uint8_t> nav2;  // 0..254 as above
+  Grid<float> cost;    // nav2 / 252 clamped to [0, 1] for free cells, +inf for 253/254
+  std::string backend;
+};
+
+/// One nav2 cost value for a distance (the formula above); the CPU oracle for every backend.
+uint8_t Nav2Cost(double distance_m, const InflationParams& p);
+
+/// Distance-transform backend behind a small interface (chosen by name).
+class DistanceTransform {
+ public:
+  virtual ~DistanceTransform() = default;
+  virtual std::string name() const = 0;
+  virtual DistanceField Compute(const OccupancyGrid& occupancy) = 0;
+};
+
+/// Names: "cpu-edt", "gles-jfa", "gles-jfa-bounded" (the latter needs max_distance_m > 0,
+/// usually the inflation radius). GLES backends need ctx. Throws InputError for an unknown name.
+std::unique_ptr<DistanceTransform> MakeDistanceTransform(const std::string& name, GlContext* ctx,
+                                                         double max_distance_m = 0.0);
+
+/// Costs from a distance field (CPU; cheap, exact).
+Costmap MakeCostmap(DistanceField field, const InflationParams& p, const std::string& backend);
+
+}  // namespace articover::gpu
