@@ -10,6 +10,13 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# ccache, when present, shares compiled objects between build directories.
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
 option(ARTICOVER_BUILD_TESTS "Build the test suite" ON)
 option(ARTICOVER_BUILD_BENCHMARKS "Build the benchmark target" ON)
 option(ARTICOVER_GL_CHECKS "glGetError after every pass (always on in tests)" ON)

@@ -3,7 +3,8 @@
 articover_embed_shaders(OUT_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp
                         DIR ${PROJECT_SOURCE_DIR}/shaders)
 file(GLOB ARTICOVER_GPU_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/src/cpu/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/cpu/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/gl/*.cpp)
 add_library(articover_gpu STATIC ${ARTICOVER_GPU_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp)
 target_include_directories(articover_gpu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -122,22 +122,31 @@ std::vector<double> JointPositions(const World& world, const WorldState& state) 
 
 std::vector<Iso3> LinkPoses(const World& world, const WorldState& state) {
   const std::vector<double> q = JointPositions(world, state);
-  std::vector<Iso3> X_WL(world.links.size(), Iso3::Identity());
-  std::vector<uint8_t> done(world.links.size(), 0);
-  // Links are resolved root-first; loaders guarantee a tree (no cycles), so the recursion ends.
-  auto resolve = [&](auto&& self, int link) -> const Iso3& {
-    if (done[link]) return X_WL[link];
-    const int j = world.links[link].parent_joint;
-    if (j < 0) {
-      X_WL[link] = Iso3::Identity();
-    } else {
-      const Joint& joint = world.joints[j];
-      X_WL[link] = self(self, joint.parent_link) * joint.X_PJ * joint.Motion(q[j]);
+  const size_t n = world.links.size();
+  std::vector<Iso3> X_WL(n, Iso3::Identity());
+  std::vector<uint8_t> done(n, 0);
+  // Iterative (a hostile URDF may hold a chain of 10^5 links): walk up to a resolved ancestor,
+  // then resolve back down. Loaders guarantee a tree, so every walk ends at the root.
+  std::vector<int> chain;
+  for (size_t start = 0; start < n; ++start) {
+    chain.clear();
+    for (int link = static_cast<int>(start); !done[link];) {
+      chain.push_back(link);
+      const int j = world.links[link].parent_joint;
+      if (j < 0) break;
+      link = world.joints[j].parent_link;
+      ARTICOVER_CHECK(chain.size() <= n);
     }
-    done[link] = 1;
-    return X_WL[link];
-  };
-  for (size_t i = 0; i < world.links.size(); ++i) resolve(resolve, static_cast<int>(i));
+    for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+      const int link = *it;
+      const int j = world.links[link].parent_joint;
+      if (j >= 0) {
+        const Joint& joint = world.joints[j];
+        X_WL[link] = X_WL[joint.parent_link] * joint.X_PJ * joint.Motion(q[j]);
+      }
+      done[link] = 1;
+    }
+  }
   return X_WL;
 }
 

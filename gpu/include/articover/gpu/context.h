@@ -6,13 +6,16 @@
 // the last one that called MakeCurrent). This header includes no EGL/GLES header.
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace articover::gpu {
 
 struct ContextOptions {
-  int device_index = -1;       // EGL device to use (--gpu-device N); -1 = first that works
+  int device_index = -1;          // EGL device to use (--gpu-device N); -1 = first that works
+                                  // (hardware before software); >= 0: that device only, no
+                                  // fallback to the other platforms
   std::string platform = "auto";  // "auto", "device", "surfaceless" or "default"
-  bool debug_output = false;   // GL_KHR_debug messages to stderr
+  bool debug_output = false;      // GL_KHR_debug messages to stderr
 };
 
 /// What the context can do; algorithms pick their fallbacks from this (the paper ran Alg. 3 on
@@ -21,19 +24,20 @@ struct ContextOptions {
 struct Capabilities {
   int major = 0, minor = 0;
   std::string vendor, renderer, version, glsl_version;
-  std::string platform;          // which EGL platform gave the context
-  bool software = false;         // llvmpipe / softpipe / swrast
-  bool compute = false;          // GLES 3.1 compute shaders
-  bool image_load_store = false; // imageLoad/imageStore/imageAtomic* in fragment shaders
-  bool atomic_counters = false;  // in fragment shaders
+  std::string platform;           // which EGL platform gave the context
+  bool software = false;          // llvmpipe / softpipe / swrast
+  bool compute = false;           // GLES 3.1 compute shaders
+  bool image_load_store = false;  // imageLoad/imageStore/imageAtomic* in fragment shaders
+  bool atomic_counters = false;   // in fragment shaders
   bool geometry_shader = false;
   bool transform_feedback = false;
   bool geometry_image_access = false;  // texture/image access in geometry shaders (Alg. 2)
-  bool timer_query = false;      // GL_EXT_disjoint_timer_query
+  bool timer_query = false;            // GL_EXT_disjoint_timer_query
   int max_texture_size = 0;
   int max_fragment_image_uniforms = 0;
   int max_geometry_image_uniforms = 0;
-  std::string Describe() const;  // one line: renderer, version, features
+  std::vector<std::string> forced_off;  // features ARTICOVER_GL_DISABLE turned off
+  std::string Describe() const;         // one line: renderer, version, features
 };
 
 class GlContext {

@@ -14,10 +14,18 @@ class GlContext;
 
 /// nav2 inflation semantics and parameter names. Costs (uint8, as nav2's costmap_2d):
 ///   254 lethal (an obstacle cell, distance 0),
-///   253 inscribed (distance <= inscribed_radius),
-///   252 * exp(-cost_scaling_factor * (d - inscribed_radius)) for d <= inflation_radius
-///   (rounded to nearest, as nav2 does),
+///   253 inscribed (0 < d <= inscribed_radius),
+///   (uint8)(252 * exp(-cost_scaling_factor * (d - inscribed_radius))) for d <= inflation_radius
+///   (TRUNCATED toward zero, exactly as nav2's InflationLayer::computeCost casts
+///   `(unsigned char)((INSCRIBED_INFLATED_OBSTACLE - 1) * factor)`; just above the inscribed
+///   radius this gives 251, not 252),
 ///   0 beyond inflation_radius.
+/// d is the distance between cell centres: nav2 takes hypot(dx, dy) in cells times resolution
+/// (in double), and MakeCostmap does the same from DistanceField::nearest, so e.g. a cell 6
+/// cells from an obstacle at 0.05 m has d = 6 * 0.05 = 0.30000000000000004 > 0.3 (not
+/// inscribed), as in nav2. One difference: nav2 stops inflating at distance_cells >
+/// ceil(inflation_radius / resolution), we at d > inflation_radius exactly; the two agree when
+/// the radius is a multiple of the resolution (the defaults 0.55 m / 0.05 m).
 struct InflationParams {
   double inscribed_radius_m = 0.3;
   double inflation_radius_m = 0.55;
@@ -45,6 +53,7 @@ struct Costmap {
 };
 
 /// One nav2 cost value for a distance (the formula above); the CPU oracle for every backend.
+/// distance_m <= 0 is lethal; +inf (no obstacle anywhere) is 0.
 uint8_t Nav2Cost(double distance_m, const InflationParams& p);
 
 /// Distance-transform backend behind a small interface (chosen by name).
@@ -60,7 +69,10 @@ class DistanceTransform {
 std::unique_ptr<DistanceTransform> MakeDistanceTransform(const std::string& name, GlContext* ctx,
                                                          double max_distance_m = 0.0);
 
-/// Costs from a distance field (CPU; cheap, exact).
+/// Costs from a distance field (CPU; cheap, exact). Where field.nearest holds a cell, the
+/// distance is recomputed in double from that cell's offset (see above), so every backend that
+/// finds the same nearest cells gets the same costs; elsewhere distance_m is used.
+/// cost = nav2 / 252 for nav2 <= 252, +inf for 253 / 254.
 Costmap MakeCostmap(DistanceField field, const InflationParams& p, const std::string& backend);
 
 }  // namespace articover::gpu

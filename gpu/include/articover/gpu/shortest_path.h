@@ -10,6 +10,11 @@
 //   nav2(p) in {253, 254}: p is impassable (no edge into it).
 // Diagonal moves are allowed whenever the target cell is passable (no corner-cutting rule).
 // dist(source) = 0; unreachable cells hold kUnreachable.
+// "round" is std::llround (half away from zero). Overflow safety: every label any solver holds
+// is the cost of a simple path, at most B = sum over passable cells of (diagonal + cell_cost);
+// MakeEdgeWeights (and every CPU solver, for hand-made weights) throws InputError unless
+// B + one more edge < INT32_MAX, so dist + w never overflows int32. For 0.05 m cells and
+// inflation_weight 1 this allows ~200k cells at full cost 252 and ~3M cells at cost 0.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -59,7 +64,10 @@ std::unique_ptr<ShortestPathSolver> MakeShortestPathSolver(const std::string& na
                                                            GlContext* ctx);
 
 /// Descends the distance field from `target` to the source: the cell sequence source..target
-/// (empty if target is unreachable). Ties break by the lowest neighbour index, deterministically.
+/// (empty if target is unreachable or off the grid). Each step goes to a neighbour q with
+/// dist(q) + w(q -> c) == dist(c); ties break by the lowest neighbour index, deterministically.
+/// For a field that is not exact for these weights, the neighbour with the smallest
+/// dist(q) + w(q -> c) among those with a lower dist is taken (empty if none leads to source).
 std::vector<int> ExtractPath(const PathField& field, const EdgeWeights& weights, int target_cell);
 
 }  // namespace articover::gpu

@@ -73,6 +73,12 @@ struct Geometry {
 struct Link {
   std::string name;
   int parent_joint = -1;  // index into World::joints, -1 for the root link
+  // Inertial properties when the source gives them (URDF <inertial>); the simulation estimates
+  // missing ones from the collision geometry's bounding box (SimulationParams::density_kg_m3).
+  // ({} initializers keep aggregate init like Link{"door", 0} free of missing-field warnings.)
+  std::optional<double> mass_kg{};
+  std::optional<Vec3> com_in_link_m{};      // centre of mass in the link frame
+  std::optional<Vec3> inertia_diag_kgm2{};  // principal moments about the COM (link-frame axes)
 };
 
 enum class JointType : uint8_t { kFixed, kRevolute, kContinuous, kPrismatic, kKeyframed };
@@ -217,6 +223,12 @@ struct GridParams {
 // The world
 // ------------------------------------------------------------------------------------------
 
+/// What a loader noticed without failing: dropped zero-area triangles, ignored input.
+struct LoadReport {
+  int64_t degenerate_triangles_dropped = 0;
+  std::vector<std::string> warnings;  // one line each
+};
+
 struct World {
   std::string name;
   std::filesystem::path source;  // the file it was loaded from
@@ -234,6 +246,7 @@ struct World {
   CostParams costs;
   GridParams grid;
   double floor_z = 0.0;
+  LoadReport load_report;  // informational; never affects planning
 
   int FindLink(const std::string& name) const;    // -1 if absent
   int FindJoint(const std::string& name) const;   // -1 if absent

@@ -1,0 +1,7 @@
+# articover_bench: Google Benchmark timings of the grid stages (costmap distance transforms and
+# shortest-path solvers, CPU and GLES, interleaved in one process). See docs/benchmarks.md.
+find_package(benchmark REQUIRED)
+add_executable(articover_bench bench_grid.cpp)
+target_include_directories(articover_bench PRIVATE ${PROJECT_SOURCE_DIR}/gpu/src)
+target_link_libraries(articover_bench PRIVATE articover_experiments benchmark::benchmark)
+set_target_properties(articover_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -1,0 +1,315 @@
+// `articover costmap WORLD --out DIR`: Alg. 1 (occupancy by rendering -> distance transform ->
+// nav2 inflation costmap) for one world state, plus optionally the shortest-path field from a
+// start cell (Alg. 2-3), written as .npy maps, a PNG and costmap.json (everything a run needs
+// to be reproduced and compared: grid, parameters, backends and why, renderer, stage times).
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "../../gpu/src/auto_backend.h"  // GL-free header of articover_gpu's backend policy
+#include "articover/experiments/build_info.h"
+#include "articover/experiments/npy.h"
+#include "articover/gpu/context.h"
+#include "articover/gpu/costmap.h"
+#include "articover/gpu/image.h"
+#include "articover/gpu/occupancy.h"
+#include "articover/gpu/shortest_path.h"
+#include "articover/sim/error.h"
+#include "articover/sim/loader.h"
+#include "command.h"
+
+namespace articover::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+constexpr const char* kEdgeWeightDefinition =
+    "w(q->p) = step(q,p) + cell_cost(p) in units of 1e-4 m; step = round(1e4 * resolution_m) "
+    "straight, round(1e4 * resolution_m * sqrt(2)) diagonal; cell_cost(p) = round(1e4 * "
+    "inflation_weight * nav2(p) / 252) for nav2(p) <= 252; nav2(p) in {253, 254} is impassable; "
+    "8-connected, diagonal moves allowed whenever the target is passable; path_cost.npy = dist "
+    "/ 1e4 (metres-equivalent), +inf where unreachable";
+
+struct Options {
+  std::string world;
+  std::vector<std::string> articulations;
+  std::string from;
+  std::string resolution_text;         // --resolution as given
+  std::optional<double> resolution_m;  // unset: the world's grid.resolution_m
+  std::string backend = "auto";
+  std::string path_backend = "auto";
+  std::string out;
+};
+
+double Ms(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+double ParseNumber(const std::string& text, const std::string& element) {
+  size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(v)) {
+    throw InputError("", element, "'" + text + "' is not a number");
+  }
+  return v;
+}
+
+bool NeedsGl(const std::string& name) { return name.rfind("gles", 0) == 0; }
+
+void Run(const Options& o) {
+  nlohmann::json timings;
+  auto t0 = Clock::now();
+  const World world = LoadWorld(o.world);
+  auto t1 = Clock::now();
+  timings["load"] = Ms(t0, t1);
+
+  // ---- State ----
+  WorldState state = WorldState::Initial(world);
+  nlohmann::json articulation = nlohmann::json::object();
+  for (const std::string& a : o.articulations) {
+    const size_t eq = a.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw InputError("", "--articulation", "'" + a + "' is not NAME=P");
+    }
+    const std::string name = a.substr(0, eq);
+    const int idx = world.FindObject(name);
+    if (idx < 0) {
+      std::string known;
+      for (const auto& obj : world.objects) known += (known.empty() ? "" : ", ") + obj.name;
+      throw InputError(o.world, "--articulation",
+                       "no articulated object '" + name + "' (known: " + known + ")");
+    }
+    const double p = ParseNumber(a.substr(eq + 1), "--articulation " + name);
+    if (p < 0.0 || p > 1.0) {
+      throw InputError("", "--articulation " + name,
+                       "p must be in [0, 1], got " + a.substr(eq + 1));
+    }
+    state.articulation[idx] = p;
+  }
+  for (size_t i = 0; i < world.objects.size(); ++i) {
+    articulation[world.objects[i].name] = state.articulation[i];
+  }
+
+  // ---- Grid ----
+  const double res = o.resolution_m ? *o.resolution_m : world.grid.resolution_m;
+  const gpu::GridGeometry grid = gpu::MakeGridGeometry(world, res);
+  gpu::InflationParams inflation;
+  inflation.inscribed_radius_m = world.grid.inscribed_radius_m;
+  inflation.inflation_radius_m = world.grid.inflation_radius_m;
+  inflation.cost_scaling_factor = world.grid.cost_scaling_factor;
+
+  // ---- Context (optional unless a GLES backend was asked for by name) ----
+  std::unique_ptr<gpu::GlContext> ctx;
+  std::string no_gl_reason;
+  try {
+    ctx = gpu::GlContext::Create();
+  } catch (const EnvironmentError& e) {
+    if (NeedsGl(o.backend) || NeedsGl(o.path_backend)) throw;
+    no_gl_reason = e.what();
+  }
+  if (ctx) {
+    const int limit = ctx->caps().max_texture_size;
+    if (grid.width > limit || grid.height > limit) {
+      throw InputError(o.world, "--resolution",
+                       "a grid of " + std::to_string(grid.width) + " x " +
+                           std::to_string(grid.height) + " cells at " + std::to_string(res) +
+                           " m exceeds GL_MAX_TEXTURE_SIZE " + std::to_string(limit) + " of " +
+                           ctx->caps().renderer + "; use a coarser resolution");
+    }
+  }
+
+  // ---- Occupancy ----
+  t0 = Clock::now();
+  gpu::OccupancyGrid occupancy;
+  std::string occupancy_backend;
+  if (ctx) {
+    gpu::OccupancyRenderer renderer(ctx.get(), world);  // shader build + mesh upload
+    const auto t_setup = Clock::now();
+    timings["occupancy_setup"] = Ms(t0, t_setup);
+    t0 = t_setup;
+    occupancy = renderer.Render(state, grid);
+    occupancy_backend = "gles-raster";
+  } else {
+    occupancy = gpu::ComputeOccupancyCpu(world, state, grid, gpu::RobotHeightBand(world));
+    occupancy_backend = "cpu-raster";
+  }
+  t1 = Clock::now();
+  timings["occupancy"] = Ms(t0, t1);
+
+  // ---- Distance + costmap ----
+  const gpu::BackendChoice dt_choice = gpu::ResolveDistanceBackend(
+      o.backend, ctx.get(), grid.width, grid.height, inflation.inflation_radius_m);
+  t0 = Clock::now();
+  auto dt = gpu::MakeDistanceTransform(dt_choice.name, ctx.get(), inflation.inflation_radius_m);
+  t1 = Clock::now();
+  timings["distance_setup"] = Ms(t0, t1);
+  t0 = t1;
+  gpu::DistanceField field = dt->Compute(occupancy);
+  t1 = Clock::now();
+  timings["distance"] = Ms(t0, t1);
+  const int passes = field.passes;
+  const gpu::Costmap cm = gpu::MakeCostmap(std::move(field), inflation, dt->name());
+  t0 = Clock::now();
+  timings["costmap_cpu"] = Ms(t1, t0);
+
+  // ---- Shortest paths ----
+  nlohmann::json path_json = nullptr;
+  std::optional<gpu::Grid<float>> path_cost;
+  if (!o.from.empty()) {
+    const size_t comma = o.from.find(',');
+    if (comma == std::string::npos) throw InputError("", "--from", "'" + o.from + "' is not x,y");
+    const Vec2 p(ParseNumber(o.from.substr(0, comma), "--from"),
+                 ParseNumber(o.from.substr(comma + 1), "--from"));
+    const Eigen::Vector2i c = grid.CellOf(p);
+    if (!grid.Contains(c.x(), c.y())) {
+      const Vec2 hi = grid.origin_m + grid.resolution_m * Vec2(grid.width, grid.height);
+      throw InputError("", "--from",
+                       o.from + " is off the map [" + std::to_string(grid.origin_m.x()) + ", " +
+                           std::to_string(hi.x()) + "] x [" + std::to_string(grid.origin_m.y()) +
+                           ", " + std::to_string(hi.y()) + "] m");
+    }
+    const uint8_t nav2 = cm.nav2.at(c.x(), c.y());
+    if (nav2 >= gpu::kInscribedCost) {
+      throw InputError(
+          "", "--from",
+          o.from + " is " +
+              (nav2 == gpu::kLethalCost ? "inside an obstacle"
+                                        : "within the inscribed radius of an obstacle") +
+              " (nav2 cost " + std::to_string(nav2) + ")");
+    }
+    const std::vector<std::string> available = {"cpu-dial", "cpu-dijkstra", "gles-bf-flags",
+                                                "gles-bf-xfb", "gles-bf-tiles"};
+    const gpu::BackendChoice sp_choice =
+        gpu::ResolvePathBackend(o.path_backend, ctx.get(), grid.width, grid.height, available,
+                                world.costs.inflation_weight);
+    auto solver = gpu::MakeShortestPathSolver(sp_choice.name, ctx.get());
+    const gpu::EdgeWeights weights = gpu::MakeEdgeWeights(cm.nav2, world.costs.inflation_weight);
+    t0 = Clock::now();
+    const gpu::PathField pf = solver->Solve(weights, grid.Index(c.x(), c.y()));
+    t1 = Clock::now();
+    timings["path"] = Ms(t0, t1);
+    path_cost = pf.ToMetres();
+    path_json = {{"from_m", {p.x(), p.y()}},
+                 {"from_cell", {c.x(), c.y()}},
+                 {"backend", solver->name()},
+                 {"backend_reason", sp_choice.reason},
+                 {"iterations", pf.iterations},
+                 {"global_passes", pf.global_passes},
+                 {"straight", weights.straight},
+                 {"diagonal", weights.diagonal},
+                 {"inflation_weight", world.costs.inflation_weight},
+                 {"edge_weight_definition", kEdgeWeightDefinition}};
+  }
+
+  // ---- Write ----
+  t0 = Clock::now();
+  std::error_code ec;
+  fs::create_directories(o.out, ec);
+  if (ec) throw InputError(o.out, "--out", "cannot create the directory: " + ec.message());
+  const fs::path out(o.out);
+  experiments::WriteNpy((out / "occupancy.npy").string(), occupancy);
+  experiments::WriteNpy((out / "distance_m.npy").string(), cm.distance.distance_m);
+  experiments::WriteNpy((out / "cost.npy").string(), cm.cost);
+  if (path_cost) experiments::WriteNpy((out / "path_cost.npy").string(), *path_cost);
+  gpu::Image png(grid.width, grid.height);
+  for (int y = 0; y < grid.height; ++y) {
+    for (int x = 0; x < grid.width; ++x) {
+      uint8_t* px = png.pixel(x, grid.height - 1 - y);  // PNG row 0 = the top = max world y
+      const uint8_t v = cm.nav2.at(x, y);
+      px[0] = px[1] = px[2] = v;
+      px[3] = 255;
+    }
+  }
+  gpu::WritePng(out / "costmap_nav2.png", png);
+
+  const BuildInfo build = GetBuildInfo();
+  nlohmann::json j;
+  j["world"] = world.name;
+  j["world_file"] = o.world;
+  j["articulation"] = articulation;
+  j["grid"] = {{"origin_m", {grid.origin_m.x(), grid.origin_m.y()}},
+               {"resolution_m", grid.resolution_m},
+               {"width", grid.width},
+               {"height", grid.height},
+               {"layout",
+                "npy arrays are (height, width), row y = world y origin + (y + 0.5) * resolution "
+                "(row 0 at the origin); the PNG has row 0 at the top (max y)"}};
+  j["height_band_m"] = {world.robot.height_band_min_m, world.robot.height_band_max_m};
+  j["inflation"] = {{"inscribed_radius_m", inflation.inscribed_radius_m},
+                    {"inflation_radius_m", inflation.inflation_radius_m},
+                    {"cost_scaling_factor", inflation.cost_scaling_factor},
+                    {"inflation_weight", world.costs.inflation_weight},
+                    {"cost_npy",
+                     "nav2 / 252 for nav2 <= 252, +inf for 253 (inscribed) and 254 "
+                     "(lethal)"}};
+  j["edge_weight_definition"] = kEdgeWeightDefinition;
+  j["backends"] = {{"occupancy", occupancy_backend},
+                   {"distance", dt->name()},
+                   {"distance_reason", dt_choice.reason},
+                   {"distance_passes", passes},
+                   {"costmap", "cpu (MakeCostmap after readback)"}};
+  j["path"] = path_json;
+  j["renderer"] = ctx ? ctx->caps().Describe() : "none (" + no_gl_reason + ")";
+  j["build"] = {{"version", build.version},
+                {"git_revision", build.git_revision},
+                {"build_type", build.build_type},
+                {"host", build.host}};
+  t1 = Clock::now();
+  timings["write"] = Ms(t0, t1);
+  j["timings_ms"] = timings;
+  std::ofstream f(out / "costmap.json");
+  f << j.dump(2) << "\n";
+  if (!f) throw InputError((out / "costmap.json").string(), "", "cannot write");
+  std::printf("costmap %dx%d (%.3f m) distance %s, occupancy %s -> %s\n", grid.width, grid.height,
+              grid.resolution_m, dt->name().c_str(), occupancy_backend.c_str(), o.out.c_str());
+}
+
+const Registrar kReg{
+    "costmap",
+    "Alg. 1: occupancy, distance and nav2 inflation costmap of a world state (+ path costs)",
+    [](CLI::App& sub) {
+      auto o = std::make_shared<Options>();
+      sub.add_option("world", o->world, "world file (.yaml, .urdf, .dae)")->required();
+      sub.add_option("--articulation", o->articulations,
+                     "NAME=P, p in [0,1] (0 closed, 1 open); repeatable");
+      sub.add_option("--from", o->from, "x,y (m): also write path_cost.npy from this point");
+      auto* res = sub.add_option("--resolution", o->resolution_text,
+                                 "cell size in m (default: the world's grid.resolution_m)");
+      sub.add_option("--backend", o->backend,
+                     "distance transform: auto, cpu, gles, or a name (cpu-edt, gles-jfa, "
+                     "gles-jfa-bounded, gles-jfa+1, ...)")
+          ->capture_default_str();
+      sub.add_option("--path-backend", o->path_backend,
+                     "shortest paths: auto, cpu, gles, or a name (cpu-dial, cpu-dijkstra, "
+                     "gles-bf-flags, gles-bf-xfb, gles-bf-tiles)")
+          ->capture_default_str();
+      sub.add_option("--out", o->out, "output directory")->required();
+      sub.callback([o, res] {
+        Options copy = *o;
+        if (res->count() > 0) {
+          const std::string& text = copy.resolution_text;
+          copy.resolution_m = ParseNumber(text, "--resolution");
+          if (!(*copy.resolution_m > 0.0)) {
+            throw InputError("", "--resolution",
+                             "must be a positive number of metres, got " + text);
+          }
+        }
+        Run(copy);
+      });
+    }};
+
+}  // namespace
+}  // namespace articover::cli

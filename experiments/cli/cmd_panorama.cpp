@@ -1,0 +1,129 @@
+// articover panorama WORLD --at x,y,z [--articulation NAME=P ...] [--size W] [--face N]
+//                    [--gpu-device N] --out FILE.png
+// Alg. 5: the semantic spherical panorama at a point as an equirectangular picture (W x W/2)
+// like the paper's Fig. 2b: ROI red (unobserved; nothing is observed in a fresh state), the
+// reachable surface blue with a checkerboard of its grid cells, obstacles dark. Column 0 looks
+// towards -X, the centre column towards +X, columns increase turning clockwise seen from above;
+// the top row looks up (see articover/gpu/panorama.h).
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "articover/gpu/context.h"
+#include "articover/gpu/image.h"
+#include "articover/gpu/occupancy.h"
+#include "articover/gpu/panorama.h"
+#include "articover/sim/error.h"
+#include "articover/sim/loader.h"
+#include "articover/sim/world.h"
+#include "command.h"
+
+namespace {
+
+using articover::InputError;
+
+struct PanoramaArgs {
+  std::string world;
+  std::string at;
+  std::vector<std::string> articulations;
+  int size = 512;
+  int face = 0;
+  int gpu_device = -1;
+  std::string out;
+};
+
+double ParseFinite(const std::string& text, const std::string& option) {
+  size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    throw InputError("", option, "'" + text + "' is not a number");
+  }
+  if (used != text.size()) throw InputError("", option, "'" + text + "' is not a number");
+  if (!std::isfinite(v)) throw InputError("", option, "must be finite, got '" + text + "'");
+  return v;
+}
+
+void Run(const PanoramaArgs& a) {
+  std::vector<double> at;
+  {
+    std::stringstream ss(a.at);
+    std::string item;
+    while (std::getline(ss, item, ',')) at.push_back(ParseFinite(item, "--at"));
+    if (at.size() != 3) {
+      throw InputError("", "--at", "expected x,y,z (3 numbers, metres), got '" + a.at + "'");
+    }
+  }
+  articover::gpu::PanoramaParams params;
+  params.width_px = a.size;
+  params.face_px = a.face;
+  try {
+    params.Validate();
+  } catch (const InputError& e) {
+    throw InputError("", a.face != 0 && (a.face < 0 || a.face > 8192) ? "--face" : "--size",
+                     e.problem());
+  }
+  articover::World world = articover::LoadWorld(a.world);
+  articover::WorldState state = articover::WorldState::Initial(world);
+  for (const std::string& s : a.articulations) {
+    const size_t eq = s.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw InputError("", "--articulation", "'" + s + "' is not NAME=P");
+    }
+    const std::string name = s.substr(0, eq);
+    const int idx = world.FindObject(name);
+    if (idx < 0) {
+      std::string known;
+      for (const auto& o : world.objects) known += (known.empty() ? "" : ", ") + o.name;
+      throw InputError(a.world, "--articulation",
+                       "unknown articulated object '" + name +
+                           "' (known: " + (known.empty() ? "none" : known) + ")");
+    }
+    const double p = ParseFinite(s.substr(eq + 1), "--articulation " + name);
+    if (p < 0.0 || p > 1.0) {
+      throw InputError("", "--articulation " + name,
+                       "p must be in [0, 1], got " + s.substr(eq + 1));
+    }
+    state.articulation[size_t(idx)] = p;
+  }
+  const articover::gpu::GridGeometry grid =
+      articover::gpu::MakeGridGeometry(world, world.grid.resolution_m);
+
+  articover::gpu::ContextOptions copt;
+  copt.device_index = a.gpu_device;
+  auto ctx = articover::gpu::GlContext::Create(copt);
+  articover::gpu::PanoramaRenderer renderer(*ctx, world, grid, params);
+  renderer.SetState(state);
+  const articover::gpu::Panorama pano = renderer.Render(Eigen::Vector3d(at[0], at[1], at[2]));
+  articover::gpu::WritePng(a.out, articover::gpu::PanoramaImage(pano));
+  int64_t counts[4] = {0, 0, 0, 0};
+  for (uint8_t c : pano.classes) ++counts[c & 3];
+  std::printf("renderer: %s\n", ctx->caps().Describe().c_str());
+  std::printf(
+      "wrote %s (%dx%d): background %ld, roi unobserved %ld, roi observed %ld, "
+      "reachable %ld pixels\n",
+      a.out.c_str(), pano.width, pano.height, long(counts[0]), long(counts[1]), long(counts[2]),
+      long(counts[3]));
+}
+
+const articover::cli::Registrar kReg{
+    "panorama",
+    "Alg. 5: the semantic spherical panorama at a point as an equirectangular PNG (Fig. 2b)",
+    [](CLI::App& sub) {
+      auto a = std::make_shared<PanoramaArgs>();
+      sub.add_option("world", a->world, "world file (.yaml, .urdf, .dae)")->required();
+      sub.add_option("--at", a->at, "panorama centre x,y,z in metres (world frame)")->required();
+      sub.add_option("--articulation", a->articulations,
+                     "NAME=P, p in [0,1] (0 closed, 1 open); repeatable");
+      sub.add_option("--size", a->size, "panorama width W in pixels (height W/2; default 512)");
+      sub.add_option("--face", a->face, "cube face side in pixels (default W/2)");
+      sub.add_option("--gpu-device", a->gpu_device, "EGL device index (default: first that works)");
+      sub.add_option("--out", a->out, "output PNG file")->required();
+      sub.callback([a] { Run(*a); });
+    }};
+
+}  // namespace

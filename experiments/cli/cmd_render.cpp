@@ -1,0 +1,123 @@
+// articover render WORLD --pose x,y,z,yaw_deg,pitch_deg [--articulation NAME=P ...]
+//                  [--width W --height H] [--gpu-device N] --out FILE.png
+// The robot camera's view: ROI texels red (nothing is observed yet in a fresh state), the rest
+// shaded. Pitch is positive looking down (world.h CameraPose); yaw is about +Z from +X.
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "articover/gpu/context.h"
+#include "articover/gpu/image.h"
+#include "articover/gpu/scene_renderer.h"
+#include "articover/sim/error.h"
+#include "articover/sim/loader.h"
+#include "articover/sim/world.h"
+#include "command.h"
+
+namespace {
+
+using articover::InputError;
+
+struct RenderArgs {
+  std::string world;
+  std::string pose;
+  std::vector<std::string> articulations;
+  int width = 0;  // 0 = the world's camera
+  int height = 0;
+  int gpu_device = -1;
+  std::string out;
+};
+
+double ParseFinite(const std::string& text, const std::string& option) {
+  size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    throw InputError("", option, "'" + text + "' is not a number");
+  }
+  if (used != text.size()) throw InputError("", option, "'" + text + "' is not a number");
+  if (!std::isfinite(v)) throw InputError("", option, "must be finite, got '" + text + "'");
+  return v;
+}
+
+void Run(const RenderArgs& a) {
+  // Validate everything about the command line before touching the GPU.
+  std::vector<double> pose;
+  {
+    std::stringstream ss(a.pose);
+    std::string item;
+    while (std::getline(ss, item, ',')) pose.push_back(ParseFinite(item, "--pose"));
+    if (pose.size() != 5) {
+      throw InputError("", "--pose",
+                       "expected x,y,z,yaw_deg,pitch_deg (5 numbers), got '" + a.pose + "'");
+    }
+  }
+  if (a.width < 0 || a.height < 0 || a.width > 16384 || a.height > 16384) {
+    throw InputError("", a.width < 0 || a.width > 16384 ? "--width" : "--height",
+                     "must be between 1 and 16384 pixels");
+  }
+  articover::World world = articover::LoadWorld(a.world);
+  articover::WorldState state = articover::WorldState::Initial(world);
+  for (const std::string& s : a.articulations) {
+    const size_t eq = s.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw InputError("", "--articulation", "'" + s + "' is not NAME=P");
+    }
+    const std::string name = s.substr(0, eq);
+    const int idx = world.FindObject(name);
+    if (idx < 0) {
+      std::string known;
+      for (const auto& o : world.objects) known += (known.empty() ? "" : ", ") + o.name;
+      throw InputError(a.world, "--articulation",
+                       "unknown articulated object '" + name +
+                           "' (known: " + (known.empty() ? "none" : known) + ")");
+    }
+    const double p = ParseFinite(s.substr(eq + 1), "--articulation " + name);
+    if (p < 0.0 || p > 1.0) {
+      throw InputError("", "--articulation " + name,
+                       "p must be in [0, 1], got " + s.substr(eq + 1));
+    }
+    state.articulation[size_t(idx)] = p;
+  }
+  constexpr double kDeg = std::numbers::pi / 180.0;
+  state.base = articover::Pose2{pose[0], pose[1], pose[3] * kDeg};
+  state.camera_height_m = pose[2];
+  state.camera_pan_rad = 0.0;
+  state.camera_tilt_rad = pose[4] * kDeg;
+  articover::CameraIntrinsics intrinsics = world.robot.camera;
+  if (a.width > 0) intrinsics.width = a.width;
+  if (a.height > 0) intrinsics.height = a.height;
+
+  articover::gpu::ContextOptions copt;
+  copt.device_index = a.gpu_device;
+  auto ctx = articover::gpu::GlContext::Create(copt);
+  articover::gpu::SceneRenderer renderer(*ctx, world);
+  const articover::gpu::Image image = renderer.Render(state, articover::CoverageState::Empty(world),
+                                                      articover::CameraPose(state), intrinsics);
+  articover::gpu::WritePng(a.out, image);
+  std::printf("renderer: %s\n", ctx->caps().Describe().c_str());
+  std::printf("wrote %s (%dx%d)\n", a.out.c_str(), image.width, image.height);
+}
+
+const articover::cli::Registrar kReg{
+    "render", "the robot camera's view of a world state as a PNG (ROI red/green, rest shaded)",
+    [](CLI::App& sub) {
+      auto a = std::make_shared<RenderArgs>();
+      sub.add_option("world", a->world, "world file (.yaml, .urdf, .dae)")->required();
+      sub.add_option("--pose", a->pose, "camera x,y,z (m),yaw_deg,pitch_deg (pitch > 0 looks down)")
+          ->required();
+      sub.add_option("--articulation", a->articulations,
+                     "NAME=P, p in [0,1] (0 closed, 1 open); repeatable");
+      sub.add_option("--width", a->width, "image width in pixels (default: the world's camera)");
+      sub.add_option("--height", a->height, "image height in pixels (default: the world's camera)");
+      sub.add_option("--gpu-device", a->gpu_device, "EGL device index (default: first that works)");
+      sub.add_option("--out", a->out, "output PNG file")->required();
+      sub.callback([a] { Run(*a); });
+    }};
+
+}  // namespace

@@ -1,0 +1,327 @@
+// The CPU oracle of Alg. 4 (see articover/gpu/info_gain.h): one ray per unobserved ROI texel
+// centre against every visual triangle of the scene (ROIs included), through a small BVH.
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "articover/gpu/info_gain.h"
+#include "articover/sim/error.h"
+
+namespace articover::gpu {
+
+namespace {
+
+struct Triangle {
+  Vec3 a, e1, e2;  // a, b - a, c - a (world frame)
+};
+
+// A bounding-volume hierarchy over triangles: median split on the longest centroid axis, leaves
+// of at most 4 triangles. Built per state (link poses move the triangles).
+class Bvh {
+ public:
+  void Build(std::vector<Triangle> tris) {
+    tris_ = std::move(tris);
+    nodes_.clear();
+    order_.resize(tris_.size());
+    std::iota(order_.begin(), order_.end(), 0);
+    centroids_.resize(tris_.size());
+    for (size_t i = 0; i < tris_.size(); ++i) {
+      centroids_[i] = tris_[i].a + (tris_[i].e1 + tris_[i].e2) / 3.0;
+    }
+    if (!tris_.empty()) {
+      nodes_.emplace_back();
+      FillNode(0, 0, static_cast<int>(tris_.size()));
+    }
+    std::vector<Triangle> sorted(tris_.size());
+    for (size_t i = 0; i < order_.size(); ++i) sorted[i] = tris_[order_[i]];
+    tris_ = std::move(sorted);
+  }
+
+  /// True if the segment origin + s * dir, s in (0, s_max) hits a triangle (either side).
+  bool Occluded(const Vec3& origin, const Vec3& dir, double s_max) const {
+    if (nodes_.empty()) return false;
+    const Vec3 inv(1.0 / dir.x(), 1.0 / dir.y(), 1.0 / dir.z());
+    int stack[128];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const Node& n = nodes_[stack[--top]];
+      if (!HitsBox(n.box, origin, inv, s_max)) continue;
+      if (n.count > 0) {
+        for (int i = n.first; i < n.first + n.count; ++i) {
+          if (HitsTriangle(tris_[i], origin, dir, s_max)) return true;
+        }
+      } else {
+        stack[top++] = n.first;      // left child
+        stack[top++] = n.first + 1;  // right child
+      }
+    }
+    return false;
+  }
+
+ private:
+  struct Node {
+    AlignedBox3 box;
+    int first = 0;  // leaf: first triangle; inner: index of the left child (right = left + 1)
+    int count = 0;  // > 0 for leaves
+  };
+
+  void BuildChildren(int parent, int begin, int mid, int end) {
+    // Allocate both children first so that they are adjacent, then fill them recursively.
+    const int left = static_cast<int>(nodes_.size());
+    nodes_.emplace_back();
+    nodes_.emplace_back();
+    nodes_[parent].first = left;
+    FillNode(left, begin, mid);
+    FillNode(left + 1, mid, end);
+  }
+
+  void FillNode(int index, int begin, int end) {
+    AlignedBox3 box, cbox;
+    for (int i = begin; i < end; ++i) {
+      const Triangle& t = tris_[order_[i]];
+      box.extend(t.a);
+      box.extend(t.a + t.e1);
+      box.extend(t.a + t.e2);
+      cbox.extend(centroids_[order_[i]]);
+    }
+    box.min().array() -= 1e-9;
+    box.max().array() += 1e-9;
+    nodes_[index].box = box;
+    if (end - begin <= 4) {
+      nodes_[index].first = begin;
+      nodes_[index].count = end - begin;
+      return;
+    }
+    int axis = 0;
+    cbox.sizes().maxCoeff(&axis);
+    const int mid = (begin + end) / 2;
+    std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
+                     [&](int x, int y) { return centroids_[x][axis] < centroids_[y][axis]; });
+    nodes_[index].count = 0;
+    BuildChildren(index, begin, mid, end);
+  }
+
+  static bool HitsBox(const AlignedBox3& b, const Vec3& o, const Vec3& inv, double s_max) {
+    double t0 = 0.0, t1 = s_max;
+    for (int k = 0; k < 3; ++k) {
+      double ta = (b.min()[k] - o[k]) * inv[k];
+      double tb = (b.max()[k] - o[k]) * inv[k];
+      if (std::isnan(ta) || std::isnan(tb)) {  // dir[k] == 0 and o on a slab plane
+        if (o[k] < b.min()[k] || o[k] > b.max()[k]) return false;
+        continue;
+      }
+      if (ta > tb) std::swap(ta, tb);
+      t0 = std::max(t0, ta);
+      t1 = std::min(t1, tb);
+      if (t0 > t1) return false;
+    }
+    return true;
+  }
+
+  // Moeller-Trumbore, two-sided, hit parameter in (0, s_max).
+  static bool HitsTriangle(const Triangle& t, const Vec3& o, const Vec3& d, double s_max) {
+    const Vec3 p = d.cross(t.e2);
+    const double det = t.e1.dot(p);
+    if (std::abs(det) < 1e-300) return false;
+    const double inv_det = 1.0 / det;
+    const Vec3 s = o - t.a;
+    const double u = s.dot(p) * inv_det;
+    if (u < 0.0 || u > 1.0) return false;
+    const Vec3 q = s.cross(t.e1);
+    const double v = d.dot(q) * inv_det;
+    if (v < 0.0 || u + v > 1.0) return false;
+    const double hit = t.e2.dot(q) * inv_det;
+    return hit > 0.0 && hit < s_max;
+  }
+
+  std::vector<Triangle> tris_;
+  std::vector<int> order_;
+  std::vector<Vec3> centroids_;
+  std::vector<Node> nodes_;
+};
+
+double Edge2(const Vec2& a, const Vec2& b, const Vec2& p) {
+  return (b.x() - a.x()) * (p.y() - a.y()) - (b.y() - a.y()) * (p.x() - a.x());
+}
+
+// One ROI texel centre mapped back to the surface (link frame).
+struct TexelSample {
+  int32_t texel = 0;  // j * W + i
+  Vec3 p_L;
+  Vec3 n_L;  // geometric normal of its triangle (from the winding), unit
+};
+
+// Texel centres of every ROI texel, through the triangle that contains them in uv space (the
+// same inclusive rule as RasterizeRoiMask). A mask texel whose centre lies in no triangle (a
+// hand-painted mask) has no sample and is never counted by this backend.
+std::vector<TexelSample> SampleRoi(const RoiSurface& roi) {
+  const int W = roi.texture_width, H = roi.texture_height;
+  std::vector<uint8_t> done(static_cast<size_t>(W) * H, 0);
+  std::vector<TexelSample> out;
+  const TriangleMesh& m = roi.mesh;
+  if (m.uvs.size() != m.positions.size()) return out;
+  for (size_t t = 0; t + 2 < m.indices.size(); t += 3) {
+    Vec2 p[3];
+    Vec3 P[3];
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t v = m.indices[t + k];
+      p[k] = Vec2(double(m.uvs[v].x()) * W, double(m.uvs[v].y()) * H);
+      P[k] = m.positions[v].cast<double>();
+    }
+    const double area = Edge2(p[0], p[1], p[2]);
+    const Vec3 n = (P[1] - P[0]).cross(P[2] - P[0]);
+    if (area == 0.0 || n.norm() == 0.0) continue;
+    const Vec3 n_L = n.normalized();
+    const double eps = 1e-9 * std::abs(area);
+    const int i0 = std::max(0, int(std::floor(std::min({p[0].x(), p[1].x(), p[2].x()}))));
+    const int i1 = std::min(W - 1, int(std::ceil(std::max({p[0].x(), p[1].x(), p[2].x()}))));
+    const int j0 = std::max(0, int(std::floor(std::min({p[0].y(), p[1].y(), p[2].y()}))));
+    const int j1 = std::min(H - 1, int(std::ceil(std::max({p[0].y(), p[1].y(), p[2].y()}))));
+    for (int j = j0; j <= j1; ++j) {
+      for (int i = i0; i <= i1; ++i) {
+        const size_t idx = size_t(j) * W + i;
+        if (done[idx] || !roi.texel_mask[idx]) continue;
+        const Vec2 c(i + 0.5, j + 0.5);
+        // Barycentrics (signed areas / total), inclusive edges.
+        const double w0 = Edge2(p[1], p[2], c) / area;
+        const double w1 = Edge2(p[2], p[0], c) / area;
+        const double w2 = Edge2(p[0], p[1], c) / area;
+        const double e = eps / std::abs(area);
+        if (w0 < -e || w1 < -e || w2 < -e) continue;
+        done[idx] = 1;
+        out.push_back({static_cast<int32_t>(idx), w0 * P[0] + w1 * P[1] + w2 * P[2], n_L});
+      }
+    }
+  }
+  return out;
+}
+
+void AppendTriangles(const TriangleMesh& mesh, const Iso3& X_WL, std::vector<Triangle>& out) {
+  for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+    const Vec3 a = X_WL * mesh.positions[mesh.indices[t]].cast<double>();
+    const Vec3 b = X_WL * mesh.positions[mesh.indices[t + 1]].cast<double>();
+    const Vec3 c = X_WL * mesh.positions[mesh.indices[t + 2]].cast<double>();
+    if ((b - a).cross(c - a).squaredNorm() == 0.0) continue;
+    out.push_back({a, b - a, c - a});
+  }
+}
+
+}  // namespace
+
+struct InfoGainRaycast::Impl {
+  const World* world = nullptr;
+  InfoGainParams params;
+  double eps_m = 1e-4;
+  std::vector<std::vector<TexelSample>> samples;  // per ROI (link frame)
+  std::vector<Iso3> X_WL;
+  Bvh bvh;
+  CoverageState coverage;
+
+  void Rebuild() {
+    std::vector<Triangle> tris;
+    for (const Geometry& g : world->geometries) {
+      if (!g.visual) continue;
+      AppendTriangles(world->meshes[g.mesh], X_WL[g.link], tris);
+    }
+    for (const RoiSurface& r : world->rois) AppendTriangles(r.mesh, X_WL[r.link], tris);
+    bvh.Build(std::move(tris));
+  }
+
+  // Calls f(roi, texel) for each texel counted from X_WC.
+  template <class F>
+  void ForVisible(const Iso3& X_WC, F&& f) const {
+    const Iso3 X_CW = X_WC.inverse();
+    const Vec3 c_W = X_WC.translation();
+    const double tan_h = std::tan(0.5 * params.fov_h_rad);
+    const double tan_v = std::tan(0.5 * params.fov_v_rad);
+    for (size_t r = 0; r < samples.size(); ++r) {
+      const Iso3& X = X_WL[world->rois[r].link];
+      const std::vector<uint8_t>& observed = coverage.observed[r];
+      for (const TexelSample& s : samples[r]) {
+        if (observed[s.texel]) continue;
+        const Vec3 p_W = X * s.p_L;
+        const Vec3 to_cam = c_W - p_W;
+        if ((X.linear() * s.n_L).dot(to_cam) <= 0.0) continue;  // back face (or edge-on)
+        const double dist = to_cam.norm();
+        if (dist > params.far_m) continue;
+        const Vec3 p_C = X_CW * p_W;
+        if (p_C.x() < params.near_m) continue;
+        if (std::abs(p_C.y()) > p_C.x() * tan_h || std::abs(p_C.z()) > p_C.x() * tan_v) continue;
+        const double s_max = 1.0 - (eps_m + 1e-6 * dist) / dist;  // in units of the segment
+        if (s_max > 0.0 && bvh.Occluded(c_W, p_W - c_W, s_max)) continue;
+        f(r, s.texel);
+      }
+    }
+  }
+};
+
+InfoGainRaycast::InfoGainRaycast(const World& world, const InfoGainParams& params,
+                                 double occlusion_epsilon_m)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->world = &world;
+  impl_->params = params.Resolve(world);
+  impl_->eps_m = occlusion_epsilon_m;
+  for (const RoiSurface& r : world.rois) impl_->samples.push_back(SampleRoi(r));
+  impl_->coverage = CoverageState::Empty(world);
+  SetState(WorldState::Initial(world));
+}
+
+InfoGainRaycast::~InfoGainRaycast() = default;
+
+const InfoGainParams& InfoGainRaycast::params() const { return impl_->params; }
+
+void InfoGainRaycast::SetState(const WorldState& state) {
+  impl_->X_WL = LinkPoses(*impl_->world, state);
+  impl_->Rebuild();
+}
+
+void InfoGainRaycast::SetCoverage(const CoverageState& coverage) {
+  const World& w = *impl_->world;
+  if (coverage.observed.size() != w.rois.size()) {
+    throw InputError("", "coverage",
+                     "has " + std::to_string(coverage.observed.size()) +
+                         " ROI masks, the world has " + std::to_string(w.rois.size()) + " ROIs");
+  }
+  for (size_t r = 0; r < w.rois.size(); ++r) {
+    if (coverage.observed[r].size() != w.rois[r].texel_mask.size()) {
+      throw InputError("", "coverage.observed[" + std::to_string(r) + "]",
+                       "size " + std::to_string(coverage.observed[r].size()) +
+                           " != " + std::to_string(w.rois[r].texel_mask.size()) +
+                           " texels of ROI '" + w.rois[r].name + "'");
+    }
+  }
+  impl_->coverage = coverage;
+}
+
+CoverageState InfoGainRaycast::Coverage() const { return impl_->coverage; }
+
+std::vector<int64_t> InfoGainRaycast::EvaluateBatch(const std::vector<Iso3>& X_WC) {
+  std::vector<int64_t> out;
+  out.reserve(X_WC.size());
+  for (const Iso3& X : X_WC) {
+    int64_t n = 0;
+    impl_->ForVisible(X, [&](size_t, int32_t) { ++n; });
+    out.push_back(n);
+  }
+  return out;
+}
+
+int64_t InfoGainRaycast::Commit(const Iso3& X_WC) {
+  std::vector<std::pair<size_t, int32_t>> seen;
+  impl_->ForVisible(X_WC, [&](size_t r, int32_t t) { seen.emplace_back(r, t); });
+  for (const auto& [r, t] : seen) impl_->coverage.observed[r][t] = 1;
+  return static_cast<int64_t>(seen.size());
+}
+
+std::vector<std::vector<uint8_t>> InfoGainRaycast::VisibleTexels(const Iso3& X_WC) const {
+  std::vector<std::vector<uint8_t>> out;
+  for (const RoiSurface& r : impl_->world->rois) out.emplace_back(r.texel_mask.size(), 0);
+  impl_->ForVisible(X_WC, [&](size_t r, int32_t t) { out[r][t] = 1; });
+  return out;
+}
+
+}  // namespace articover::gpu

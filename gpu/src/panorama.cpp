@@ -1,0 +1,330 @@
+// Alg. 5: semantic spherical panoramas (see articover/gpu/panorama.h).
+#include "articover/gpu/panorama.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "articover/gpu/context.h"
+#include "articover/sim/error.h"
+#include "gl/gl.h"
+#include "scene_gpu.h"
+
+namespace articover::gpu {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Face basis of the cube-map selection table: sc = S . r, tc = T . r, ma = A . r.
+struct FaceBasis {
+  Eigen::Vector3d S, T, A;
+};
+FaceBasis Basis(int face) {
+  using V = Eigen::Vector3d;
+  switch (face) {
+    case 0:
+      return {V(0, 0, -1), V(0, -1, 0), V(1, 0, 0)};  // +X
+    case 1:
+      return {V(0, 0, 1), V(0, -1, 0), V(-1, 0, 0)};  // -X
+    case 2:
+      return {V(1, 0, 0), V(0, 0, 1), V(0, 1, 0)};  // +Y
+    case 3:
+      return {V(1, 0, 0), V(0, 0, -1), V(0, -1, 0)};  // -Y
+    case 4:
+      return {V(1, 0, 0), V(0, -1, 0), V(0, 0, 1)};  // +Z
+    default:
+      return {V(-1, 0, 0), V(0, -1, 0), V(0, 0, -1)};  // -Z
+  }
+}
+
+}  // namespace
+
+void PanoramaParams::Validate() const {
+  if (width_px < 2 || width_px % 2 != 0 || width_px > 16384) {
+    throw InputError("", "panorama",
+                     "width_px must be even and in [2, 16384], got " + std::to_string(width_px));
+  }
+  if (face_px < 0 || face_px > 8192) {
+    throw InputError("", "panorama",
+                     "face_px must be in [0, 8192], got " + std::to_string(face_px));
+  }
+  if (!(near_m > 0.0) || !(far_m > near_m) || !std::isfinite(far_m)) {
+    throw InputError("", "panorama", "need 0 < near_m < far_m (finite)");
+  }
+}
+
+Eigen::Vector3d PanoramaDirection(double col, double row, int width, int height) {
+  const double lon = kPi - 2.0 * kPi * col / width;
+  const double lat = 0.5 * kPi - kPi * row / height;
+  return {std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat)};
+}
+
+Eigen::Vector2d PanoramaPixel(const Eigen::Vector3d& dir, int width, int height) {
+  const Eigen::Vector3d d = dir.normalized();
+  const double lon = std::atan2(d.y(), d.x());
+  const double lat = std::asin(std::clamp(d.z(), -1.0, 1.0));
+  double col = (kPi - lon) / (2.0 * kPi) * width;
+  if (col >= width) col -= width;
+  return {col, (0.5 * kPi - lat) / kPi * height};
+}
+
+CubeTexel CubeFaceLookup(const Eigen::Vector3d& r) {
+  const double ax = std::abs(r.x()), ay = std::abs(r.y()), az = std::abs(r.z());
+  int face;
+  if (ax >= ay && ax >= az) {
+    face = r.x() >= 0 ? 0 : 1;
+  } else if (ay >= az) {
+    face = r.y() >= 0 ? 2 : 3;
+  } else {
+    face = r.z() >= 0 ? 4 : 5;
+  }
+  const FaceBasis b = Basis(face);
+  const double ma = b.A.dot(r);
+  CubeTexel t;
+  t.face = face;
+  t.s = 0.5 * (b.S.dot(r) / ma + 1.0);
+  t.t = 0.5 * (b.T.dot(r) / ma + 1.0);
+  return t;
+}
+
+Eigen::Vector3d CubeTexelDirection(int face, int i, int j, int n) {
+  const FaceBasis b = Basis(face);
+  const double sc = 2.0 * (i + 0.5) / n - 1.0, tc = 2.0 * (j + 0.5) / n - 1.0;
+  // S, T, A are orthonormal: r = sc S + tc T + A.
+  return (sc * b.S + tc * b.T + b.A).normalized();
+}
+
+Image PanoramaImage(const Panorama& p) {
+  Image img(p.width, p.height);
+  for (int r = 0; r < p.height; ++r) {
+    for (int c = 0; c < p.width; ++c) {
+      uint8_t* px = img.pixel(c, r);
+      px[3] = 255;
+      switch (p.ClassAt(c, r)) {
+        case PanoramaClass::kRoiUnobserved:
+          px[0] = 220, px[1] = 30, px[2] = 30;
+          break;
+        case PanoramaClass::kRoiObserved:
+          px[0] = 40, px[1] = 200, px[2] = 60;
+          break;
+        case PanoramaClass::kReachable: {
+          const int32_t cell = p.CellAt(c, r);
+          // A checkerboard of cells (index parity and a coarse hash) keeps the grid visible.
+          const bool odd = cell >= 0 && ((cell ^ (cell >> 7)) & 1);
+          px[0] = 60, px[1] = odd ? 110 : 140, px[2] = odd ? 200 : 235;
+          break;
+        }
+        default:
+          px[0] = 45, px[1] = 45, px[2] = 50;
+      }
+    }
+  }
+  return img;
+}
+
+struct PanoramaRenderer::Impl {
+  const World* world = nullptr;
+  GridGeometry grid;
+  PanoramaParams params;
+  int face_px = 0;
+  std::unique_ptr<SceneGpu> scene;
+  gl::Program depth_program, scene_program, equirect_program;
+  gl::Texture cube;  // RG32I cube map
+  gl::Renderbuffer depth;
+  gl::Framebuffer face_fbo;
+  gl::Texture equirect;  // RG32I W x H
+  gl::Framebuffer equirect_fbo;
+  gl::VertexArray empty_vao;
+  // Reachable quads (world frame).
+  gl::VertexArray reach_vao;
+  gl::Buffer reach_positions, reach_uvs;
+  GLsizei reach_vertices = 0;
+  std::vector<Iso3> X_WL;
+
+  Eigen::Matrix4f FaceClip(int face, const Eigen::Vector3d& c) const {
+    const FaceBasis b = Basis(face);
+    const double n = params.near_m, f = params.far_m;
+    const double za = (f + n) / (f - n), zb = -2.0 * f * n / (f - n);
+    Eigen::Matrix4d M = Eigen::Matrix4d::Zero();
+    M.block<1, 3>(0, 0) = b.S.transpose();
+    M(0, 3) = -b.S.dot(c);
+    M.block<1, 3>(1, 0) = b.T.transpose();
+    M(1, 3) = -b.T.dot(c);
+    M.block<1, 3>(3, 0) = b.A.transpose();
+    M(3, 3) = -b.A.dot(c);
+    M.row(2) = za * M.row(3);
+    M(2, 3) += zb;
+    return M.cast<float>();
+  }
+};
+
+PanoramaRenderer::PanoramaRenderer(GlContext& ctx, const World& world, const GridGeometry& grid,
+                                   const PanoramaParams& params)
+    : impl_(std::make_unique<Impl>()) {
+  params.Validate();
+  Impl& m = *impl_;
+  m.world = &world;
+  m.grid = grid;
+  m.params = params;
+  m.face_px = params.face_px > 0 ? params.face_px : params.width_px / 2;
+  ctx.MakeCurrent();
+  m.scene = std::make_unique<SceneGpu>(world);
+  m.depth_program = gl::Program::Build({"ig_depth.vert", "ig_depth.frag"});
+  m.scene_program = gl::Program::Build({"pano_scene.vert", "pano_scene.frag"});
+  m.equirect_program = gl::Program::Build({"fullscreen.vert", "pano_equirect.frag"});
+
+  m.cube = gl::Texture::Create();
+  glBindTexture(GL_TEXTURE_CUBE_MAP, m.cube.id());
+  glTexStorage2D(GL_TEXTURE_CUBE_MAP, 1, GL_RG32I, m.face_px, m.face_px);
+  glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glBindTexture(GL_TEXTURE_CUBE_MAP, 0);
+  m.depth = gl::Renderbuffer::Create(GL_DEPTH_COMPONENT32F, m.face_px, m.face_px);
+  m.face_fbo = gl::Framebuffer::Create();
+  glBindFramebuffer(GL_FRAMEBUFFER, m.face_fbo.id());
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_CUBE_MAP_POSITIVE_X,
+                         m.cube.id(), 0);
+  m.face_fbo.AttachDepth(m.depth);
+  m.face_fbo.CheckComplete("gpu/panorama/face_fbo");
+
+  const int W = params.width_px, H = params.width_px / 2;
+  m.equirect = gl::Texture::Create2D(GL_RG32I, W, H);
+  m.equirect_fbo = gl::Framebuffer::Create();
+  m.equirect_fbo.AttachColor(m.equirect);
+  m.equirect_fbo.CheckComplete("gpu/panorama/equirect_fbo");
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  m.empty_vao = gl::VertexArray::Create();
+
+  // Reachable planes as quads (two triangles each, both sides drawn).
+  std::vector<Vec3f> pos;
+  for (const ReachableSurface& r : world.reachable) {
+    if (r.kind != ReachableSurface::Kind::kPlane || r.region.isEmpty()) continue;
+    const float z = float(r.z_min);
+    const Vec2 lo = r.region.min(), hi = r.region.max();
+    const Vec3f a(float(lo.x()), float(lo.y()), z), b(float(hi.x()), float(lo.y()), z),
+        c(float(hi.x()), float(hi.y()), z), d(float(lo.x()), float(hi.y()), z);
+    for (const Vec3f& v : {a, b, c, a, c, d}) pos.push_back(v);
+  }
+  m.reach_vertices = GLsizei(pos.size());
+  m.reach_vao = gl::VertexArray::Create();
+  glBindVertexArray(m.reach_vao.id());
+  if (!pos.empty()) {
+    m.reach_positions =
+        gl::Buffer::Create(GL_ARRAY_BUFFER, GLsizeiptr(pos.size() * sizeof(Vec3f)), pos.data());
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  }
+  glBindVertexArray(0);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  m.X_WL = LinkPoses(world, WorldState::Initial(world));
+  gl::Check("gpu/panorama/init");
+}
+
+PanoramaRenderer::~PanoramaRenderer() = default;
+
+void PanoramaRenderer::SetState(const WorldState& state) {
+  impl_->X_WL = LinkPoses(*impl_->world, state);
+}
+
+void PanoramaRenderer::SetCoverage(const CoverageState& coverage) {
+  const World& w = *impl_->world;
+  if (coverage.observed.size() != w.rois.size()) {
+    throw InputError("", "coverage",
+                     "has " + std::to_string(coverage.observed.size()) +
+                         " ROI masks, the world has " + std::to_string(w.rois.size()) + " ROIs");
+  }
+  for (size_t r = 0; r < w.rois.size(); ++r) {
+    if (coverage.observed[r].size() != w.rois[r].texel_mask.size()) {
+      throw InputError("", "coverage.observed[" + std::to_string(r) + "]", "wrong size");
+    }
+  }
+  impl_->scene->UploadCoverage(coverage);
+}
+
+Panorama PanoramaRenderer::Render(const Eigen::Vector3d& center_W) {
+  Impl& m = *impl_;
+  const int W = m.params.width_px, H = W / 2;
+  // 1. Six cube faces.
+  glBindFramebuffer(GL_FRAMEBUFFER, m.face_fbo.id());
+  glViewport(0, 0, m.face_px, m.face_px);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  for (int face = 0; face < 6; ++face) {
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0,
+                           GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + face), m.cube.id(), 0);
+    const Eigen::Matrix4f clip = m.FaceClip(face, center_W);
+    // The face mapping may be a mirror image: keep gl_FrontFacing meaning "front". A usual GL
+    // camera (x right, y up, w = -z_eye) has S . (T x A) = -1 with counter-clockwise fronts.
+    const FaceBasis b = Basis(face);
+    const double det = b.S.dot(b.T.cross(b.A));
+    glFrontFace(det < 0 ? GL_CCW : GL_CW);
+    glDepthMask(GL_TRUE);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    const GLint clear_value[4] = {0, -1, 0, 0};
+    glClearBufferiv(GL_COLOR, 0, clear_value);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    // Obstacles: depth only (their pixels keep class 0).
+    glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    DrawOptions visual;
+    visual.require_visual = true;
+    m.scene->DrawGeometry(m.X_WL, clip, kRoleAll, m.depth_program, visual);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    // ROI surfaces (both sides; the shader gives back faces class 0).
+    m.scene_program.Use();
+    m.scene_program.Set("u_kind", 1);
+    DrawOptions rois;
+    rois.cull_back_faces = false;
+    rois.polygon_offset = true;
+    m.scene->DrawRois(m.X_WL, clip, m.scene_program, rois);
+    // Reachable surfaces.
+    if (m.reach_vertices > 0) {
+      m.scene_program.Use();
+      m.scene_program.Set("u_kind", 3);
+      m.scene_program.Set("u_model", Eigen::Matrix4f(Eigen::Matrix4f::Identity()));
+      m.scene_program.Set("u_view_proj", clip);
+      m.scene_program.Set("u_grid_origin_m", Eigen::Vector2f(m.grid.origin_m.cast<float>()));
+      m.scene_program.Set("u_grid_resolution_m", float(m.grid.resolution_m));
+      m.scene_program.Set("u_grid_size", Eigen::Vector2i(m.grid.width, m.grid.height));
+      glBindVertexArray(m.reach_vao.id());
+      glDrawArrays(GL_TRIANGLES, 0, m.reach_vertices);
+      glBindVertexArray(0);
+    }
+  }
+  glFrontFace(GL_CCW);
+  gl::Check("gpu/panorama/cube");
+  // 2. Equirectangular projection.
+  glDisable(GL_DEPTH_TEST);
+  glBindFramebuffer(GL_FRAMEBUFFER, m.equirect_fbo.id());
+  glViewport(0, 0, W, H);
+  m.equirect_program.Use();
+  m.equirect_program.Set("u_cube", 0);
+  m.equirect_program.Set("u_size", Eigen::Vector2i(W, H));
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_CUBE_MAP, m.cube.id());
+  glBindVertexArray(m.empty_vao.id());
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindVertexArray(0);
+  glBindTexture(GL_TEXTURE_CUBE_MAP, 0);
+  std::vector<int32_t> rgba(size_t(W) * H * 4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  glReadPixels(0, 0, W, H, GL_RGBA_INTEGER, GL_INT, rgba.data());
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glEnable(GL_DEPTH_TEST);
+  gl::Check("gpu/panorama/equirect");
+  Panorama p;
+  p.width = W;
+  p.height = H;
+  p.classes.resize(size_t(W) * H);
+  p.cells.resize(size_t(W) * H);
+  for (size_t k = 0; k < p.classes.size(); ++k) {
+    p.classes[k] = uint8_t(std::clamp(rgba[4 * k], 0, 3));
+    p.cells[k] = rgba[4 * k + 1];
+  }
+  return p;
+}
+
+}  // namespace articover::gpu

@@ -1,0 +1,121 @@
+#pragma once
+// SceneGpu: a World uploaded to GL once, and the draw calls every pass reuses (the camera
+// view, the occupancy pass, the information-gain pass, panoramas). Internal to articover_gpu.
+//
+// What is uploaded (once, in the constructor; needs a current GlContext):
+//  - every World::meshes entry: positions (attribute location 0, vec3), normals (location 1,
+//    vec3; area-weighted vertex normals are computed when the mesh has none), uvs (location 2,
+//    vec2; zeros when the mesh has none), uint32 indices; one VAO per mesh.
+//  - every RoiSurface mesh the same way, its uvs being the atlas coordinates.
+//  - per ROI: an R32UI "observed" texture (1 = observed, 0 = not; R32UI so that passes can
+//    bind it as a read-write r32ui image and use imageStore/imageAtomic*) and an R8UI texel
+//    mask (1 = ROI texel). Both texture_width x texture_height, GL_NEAREST.
+// Atlas convention: texel (i, j) = (floor(u * W), floor(v * H)) is element j * W + i of
+//    RoiSurface::texel_mask and CoverageState::observed[roi]; GL texture row j = atlas row j
+//    (texelFetch(tex, ivec2(i, j), 0)). So uv (0,0) is the first element of the mask.
+//
+// Program layout contract for DrawGeometry/DrawRois (see shaders/scene_*.vert for examples):
+//    layout(location = 0) in vec3 a_position;   // link frame, metres
+//    layout(location = 1) in vec3 a_normal;     // link frame
+//    layout(location = 2) in vec2 a_uv;         // mesh uvs / ROI atlas uvs
+//    uniform mat4 u_model;      // X_WL of the geometry's link (link -> world), set per draw
+//    uniform mat4 u_view_proj;  // what the caller passes (e.g. Projection * View)
+//    uniform vec3 u_color;      // optional: material diffuse (DrawGeometry), if declared
+//    uniform int u_role;        // optional: GeometryRole as int (DrawGeometry), if declared
+//    uniform int u_roi;         // optional: ROI index (DrawRois), if declared
+//    uniform usampler2D u_observed;  // optional (DrawRois): bound to texture unit 0
+//    uniform usampler2D u_mask;      // optional (DrawRois): bound to texture unit 1
+// The draws call program.Use() themselves, leave the caller's framebuffer, viewport, depth
+// and blend state alone, except what DrawOptions documents. Optional uniforms that a program
+// does not declare are skipped.
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "articover/sim/world.h"
+#include "gl/gl.h"
+
+namespace articover::gpu {
+
+/// Bit set of GeometryRole values.
+using RoleMask = uint32_t;
+constexpr RoleMask RoleBit(GeometryRole r) { return RoleMask(1) << uint32_t(r); }
+constexpr RoleMask kRoleObstacle = RoleBit(GeometryRole::kObstacle);
+constexpr RoleMask kRoleFloor = RoleBit(GeometryRole::kFloor);
+constexpr RoleMask kRoleVisualOnly = RoleBit(GeometryRole::kVisualOnly);
+constexpr RoleMask kRoleAll = kRoleObstacle | kRoleFloor | kRoleVisualOnly;
+
+struct DrawOptions {
+  bool require_visual = false;     // skip geometries with Geometry::visual == false
+  bool require_collision = false;  // skip geometries with Geometry::collision == false
+  // DrawRois only: enable GL_CULL_FACE (back faces; ROIs are one-sided, counter-clockwise
+  // front) and a polygon offset of (-1, -1) so an ROI wins the depth test over the surface it
+  // lies on. Both are restored to disabled afterwards.
+  bool cull_back_faces = true;
+  bool polygon_offset = true;
+};
+
+class SceneGpu {
+ public:
+  /// Uploads `world` (which must outlive this object) into the current context.
+  explicit SceneGpu(const World& world);
+  SceneGpu(const SceneGpu&) = delete;
+  SceneGpu& operator=(const SceneGpu&) = delete;
+
+  const World& world() const { return world_; }
+
+  /// Draws every Geometry whose role is in `roles` at the link poses X_WL (LinkPoses(world,
+  /// state)) as indexed triangles, with the layout contract above.
+  void DrawGeometry(const std::vector<Iso3>& X_WL, const Eigen::Matrix4f& view_proj, RoleMask roles,
+                    const gl::Program& program, const DrawOptions& options = {}) const;
+
+  /// Draws the ROI surfaces (all, or those with only[roi] true when `only` is not empty).
+  /// Binds observed to unit 0 and the mask to unit 1 (as samplers). `before_draw(roi)` runs
+  /// after the uniforms are set and before each ROI's draw call (bind an image, set a uniform).
+  void DrawRois(const std::vector<Iso3>& X_WL, const Eigen::Matrix4f& view_proj,
+                const gl::Program& program, const DrawOptions& options = {},
+                const std::function<void(int roi)>& before_draw = {},
+                const std::vector<bool>& only = {}) const;
+
+  /// Uploads coverage.observed (one mask per ROI, layout of RoiSurface::texel_mask) into the
+  /// observed textures. ARTICOVER_CHECKs the sizes.
+  void UploadCoverage(const CoverageState& coverage);
+  /// Reads the observed textures back (values != 0 become 1).
+  CoverageState DownloadCoverage() const;
+  /// Clears every observed texture to 0.
+  void ClearCoverage();
+
+  int roi_count() const { return int(rois_.size()); }
+  const gl::Texture& observed_texture(int roi) const { return rois_[size_t(roi)].observed; }
+  const gl::Texture& mask_texture(int roi) const { return rois_[size_t(roi)].mask; }
+  /// glBindImageTexture(unit, observed(roi), 0, GL_FALSE, 0, access, GL_R32UI).
+  void BindObservedImage(int roi, GLuint unit, GLenum access = GL_READ_WRITE) const;
+
+  /// Uploaded mesh of World::meshes[i] (for passes with their own draw loop).
+  struct Mesh {
+    gl::VertexArray vao;
+    gl::Buffer positions, normals, uvs, indices;
+    GLsizei index_count = 0;
+  };
+  const Mesh& mesh(int i) const { return meshes_[size_t(i)]; }
+  const Mesh& roi_mesh(int roi) const { return rois_[size_t(roi)].mesh; }
+
+ private:
+  struct Roi {
+    Mesh mesh;
+    gl::Texture observed;  // R32UI
+    gl::Texture mask;      // R8UI
+    int width = 0, height = 0;
+  };
+  static Mesh Upload(const TriangleMesh& m);
+
+  const World& world_;
+  std::vector<Mesh> meshes_;
+  std::vector<Roi> rois_;
+};
+
+/// Eigen float matrix of an isometry (for u_model).
+inline Eigen::Matrix4f ToMatrix4f(const Iso3& X) { return X.matrix().cast<float>(); }
+
+}  // namespace articover::gpu

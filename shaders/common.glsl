@@ -1,0 +1,17 @@
+// Shared declarations for articover shaders. Include with `#include "common.glsl"` after the
+// #version line and any #extension lines (gl::Program resolves it from the embedded table).
+// Default precisions: ESSL requires one for float in fragment shaders and for every opaque type
+// used; highp everywhere keeps llvmpipe and embedded GPUs in agreement.
+precision highp float;
+precision highp int;
+precision highp sampler2D;
+precision highp usampler2D;
+precision highp isampler2D;
+precision highp image2D;
+precision highp uimage2D;
+precision highp iimage2D;
+
+// Vertex attribute locations of SceneGpu::DrawGeometry / DrawRois (gpu/src/scene_gpu.h).
+#define ATTR_POSITION 0
+#define ATTR_NORMAL 1
+#define ATTR_UV 2

@@ -1,0 +1,79 @@
+#pragma once
+// Internal helpers shared by the world loaders (not installed, not part of the public API).
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "articover/sim/error.h"
+#include "articover/sim/loader.h"
+#include "articover/sim/world.h"
+
+namespace articover::detail {
+
+/// Hard limits on hostile or absurd inputs (each error names the limit).
+inline constexpr int64_t kMaxTotalTriangles = 50'000'000;
+inline constexpr int kMaxTextureSide = 16384;
+
+/// State carried through one LoadWorld call: budgets, the allowed file roots and the report.
+struct LoadContext {
+  LoadOptions options;
+  /// Folders that meshes and textures may be read from (lexically normalised, absolute).
+  std::vector<std::filesystem::path> allowed_roots;
+  /// Roots searched for package://NAME/... (NAME/rest is looked up under each, in order).
+  std::vector<std::filesystem::path> package_roots;
+  int64_t triangles_total = 0;
+  LoadReport* report = nullptr;
+
+  /// Counts triangles against kMaxTotalTriangles; throws InputError naming file and element.
+  void AddTriangles(int64_t n, const std::string& file, const std::string& element);
+  void Warn(std::string message) const;
+};
+
+/// Absolute, lexically normalised path (symlinks are not resolved: a symlink a user placed
+/// inside a root is trusted).
+std::filesystem::path NormalAbsolute(const std::filesystem::path& p);
+/// True if `p` (normalised absolute) lies inside one of the roots.
+bool InsideRoots(const std::filesystem::path& p, const std::vector<std::filesystem::path>& roots);
+/// Adds `root` (normalised) to `roots` unless already present.
+void AddRoot(std::vector<std::filesystem::path>& roots, const std::filesystem::path& root);
+
+/// Resolves a URDF/YAML file reference: `package://NAME/rest` (NAME/rest under each package
+/// root, then an ancestor folder named NAME), `file:///abs`, an absolute path, or a path
+/// relative to `base_dir`. The result must exist and lie inside the allowed roots.
+std::filesystem::path ResolveResource(const std::string& uri, const std::filesystem::path& base_dir,
+                                      const LoadContext& ctx, const std::string& file,
+                                      const std::string& element, int line = 0);
+
+/// Removes zero-area triangles (returns how many), throws on NaN/Inf positions.
+int64_t CleanMesh(TriangleMesh& mesh, const std::string& file, const std::string& element);
+
+/// Parses a whitespace separated list of exactly n finite doubles ("1 2 3").
+std::vector<double> ParseDoubles(const char* text, size_t n, const std::string& file,
+                                 const std::string& element);
+
+/// Lower-case copy.
+std::string Lower(std::string s);
+bool StartsWithNoCase(const std::string& s, const std::string& prefix);
+
+/// Defaults shared by bare URDF, bare Collada and bare mesh worlds: the reachable plane over the
+/// floor-plane bounding box of all geometry grown by 0.5 m at 1.4 m, the grid's inscribed
+/// radius from the robot footprint.
+ReachableSurface DefaultReachable(const World& world);
+/// One articulated object per non-fixed joint (closed = lower, open = upper; continuous joints
+/// 0 .. pi), p0 = 0, default cost.
+void AddObjectsForMovableJoints(World& world);
+/// Checks the structural invariants every loader guarantees (indices in range, a tree).
+void CheckWorldInvariants(const World& world);
+
+/// A link with only a name (root or not yet attached).
+inline Link NamedLink(std::string name) {
+  Link l;
+  l.name = std::move(name);
+  return l;
+}
+
+/// "(line N)" suffix, or "" when line <= 0.
+std::string LineSuffix(int line);
+
+}  // namespace articover::detail

@@ -1,0 +1,4 @@
+<?xml version="1.0"?>
+<robot name="bad">
+  <link name="a"><visual><geometry><box size="1 -1 1"/></geometry></visual></link>
+</robot>

@@ -1,0 +1,7 @@
+urdf: ../worlds_small/cupboard.urdf
+roi:
+  surfaces:
+    - {name: a, link: body, box: {size_m: [0.1, 0.1, 0]}}
+reachable:
+  - {min_m: [-1, -1], max_m: [1, 1]}
+grid: {inscribed_radius_m: 0.5, inflation_radius_m: 0.2}

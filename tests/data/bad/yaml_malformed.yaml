@@ -1,0 +1,2 @@
+urdf: ../worlds_small/cupboard.urdf
+roi: [unclosed

@@ -1,0 +1,4 @@
+urdf: ../worlds_small/cupboard.urdf
+roi:
+  surfaces:
+    - {name: a, link: body, box: {size_m: [0.1, 0.1, 0]}}

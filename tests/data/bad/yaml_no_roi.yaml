@@ -1,0 +1,3 @@
+urdf: ../worlds_small/cupboard.urdf
+reachable:
+  - {min_m: [-1, -1], max_m: [1, 1]}

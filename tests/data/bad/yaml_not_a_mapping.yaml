@@ -1,0 +1,1 @@
+- urdf: ../worlds_small/cupboard.urdf
