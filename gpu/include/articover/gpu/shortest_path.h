@@ -41,9 +41,9 @@ struct EdgeWeights {
 EdgeWeights MakeEdgeWeights(const Grid<uint8_t>& nav2, double inflation_weight);
 
 struct PathField {
-  Grid<int32_t> dist;  // fixed point, kUnreachable where unreachable
-  int source = -1;     // cell index
-  int iterations = 0;  // relaxation passes (GLES) / 0 for Dijkstra-type solvers
+  Grid<int32_t> dist;     // fixed point, kUnreachable where unreachable
+  int source = -1;        // cell index
+  int iterations = 0;     // relaxation passes (GLES) / 0 for Dijkstra-type solvers
   int global_passes = 0;  // passes with a global synchronisation (compute variants)
   /// Metres-equivalent float copy: dist / 1e4, +inf where unreachable.
   Grid<float> ToMetres() const;
@@ -60,8 +60,7 @@ class ShortestPathSolver {
 /// Names: "cpu-dijkstra" (binary heap, the textbook oracle), "cpu-dial" (bucket queue),
 /// "gles-bf-xfb" (Alg. 2), "gles-bf-flags" (Alg. 3), "gles-bf-tiles" (compute, tiles relaxed to
 /// convergence in shared memory). GLES solvers need ctx. Throws InputError for unknown names.
-std::unique_ptr<ShortestPathSolver> MakeShortestPathSolver(const std::string& name,
-                                                           GlContext* ctx);
+std::unique_ptr<ShortestPathSolver> MakeShortestPathSolver(const std::string& name, GlContext* ctx);
 
 /// Descends the distance field from `target` to the source: the cell sequence source..target
 /// (empty if target is unreachable or off the grid). Each step goes to a neighbour q with

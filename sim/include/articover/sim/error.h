@@ -50,11 +50,11 @@ class EnvironmentError : public std::runtime_error {
 }  // namespace articover
 
 /// Internal invariant: abort with a message. Never used for user input.
-#define ARTICOVER_CHECK(cond)                                                              \
-  do {                                                                                     \
-    if (!(cond)) {                                                                         \
+#define ARTICOVER_CHECK(cond)                                                                \
+  do {                                                                                       \
+    if (!(cond)) {                                                                           \
       std::fprintf(stderr, "articover: internal error: %s:%d: check failed: %s\n", __FILE__, \
-                   __LINE__, #cond);                                                       \
-      std::abort();                                                                        \
-    }                                                                                      \
+                   __LINE__, #cond);                                                         \
+      std::abort();                                                                          \
+    }                                                                                        \
   } while (0)

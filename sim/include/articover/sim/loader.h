@@ -11,7 +11,7 @@ namespace articover {
 
 struct LoadOptions {
   std::vector<std::filesystem::path> package_paths;  // extra roots for package://NAME/...
-  double texels_per_m = 0.0;                          // 0 = the file's value or the default 100
+  double texels_per_m = 0.0;                         // 0 = the file's value or the default 100
 };
 
 /// Loads a world YAML (.yaml/.yml), a bare URDF (.urdf) or a bare Collada scene in the

@@ -1,0 +1,90 @@
+#pragma once
+// The next-best-view planner (paper Sec. III, IV-F): from the current state (robot pose,
+// articulation positions, observed texels) choose the next step s_i = (viewpoint v_i with camera
+// orientation, articulation positions p_i) maximising U = alpha * IG - beta * cost (Eq. 1-2),
+// or stop when the best utility is below zero or nothing unobserved is reachable.
+//
+// Planners are strategies chosen by name (MakePlanner): "greedy-panorama" (the paper: utility
+// maps from panoramas, Alg. 5-6), "greedy-exhaustive" (true utility from Alg. 4 at every
+// reachable cell; the ground truth, slow), "random" (the original's random-search baseline),
+// "static" (greedy, never articulates), "open-all-first" (open every object, then plan
+// statically).
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "articover/sim/world.h"
+
+namespace articover::gpu {
+class GlContext;
+}
+
+namespace articover::planner {
+
+/// The cost terms of Eq. 1 for one candidate, in utility units (already multiplied by their
+/// per-unit prices; cost = inflation + travel + articulation; U = alpha*gain - beta*cost).
+struct CostTerms {
+  double inflation = 0.0;     // inflation cost at the viewpoint
+  double travel = 0.0;        // shortest-path distance from the current viewpoint (priced)
+  double articulation = 0.0;  // sum of c(p_prev, p_new) over moved objects
+  double total() const { return inflation + travel + articulation; }
+};
+
+/// One candidate step (the chosen one or an alternative considered).
+struct Candidate {
+  std::vector<int> objects;          // articulated objects moved (empty: moves nothing)
+  std::vector<double> articulation;  // target p for every World::objects entry
+  Pose2 base;                        // viewpoint: base pose (yaw = camera yaw - pan)
+  double camera_height_m = 1.4;
+  double camera_yaw_rad = 0.0;       // world yaw of the camera
+  double camera_pitch_rad = 0.0;     // positive looks down
+  double ig_estimated = -1.0;        // texels; estimate (Alg. 6) or -1 when not estimated
+  int64_t ig_confirmed = -1;         // texels from Alg. 4, -1 when not confirmed
+  CostTerms cost;
+  double utility = 0.0;
+  std::string mode;                  // "static", "single", "pair", "random", ...
+};
+
+/// The result of one planning call.
+struct StepPlan {
+  bool stop = false;
+  std::string stop_reason;  // "utility below zero", "nothing unobserved reachable", ...
+  Candidate chosen;
+  std::vector<Eigen::Vector2d> path_m;  // OMPL-validated base path, current pose first
+  double path_length_m = 0.0;           // of path_m
+  double grid_path_length_m = 0.0;      // the grid shortest-path geodesic to the viewpoint
+  std::string ompl_status;              // ompl::base::PlannerStatus as text
+  std::vector<Candidate> alternatives;  // top alternatives considered, best first
+  std::vector<std::string> events;      // dropped candidates (no OMPL path), fallbacks, ...
+  std::vector<std::pair<std::string, double>> timings_ms;  // "plan/utility/<object>", ...
+};
+
+struct PlannerParams {
+  std::vector<double> openings = {1.0};  // candidate openings p per object
+  bool consider_pairs = false;           // also pairs of non-colliding objects
+  bool include_handle_detour = false;    // add the detour to the handle to the travel cost
+  int top_cells = 10;                    // cells of the utility map confirmed with Alg. 4
+  double yaw_step_deg = 20.0;            // orientation sampling
+  double pitch_step_deg = 20.0;
+  int random_samples = 200;              // "random": best of N
+  double ompl_time_s = 0.5;              // OMPL budget per candidate
+  uint64_t seed = 1;
+  void Validate() const;  // throws InputError naming the field
+};
+
+class Planner {
+ public:
+  virtual ~Planner() = default;
+  virtual std::string name() const = 0;
+  virtual StepPlan Plan(const WorldState& state, const CoverageState& coverage) = 0;
+};
+
+/// Throws InputError for an unknown name (listing the known ones). `gl` may be null for
+/// planners/backends that can run on the CPU alone.
+std::unique_ptr<Planner> MakePlanner(const std::string& name, const World& world,
+                                     gpu::GlContext* gl, const PlannerParams& params);
+std::vector<std::string> PlannerNames();
+
+}  // namespace articover::planner
