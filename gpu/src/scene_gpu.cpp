@@ -129,7 +129,11 @@ void SceneGpu::DrawRois(const std::vector<Iso3>& X_WL, const Eigen::Matrix4f& vi
   }
   if (options.polygon_offset) {
     glEnable(GL_POLYGON_OFFSET_FILL);
-    glPolygonOffset(-1.f, -1.f);
+    // Units only, no slope factor: a slope factor pulls ROI quads seen nearly edge-on several
+    // centimetres towards the camera, so that closed ROIs showed through 18 mm fronts (and the
+    // IG pass, which uses the same offset, over-counted them). ROIs are lifted a few mm above
+    // the surface they lie on; one depth unit breaks the exact coplanar ties that remain.
+    glPolygonOffset(0.f, -1.f);
   }
   for (size_t i = 0; i < rois_.size(); ++i) {
     if (!only.empty() && (i >= only.size() || !only[i])) continue;

@@ -110,9 +110,11 @@ Chart TriangleChart(const Tri& t) {
 std::pair<int, int> Pack(std::vector<Chart>& charts, double d) {
   int64_t area = 0;
   int max_w = 1;
+  // Chart sizes round up, less a 1e-3 texel slack: float vertex noise (0.6f * 100 = 60.0000024)
+  // must not add a texel column; the slack stays inside the gutter.
   for (Chart& c : charts) {
-    c.tw = std::max(1, static_cast<int>(std::ceil(c.w * d - 1e-6)));
-    c.th = std::max(1, static_cast<int>(std::ceil(c.h * d - 1e-6)));
+    c.tw = std::max(1, static_cast<int>(std::ceil(c.w * d - 1e-3)));
+    c.th = std::max(1, static_cast<int>(std::ceil(c.h * d - 1e-3)));
     area += int64_t(c.tw + kGutter) * (c.th + kGutter);
     max_w = std::max(max_w, c.tw);
   }
@@ -120,8 +122,12 @@ std::pair<int, int> Pack(std::vector<Chart>& charts, double d) {
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(),
                    [&](size_t a, size_t b) { return charts[a].th > charts[b].th; });
-  const int width = std::max(max_w + 2 * kGutter,
-                             static_cast<int>(std::ceil(std::sqrt(double(area)) * 1.05)) + kGutter);
+  // Roughly square, but never wider than all charts side by side (one chart: a tight fit).
+  int64_t row_w = kGutter;
+  for (const Chart& c : charts) row_w += c.tw + kGutter;
+  const int square = static_cast<int>(std::ceil(std::sqrt(double(area)) * 1.05)) + kGutter;
+  const int width =
+      static_cast<int>(std::max<int64_t>(max_w + 2 * kGutter, std::min<int64_t>(square, row_w)));
   int x = kGutter, y = kGutter, shelf = 0;
   for (size_t i : order) {
     Chart& c = charts[i];

@@ -46,6 +46,10 @@ TEST(RoiAtlasTest, AxisAlignedQuadTexelCountIsAreaTimesDensitySquared) {
     EXPECT_NEAR(r.area_m2, w * h, 1e-6);
     EXPECT_EQ(r.texel_mask.size(), size_t(r.texture_width) * r.texture_height);
     EXPECT_LE(r.texture_width, kMaxRoiTextureSide);
+    // One chart packs tightly: its texels plus the gutter on each side.
+    const int64_t tw = std::lround(std::ceil(w * d - 1e-3)),
+                  th = std::lround(std::ceil(h * d - 1e-3));
+    EXPECT_LE(int64_t(r.texture_width) * r.texture_height, (tw + 2) * (th + 2)) << w << "x" << h;
     for (const Vec2f& uv : r.mesh.uvs) {
       EXPECT_GE(uv.x(), 0.0f);
       EXPECT_LE(uv.x(), 1.0f);
