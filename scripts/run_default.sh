@@ -1,9 +1,31 @@
 #!/usr/bin/env bash
-# The default kitchen job of `make run`, headless. Usage: run_default.sh BUILD_DIR OUT_DIR
+# The default job of `make run`, headless (Mesa llvmpipe without a GPU): the closed loop on the
+# kitchen with the paper's planner, snapshots, and a coverage plot.
+# Usage: run_default.sh BUILD_DIR OUT_DIR
 set -euo pipefail
 BUILD=${1:-build}; OUT=${2:-results/kitchen}
+CLI="$BUILD/bin/articover"
+WORLD=worlds/kitchen/kitchen.yaml
 mkdir -p "$OUT"
-"$BUILD/bin/articover" info worlds/kitchen/kitchen.yaml > "$OUT/info.txt"
-"$BUILD/bin/articover" render worlds/kitchen/kitchen.yaml --pose 0.0,-1.2,1.4,90,15 \
-  --out "$OUT/kitchen_view.png"
-echo "make run: results in $OUT/ (kitchen_view.png, info.txt)"
+"$CLI" info "$WORLD" > "$OUT/info.txt"
+
+# The paper's planner; fall back to one that exists if it is not registered in this build.
+PLANNER=greedy-panorama
+set +e
+"$CLI" run "$WORLD" --planner "$PLANNER" --seed 1 --snapshots --max-steps 12 --out "$OUT" \
+  2> "$OUT/stderr.txt"
+rc=$?
+set -e
+if [ $rc -eq 2 ] && grep -q "unknown planner\|known:" "$OUT/stderr.txt"; then
+  PLANNER=static
+  echo "make run: planner greedy-panorama is not registered in this build; using '$PLANNER'"
+  "$CLI" run "$WORLD" --planner "$PLANNER" --seed 1 --snapshots --max-steps 12 --out "$OUT"
+elif [ $rc -ne 0 ]; then
+  cat "$OUT/stderr.txt" >&2
+  exit $rc
+fi
+
+# Debian's python3 with python3-matplotlib (scripts/setup.sh installs it).
+/usr/bin/python3 scripts/plot_coverage.py "$OUT" --out "$OUT/coverage.png"
+echo "make run: planner $PLANNER; log $OUT/steps.csv (+ steps.jsonl, timings.csv, manifest.json);"
+echo "          pictures $OUT/snapshots/ (camera and top view per step, final_top.png) and $OUT/coverage.png"

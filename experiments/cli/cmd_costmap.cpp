@@ -13,12 +13,12 @@
 #include <string>
 #include <vector>
 
-#include "../../gpu/src/auto_backend.h"  // GL-free header of articover_gpu's backend policy
 #include "articover/experiments/build_info.h"
 #include "articover/experiments/npy.h"
 #include "articover/gpu/context.h"
 #include "articover/gpu/costmap.h"
 #include "articover/gpu/image.h"
+#include "articover/gpu/navigation.h"
 #include "articover/gpu/occupancy.h"
 #include "articover/gpu/shortest_path.h"
 #include "articover/sim/error.h"
@@ -47,6 +47,7 @@ struct Options {
   std::string backend = "auto";
   std::string path_backend = "auto";
   std::string out;
+  bool snap = false;  // --snap-start
 };
 
 double Ms(Clock::time_point a, Clock::time_point b) {
@@ -103,14 +104,6 @@ void Run(const Options& o) {
     articulation[world.objects[i].name] = state.articulation[i];
   }
 
-  // ---- Grid ----
-  const double res = o.resolution_m ? *o.resolution_m : world.grid.resolution_m;
-  const gpu::GridGeometry grid = gpu::MakeGridGeometry(world, res);
-  gpu::InflationParams inflation;
-  inflation.inscribed_radius_m = world.grid.inscribed_radius_m;
-  inflation.inflation_radius_m = world.grid.inflation_radius_m;
-  inflation.cost_scaling_factor = world.grid.cost_scaling_factor;
-
   // ---- Context (optional unless a GLES backend was asked for by name) ----
   std::unique_ptr<gpu::GlContext> ctx;
   std::string no_gl_reason;
@@ -120,99 +113,53 @@ void Run(const Options& o) {
     if (NeedsGl(o.backend) || NeedsGl(o.path_backend)) throw;
     no_gl_reason = e.what();
   }
-  if (ctx) {
-    const int limit = ctx->caps().max_texture_size;
-    if (grid.width > limit || grid.height > limit) {
-      throw InputError(o.world, "--resolution",
-                       "a grid of " + std::to_string(grid.width) + " x " +
-                           std::to_string(grid.height) + " cells at " + std::to_string(res) +
-                           " m exceeds GL_MAX_TEXTURE_SIZE " + std::to_string(limit) + " of " +
-                           ctx->caps().renderer + "; use a coarser resolution");
-    }
-  }
 
-  // ---- Occupancy ----
+  // ---- Navigator: grid, occupancy, distance, costmap, shortest paths ----
+  gpu::NavigationParams np;
+  np.distance_backend = o.backend;
+  np.path_backend = o.path_backend;
+  np.resolution_m = o.resolution_m ? *o.resolution_m : world.grid.resolution_m;
   t0 = Clock::now();
-  gpu::OccupancyGrid occupancy;
-  std::string occupancy_backend;
-  if (ctx) {
-    gpu::OccupancyRenderer renderer(ctx.get(), world);  // shader build + mesh upload
-    const auto t_setup = Clock::now();
-    timings["occupancy_setup"] = Ms(t0, t_setup);
-    t0 = t_setup;
-    occupancy = renderer.Render(state, grid);
-    occupancy_backend = "gles-raster";
-  } else {
-    occupancy = gpu::ComputeOccupancyCpu(world, state, grid, gpu::RobotHeightBand(world));
-    occupancy_backend = "cpu-raster";
-  }
+  gpu::Navigator nav(ctx.get(), world, np);  // shader builds, mesh upload, backend choice
   t1 = Clock::now();
-  timings["occupancy"] = Ms(t0, t1);
+  timings["setup"] = Ms(t0, t1);
+  const gpu::GridGeometry& grid = nav.geometry();
+  const gpu::InflationParams& inflation = nav.inflation();
 
-  // ---- Distance + costmap ----
-  const gpu::BackendChoice dt_choice = gpu::ResolveDistanceBackend(
-      o.backend, ctx.get(), grid.width, grid.height, inflation.inflation_radius_m);
-  t0 = Clock::now();
-  auto dt = gpu::MakeDistanceTransform(dt_choice.name, ctx.get(), inflation.inflation_radius_m);
-  t1 = Clock::now();
-  timings["distance_setup"] = Ms(t0, t1);
-  t0 = t1;
-  gpu::DistanceField field = dt->Compute(occupancy);
-  t1 = Clock::now();
-  timings["distance"] = Ms(t0, t1);
-  const int passes = field.passes;
-  const gpu::Costmap cm = gpu::MakeCostmap(std::move(field), inflation, dt->name());
-  t0 = Clock::now();
-  timings["costmap_cpu"] = Ms(t1, t0);
-
-  // ---- Shortest paths ----
   nlohmann::json path_json = nullptr;
   std::optional<gpu::Grid<float>> path_cost;
+  gpu::NavigationMaps maps;
   if (!o.from.empty()) {
     const size_t comma = o.from.find(',');
     if (comma == std::string::npos) throw InputError("", "--from", "'" + o.from + "' is not x,y");
     const Vec2 p(ParseNumber(o.from.substr(0, comma), "--from"),
                  ParseNumber(o.from.substr(comma + 1), "--from"));
-    const Eigen::Vector2i c = grid.CellOf(p);
-    if (!grid.Contains(c.x(), c.y())) {
-      const Vec2 hi = grid.origin_m + grid.resolution_m * Vec2(grid.width, grid.height);
-      throw InputError("", "--from",
-                       o.from + " is off the map [" + std::to_string(grid.origin_m.x()) + ", " +
-                           std::to_string(hi.x()) + "] x [" + std::to_string(grid.origin_m.y()) +
-                           ", " + std::to_string(hi.y()) + "] m");
+    try {
+      maps = nav.Compute(state, p, o.snap ? gpu::SourceMode::kSnap : gpu::SourceMode::kStrict);
+    } catch (const InputError& e) {
+      throw InputError("", "--from", e.problem());
     }
-    const uint8_t nav2 = cm.nav2.at(c.x(), c.y());
-    if (nav2 >= gpu::kInscribedCost) {
-      throw InputError(
-          "", "--from",
-          o.from + " is " +
-              (nav2 == gpu::kLethalCost ? "inside an obstacle"
-                                        : "within the inscribed radius of an obstacle") +
-              " (nav2 cost " + std::to_string(nav2) + ")");
-    }
-    const std::vector<std::string> available = {"cpu-dial", "cpu-dijkstra", "gles-bf-flags",
-                                                "gles-bf-xfb", "gles-bf-tiles"};
-    const gpu::BackendChoice sp_choice =
-        gpu::ResolvePathBackend(o.path_backend, ctx.get(), grid.width, grid.height, available,
-                                world.costs.inflation_weight);
-    auto solver = gpu::MakeShortestPathSolver(sp_choice.name, ctx.get());
-    const gpu::EdgeWeights weights = gpu::MakeEdgeWeights(cm.nav2, world.costs.inflation_weight);
-    t0 = Clock::now();
-    const gpu::PathField pf = solver->Solve(weights, grid.Index(c.x(), c.y()));
-    t1 = Clock::now();
-    timings["path"] = Ms(t0, t1);
-    path_cost = pf.ToMetres();
+    path_cost = maps.paths.ToMetres();
     path_json = {{"from_m", {p.x(), p.y()}},
-                 {"from_cell", {c.x(), c.y()}},
-                 {"backend", solver->name()},
-                 {"backend_reason", sp_choice.reason},
-                 {"iterations", pf.iterations},
-                 {"global_passes", pf.global_passes},
-                 {"straight", weights.straight},
-                 {"diagonal", weights.diagonal},
+                 {"from_cell", {maps.source_cell.x(), maps.source_cell.y()}},
+                 {"snapped", maps.snapped},
+                 {"snap_note", maps.snap_note},
+                 {"backend", maps.path_backend},
+                 {"backend_reason", maps.backend_reason},
+                 {"iterations", maps.paths.iterations},
+                 {"global_passes", maps.paths.global_passes},
+                 {"straight", maps.weights.straight},
+                 {"diagonal", maps.weights.diagonal},
                  {"inflation_weight", world.costs.inflation_weight},
                  {"edge_weight_definition", kEdgeWeightDefinition}};
+  } else {
+    maps = nav.ComputeCostmap(state);
   }
+  for (const auto& [stage, ms] : maps.timings_ms) timings[stage] = ms;
+  const gpu::OccupancyGrid& occupancy = maps.occupancy;
+  const gpu::Costmap& cm = maps.costmap;
+  const std::string& occupancy_backend = maps.occupancy_backend;
+  const int passes = cm.distance.passes;
 
   // ---- Write ----
   t0 = Clock::now();
@@ -257,8 +204,8 @@ void Run(const Options& o) {
                      "(lethal)"}};
   j["edge_weight_definition"] = kEdgeWeightDefinition;
   j["backends"] = {{"occupancy", occupancy_backend},
-                   {"distance", dt->name()},
-                   {"distance_reason", dt_choice.reason},
+                   {"distance", maps.distance_backend},
+                   {"distance_reason", maps.distance_reason},
                    {"distance_passes", passes},
                    {"costmap", "cpu (MakeCostmap after readback)"}};
   j["path"] = path_json;
@@ -274,7 +221,8 @@ void Run(const Options& o) {
   f << j.dump(2) << "\n";
   if (!f) throw InputError((out / "costmap.json").string(), "", "cannot write");
   std::printf("costmap %dx%d (%.3f m) distance %s, occupancy %s -> %s\n", grid.width, grid.height,
-              grid.resolution_m, dt->name().c_str(), occupancy_backend.c_str(), o.out.c_str());
+              grid.resolution_m, maps.distance_backend.c_str(), occupancy_backend.c_str(),
+              o.out.c_str());
 }
 
 const Registrar kReg{
@@ -296,6 +244,9 @@ const Registrar kReg{
                      "shortest paths: auto, cpu, gles, or a name (cpu-dial, cpu-dijkstra, "
                      "gles-bf-flags, gles-bf-xfb, gles-bf-tiles)")
           ->capture_default_str();
+      sub.add_flag("--snap-start", o->snap,
+                   "if --from is on an impassable cell, start from the nearest passable cell "
+                   "within the footprint radius (reported in costmap.json) instead of failing");
       sub.add_option("--out", o->out, "output directory")->required();
       sub.callback([o, res] {
         Options copy = *o;

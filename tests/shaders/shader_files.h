@@ -10,7 +10,7 @@ namespace articover::test {
 struct ShaderFiles {
   std::vector<std::string> names;           // every file, sorted
   std::vector<std::string> contents;        // same order
-  gpu::gl::ShaderTable table;                    // views into `contents`
+  gpu::gl::ShaderTable table;               // views into `contents`
   std::vector<std::string> stages() const;  // names that are not *.glsl includes
   bool Has(const std::string& name) const { return table.count(name) > 0; }
 };

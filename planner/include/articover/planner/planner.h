@@ -15,6 +15,8 @@
 #include <utility>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "articover/sim/world.h"
 
 namespace articover::gpu {
@@ -38,13 +40,17 @@ struct Candidate {
   std::vector<double> articulation;  // target p for every World::objects entry
   Pose2 base;                        // viewpoint: base pose (yaw = camera yaw - pan)
   double camera_height_m = 1.4;
-  double camera_yaw_rad = 0.0;       // world yaw of the camera
-  double camera_pitch_rad = 0.0;     // positive looks down
-  double ig_estimated = -1.0;        // texels; estimate (Alg. 6) or -1 when not estimated
-  int64_t ig_confirmed = -1;         // texels from Alg. 4, -1 when not confirmed
+  double camera_yaw_rad = 0.0;    // world yaw of the camera
+  double camera_pitch_rad = 0.0;  // positive looks down
+  double ig_estimated = -1.0;     // texels; estimate (Alg. 6) or -1 when not estimated
+  int64_t ig_confirmed = -1;      // texels from Alg. 4, -1 when not confirmed
   CostTerms cost;
   double utility = 0.0;
-  std::string mode;                  // "static", "single", "pair", "random", ...
+  std::string mode;  // "static", "single", "pair", "random", ...
+  // ---- additions (refined contract) ----
+  double opening = -1.0;      // the opening p of the moved object(s), -1 when none
+  double path_cost_m = 0.0;   // path-field value at the viewpoint (metres-equivalent)
+  double gain_utility = 0.0;  // alpha * gain_per_texel * IG (IG = confirmed if known)
 };
 
 /// The result of one planning call.
@@ -59,6 +65,21 @@ struct StepPlan {
   std::vector<Candidate> alternatives;  // top alternatives considered, best first
   std::vector<std::string> events;      // dropped candidates (no OMPL path), fallbacks, ...
   std::vector<std::pair<std::string, double>> timings_ms;  // "plan/utility/<object>", ...
+  // ---- additions (refined contract) ----
+  std::string planner;           // the planner's name
+  int step_index = 0;            // the planner's call counter (0-based; seeds OMPL)
+  uint64_t seed = 0;             // PlannerParams::seed
+  int candidates_evaluated = 0;  // positions whose orientations were searched (Alg. 4)
+  int ig_renders = 0;            // Alg. 4 evaluations this step
+  int ompl_attempts = 0;         // candidates handed to OMPL (dropped ones included)
+  bool start_snapped = false;    // the start cell was impassable and was escaped from
+  /// The combined utility map of the step (max over the configurations considered, per cell,
+  /// row-major on the navigation grid; -inf where nothing was estimated). Empty when the
+  /// planner does not estimate one (random). For plots (Fig. 5a); not serialised.
+  std::vector<float> utility_map;
+  Eigen::Vector2d grid_origin_m = Eigen::Vector2d::Zero();
+  double grid_resolution_m = 0.0;
+  int grid_width = 0, grid_height = 0;
 };
 
 struct PlannerParams {
@@ -68,10 +89,20 @@ struct PlannerParams {
   int top_cells = 10;                    // cells of the utility map confirmed with Alg. 4
   double yaw_step_deg = 20.0;            // orientation sampling
   double pitch_step_deg = 20.0;
-  int random_samples = 200;              // "random": best of N
-  double ompl_time_s = 0.5;              // OMPL budget per candidate
+  int random_samples = 200;  // "random": best of N
+  double ompl_time_s = 0.5;  // OMPL budget per candidate
   uint64_t seed = 1;
-  void Validate() const;  // throws InputError naming the field
+  // ---- additions (refined contract) ----
+  int height_samples = 3;           // camera heights sampled over [z_min, z_max] (1 if fixed)
+  int exhaustive_stride_cells = 4;  // "greedy-exhaustive" (and fallbacks): every n-th cell
+  int ig_width_px = 160;            // Alg. 4 render resolution for the orientation search
+  int ig_height_px = 120;
+  int top_alternatives = 5;         // alternatives kept in StepPlan (best first)
+  int max_ompl_attempts = 10;       // candidates tried with OMPL before giving up
+  std::string ig_backend = "auto";  // "auto" (gles with a context, else cpu-raycast), or a name
+  int panorama_width_px = 256;      // Alg. 5 equirectangular width (faces width/2) for Alg. 6
+  int anchor_points_per_edge = 1;   // utility.h AnchorOptions::points_per_edge
+  void Validate() const;            // throws InputError naming the field
 };
 
 class Planner {

@@ -52,15 +52,15 @@ struct TriangleMesh {
 
 /// What a piece of geometry is for.
 enum class GeometryRole : uint8_t {
-  kObstacle,  // ordinary scene geometry: blocks motion (if in the robot's height band) and sight
-  kFloor,     // the floor: blocks sight, excluded from the occupancy pass
-  kVisualOnly // drawn, blocks sight, never an obstacle (e.g. the original's FloorProjection)
+  kObstacle,   // ordinary scene geometry: blocks motion (if in the robot's height band) and sight
+  kFloor,      // the floor: blocks sight, excluded from the occupancy pass
+  kVisualOnly  // drawn, blocks sight, never an obstacle (e.g. the original's FloorProjection)
 };
 
 /// One piece of geometry attached to a link.
 struct Geometry {
-  int link = 0;       // index into World::links
-  int mesh = 0;       // index into World::meshes (positions in the link frame)
+  int link = 0;  // index into World::links
+  int mesh = 0;  // index into World::meshes (positions in the link frame)
   GeometryRole role = GeometryRole::kObstacle;
   bool collision = true;  // also used as collision geometry by the simulation
   bool visual = true;     // drawn by the renderers
@@ -101,12 +101,12 @@ struct Joint {
   int parent_link = 0;
   int child_link = 0;
   Iso3 X_PJ = Iso3::Identity();
-  Vec3 axis = Vec3::UnitX();  // unit vector in the joint frame
-  double lower = 0.0;         // rad or m; continuous joints: -inf
-  double upper = 0.0;         // rad or m; continuous joints: +inf
-  double effort = 0.0;        // 0 = not given (URDF models often omit it)
-  double velocity = 0.0;      // 0 = not given
-  double default_position = 0.0;  // used when no articulated object drives the joint
+  Vec3 axis = Vec3::UnitX();        // unit vector in the joint frame
+  double lower = 0.0;               // rad or m; continuous joints: -inf
+  double upper = 0.0;               // rad or m; continuous joints: +inf
+  double effort = 0.0;              // 0 = not given (URDF models often omit it)
+  double velocity = 0.0;            // 0 = not given
+  double default_position = 0.0;    // used when no articulated object drives the joint
   std::vector<Keyframe> keyframes;  // kKeyframed only, sorted by t
 
   Iso3 Motion(double q) const;
@@ -128,13 +128,13 @@ struct ArticulationCost {
 /// q(p) = q_closed + p * (q_open - q_closed).
 struct ArticulatedObject {
   std::string name;
-  int joint = 0;            // index into World::joints
+  int joint = 0;  // index into World::joints
   double q_closed = 0.0;
   double q_open = 0.0;
-  double p0 = 0.0;          // initial position
+  double p0 = 0.0;  // initial position
   ArticulationCost cost;
   std::optional<Vec3> handle_in_child;  // handle position in the child link frame, if known
-  std::string kind;         // free text: "door", "drawer", "sliding_door", ... (for ablations)
+  std::string kind;  // free text: "door", "drawer", "sliding_door", ... (for ablations)
 
   double JointPosition(double p) const { return q_closed + p * (q_open - q_closed); }
 };
@@ -172,11 +172,12 @@ struct ReachableSurface {
 };
 
 struct CameraIntrinsics {
-  double fov_h_rad = 1.0122;  // 58 deg, horizontal (the original's xfov; it wrongly used it as vertical)
+  double fov_h_rad =
+      1.0122;  // 58 deg, horizontal (the original's xfov; it wrongly used it as vertical)
   int width = 640;
   int height = 480;
   double near_m = 0.05;
-  double far_m = 4.0;  // maximum sensing range
+  double far_m = 4.0;        // maximum sensing range
   double fov_v_rad() const;  // derived from fov_h and the aspect ratio
 };
 
@@ -204,19 +205,19 @@ struct PanoramaAnchor {
 
 /// Costs and utility weights of Eq. 1-2 as the world file sets them.
 struct CostParams {
-  double alpha = 1.0;                 // per newly seen ROI texel... (see gain_per_texel)
-  double gain_per_texel = 1e-4;       // the original's gainFactor: IG in texels times this
+  double alpha = 1.0;            // per newly seen ROI texel... (see gain_per_texel)
+  double gain_per_texel = 1e-4;  // the original's gainFactor: IG in texels times this
   double beta = 1.0;
-  double travel_cost_per_m = 0.1;     // the original's costDistance
-  double inflation_weight = 1.0;      // lambda: weight of the inflation cost in the path cost
+  double travel_cost_per_m = 0.1;  // the original's costDistance
+  double inflation_weight = 1.0;   // lambda: weight of the inflation cost in the path cost
 };
 
 /// The grid over the reachable region used by costmap, shortest paths and utility maps.
 struct GridParams {
   double resolution_m = 0.05;
-  double inscribed_radius_m = 0.3;   // defaults to the robot footprint radius
-  double inflation_radius_m = 0.55;  // nav2 default
-  double cost_scaling_factor = 10.0; // nav2 default
+  double inscribed_radius_m = 0.3;    // defaults to the robot footprint radius
+  double inflation_radius_m = 0.55;   // nav2 default
+  double cost_scaling_factor = 10.0;  // nav2 default
 };
 
 // ------------------------------------------------------------------------------------------
@@ -233,7 +234,7 @@ struct World {
   std::string name;
   std::filesystem::path source;  // the file it was loaded from
 
-  std::vector<Link> links;    // links[0] is the root ("world")
+  std::vector<Link> links;  // links[0] is the root ("world")
   std::vector<Joint> joints;
   std::vector<TriangleMesh> meshes;
   std::vector<Geometry> geometries;

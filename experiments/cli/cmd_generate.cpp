@@ -1,0 +1,129 @@
+// articover generate KIND --seed S --out DIR: writes a generated world (DIR/KIND.urdf and
+// DIR/KIND.yaml), loads it back and checks it, and prints what it contains. KIND: kitchen.
+#include <cctype>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <memory>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include "articover/sim/error.h"
+#include "articover/sim/generator.h"
+#include "articover/sim/loader.h"
+#include "command.h"
+
+namespace {
+
+using articover::InputError;
+
+struct GenerateArgs {
+  std::string kind;
+  std::string seed = "0";
+  std::string out;
+  bool verbose = false;
+};
+
+// A seed is any integer that fits 64 bits: 0 .. 2^64-1, or a negative number down to -2^63,
+// taken modulo 2^64 (two's complement), so every int64 and uint64 seed is accepted.
+uint64_t ParseSeed(const std::string& text) {
+  const bool neg = !text.empty() && text[0] == '-';
+  const std::string digits = neg ? text.substr(1) : text;
+  if (digits.empty() || digits.size() > 20) {
+    throw InputError("", "--seed", "'" + text + "' is not an integer that fits 64 bits");
+  }
+  uint64_t v = 0;
+  for (char c : digits) {
+    if (!std::isdigit(static_cast<unsigned char>(c))) {
+      throw InputError("", "--seed", "'" + text + "' is not an integer");
+    }
+    const uint64_t d = uint64_t(c - '0');
+    if (v > (std::numeric_limits<uint64_t>::max() - d) / 10) {
+      throw InputError("", "--seed", "'" + text + "' does not fit 64 bits");
+    }
+    v = v * 10 + d;
+  }
+  if (neg) {
+    if (v > (uint64_t(1) << 63)) throw InputError("", "--seed", "'" + text + "' is below -2^63");
+    v = ~v + 1;
+  }
+  return v;
+}
+
+void Run(const GenerateArgs& a) {
+  if (a.kind != "kitchen") {
+    throw InputError("", "kind", "unknown world kind '" + a.kind + "' (known: kitchen)");
+  }
+  const uint64_t seed = ParseSeed(a.seed);
+  if (a.out.empty()) throw InputError("", "--out", "empty directory name");
+  const articover::GeneratedWorld g = articover::GenerateKitchen(seed);
+  articover::WriteGeneratedWorld(g, a.out);
+  const std::filesystem::path yaml = std::filesystem::path(a.out) / (g.kind + ".yaml");
+  const articover::World world = articover::LoadWorld(yaml);
+  const std::vector<std::string> problems = articover::ValidateLoadedWorld(g, world);
+
+  std::printf("generated %s, seed %llu, layout %s, room %.2f m x %.2f m (%d layout%s rejected)\n",
+              g.kind.c_str(), static_cast<unsigned long long>(seed), g.layout.c_str(), g.room_x_m,
+              g.room_y_m, g.attempt, g.attempt == 1 ? "" : "s");
+  if (a.verbose) {
+    for (int attempt = 0; attempt < g.attempt; ++attempt) {
+      for (const auto& p : articover::CheckGeneratedKitchen(seed, attempt)) {
+        std::printf("  rejected attempt %d: %s\n", attempt, p.c_str());
+      }
+    }
+  }
+  std::printf("wrote %s/%s.urdf and %s\n", a.out.c_str(), g.kind.c_str(), yaml.string().c_str());
+  std::printf("\nmodules (%zu)\n", g.modules.size());
+  for (const auto& m : g.modules) {
+    std::printf("  %-16s %-14s %.2f m", m.name.c_str(), m.type.c_str(), m.width_m);
+    if (!m.objects.empty()) {
+      std::printf("  objects:");
+      for (const auto& o : m.objects) std::printf(" %s", o.c_str());
+    }
+    if (!m.rois.empty()) std::printf("  ROIs: %zu", m.rois.size());
+    std::printf("\n");
+  }
+  std::map<std::string, int> kinds;
+  for (const auto& k : g.object_kinds) ++kinds[k];
+  std::printf("\narticulated objects: %zu (", g.objects.size());
+  bool first = true;
+  for (const auto& [k, n] : kinds) {
+    std::printf("%s%d %s", first ? "" : ", ", n, k.c_str());
+    first = false;
+  }
+  std::printf(")\n");
+  std::printf("ROIs: %zu (%d inside containers, %zu in plain view), %lld texels\n",
+              world.rois.size(), g.container_rois, g.rois.size() - size_t(g.container_rois),
+              static_cast<long long>(world.TotalRoiTexels()));
+  for (const auto& r : world.rois) {
+    std::printf("  %-28s link %-16s %lld texels\n", r.name.c_str(),
+                world.links[r.link].name.c_str(), static_cast<long long>(r.texel_count));
+  }
+  std::printf("robot start (%.2f, %.2f), yaw %.0f deg\n", g.initial_pose.x, g.initial_pose.y,
+              g.initial_pose.yaw * 180.0 / std::numbers::pi);
+  if (!problems.empty()) {
+    std::string all;
+    for (const auto& p : problems) all += (all.empty() ? "" : "; ") + p;
+    throw std::runtime_error("generated world fails its checks: " + all);
+  }
+  std::printf(
+      "checks passed: loads, every ROI has texels, start pose free, closed parts clear, "
+      "every object opens fully on its own\n");
+}
+
+const articover::cli::Registrar kReg{
+    "generate", "write a seeded random world (kitchen) as URDF + world YAML", [](CLI::App& sub) {
+      auto a = std::make_shared<GenerateArgs>();
+      sub.add_option("kind", a->kind, "what to generate: kitchen")->required();
+      sub.add_option("--seed", a->seed,
+                     "random seed: an integer that fits 64 bits (negative: modulo 2^64); "
+                     "same seed, same bytes")
+          ->required();
+      sub.add_option("--out", a->out, "output directory (created; KIND.urdf and KIND.yaml)")
+          ->required();
+      sub.add_flag("--verbose", a->verbose, "also print why rejected layouts were rejected");
+      sub.callback([a] { Run(*a); });
+    }};
+
+}  // namespace

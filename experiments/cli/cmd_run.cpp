@@ -1,0 +1,160 @@
+// articover run WORLD [--planner NAME] [--seed S] [--max-steps N] [--max-wall-s T] [--snapshots]
+//                     [--gpu-device N] --out DIR
+// The closed loop of Sec. V-C (experiments/closed_loop.h): plan -> execute in Bullet -> observe
+// -> log. Files and columns: docs/closed_loop.md. SIGINT/SIGTERM end the run after the current
+// step with status "interrupted" (exit code 128 + signal); a second signal kills at once.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "articover/experiments/closed_loop.h"
+#include "articover/gpu/context.h"
+#include "articover/planner/planner.h"
+#include "articover/sim/error.h"
+#include "articover/sim/loader.h"
+#include "command.h"
+
+namespace articover::cli {
+namespace {
+
+struct RunArgs {
+  std::string world;
+  std::string planner = "greedy-panorama";
+  uint64_t seed = 1;
+  int max_steps = 20;
+  int max_no_gain_steps = 2;
+  double max_wall_s = 0.0;
+  bool snapshots = false;
+  bool no_initial = false;
+  bool quiet = false;
+  int gpu_device = -1;
+  int obs_width = 0, obs_height = 0;
+  int ig_width = 0, ig_height = 0;
+  std::vector<double> openings;
+  double ompl_time_s = -1.0;
+  bool consider_pairs = false;
+  std::string out;
+};
+
+std::vector<std::string> OwnCommandLine() {
+  std::vector<std::string> args;
+  std::ifstream in("/proc/self/cmdline", std::ios::binary);
+  std::string arg;
+  while (std::getline(in, arg, '\0')) args.push_back(arg);
+  return args;
+}
+
+int Run(const RunArgs& a) {
+  if (a.max_steps < 0) throw InputError("", "--max-steps", "must be >= 0");
+  if (a.max_no_gain_steps < 0) throw InputError("", "--max-no-gain-steps", "must be >= 0");
+  if (!(a.max_wall_s >= 0.0) || !std::isfinite(a.max_wall_s)) {
+    throw InputError("", "--max-wall-s", "must be a finite number >= 0");
+  }
+  if (a.obs_width < 0 || a.obs_height < 0 || a.obs_width > 8192 || a.obs_height > 8192) {
+    throw InputError("", "--obs-width/--obs-height", "must be between 1 and 8192 pixels");
+  }
+  const World world = LoadWorld(a.world);
+
+  planner::PlannerParams pp;
+  pp.seed = a.seed;
+  if (a.ig_width > 0) pp.ig_width_px = a.ig_width;
+  if (a.ig_height > 0) pp.ig_height_px = a.ig_height;
+  if (!a.openings.empty()) pp.openings = a.openings;
+  if (a.ompl_time_s >= 0.0) pp.ompl_time_s = a.ompl_time_s;
+  pp.consider_pairs = a.consider_pairs;
+  pp.Validate();
+
+  gpu::ContextOptions copt;
+  copt.device_index = a.gpu_device;
+  std::unique_ptr<gpu::GlContext> gl;
+  try {
+    gl = gpu::GlContext::Create(copt);
+  } catch (const EnvironmentError& e) {
+    throw EnvironmentError(std::string("articover run needs an OpenGL ES 3.2 context (Mesa "
+                                       "llvmpipe works without a GPU): ") +
+                           e.what());
+  }
+  std::unique_ptr<planner::Planner> planner = planner::MakePlanner(a.planner, world, gl.get(), pp);
+
+  experiments::ClosedLoopOptions opt;
+  opt.out_dir = a.out;
+  opt.max_steps = a.max_steps;
+  opt.max_wall_s = a.max_wall_s;
+  opt.max_no_gain_steps = a.max_no_gain_steps;
+  opt.observe_initial = !a.no_initial;
+  opt.snapshots = a.snapshots;
+  opt.observation.width_px = a.obs_width;
+  opt.observation.height_px = a.obs_height;
+  opt.progress = !a.quiet;
+  opt.world_path = a.world;
+  opt.planner_name = a.planner;
+  opt.seed = a.seed;
+  opt.planner_params = pp;
+  opt.command_line = OwnCommandLine();
+  opt.gpu_device = a.gpu_device;
+  opt.sim.noise_seed = a.seed;  // noise is off by default; when enabled it follows the seed
+
+  experiments::InstallStopSignalHandlers();
+  const experiments::ClosedLoopResult r = experiments::RunClosedLoop(world, *gl, *planner, opt);
+  int planned = 0;
+  for (const auto& s : r.steps) planned += s.initial ? 0 : 1;
+  std::printf("%scoverage %.2f after %d step%s, %.0f s simulated, results in %s (%s: %s)\n",
+              r.status == "interrupted" ? "interrupted: " : "", r.coverage_fraction, planned,
+              planned == 1 ? "" : "s", r.sim_time_s, a.out.c_str(), r.status.c_str(),
+              r.stop_reason.c_str());
+  std::fflush(stdout);
+  if (r.status == "interrupted") {
+    const int sig = experiments::StopSignalNumber();
+    return 128 + (sig > 0 ? sig : 2);
+  }
+  return 0;
+}
+
+const Registrar kReg{
+    "run", "the closed loop: plan, execute in Bullet, observe, log (docs/closed_loop.md)",
+    [](CLI::App& sub) {
+      auto a = std::make_shared<RunArgs>();
+      sub.add_option("world", a->world, "world file (.yaml, .urdf, .dae)")->required();
+      sub.add_option("--planner", a->planner,
+                     "planner name (greedy-panorama, static, open-all-first, random, "
+                     "greedy-exhaustive)")
+          ->capture_default_str();
+      sub.add_option("--seed", a->seed, "seed of the planner (and of simulation noise)")
+          ->capture_default_str();
+      sub.add_option("--max-steps", a->max_steps, "planned steps at most (step 0 not counted)")
+          ->capture_default_str();
+      sub.add_option("--max-no-gain-steps", a->max_no_gain_steps,
+                     "stop after this many consecutive steps that observed nothing new (0 = off)")
+          ->capture_default_str();
+      sub.add_option("--max-wall-s", a->max_wall_s,
+                     "stop before planning once this many wall-clock seconds passed (0 = none)")
+          ->capture_default_str();
+      sub.add_flag("--snapshots", a->snapshots,
+                   "PNGs per step: camera view (ROI red/green) and top view with the path");
+      sub.add_flag("--no-initial-observation", a->no_initial,
+                   "do not observe from the initial pose before the first plan (step 0)");
+      sub.add_option("--obs-width", a->obs_width,
+                     "observation (Alg. 4 commit) resolution (default: the robot camera's)");
+      sub.add_option("--obs-height", a->obs_height, "see --obs-width");
+      sub.add_option("--ig-width", a->ig_width, "planner's Alg. 4 resolution (PlannerParams)");
+      sub.add_option("--ig-height", a->ig_height, "see --ig-width");
+      sub.add_option("--openings", a->openings, "candidate openings p per object (PlannerParams)")
+          ->delimiter(',');
+      sub.add_option("--ompl-time-s", a->ompl_time_s, "OMPL budget per candidate (PlannerParams)");
+      sub.add_flag("--consider-pairs", a->consider_pairs, "also articulate pairs of objects");
+      sub.add_flag("--quiet", a->quiet, "no progress lines (the summary line is still printed)");
+      sub.add_option("--gpu-device", a->gpu_device, "EGL device index (default: first that works)");
+      sub.add_option("--out", a->out, "output directory (created)")->required();
+      sub.callback([a] {
+        const int code = Run(*a);
+        if (code != 0) std::exit(code);  // everything of the run is closed by now
+      });
+    }};
+
+}  // namespace
+}  // namespace articover::cli

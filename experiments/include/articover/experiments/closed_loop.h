@@ -1,0 +1,142 @@
+#pragma once
+// The closed loop of the paper's Sec. V-C: plan -> execute in the Bullet simulation -> observe ->
+// log, until the planner stops, a step limit, a wall-time limit or a stop request (SIGINT /
+// SIGTERM). See docs/closed_loop.md for the loop, the files it writes and their columns, and the
+// crash-safety guarantees.
+//
+// Who decides what:
+//  - the planner chooses the step from the state the SIMULATION reports (never from the plan);
+//  - the simulation decides what happens (a door may stop early, the base may be blocked);
+//  - only the observation (InfoGain::Commit from the achieved camera pose, Alg. 4) updates the
+//    coverage; the planner's IG estimate is logged next to the achieved gain.
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "articover/gpu/info_gain.h"
+#include "articover/planner/planner.h"
+#include "articover/sim/physics.h"
+#include "articover/sim/world.h"
+
+namespace articover::gpu {
+class GlContext;
+}
+
+namespace articover::experiments {
+
+/// What a run does and records. Everything here is written into manifest.json.
+struct ClosedLoopOptions {
+  std::filesystem::path out_dir;  // empty: no files (in-process use, tests)
+  int max_steps = 20;             // planned steps (the initial observation is step 0, extra)
+  double max_wall_s = 0.0;        // 0 = no limit; checked before each planning call
+  bool observe_initial = true;    // step 0: commit what the camera sees before moving
+  /// Stop ("no progress") after this many consecutive planned steps whose observation added no
+  /// texel (0 = never): a planner whose estimate keeps promising texels that the observation
+  /// camera does not see would otherwise repeat the same step until max_steps.
+  int max_no_gain_steps = 2;
+  bool snapshots = false;  // PNGs per step (camera view + top view) and a final top view
+  int snapshot_width_px = 640;
+  int snapshot_height_px = 480;
+  /// The observation camera (Alg. 4 commit). Zero optics = the robot camera; the default
+  /// resolution is the robot camera's own (width_px/height_px 0 are replaced by it).
+  gpu::InfoGainParams observation{0, 0};
+  SimulationParams sim;
+  ManipulationParams manipulation;
+  bool progress = true;  // a progress line per step (in place on a terminal)
+  std::FILE* progress_stream = stdout;
+  std::function<bool()> stop_requested;  // polled after every step; true ends the run
+
+  // Metadata, recorded in the manifest only.
+  std::string world_path;
+  std::string planner_name;
+  uint64_t seed = 0;
+  planner::PlannerParams planner_params;
+  std::vector<std::string> command_line;
+  int gpu_device = -1;
+};
+
+/// One articulated object moved within a step.
+struct ObjectMove {
+  int object = -1;
+  std::string name;
+  double p_before = 0.0;
+  double p_target = 0.0;
+  double p_achieved = 0.0;
+  bool reached = false;
+  bool blocked = false;  // the simulation stopped it early (contact / limit)
+  std::string blocked_by;
+  bool has_manipulation_pose = false;
+  Pose2 manipulation_pose;
+  std::string approach_path;  // "grid" (shortest path) or "straight" (fallback)
+  bool approach_reached = false;
+  double approach_driven_m = 0.0;
+  double approach_sim_s = 0.0;
+  double articulate_sim_s = 0.0;
+};
+
+/// One row of steps.csv (and, with the plan and execution results, one line of steps.jsonl).
+struct StepRecord {
+  int step = 0;
+  bool initial = false;  // step 0: observation from the initial pose, no plan
+  planner::StepPlan plan;
+  std::vector<ObjectMove> moves;
+  std::string path_source;  // "planner", "grid" (replanned after articulating), "straight"
+  std::vector<Vec2> path_executed_m;
+  double path_planned_m = 0.0;  // the planner's path_length_m
+  double path_driven_m = 0.0;   // driven toward the viewpoint (manipulation approaches apart)
+  double approach_driven_m = 0.0;
+  bool drive_reached = false;
+  bool drive_blocked = false;
+  std::string drive_blocked_by;
+  WorldState achieved;          // after the step (camera height included)
+  double camera_yaw_rad = 0.0;  // world yaw of the achieved camera
+  // Simulated time.
+  double sim_time_s = 0.0;  // cumulative at the end of the step
+  double sim_approach_s = 0.0, sim_articulate_s = 0.0, sim_drive_s = 0.0, sim_camera_s = 0.0;
+  // Observation.
+  int64_t ig_achieved = 0;  // texels newly observed by this step's commit
+  int64_t observed_texels = 0;
+  double coverage = 0.0;  // observed_texels / World::TotalRoiTexels()
+  // Cumulative planned cost terms of the chosen candidates (utility units, Eq. 1).
+  double cum_travel_cost = 0.0, cum_articulation_cost = 0.0, cum_inflation_cost = 0.0;
+  double cum_driven_m = 0.0;  // every metre the base drove so far (approaches included)
+  bool blocked = false;       // anything in the step was blocked
+  std::vector<std::string> events;
+  // Wall clock (timings.csv / steps.jsonl only; never in steps.csv).
+  double plan_wall_ms = 0.0, execute_wall_ms = 0.0, observe_wall_ms = 0.0, snapshot_wall_ms = 0.0,
+         step_wall_ms = 0.0;
+};
+
+struct ClosedLoopResult {
+  std::string status;       // "finished", "interrupted" (a stop request)
+  std::string stop_reason;  // the planner's, "max steps", "wall-time limit", "no progress ...",
+                            // "stop requested"
+  std::vector<StepRecord> steps;
+  CoverageState coverage;
+  double coverage_fraction = 0.0;
+  double sim_time_s = 0.0;
+  double wall_s = 0.0;
+};
+
+/// Runs the loop. `planner` must have been made for `world` (and `gl`). Writes the files of
+/// docs/closed_loop.md when options.out_dir is set (created if missing). Exceptions from the
+/// planner, simulation or GPU propagate after the manifest was rewritten with status "failed".
+ClosedLoopResult RunClosedLoop(const World& world, gpu::GlContext& gl, planner::Planner& planner,
+                               const ClosedLoopOptions& options);
+
+/// The header of steps.csv (docs/closed_loop.md lists the meaning of every column).
+const std::vector<std::string>& StepsCsvColumns();
+/// The header of timings.csv.
+const std::vector<std::string>& TimingsCsvColumns();
+
+/// SIGINT/SIGTERM set a flag that StopSignalReceived() reports; the second signal restores the
+/// default action (a second Ctrl-C kills at once).
+void InstallStopSignalHandlers();
+bool StopSignalReceived();
+/// The signal number that requested the stop (0 if none).
+int StopSignalNumber();
+
+}  // namespace articover::experiments

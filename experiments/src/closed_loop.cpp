@@ -1,0 +1,864 @@
+#include "articover/experiments/closed_loop.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <exception>
+#include <numbers>
+#include <optional>
+
+#include "articover/experiments/build_info.h"
+#include "articover/experiments/npy.h"
+#include "articover/experiments/run_log.h"
+#include "articover/gpu/camera.h"
+#include "articover/gpu/context.h"
+#include "articover/gpu/costmap.h"
+#include "articover/gpu/image.h"
+#include "articover/gpu/occupancy.h"
+#include "articover/gpu/scene_renderer.h"
+#include "articover/gpu/shortest_path.h"
+#include "articover/planner/plan_json.h"
+#include "articover/sim/error.h"
+
+namespace articover::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+
+double MsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+double WrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+
+// ---- signals ----
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void OnStopSignal(int sig) {
+  g_stop_signal = sig;
+  std::signal(sig, SIG_DFL);  // a second signal of the same kind acts at once
+}
+
+// ---- execution paths ----
+
+// Collinear runs of grid cells collapse into one segment (DriveAlong turns at every waypoint).
+std::vector<Vec2> Simplify(const std::vector<Vec2>& pts) {
+  if (pts.size() <= 2) return pts;
+  std::vector<Vec2> out{pts.front()};
+  for (size_t i = 1; i + 1 < pts.size(); ++i) {
+    const Vec2 a = pts[i] - out.back(), b = pts[i + 1] - pts[i];
+    const double cross = a.x() * b.y() - a.y() * b.x();
+    if (std::abs(cross) > 1e-9 * std::max(1.0, a.norm() * b.norm())) out.push_back(pts[i]);
+  }
+  out.push_back(pts.back());
+  return out;
+}
+
+// The base path used to execute moves the planner did not plan a path for (the approach to a
+// manipulation pose, and the drive to the viewpoint after articulating): the grid shortest path
+// (Eq. 1's dist, CPU backends: exact and deterministic) in the costmap of the CURRENT state.
+// An impassable start or goal cell (a manipulation pose closer to the object than the inscribed
+// radius) is replaced by the nearest passable (and, for the goal, reachable) cell within
+// kSnapRadiusM; `goal` then says where the path really ends. nullopt when there is none; the
+// caller then drives a straight segment and the simulation decides where the base stops.
+constexpr double kSnapRadiusM = 0.6;
+
+struct GridRoute {
+  std::vector<Vec2> path;
+  Vec2 goal = Vec2::Zero();
+  double start_snap_m = 0.0;
+  double goal_snap_m = 0.0;
+};
+
+// `goal_states` (may be empty): the goal must also be clear in each of these states, with one
+// cell of extra margin over the footprint (the grid rasterises thin geometry up to half a cell
+// off): the approach to a manipulation pose passes the states the object moves through, so
+// that the base does not stand in the path of a sliding door or a swinging one.
+std::optional<GridRoute> GridPath(const World& world, const WorldState& state, const Vec2& from,
+                                  const Vec2& to, const std::vector<WorldState>& goal_states = {}) {
+  const gpu::GridGeometry geo = gpu::MakeGridGeometry(world, world.grid.resolution_m);
+  const gpu::HeightBand band = gpu::RobotHeightBand(world);
+  const gpu::OccupancyGrid occ = gpu::ComputeOccupancyCpu(world, state, geo, band);
+  auto edt = gpu::MakeDistanceTransform("cpu-edt", nullptr);
+  gpu::InflationParams infl{world.grid.inscribed_radius_m, world.grid.inflation_radius_m,
+                            world.grid.cost_scaling_factor};
+  const gpu::Costmap cm = gpu::MakeCostmap(edt->Compute(occ), infl, "cpu-edt");
+  const gpu::EdgeWeights w = gpu::MakeEdgeWeights(cm.nav2, world.costs.inflation_weight);
+  std::vector<uint8_t> goal_clear;  // 1 = clear in every goal state
+  if (!goal_states.empty()) {
+    gpu::OccupancyGrid swept = occ;
+    for (const WorldState& gs : goal_states) {
+      const gpu::OccupancyGrid o = gpu::ComputeOccupancyCpu(world, gs, geo, band);
+      for (size_t i = 0; i < o.data.size(); ++i) swept.data[i] |= o.data[i];
+    }
+    const gpu::DistanceField d = edt->Compute(swept);
+    const double need =
+        std::max(world.grid.inscribed_radius_m, world.robot.footprint_radius_m) + geo.resolution_m;
+    goal_clear.resize(d.distance_m.data.size());
+    for (size_t i = 0; i < goal_clear.size(); ++i) goal_clear[i] = d.distance_m.data[i] > need;
+  }
+  // The nearest cell to p (by centre distance, ties by index) that passes `ok`.
+  auto nearest = [&](const Vec2& p, auto ok) -> std::optional<int> {
+    const Eigen::Vector2i c = geo.CellOf(p);
+    const int r = int(std::ceil(kSnapRadiusM / geo.resolution_m));
+    std::optional<int> best;
+    double best_d = kSnapRadiusM;
+    for (int y = c.y() - r; y <= c.y() + r; ++y) {
+      for (int x = c.x() - r; x <= c.x() + r; ++x) {
+        if (!geo.Contains(x, y)) continue;
+        const int i = geo.Index(x, y);
+        if (!ok(i)) continue;
+        const double d = (geo.CellCenter(x, y) - p).norm();
+        if (d < best_d || (d == best_d && best && i < *best)) best_d = d, best = i;
+      }
+    }
+    return best;
+  };
+  auto center = [&](int i) { return geo.CellCenter(i % geo.width, i / geo.width); };
+  auto passable = [&](int i) { return w.cell_cost[size_t(i)] != gpu::kImpassable; };
+  const auto src = nearest(from, passable);
+  if (!src) return std::nullopt;
+  auto solver = gpu::MakeShortestPathSolver("cpu-dial", nullptr);
+  const gpu::PathField field = solver->Solve(w, *src);
+  const auto dst = nearest(to, [&](int i) {
+    return field.dist.data[size_t(i)] != gpu::kUnreachable &&
+           (goal_clear.empty() || goal_clear[size_t(i)]);
+  });
+  if (!dst) return std::nullopt;
+  const std::vector<int> cells = gpu::ExtractPath(field, w, *dst);
+  if (cells.empty()) return std::nullopt;
+  GridRoute route;
+  const Eigen::Vector2i tc = geo.CellOf(to), sc = geo.CellOf(from);
+  const bool goal_exact = geo.Contains(tc.x(), tc.y()) && geo.Index(tc.x(), tc.y()) == *dst;
+  const bool start_exact = geo.Contains(sc.x(), sc.y()) && geo.Index(sc.x(), sc.y()) == *src;
+  route.goal = goal_exact ? to : center(*dst);
+  route.goal_snap_m = (route.goal - to).norm();
+  route.start_snap_m = start_exact ? 0.0 : (center(*src) - from).norm();
+  std::vector<Vec2> pts{from};
+  if (!start_exact) pts.push_back(center(*src));
+  for (size_t i = 1; i + 1 < cells.size(); ++i) pts.push_back(center(cells[i]));
+  pts.push_back(route.goal);
+  route.path = Simplify(pts);
+  return route;
+}
+
+// ---- snapshots ----
+
+void DrawDisc(gpu::Image& img, double cx, double cy, double r, std::array<uint8_t, 3> c) {
+  const int x0 = int(std::floor(cx - r)), x1 = int(std::ceil(cx + r));
+  const int y0 = int(std::floor(cy - r)), y1 = int(std::ceil(cy + r));
+  for (int y = std::max(0, y0); y <= std::min(img.height - 1, y1); ++y) {
+    for (int x = std::max(0, x0); x <= std::min(img.width - 1, x1); ++x) {
+      if ((x + 0.5 - cx) * (x + 0.5 - cx) + (y + 0.5 - cy) * (y + 0.5 - cy) <= r * r) {
+        uint8_t* p = img.pixel(x, y);
+        p[0] = c[0], p[1] = c[1], p[2] = c[2], p[3] = 255;
+      }
+    }
+  }
+}
+
+void DrawLine(gpu::Image& img, Eigen::Vector2d a, Eigen::Vector2d b, double width,
+              std::array<uint8_t, 3> c) {
+  const double len = (b - a).norm();
+  const int n = std::max(1, int(std::ceil(len)));
+  for (int i = 0; i <= n; ++i) {
+    const Eigen::Vector2d p = a + (b - a) * (double(i) / n);
+    DrawDisc(img, p.x(), p.y(), 0.5 * width, c);
+  }
+}
+
+struct TopView {
+  Iso3 X_WC = Iso3::Identity();
+  CameraIntrinsics intrinsics;
+};
+
+// A camera high above the world's bounds looking straight down, image x = world +X, image up =
+// world +Y, framing the bounds at floor level with 8 % margin.
+TopView MakeTopView(const World& world, int width, int height) {
+  TopView v;
+  v.intrinsics.width = width;
+  v.intrinsics.height = height;
+  v.intrinsics.fov_h_rad = 60.0 * std::numbers::pi / 180.0;
+  AlignedBox3 b = world.Bounds();
+  for (const auto& r : world.reachable) {
+    if (r.kind != ReachableSurface::Kind::kPlane) continue;
+    b.extend(Vec3(r.region.min().x(), r.region.min().y(), world.floor_z));
+    b.extend(Vec3(r.region.max().x(), r.region.max().y(), world.floor_z));
+  }
+  if (b.isEmpty()) b = AlignedBox3(Vec3(-1, -1, 0), Vec3(1, 1, 1));
+  const Vec3 c = b.center();
+  const double hx = 0.5 * b.sizes().x(), hy = 0.5 * b.sizes().y();
+  const double d = 1.08 * std::max(hx / std::tan(0.5 * v.intrinsics.fov_h_rad),
+                                   hy / std::tan(0.5 * v.intrinsics.fov_v_rad()));
+  const double z = std::max(world.floor_z + d, b.max().z() + 0.5);
+  v.intrinsics.near_m = 0.1;
+  v.intrinsics.far_m = z - world.floor_z + 1.0;
+  v.X_WC = gpu::CameraPoseYawPitch(Vec3(c.x(), c.y(), z), 0.5 * std::numbers::pi,
+                                   0.5 * std::numbers::pi);
+  return v;
+}
+
+gpu::Image RenderTop(gpu::SceneRenderer& renderer, const World& world, const TopView& view,
+                     const WorldState& state, const CoverageState& coverage,
+                     const std::vector<Vec2>& trail) {
+  gpu::Image img = renderer.Render(state, coverage, view.X_WC, view.intrinsics);
+  auto px = [&](const Vec2& p) {
+    return gpu::ProjectToPixel(view.X_WC, view.intrinsics, Vec3(p.x(), p.y(), world.floor_z));
+  };
+  for (size_t i = 1; i < trail.size(); ++i) {
+    auto a = px(trail[i - 1]), b = px(trail[i]);
+    if (a && b) DrawLine(img, *a, *b, 3.0, {255, 215, 0});
+  }
+  const Vec2 base(state.base.x, state.base.y);
+  auto c = px(base);
+  auto rim = px(base + Vec2(world.robot.footprint_radius_m, 0.0));
+  const double cam_yaw = state.base.yaw + state.camera_pan_rad;
+  auto head =
+      px(base + 2.0 * world.robot.footprint_radius_m * Vec2(std::cos(cam_yaw), std::sin(cam_yaw)));
+  if (c && rim) {
+    DrawDisc(img, c->x(), c->y(), std::max(3.0, (*rim - *c).norm()), {40, 90, 230});
+    if (head) DrawLine(img, *c, *head, 3.0, {255, 255, 255});
+  }
+  return img;
+}
+
+// ---- rows ----
+
+std::string Joined(const std::vector<std::string>& v, const char* sep) {
+  std::string s;
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
+  return s;
+}
+
+std::vector<std::string> CsvRowOf(const StepRecord& r) {
+  std::vector<std::string> objects, targets, achieved;
+  bool art_blocked = false;
+  for (const auto& m : r.moves) {
+    objects.push_back(m.name);
+    targets.push_back(Num(m.p_target, 4));
+    achieved.push_back(Num(m.p_achieved, 4));
+    art_blocked = art_blocked || m.blocked;
+  }
+  const planner::Candidate& c = r.plan.chosen;
+  const bool p = !r.initial;
+  auto opt = [&](double v, int dec) { return p ? Num(v, dec) : std::string(); };
+  return {std::to_string(r.step),
+          r.initial ? "initial" : "step",
+          Num(r.sim_time_s, 4),
+          Num(r.sim_approach_s, 4),
+          Num(r.sim_articulate_s, 4),
+          Num(r.sim_drive_s, 4),
+          Num(r.sim_camera_s, 4),
+          Joined(objects, ";"),
+          Joined(targets, ";"),
+          Joined(achieved, ";"),
+          art_blocked ? "1" : "0",
+          opt(c.base.x, 4),
+          opt(c.base.y, 4),
+          opt(c.base.yaw, 4),
+          Num(r.achieved.base.x, 4),
+          Num(r.achieved.base.y, 4),
+          Num(r.achieved.base.yaw, 4),
+          Num(r.camera_yaw_rad, 4),
+          Num(r.achieved.camera_tilt_rad, 4),
+          Num(r.achieved.camera_height_m, 4),
+          opt(r.path_planned_m, 4),
+          Num(r.path_driven_m, 4),
+          Num(r.approach_driven_m, 4),
+          r.path_source,
+          r.initial ? "" : (r.drive_reached ? "1" : "0"),
+          opt(c.ig_estimated, 1),
+          p ? std::to_string(c.ig_confirmed) : "",
+          std::to_string(r.ig_achieved),
+          Num(r.coverage, 6),
+          std::to_string(r.observed_texels),
+          opt(c.cost.travel, 6),
+          opt(c.cost.articulation, 6),
+          opt(c.cost.inflation, 6),
+          Num(r.cum_travel_cost, 6),
+          Num(r.cum_articulation_cost, 6),
+          Num(r.cum_inflation_cost, 6),
+          Num(r.cum_driven_m, 4),
+          opt(c.utility, 6),
+          p ? c.mode : "",
+          r.blocked ? "1" : "0",
+          Joined(r.events, " | ")};
+}
+
+std::vector<std::string> TimingsRowOf(const StepRecord& r) {
+  std::vector<std::string> stages;
+  for (const auto& [name, ms] : r.plan.timings_ms) stages.push_back(name + "=" + Num(ms, 3));
+  return {std::to_string(r.step),    Num(r.plan_wall_ms, 3),     Num(r.execute_wall_ms, 3),
+          Num(r.observe_wall_ms, 3), Num(r.snapshot_wall_ms, 3), Num(r.step_wall_ms, 3),
+          Joined(stages, ";")};
+}
+
+json JsonOf(const World& world, const StepRecord& r) {
+  json moves = json::array();
+  for (const auto& m : r.moves) {
+    moves.push_back({{"object", m.object},
+                     {"name", m.name},
+                     {"p_before", m.p_before},
+                     {"p_target", m.p_target},
+                     {"p_achieved", m.p_achieved},
+                     {"reached", m.reached},
+                     {"blocked", m.blocked},
+                     {"blocked_by", m.blocked_by},
+                     {"manipulation_pose",
+                      m.has_manipulation_pose ? ToJson(m.manipulation_pose) : json(nullptr)},
+                     {"approach_path", m.approach_path},
+                     {"approach_reached", m.approach_reached},
+                     {"approach_driven_m", m.approach_driven_m},
+                     {"approach_sim_s", m.approach_sim_s},
+                     {"articulate_sim_s", m.articulate_sim_s}});
+  }
+  json path = json::array();
+  for (const auto& v : r.path_executed_m) path.push_back({v.x(), v.y()});
+  json j = {{"step", r.step},
+            {"initial", r.initial},
+            {"plan", r.initial ? json(nullptr) : planner::ToJson(r.plan, world)},
+            {"execution",
+             {{"moves", moves},
+              {"path_source", r.path_source},
+              {"path_executed_m", path},
+              {"path_driven_m", r.path_driven_m},
+              {"drive_reached", r.drive_reached},
+              {"drive_blocked", r.drive_blocked},
+              {"drive_blocked_by", r.drive_blocked_by},
+              {"achieved",
+               {{"articulation", r.achieved.articulation},
+                {"base", ToJson(r.achieved.base)},
+                {"camera_pan_rad", r.achieved.camera_pan_rad},
+                {"camera_tilt_rad", r.achieved.camera_tilt_rad},
+                {"camera_height_m", r.achieved.camera_height_m},
+                {"camera_yaw_rad", r.camera_yaw_rad}}},
+              {"sim_time_s", r.sim_time_s},
+              {"sim_phase_s",
+               {{"approach", r.sim_approach_s},
+                {"articulate", r.sim_articulate_s},
+                {"drive", r.sim_drive_s},
+                {"camera", r.sim_camera_s}}},
+              {"blocked", r.blocked},
+              {"events", r.events}}},
+            {"observation",
+             {{"ig_achieved", r.ig_achieved},
+              {"observed_texels", r.observed_texels},
+              {"coverage", r.coverage}}},
+            {"wall_ms",
+             {{"plan", r.plan_wall_ms},
+              {"execute", r.execute_wall_ms},
+              {"observe", r.observe_wall_ms},
+              {"snapshot", r.snapshot_wall_ms},
+              {"step", r.step_wall_ms}}}};
+  return j;
+}
+
+}  // namespace
+
+const std::vector<std::string>& StepsCsvColumns() {
+  static const std::vector<std::string> kColumns = {"step",
+                                                    "kind",
+                                                    "sim_time_s",
+                                                    "sim_approach_s",
+                                                    "sim_articulate_s",
+                                                    "sim_drive_s",
+                                                    "sim_camera_s",
+                                                    "objects",
+                                                    "opening_target",
+                                                    "opening_achieved",
+                                                    "articulation_blocked",
+                                                    "viewpoint_x_m",
+                                                    "viewpoint_y_m",
+                                                    "viewpoint_yaw_rad",
+                                                    "base_x_m",
+                                                    "base_y_m",
+                                                    "base_yaw_rad",
+                                                    "camera_yaw_rad",
+                                                    "camera_pitch_rad",
+                                                    "camera_height_m",
+                                                    "path_planned_m",
+                                                    "path_driven_m",
+                                                    "approach_driven_m",
+                                                    "path_source",
+                                                    "drive_reached",
+                                                    "ig_estimated",
+                                                    "ig_confirmed",
+                                                    "ig_achieved",
+                                                    "coverage",
+                                                    "observed_texels",
+                                                    "cost_travel",
+                                                    "cost_articulation",
+                                                    "cost_inflation",
+                                                    "cum_travel_cost",
+                                                    "cum_articulation_cost",
+                                                    "cum_inflation_cost",
+                                                    "cum_driven_m",
+                                                    "utility",
+                                                    "mode",
+                                                    "blocked",
+                                                    "events"};
+  return kColumns;
+}
+
+const std::vector<std::string>& TimingsCsvColumns() {
+  static const std::vector<std::string> kColumns = {
+      "step",         "plan_wall_ms",     "execute_wall_ms", "observe_wall_ms", "snapshot_wall_ms",
+      "step_wall_ms", "planner_stages_ms"};
+  return kColumns;
+}
+
+void InstallStopSignalHandlers() {
+  g_stop_signal = 0;
+  struct sigaction sa {};
+  sa.sa_handler = OnStopSignal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;  // no SA_RESTART needed: the loop polls the flag between steps
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+bool StopSignalReceived() { return g_stop_signal != 0; }
+int StopSignalNumber() { return int(g_stop_signal); }
+
+ClosedLoopResult RunClosedLoop(const World& world, gpu::GlContext& gl, planner::Planner& planner,
+                               const ClosedLoopOptions& opt) {
+  const auto t_start = Clock::now();
+  const std::string start_time = UtcNowIso8601();
+  if (opt.max_steps < 0) throw InputError("", "--max-steps", "must be >= 0");
+  if (!(opt.max_wall_s >= 0.0)) throw InputError("", "--max-wall-s", "must be >= 0");
+  opt.sim.validate();
+
+  gpu::InfoGainParams obs = opt.observation;
+  if (obs.width_px == 0) obs.width_px = world.robot.camera.width;
+  if (obs.height_px == 0) obs.height_px = world.robot.camera.height;
+  obs = obs.Resolve(world);
+
+  ClosedLoopResult result;
+  result.coverage = CoverageState::Empty(world);
+  const bool files = !opt.out_dir.empty();
+  const fs::path out = opt.out_dir;
+  DurableAppender csv, jsonl, timings;
+  const gpu::Capabilities& caps = gl.caps();
+
+  // ---- manifest (rewritten atomically at start, after every step and at the end) ----
+  json manifest;
+  if (files) {
+    fs::create_directories(out);
+    if (opt.snapshots) fs::create_directories(out / "snapshots");
+    fs::remove(out / "FINISHED");
+    const BuildInfo bi = GetBuildInfo();
+    manifest["format"] = "articover-run/1";
+    manifest["status"] = "running";
+    manifest["start_time_utc"] = start_time;
+    manifest["end_time_utc"] = nullptr;
+    manifest["command_line"] = opt.command_line;
+    manifest["world"] = {
+        {"path", opt.world_path},
+        {"path_absolute",
+         opt.world_path.empty() ? std::string() : fs::absolute(opt.world_path).string()},
+        {"name", world.name},
+        {"effective", WorldSummaryJson(world)}};
+    manifest["planner"] = {{"name", opt.planner_name.empty() ? planner.name() : opt.planner_name},
+                           {"reported_name", planner.name()},
+                           {"params", planner::ToJson(opt.planner_params)}};
+    manifest["seed"] = opt.seed;
+    manifest["simulation"] = ToJson(opt.sim);
+    manifest["manipulation"] = ToJson(opt.manipulation);
+    manifest["observation"] = {{"backend", "gles"},          {"width_px", obs.width_px},
+                               {"height_px", obs.height_px}, {"fov_h_rad", obs.fov_h_rad},
+                               {"fov_v_rad", obs.fov_v_rad}, {"near_m", obs.near_m},
+                               {"far_m", obs.far_m}};
+    manifest["loop"] = {{"max_steps", opt.max_steps},
+                        {"max_no_gain_steps", opt.max_no_gain_steps},
+                        {"max_wall_s", opt.max_wall_s},
+                        {"observe_initial", opt.observe_initial},
+                        {"snapshots", opt.snapshots},
+                        {"snapshot_width_px", opt.snapshot_width_px},
+                        {"snapshot_height_px", opt.snapshot_height_px},
+                        {"execution_paths",
+                         "planner path when nothing is articulated; otherwise the CPU grid "
+                         "shortest path (cpu-edt costmap + cpu-dial) in the current state, "
+                         "straight segment when the grid has none"}};
+    manifest["build"] = {
+        {"version", bi.version}, {"git_revision", bi.git_revision}, {"build_type", bi.build_type}};
+    manifest["host"] = bi.host;
+    manifest["gl"] = {{"describe", caps.Describe()}, {"renderer", caps.renderer},
+                      {"vendor", caps.vendor},       {"version", caps.version},
+                      {"platform", caps.platform},   {"software", caps.software},
+                      {"gpu_device", opt.gpu_device}};
+    manifest["files"] = {{"steps_csv", "steps.csv"},
+                         {"steps_jsonl", "steps.jsonl"},
+                         {"timings_csv", "timings.csv"},
+                         {"snapshots", opt.snapshots ? "snapshots/" : ""}};
+    manifest["steps_completed"] = 0;
+    WriteFileAtomic(out / "manifest.json", manifest.dump(2) + "\n");
+    csv = DurableAppender(out / "steps.csv");
+    csv.AppendLine(CsvRow(StepsCsvColumns()));
+    jsonl = DurableAppender(out / "steps.jsonl");
+    timings = DurableAppender(out / "timings.csv");
+    timings.AppendLine(CsvRow(TimingsCsvColumns()));
+  }
+
+  auto finish_manifest = [&](const std::string& status, const std::string& error) {
+    if (!files) return;
+    manifest["status"] = status;
+    manifest["end_time_utc"] = UtcNowIso8601();
+    manifest["wall_s"] = std::chrono::duration<double>(Clock::now() - t_start).count();
+    manifest["stop_reason"] = result.stop_reason;
+    manifest["steps_completed"] = result.steps.size();
+    manifest["final"] = {
+        {"coverage", result.coverage_fraction},
+        {"observed_texels", result.steps.empty() ? 0 : result.steps.back().observed_texels},
+        {"sim_time_s", result.sim_time_s}};
+    if (!error.empty()) manifest["error"] = error;
+    WriteFileAtomic(out / "manifest.json", manifest.dump(2) + "\n");
+  };
+
+  try {
+    Simulation sim(world, WorldState::Initial(world), opt.sim);
+    gpu::InfoGain ig(gl, world, obs);
+    std::unique_ptr<gpu::SceneRenderer> renderer;
+    TopView top;
+    if (opt.snapshots) {
+      renderer = std::make_unique<gpu::SceneRenderer>(gl, world);
+      top = MakeTopView(world, opt.snapshot_width_px, opt.snapshot_height_px);
+    }
+    if (files) {
+      json notes = sim.Notes();
+      manifest["simulation_notes"] = notes;
+    }
+
+    double mast_height_m = sim.State().camera_height_m;
+    auto sim_state = [&] {
+      WorldState s = sim.State();
+      s.camera_height_m = mast_height_m;
+      return s;
+    };
+    std::vector<Vec2> trail{Vec2(sim.State().base.x, sim.State().base.y)};
+    double cum_travel = 0, cum_art = 0, cum_infl = 0, cum_driven = 0;
+    const int64_t total = world.TotalRoiTexels();
+    const bool tty = opt.progress && opt.progress_stream && isatty(fileno(opt.progress_stream));
+
+    auto observe_and_log = [&](StepRecord& rec, Clock::time_point t_step) {
+      auto t_obs = Clock::now();
+      rec.achieved = sim_state();
+      rec.camera_yaw_rad = WrapAngle(rec.achieved.base.yaw + rec.achieved.camera_pan_rad);
+      ig.SetState(rec.achieved);
+      rec.ig_achieved = ig.Commit(CameraPose(rec.achieved));
+      result.coverage = ig.Coverage();
+      rec.observed_texels = result.coverage.ObservedTexels();
+      rec.coverage = total > 0 ? double(rec.observed_texels) / double(total) : 0.0;
+      rec.observe_wall_ms = MsSince(t_obs);
+      rec.sim_time_s = sim.SimTime();
+      rec.cum_driven_m = cum_driven;
+      rec.cum_travel_cost = cum_travel;
+      rec.cum_articulation_cost = cum_art;
+      rec.cum_inflation_cost = cum_infl;
+      if (renderer) {
+        auto t_snap = Clock::now();
+        char name[64];
+        std::snprintf(name, sizeof(name), "step_%03d_camera.png", rec.step);
+        gpu::WritePng(
+            out / "snapshots" / name,
+            renderer->Render(rec.achieved, result.coverage, CameraPose(rec.achieved),
+                             CameraIntrinsics{world.robot.camera.fov_h_rad, opt.snapshot_width_px,
+                                              opt.snapshot_height_px, world.robot.camera.near_m,
+                                              world.robot.camera.far_m}));
+        std::snprintf(name, sizeof(name), "step_%03d_top.png", rec.step);
+        gpu::WritePng(out / "snapshots" / name,
+                      RenderTop(*renderer, world, top, rec.achieved, result.coverage, trail));
+        rec.snapshot_wall_ms = MsSince(t_snap);
+      }
+      rec.step_wall_ms = MsSince(t_step);
+      result.coverage_fraction = rec.coverage;
+      result.sim_time_s = rec.sim_time_s;
+      if (files) {
+        // Order matters for a crash between the writes: steps.jsonl, then timings.csv, then
+        // steps.csv (the commit record), then the manifest. So jsonl lines >= timings rows >=
+        // steps.csv rows >= manifest steps_completed, each at most one ahead of the next.
+        jsonl.AppendLine(JsonOf(world, rec).dump());
+        timings.AppendLine(CsvRow(TimingsRowOf(rec)));
+        csv.AppendLine(CsvRow(CsvRowOf(rec)));
+      }
+      result.steps.push_back(rec);
+      if (files) {
+        manifest["steps_completed"] = result.steps.size();
+        manifest["final"] = {{"coverage", rec.coverage},
+                             {"observed_texels", rec.observed_texels},
+                             {"sim_time_s", rec.sim_time_s}};
+        WriteFileAtomic(out / "manifest.json", manifest.dump(2) + "\n");
+      }
+      if (opt.progress && opt.progress_stream) {
+        std::string what = rec.initial ? "initial view" : "view";
+        for (const auto& m : rec.moves) {
+          what = "opened " + m.name + " to " + Num(m.p_achieved, 2) + " (target " +
+                 Num(m.p_target, 2) + "), view";
+        }
+        std::fprintf(opt.progress_stream,
+                     "%sstep %d/%d: %s, +%lld texels, coverage %.3f, %.1f s simulated, "
+                     "plan %.2f s%s",
+                     tty ? "\r\033[K" : "", rec.step, opt.max_steps, what.c_str(),
+                     (long long)rec.ig_achieved, rec.coverage, rec.sim_time_s,
+                     rec.plan_wall_ms / 1000.0, tty ? "" : "\n");
+        std::fflush(opt.progress_stream);
+      }
+    };
+
+    if (opt.observe_initial) {
+      StepRecord rec;
+      rec.step = 0;
+      rec.initial = true;
+      observe_and_log(rec, Clock::now());
+    }
+
+    auto stop_requested = [&] {
+      return StopSignalReceived() || (opt.stop_requested && opt.stop_requested());
+    };
+
+    int no_gain_steps = 0;
+    for (int step = 1;; ++step) {
+      if (stop_requested()) {
+        result.status = "interrupted";
+        result.stop_reason = "stop requested";
+        break;
+      }
+      if (step > opt.max_steps) {
+        result.status = "finished";
+        result.stop_reason = "max steps";
+        break;
+      }
+      if (opt.max_no_gain_steps > 0 && no_gain_steps >= opt.max_no_gain_steps) {
+        result.status = "finished";
+        result.stop_reason =
+            "no progress (" + std::to_string(no_gain_steps) + " steps without a new texel)";
+        break;
+      }
+      if (opt.max_wall_s > 0.0 &&
+          std::chrono::duration<double>(Clock::now() - t_start).count() >= opt.max_wall_s) {
+        result.status = "finished";
+        result.stop_reason = "wall-time limit";
+        break;
+      }
+      const auto t_step = Clock::now();
+      StepRecord rec;
+      rec.step = step;
+      const WorldState before = sim_state();
+      auto t_plan = Clock::now();
+      rec.plan = planner.Plan(before, result.coverage);
+      rec.plan_wall_ms = MsSince(t_plan);
+      if (rec.plan.stop) {
+        result.status = "finished";
+        result.stop_reason =
+            rec.plan.stop_reason.empty() ? "planner stopped" : rec.plan.stop_reason;
+        // A stop request that arrived while planning still makes the run "interrupted": the
+        // status says whether anybody asked the run to end before it ended by itself.
+        if (stop_requested()) {
+          result.status = "interrupted";
+          result.stop_reason =
+              "stop requested (the planner had also stopped: " + result.stop_reason + ")";
+        }
+        if (files) manifest["final_plan"] = planner::ToJson(rec.plan, world);
+        break;
+      }
+      const auto t_exec = Clock::now();
+      const planner::Candidate& c = rec.plan.chosen;
+      rec.path_planned_m = rec.plan.path_length_m;
+      auto add_events = [&](const ExecutionResult& r) {
+        for (const auto& e : r.events) rec.events.push_back(e);
+      };
+      auto record_trail = [&](const ExecutionResult& r) {
+        for (const auto& p : r.waypoint_poses) trail.push_back(Vec2(p.x, p.y));
+        trail.push_back(Vec2(r.achieved.base.x, r.achieved.base.y));
+      };
+
+      // 1. Articulate each moved object from its manipulation pose.
+      for (int obj : c.objects) {
+        if (obj < 0 || size_t(obj) >= world.objects.size() ||
+            c.articulation.size() != world.objects.size()) {
+          rec.events.push_back("planner named invalid object " + std::to_string(obj));
+          continue;
+        }
+        ObjectMove m;
+        m.object = obj;
+        m.name = world.objects[size_t(obj)].name;
+        m.p_before = sim.State().articulation[size_t(obj)];
+        m.p_target = c.articulation[size_t(obj)];
+        const auto mp = ManipulationPose(world, sim.State(), obj, opt.manipulation);
+        if (mp) {
+          m.has_manipulation_pose = true;
+          m.manipulation_pose = *mp;
+          const WorldState now = sim.State();
+          const Vec2 from(now.base.x, now.base.y), to(mp->x, mp->y);
+          std::vector<Vec2> path;
+          // The object's motion from p_before to p_target, sampled: the base must stay clear.
+          std::vector<WorldState> sweep;
+          for (int k = 1; k <= 8; ++k) {
+            WorldState ws = now;
+            ws.articulation[size_t(obj)] = m.p_before + (m.p_target - m.p_before) * k / 8.0;
+            sweep.push_back(ws);
+          }
+          if (auto gp = GridPath(world, now, from, to, sweep)) {
+            path = gp->path;
+            m.approach_path = "grid";
+            if (gp->goal_snap_m > 0.0) {
+              rec.events.push_back("manipulation pose of " + m.name +
+                                   " is not clear of the object's motion: approached the nearest "
+                                   "clear cell, " +
+                                   Num(gp->goal_snap_m, 3) + " m away");
+              m.manipulation_pose.x = gp->goal.x();
+              m.manipulation_pose.y = gp->goal.y();
+            }
+          } else {
+            path = {from, to};
+            m.approach_path = "straight";
+            rec.events.push_back("no grid path to the manipulation pose of " + m.name +
+                                 ": straight segment");
+          }
+          const ExecutionResult r = sim.DriveAlong(path, mp->yaw);
+          add_events(r);
+          record_trail(r);
+          m.approach_reached = r.reached;
+          m.approach_driven_m = r.driven_length_m;
+          m.approach_sim_s = r.sim_time_s;
+          rec.sim_approach_s += r.sim_time_s;
+          rec.approach_driven_m += r.driven_length_m;
+          cum_driven += r.driven_length_m;
+          if (r.blocked) {
+            rec.blocked = true;
+            rec.events.push_back("approach to " + m.name + " blocked by " + r.blocked_by);
+          }
+        } else {
+          rec.events.push_back("no manipulation pose for " + m.name +
+                               ": articulated from where the base stands");
+        }
+        const ExecutionResult r = sim.MoveArticulation(obj, m.p_target);
+        add_events(r);
+        m.p_achieved = r.achieved.articulation[size_t(obj)];
+        m.reached = r.reached;
+        m.blocked = r.blocked || r.timed_out;
+        m.blocked_by = r.timed_out ? "timeout" : r.blocked_by;
+        m.articulate_sim_s = r.sim_time_s;
+        rec.sim_articulate_s += r.sim_time_s;
+        if (m.blocked) {
+          rec.blocked = true;
+          rec.events.push_back(m.name + " stopped at p=" + Num(m.p_achieved, 3) + " (" +
+                               m.blocked_by + ")");
+        }
+        rec.moves.push_back(m);
+      }
+
+      // 2. Drive to the viewpoint: the planner's path when nothing moved (it starts at the
+      // state it was planned from, which is where the base is); otherwise re-planned on the grid
+      // from where the base actually is, in the new articulation state.
+      {
+        const WorldState now = sim.State();
+        const Vec2 from(now.base.x, now.base.y), to(c.base.x, c.base.y);
+        std::vector<Vec2> path;
+        if (rec.moves.empty() && rec.plan.path_m.size() >= 1) {
+          path = rec.plan.path_m;
+          path.front() = from;
+          if (path.size() == 1) path.push_back(to);
+          rec.path_source = "planner";
+        } else if (auto gp = GridPath(world, now, from, to)) {
+          path = gp->path;
+          rec.path_source = "grid";
+          if (gp->goal_snap_m > 0.0) {
+            rec.events.push_back(
+                "viewpoint is not collision-free now: drove to the nearest free "
+                "cell, " +
+                Num(gp->goal_snap_m, 3) + " m away");
+          }
+        } else {
+          path = {from, to};
+          rec.path_source = "straight";
+          rec.events.push_back("no grid path to the viewpoint: straight segment");
+        }
+        rec.path_executed_m = path;
+        const ExecutionResult r = sim.DriveAlong(path, c.base.yaw);
+        add_events(r);
+        record_trail(r);
+        rec.path_driven_m = r.driven_length_m;
+        rec.drive_reached = r.reached;
+        rec.drive_blocked = r.blocked || r.timed_out;
+        rec.drive_blocked_by = r.timed_out ? "timeout" : r.blocked_by;
+        rec.sim_drive_s = r.sim_time_s;
+        cum_driven += r.driven_length_m;
+        if (rec.drive_blocked) {
+          rec.blocked = true;
+          rec.events.push_back("drive to the viewpoint stopped after " + Num(r.driven_length_m, 3) +
+                               " m (" + rec.drive_blocked_by + ")");
+        }
+      }
+
+      // 3. Camera: the planned world yaw relative to the base yaw actually reached.
+      {
+        const double yaw = sim.State().base.yaw;
+        const ExecutionResult r =
+            sim.PointCamera(WrapAngle(c.camera_yaw_rad - yaw), c.camera_pitch_rad);
+        add_events(r);
+        rec.sim_camera_s = r.sim_time_s;
+        if (c.camera_height_m > 0.0 && std::abs(c.camera_height_m - mast_height_m) > 1e-9) {
+          rec.events.push_back("mast to " + Num(c.camera_height_m, 3) + " m (kinematic)");
+          mast_height_m = c.camera_height_m;
+        }
+      }
+      cum_travel += c.cost.travel;
+      cum_art += c.cost.articulation;
+      cum_infl += c.cost.inflation;
+      rec.execute_wall_ms = MsSince(t_exec);
+      for (const auto& e : rec.plan.events) rec.events.push_back("planner: " + e);
+
+      // 4. Observe (the only coverage update) and log.
+      observe_and_log(rec, t_step);
+      no_gain_steps = rec.ig_achieved > 0 ? 0 : no_gain_steps + 1;
+      if (stop_requested()) {
+        result.status = "interrupted";
+        result.stop_reason = "stop requested";
+        break;
+      }
+    }
+    if (opt.progress && opt.progress_stream && tty) std::fputc('\n', opt.progress_stream);
+
+    if (files) {
+      // The final observed masks (1 = observed ROI texel), one .npy per ROI, for recounts.
+      json masks = json::array();
+      for (size_t i = 0; i < world.rois.size(); ++i) {
+        const RoiSurface& roi = world.rois[i];
+        std::vector<uint8_t> m(roi.texel_mask.size(), 0);
+        if (i < result.coverage.observed.size()) {
+          for (size_t k = 0; k < m.size(); ++k) {
+            m[k] = (result.coverage.observed[i][k] && roi.texel_mask[k]) ? 1 : 0;
+          }
+        }
+        const std::string name = "observed_" + std::to_string(i) + ".npy";
+        WriteNpy((out / name).string(), m.data(), roi.texture_height, roi.texture_width);
+        masks.push_back({{"roi", roi.name}, {"file", name}});
+      }
+      manifest["files"]["observed_masks"] = masks;
+      if (renderer) {
+        gpu::WritePng(out / "snapshots" / "final_top.png",
+                      RenderTop(*renderer, world, top, sim_state(), result.coverage, trail));
+      }
+    }
+    result.wall_s = std::chrono::duration<double>(Clock::now() - t_start).count();
+    finish_manifest(result.status, "");
+    if (files && result.status == "finished") {
+      WriteFileAtomic(out / "FINISHED", "finished " + UtcNowIso8601() + "\n");
+    }
+  } catch (const std::exception& e) {
+    try {
+      finish_manifest("failed", e.what());
+    } catch (...) {
+    }
+    throw;
+  }
+  return result;
+}
+
+}  // namespace articover::experiments

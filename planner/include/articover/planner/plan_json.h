@@ -1,0 +1,16 @@
+#pragma once
+// JSON form of a planning step (step.json of `articover plan`, one row per step of the closed
+// loop). Object indices are written together with their World::objects names.
+#include <nlohmann/json.hpp>
+
+#include "articover/planner/planner.h"
+
+namespace articover::planner {
+
+nlohmann::json ToJson(const CostTerms& c);
+nlohmann::json ToJson(const Candidate& c, const World& world);
+/// Everything in StepPlan except the utility map (see StepPlan::utility_map).
+nlohmann::json ToJson(const StepPlan& plan, const World& world);
+nlohmann::json ToJson(const PlannerParams& p);
+
+}  // namespace articover::planner

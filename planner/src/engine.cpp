@@ -1,0 +1,443 @@
+// Shared planner machinery (see engine.h and docs/planner.md).
+#include "engine.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "articover/gpu/shortest_path.h"
+#include "articover/planner/base_path.h"
+#include "articover/sim/error.h"
+#include "articover/sim/physics.h"
+
+namespace articover::planner::detail {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::unique_ptr<gpu::InfoGainEvaluator> MakeIg(const std::string& backend, gpu::GlContext* gl,
+                                               const World& world, int w, int h) {
+  gpu::InfoGainParams p;
+  p.width_px = w;
+  p.height_px = h;
+  std::string name = backend;
+  if (name == "auto") name = gl ? "gles" : "cpu-raycast";
+  return gpu::MakeInfoGain(name, gl, world, p);
+}
+
+double CellChainLength(const gpu::GridGeometry& g, const std::vector<int>& cells) {
+  double l = 0.0;
+  for (size_t i = 0; i + 1 < cells.size(); ++i) {
+    const Vec2 a = g.CellCenter(cells[i] % g.width, cells[i] / g.width);
+    const Vec2 b = g.CellCenter(cells[i + 1] % g.width, cells[i + 1] / g.width);
+    l += (b - a).norm();
+  }
+  return l;
+}
+
+}  // namespace
+
+CostTerms PriceStep(const World& world, uint8_t nav2, double path_m, double articulation_raw) {
+  const gpu::ViewpointCostTerms v = gpu::ViewpointCost(world.costs, nav2, path_m, articulation_raw);
+  CostTerms c;
+  c.inflation = v.inflation;
+  c.travel = v.travel;
+  c.articulation = v.articulation;
+  return c;
+}
+
+double GainUtility(const World& world, double ig_texels) {
+  return world.costs.alpha * world.costs.gain_per_texel * ig_texels;
+}
+
+double Utility(const World& world, double gain_utility, const CostTerms& c) {
+  return gain_utility - world.costs.beta * c.total();
+}
+
+Engine::Engine(const World& world, gpu::GlContext* gl, const PlannerParams& params)
+    : world_(world), gl_(gl), params_(params) {
+  params_.Validate();
+  nav_ = std::make_unique<gpu::Navigator>(gl, world);
+  ig_ = MakeIg(params_.ig_backend, gl, world, params_.ig_width_px, params_.ig_height_px);
+  ig_coarse_ = MakeIg(params_.ig_backend, gl, world, std::max(8, params_.ig_width_px / 2),
+                      std::max(6, params_.ig_height_px / 2));
+}
+
+gpu::UtilityEstimator* Engine::Estimator() {
+  if (!gl_) return nullptr;
+  if (!utility_) {
+    gpu::UtilityParams up;
+    up.panorama.width_px = params_.panorama_width_px;
+    up.panorama.face_px = params_.panorama_width_px / 2;
+    up.anchors.points_per_edge = params_.anchor_points_per_edge;
+    utility_ = std::make_unique<gpu::UtilityEstimator>(*gl_, world_, nav_->geometry(), up);
+  }
+  return utility_.get();
+}
+
+void Engine::AddTiming(const std::string& name, double ms) {
+  if (!timings_.count(name)) timing_order_.push_back(name);
+  timings_[name] += ms;
+}
+
+double Engine::Ms(Clock::time_point since) const {
+  return std::chrono::duration<double, std::milli>(Clock::now() - since).count();
+}
+
+void Engine::BeginStep(const WorldState& state, const CoverageState& coverage, StepPlan* plan) {
+  ++step_index_;
+  state_ = &state;
+  coverage_ = &coverage;
+  plan_ = plan;
+  cache_.clear();
+  timings_.clear();
+  timing_order_.clear();
+  ig_->SetCoverage(coverage);
+  ig_coarse_->SetCoverage(coverage);
+  ig_state_.clear();
+  ig_coarse_state_.clear();
+  plan->step_index = step_index_;
+  plan->seed = params_.seed;
+  const gpu::GridGeometry& g = nav_->geometry();
+  plan->grid_origin_m = g.origin_m;
+  plan->grid_resolution_m = g.resolution_m;
+  plan->grid_width = g.width;
+  plan->grid_height = g.height;
+  plan->utility_map.assign(size_t(g.size()), -std::numeric_limits<float>::infinity());
+}
+
+Configuration Engine::Current() const {
+  Configuration c;
+  c.articulation = state_->articulation;
+  c.mode = "static";
+  c.label = "none";
+  return c;
+}
+
+Configuration Engine::Single(int object, double opening) const {
+  return Multi({object}, opening, "single");
+}
+
+Configuration Engine::Multi(const std::vector<int>& objects, double opening,
+                            const std::string& mode) const {
+  Configuration c = Current();
+  c.mode = mode;
+  c.opening = opening;
+  c.label.clear();
+  for (int j : objects) {
+    if (std::abs(c.articulation[j] - opening) < 1e-12) continue;
+    c.articulation[j] = opening;
+    c.moved.push_back(j);
+    c.label += (c.label.empty() ? "" : "+") + world_.objects[j].name;
+  }
+  if (c.moved.empty()) {
+    c.mode = "static";
+    c.label = "none";
+    c.opening = -1.0;
+  }
+  return c;
+}
+
+std::vector<Configuration> Engine::GreedyConfigurations() const {
+  std::vector<Configuration> out = {Current()};
+  for (int j = 0; j < int(world_.objects.size()); ++j) {
+    for (double o : params_.openings) {
+      if (std::abs(state_->articulation[j] - o) < 1e-12) continue;
+      out.push_back(Single(j, o));
+    }
+  }
+  return out;
+}
+
+ConfigMaps& Engine::Maps(const Configuration& config) {
+  auto it = cache_.find(config.articulation);
+  if (it != cache_.end()) return *it->second;
+  const auto t0 = Clock::now();
+  auto m = std::make_unique<ConfigMaps>();
+  m->config = config;
+  m->state = *state_;
+  m->state.articulation = config.articulation;
+  const Vec2 start(state_->base.x, state_->base.y);
+  const gpu::GridGeometry& g = nav_->geometry();
+  m->travel_m.assign(size_t(g.size()), kInf);
+  try {
+    if (params_.include_handle_detour && !config.moved.empty()) {
+      // Leg 1 in the current configuration to the handle pose of the (first) moved object,
+      // leg 2 in the new configuration from there. Pairs: the first object's pose only.
+      m->handle_pose = ManipulationPose(world_, *state_, config.moved.front());
+      if (!m->handle_pose) {
+        m->note = "no manipulation pose for " + world_.objects[config.moved.front()].name;
+      } else {
+        gpu::NavigationMaps before = nav_->Compute(*state_, start, gpu::SourceMode::kSnap);
+        const Vec2 h(m->handle_pose->x, m->handle_pose->y);
+        const Eigen::Vector2i hc = g.CellOf(h);
+        const double d1 =
+            g.Contains(hc.x(), hc.y()) ? before.PathMetres(g.Index(hc.x(), hc.y())) : kInf;
+        if (!std::isfinite(d1)) {
+          m->note = "handle pose of " + world_.objects[config.moved.front()].name + " unreachable";
+        } else {
+          m->nav = nav_->Compute(m->state, h, gpu::SourceMode::kSnap);
+          for (int64_t i = 0; i < g.size(); ++i) m->travel_m[i] = d1 + m->nav.PathMetres(int(i));
+          m->ok = true;
+        }
+      }
+    } else {
+      m->nav = nav_->Compute(m->state, start, gpu::SourceMode::kSnap);
+      for (int64_t i = 0; i < g.size(); ++i) m->travel_m[i] = m->nav.PathMetres(int(i));
+      m->ok = true;
+    }
+  } catch (const InputError& e) {
+    m->note = e.what();  // start (or handle pose) blocked in this configuration
+  }
+  if (m->ok) {
+    if (m->nav.snapped) plan_->start_snapped = true;
+    for (int y = 0; y < g.height; ++y) {
+      for (int x = 0; x < g.width; ++x) {
+        const int i = g.Index(x, y);
+        if (!std::isfinite(m->travel_m[i])) continue;
+        const Vec2 c = g.CellCenter(x, y);
+        for (const ReachableSurface& r : world_.reachable) {
+          if (r.kind == ReachableSurface::Kind::kPlane && r.region.contains(c)) {
+            m->reachable.push_back(i);
+            break;
+          }
+        }
+      }
+    }
+  } else {
+    plan_->events.push_back("configuration " + config.label + " skipped: " + m->note);
+  }
+  AddTiming("plan/navigation", Ms(t0));
+  auto& ref = *m;
+  cache_[config.articulation] = std::move(m);
+  return ref;
+}
+
+std::vector<double> Engine::Heights() const {
+  double lo = kInf, hi = -kInf;
+  for (const ReachableSurface& r : world_.reachable) {
+    if (r.kind != ReachableSurface::Kind::kPlane) continue;
+    lo = std::min(lo, r.z_min);
+    hi = std::max(hi, r.z_max);
+  }
+  if (!std::isfinite(lo)) return {state_->camera_height_m};
+  if (hi - lo < 1e-9 || params_.height_samples <= 1) return {0.5 * (lo + hi)};
+  std::vector<double> h;
+  for (int k = 0; k < params_.height_samples; ++k) {
+    h.push_back(lo + (hi - lo) * k / (params_.height_samples - 1));
+  }
+  return h;
+}
+
+gpu::OrientationSamples Engine::Orientations() const {
+  gpu::OrientationSamples s = gpu::OrientationSamples::ForRobot(world_.robot);
+  s.yaw_samples = std::max(1, int(std::lround(360.0 / params_.yaw_step_deg)));
+  const double range_deg = (s.pitch_max_rad - s.pitch_min_rad) * 180.0 / kPi;
+  s.pitch_samples = std::max(1, int(std::lround(range_deg / params_.pitch_step_deg)));
+  return s;
+}
+
+std::vector<int> Engine::StridedCells(const ConfigMaps& m, int stride) const {
+  const gpu::GridGeometry& g = nav_->geometry();
+  std::vector<int> out;
+  for (int i : m.reachable) {
+    const int x = i % g.width, y = i / g.width;
+    if (x % stride == stride / 2 && y % stride == stride / 2) out.push_back(i);
+  }
+  return out;
+}
+
+void Engine::SetIgState(gpu::InfoGainEvaluator& ig, const ConfigMaps& m, bool* unused) {
+  std::vector<double>& cur = (&ig == ig_.get()) ? ig_state_ : ig_coarse_state_;
+  if (cur != m.state.articulation) {
+    ig.SetState(m.state);
+    cur = m.state.articulation;
+  }
+}
+
+Candidate Engine::MakeCandidate(const ConfigMaps& m, int cell) const {
+  const gpu::GridGeometry& g = nav_->geometry();
+  Candidate c;
+  c.objects = m.config.moved;
+  c.articulation = m.config.articulation;
+  c.opening = m.config.opening;
+  c.mode = m.config.mode;
+  const Vec2 p = g.CellCenter(cell % g.width, cell / g.width);
+  c.base.x = p.x();
+  c.base.y = p.y();
+  double art = 0.0;
+  for (int j : m.config.moved) {
+    art += world_.objects[j].cost(state_->articulation[j], m.config.articulation[j]);
+  }
+  c.path_cost_m = m.travel_m[cell];
+  c.cost = PriceStep(world_, m.nav.costmap.nav2.data[cell], c.path_cost_m, art);
+  return c;
+}
+
+double Engine::Estimate(ConfigMaps& m, int cell) {
+  SetIgState(*ig_coarse_, m, nullptr);
+  const gpu::GridGeometry& g = nav_->geometry();
+  const Vec2 p = g.CellCenter(cell % g.width, cell / g.width);
+  const std::vector<double> hs = Heights();
+  gpu::OrientationSamples s = Orientations();
+  s.yaw_samples = std::max(1, s.yaw_samples / 2);
+  s.pitch_samples = std::max(1, (s.pitch_samples + 1) / 2);
+  const double z = hs[hs.size() / 2];
+  const gpu::OrientationResult r = gpu::BestOrientation(*ig_coarse_, Vec3(p.x(), p.y(), z), s);
+  plan_->ig_renders += s.yaw_samples * s.pitch_samples;
+  // The coarse camera sees every texel at a quarter of the pixels: counts stay in texels.
+  return double(r.gain);
+}
+
+Candidate Engine::Confirm(ConfigMaps& m, int cell) {
+  const auto t0 = Clock::now();
+  SetIgState(*ig_, m, nullptr);
+  const gpu::GridGeometry& g = nav_->geometry();
+  const Vec2 p = g.CellCenter(cell % g.width, cell / g.width);
+  const gpu::OrientationSamples s = Orientations();
+  Candidate best = MakeCandidate(m, cell);
+  int64_t best_gain = -1;
+  for (double z : Heights()) {
+    const gpu::OrientationResult r = gpu::BestOrientation(*ig_, Vec3(p.x(), p.y(), z), s);
+    plan_->ig_renders += s.yaw_samples * s.pitch_samples;
+    if (r.gain > best_gain) {
+      best_gain = r.gain;
+      best.camera_height_m = z;
+      best.camera_yaw_rad = r.yaw_rad;
+      best.camera_pitch_rad = r.pitch_rad;
+    }
+  }
+  best.base.yaw = best.camera_yaw_rad;  // pan 0: the base faces the view
+  best.ig_confirmed = best_gain;
+  best.gain_utility = GainUtility(world_, double(best_gain));
+  best.utility = Utility(world_, best.gain_utility, best.cost);
+  ++plan_->candidates_evaluated;
+  AddTiming("plan/orientation", Ms(t0));
+  return best;
+}
+
+std::vector<int64_t> Engine::EvaluatePoses(ConfigMaps& m, const std::vector<Iso3>& poses) {
+  SetIgState(*ig_, m, nullptr);
+  plan_->ig_renders += int(poses.size());
+  return ig_->EvaluateBatch(poses);
+}
+
+Candidate Engine::AtPose(ConfigMaps& m, int cell, double height_m, double yaw_rad, double pitch_rad,
+                         int64_t gain) {
+  Candidate c = MakeCandidate(m, cell);
+  c.camera_height_m = height_m;
+  c.camera_yaw_rad = yaw_rad;
+  c.camera_pitch_rad = pitch_rad;
+  c.base.yaw = yaw_rad;
+  c.ig_confirmed = gain;
+  c.gain_utility = GainUtility(world_, double(gain));
+  c.utility = Utility(world_, c.gain_utility, c.cost);
+  return c;
+}
+
+void Engine::Finish(std::vector<Candidate> candidates, StepPlan* plan) {
+  // Deterministic order: utility, then lower cost, then cell position.
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate& a, const Candidate& b) {
+                     if (a.utility != b.utility) return a.utility > b.utility;
+                     if (a.cost.total() != b.cost.total()) return a.cost.total() < b.cost.total();
+                     if (a.base.y != b.base.y) return a.base.y < b.base.y;
+                     return a.base.x < b.base.x;
+                   });
+  for (size_t i = 0; i < candidates.size() && int(i) < params_.top_alternatives; ++i) {
+    plan->alternatives.push_back(candidates[i]);
+  }
+  const Vec2 start(state_->base.x, state_->base.y);
+  plan->path_m = {start};
+  bool any_gain = false;
+  for (const Candidate& c : candidates) any_gain |= c.ig_confirmed > 0;
+  bool any_cell = false;  // some reachable cell was looked at (its utility map entry is set)
+  for (float u : plan->utility_map) any_cell |= std::isfinite(u);
+  if (candidates.empty()) {
+    plan->stop = true;
+    plan->stop_reason = any_cell ? "nothing unobserved reachable" : "no reachable viewpoint";
+  } else if (!any_gain) {
+    plan->stop = true;
+    plan->stop_reason = "nothing unobserved reachable";
+  } else if (candidates.front().utility < 0.0) {
+    plan->stop = true;
+    plan->stop_reason = "utility below zero";
+    plan->chosen = candidates.front();
+  }
+  if (plan->stop) {
+    AddTiming("plan/ompl", 0.0);
+  } else {
+    const auto t0 = Clock::now();
+    bool found = false;
+    int attempt = 0;
+    for (const Candidate& c : candidates) {
+      if (c.utility < 0.0 || c.ig_confirmed <= 0 || attempt >= params_.max_ompl_attempts) break;
+      ++attempt;
+      ++plan->ompl_attempts;
+      ConfigMaps& m = *cache_.at(c.articulation);
+      BasePathParams bp;
+      bp.time_s = params_.ompl_time_s;
+      bp.seed = params_.seed * 1000003ULL + uint64_t(step_index_) * 101ULL + uint64_t(attempt);
+      bp.escape_radius_m = world_.robot.footprint_radius_m;
+      const Vec2 goal(c.base.x, c.base.y);
+      BasePath path;
+      std::vector<Vec2> grid_leg_starts;
+      if (m.handle_pose) {
+        // Leg 1 in the current configuration, leg 2 in the new one.
+        const Vec2 h(m.handle_pose->x, m.handle_pose->y);
+        ConfigMaps& cur = Maps(Current());
+        BasePath l1 = PlanBasePath(cur.nav.costmap, start, h, bp);
+        bp.seed += 7;
+        BasePath l2 = l1.solved ? PlanBasePath(m.nav.costmap, h, goal, bp) : BasePath{};
+        path.solved = l1.solved && l2.solved;
+        path.status = l1.solved ? l2.status : l1.status;
+        path.path_m = l1.path_m;
+        if (path.solved)
+          path.path_m.insert(path.path_m.end(), l2.path_m.begin() + 1, l2.path_m.end());
+        path.escaped = l1.escaped;
+        for (auto* l : {&l1, &l2})
+          path.events.insert(path.events.end(), l->events.begin(), l->events.end());
+        path.length_m = PolylineLength(path.path_m);
+      } else {
+        path = PlanBasePath(m.nav.costmap, start, goal, bp);
+      }
+      for (const std::string& e : path.events) plan->events.push_back("ompl: " + e);
+      plan->ompl_status = path.status;
+      if (!path.solved) {
+        plan->events.push_back("candidate at (" + std::to_string(c.base.x) + ", " +
+                               std::to_string(c.base.y) + ") dropped: OMPL " + path.status);
+        continue;
+      }
+      plan->chosen = c;
+      plan->path_m = path.path_m;
+      plan->path_length_m = path.length_m;
+      // Grid geodesic of the same route (cell chain of ExtractPath).
+      const gpu::GridGeometry& g = nav_->geometry();
+      const Eigen::Vector2i gc = g.CellOf(goal);
+      const std::vector<int> cells =
+          gpu::ExtractPath(m.nav.paths, m.nav.weights, g.Index(gc.x(), gc.y()));
+      double grid_len = CellChainLength(g, cells);
+      if (m.handle_pose) {
+        ConfigMaps& cur = Maps(Current());
+        const Eigen::Vector2i hc = g.CellOf(Vec2(m.handle_pose->x, m.handle_pose->y));
+        grid_len += CellChainLength(
+            g, gpu::ExtractPath(cur.nav.paths, cur.nav.weights, g.Index(hc.x(), hc.y())));
+      }
+      plan->grid_path_length_m = grid_len;
+      found = true;
+      break;
+    }
+    AddTiming("plan/ompl", Ms(t0));
+    if (!found) {
+      plan->stop = true;
+      plan->stop_reason = "no valid base path";
+      if (!candidates.empty()) plan->chosen = candidates.front();
+    }
+  }
+  for (const std::string& n : timing_order_) plan->timings_ms.emplace_back(n, timings_[n]);
+}
+
+}  // namespace articover::planner::detail

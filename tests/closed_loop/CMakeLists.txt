@@ -1,0 +1,7 @@
+# The closed loop (experiments/closed_loop.h) and its logs. run_log_test is CPU-only;
+# closed_loop_test needs a GLES context (llvmpipe) and runs the `articover run` CLI as a child
+# process (kill / SIGTERM / determinism), so it depends on the executable.
+articover_add_test(NAME run_log_test SOURCES run_log_test.cpp LIBS articover_experiments)
+articover_add_test(NAME closed_loop_test SOURCES closed_loop_test.cpp LIBS articover_experiments GL)
+target_compile_definitions(closed_loop_test PRIVATE ARTICOVER_CLI="$<TARGET_FILE:articover>")
+add_dependencies(closed_loop_test articover)

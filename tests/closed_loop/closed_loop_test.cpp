@@ -1,0 +1,497 @@
+// The closed loop (experiments/closed_loop.h) end to end on the cupboard world:
+//  - in process, with a scripted test planner (fixed steps; the loop's execution, logging,
+//    recount and "plan from the simulated state" contract, independent of any planner);
+//  - through the `articover run` CLI with the real planner: the smoke test (door opened,
+//    coverage close to what the world allows), a run killed with SIGKILL mid-way, SIGTERM, and
+//    byte-identical steps.csv for the same seed.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "articover/experiments/closed_loop.h"
+#include "articover/experiments/npy.h"
+#include "articover/gpu/context.h"
+#include "articover/gpu/costmap.h"
+#include "articover/gpu/info_gain.h"
+#include "articover/gpu/occupancy.h"
+#include "articover/sim/loader.h"
+
+namespace articover::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const std::string kCupboard = std::string(ARTICOVER_SOURCE_DIR) + "/worlds/cupboard/cupboard.yaml";
+constexpr double kPi = std::numbers::pi;
+
+// ---------------------------------------------------------------------------------------------
+// Helpers
+// ---------------------------------------------------------------------------------------------
+
+fs::path TempDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() /
+                     ("articover_closed_loop_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::stringstream ss(text);
+  std::string l;
+  while (std::getline(ss, l)) lines.push_back(l);
+  return lines;
+}
+
+// RFC 4180 fields of one line (quotes doubled inside quoted fields).
+std::vector<std::string> CsvFields(const std::string& line) {
+  std::vector<std::string> out;
+  std::string f;
+  bool quoted = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        f.push_back('"');
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        f.push_back(c);
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      out.push_back(f);
+      f.clear();
+    } else {
+      f.push_back(c);
+    }
+  }
+  out.push_back(f);
+  return out;
+}
+
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::string at(size_t row, const std::string& col) const {
+    for (size_t i = 0; i < header.size(); ++i) {
+      if (header[i] == col) return rows.at(row).at(i);
+    }
+    ADD_FAILURE() << "no column " << col;
+    return "";
+  }
+};
+
+// Reads a log table and checks that it is complete: ends with a newline, every row has as many
+// fields as the header.
+Table ReadCompleteCsv(const fs::path& p) {
+  const std::string text = Slurp(p);
+  EXPECT_FALSE(text.empty()) << p;
+  EXPECT_EQ(text.back(), '\n') << p << ": the last line is incomplete";
+  Table t;
+  const auto lines = Lines(text);
+  if (lines.empty()) return t;
+  t.header = CsvFields(lines[0]);
+  for (size_t i = 1; i < lines.size(); ++i) {
+    t.rows.push_back(CsvFields(lines[i]));
+    EXPECT_EQ(t.rows.back().size(), t.header.size()) << p << " line " << i + 1;
+  }
+  return t;
+}
+
+std::vector<json> ReadJsonl(const fs::path& p) {
+  const std::string text = Slurp(p);
+  if (!text.empty()) {
+    EXPECT_EQ(text.back(), '\n') << p;
+  }
+  std::vector<json> out;
+  for (const auto& l : Lines(text)) out.push_back(json::parse(l));  // throws on a partial line
+  return out;
+}
+
+// The observed-mask files of a finished run, recounted (1 = observed ROI texel).
+int64_t RecountObserved(const fs::path& dir, const json& manifest) {
+  int64_t n = 0;
+  for (const auto& m : manifest.at("files").at("observed_masks")) {
+    const NpyArray a = ReadNpy((dir / m.at("file").get<std::string>()).string());
+    for (uint8_t v : a.As<uint8_t>()) n += v ? 1 : 0;
+  }
+  return n;
+}
+
+// Checks what every run directory must satisfy, finished or not: complete rows, parseable
+// JSON lines, a parseable manifest. A run that ended by itself (finished / interrupted) has one
+// JSON line and one timings row per steps.csv row and the manifest counts them; a killed one may
+// have each file at most one step ahead of the next (write order: jsonl, timings, steps.csv,
+// manifest; docs/closed_loop.md). Returns the manifest.
+json CheckRunDirectory(const fs::path& dir, bool ended_by_itself = true) {
+  const Table steps = ReadCompleteCsv(dir / "steps.csv");
+  const Table timings = ReadCompleteCsv(dir / "timings.csv");
+  EXPECT_EQ(steps.header, StepsCsvColumns());
+  EXPECT_EQ(timings.header, TimingsCsvColumns());
+  const std::vector<json> jl = ReadJsonl(dir / "steps.jsonl");
+  for (size_t i = 0; i < jl.size() && i < steps.rows.size(); ++i) {
+    EXPECT_EQ(std::to_string(jl[i].at("step").get<int>()), steps.at(i, "step"));
+  }
+  const json manifest = json::parse(Slurp(dir / "manifest.json"));
+  const size_t counted = manifest.at("steps_completed").get<size_t>();
+  if (ended_by_itself) {
+    EXPECT_EQ(timings.rows.size(), steps.rows.size());
+    EXPECT_EQ(jl.size(), steps.rows.size());
+    EXPECT_EQ(counted, steps.rows.size());
+  } else {
+    EXPECT_GE(jl.size(), timings.rows.size());
+    EXPECT_LE(jl.size(), timings.rows.size() + 1);
+    EXPECT_GE(timings.rows.size(), steps.rows.size());
+    EXPECT_LE(timings.rows.size(), steps.rows.size() + 1);
+    EXPECT_GE(steps.rows.size(), counted);
+    EXPECT_LE(steps.rows.size(), counted + 1);
+  }
+  for (const char* key : {"world", "planner", "seed", "simulation", "observation", "build", "host",
+                          "gl", "start_time_utc", "status"}) {
+    EXPECT_TRUE(manifest.contains(key)) << key;
+  }
+  EXPECT_FALSE(manifest.at("gl").at("describe").get<std::string>().empty());
+  return manifest;
+}
+
+// fork + exec of the CLI with stdout/stderr to files in `dir`.
+pid_t SpawnCli(const std::vector<std::string>& args, const fs::path& dir) {
+  std::vector<std::string> argv_s{ARTICOVER_CLI};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int out = ::open((dir / "stdout.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int err = ::open((dir / "stderr.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(out, 1);
+    ::dup2(err, 2);
+    std::vector<char*> argv;
+    for (auto& s : argv_s) argv.push_back(s.data());
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+int WaitExitCode(pid_t pid) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return -1;
+}
+
+// Polls until steps.csv holds a row of a planned step (step >= 1), or the child ended.
+bool WaitForFirstPlannedStep(pid_t pid, const fs::path& out) {
+  for (int i = 0; i < 120000; ++i) {  // 10 minutes at most (a hang fails the test, not CTest)
+    const std::string text = Slurp(out / "steps.csv");
+    if (Lines(text).size() >= 3 && text.back() == '\n') return true;
+    int status = 0;
+    if (::waitpid(pid, &status, WNOHANG) == pid) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
+// The CLI arguments of the cupboard runs: the planner's default Alg. 4 resolution (160x120; at
+// 80x60 its confirmed gains undercount so much that the door never pays off) and a 320x240
+// observation keep a run within a few seconds on llvmpipe.
+std::vector<std::string> CupboardArgs(const fs::path& out, int max_steps) {
+  return {"run",         kCupboard, "--planner",    "greedy-panorama",
+          "--seed",      "1",       "--max-steps",  std::to_string(max_steps),
+          "--obs-width", "320",     "--obs-height", "240",
+          "--quiet",     "--out",   out.string()};
+}
+
+// ---------------------------------------------------------------------------------------------
+// In process, scripted planner
+// ---------------------------------------------------------------------------------------------
+
+// A test-only planner that returns fixed steps and records the states it was asked to plan from.
+class ScriptedPlanner final : public planner::Planner {
+ public:
+  std::vector<planner::StepPlan> script;
+  std::vector<WorldState> seen;
+  std::string name() const override { return "scripted-test"; }
+  planner::StepPlan Plan(const WorldState& state, const CoverageState&) override {
+    seen.push_back(state);
+    if (next_ < script.size()) return script[next_++];
+    planner::StepPlan stop;
+    stop.stop = true;
+    stop.stop_reason = "script ended";
+    return stop;
+  }
+
+ private:
+  size_t next_ = 0;
+};
+
+planner::StepPlan ScriptedStep(std::vector<int> objects, double p, Pose2 base, double pitch,
+                               std::vector<Vec2> path) {
+  planner::StepPlan s;
+  s.chosen.objects = std::move(objects);
+  s.chosen.articulation = {p};
+  s.chosen.base = base;
+  s.chosen.camera_height_m = 1.2;
+  s.chosen.camera_yaw_rad = base.yaw;
+  s.chosen.camera_pitch_rad = pitch;
+  s.chosen.mode = "scripted";
+  s.path_m = std::move(path);
+  for (size_t i = 1; i < s.path_m.size(); ++i) {
+    s.path_length_m += (s.path_m[i] - s.path_m[i - 1]).norm();
+  }
+  return s;
+}
+
+TEST(ClosedLoop, ScriptedStepsExecuteObserveAndLog) {
+  const World world = LoadWorld(kCupboard);
+  auto gl = gpu::GlContext::Create();  // a GL test fails (never skips) without a context
+  ScriptedPlanner planner;
+  // 1: open the sliding door and look into the cupboard from the front.
+  planner.script.push_back(
+      ScriptedStep({0}, 1.0, {0.0, -1.0, kPi / 2}, 0.55, {{0.0, -1.5}, {0.0, -1.0}}));
+  // 2: a "planned" straight path through the cupboard: the simulation stops the base.
+  planner.script.push_back(
+      ScriptedStep({}, 1.0, {0.0, 1.3, kPi / 2}, 0.3, {{0.0, -1.0}, {0.0, 1.3}}));
+
+  const fs::path out = TempDir("scripted");
+  ClosedLoopOptions opt;
+  opt.out_dir = out;
+  opt.max_steps = 10;
+  opt.observation.width_px = 160;
+  opt.observation.height_px = 120;
+  opt.snapshots = true;
+  opt.snapshot_width_px = 160;
+  opt.snapshot_height_px = 120;
+  opt.progress = false;
+  opt.planner_name = "scripted-test";
+  const ClosedLoopResult r = RunClosedLoop(world, *gl, planner, opt);
+
+  EXPECT_EQ(r.status, "finished");
+  EXPECT_EQ(r.stop_reason, "script ended");
+  ASSERT_EQ(r.steps.size(), 3u);  // step 0 (initial view) + the two scripted steps
+  EXPECT_TRUE(r.steps[0].initial);
+
+  // Step 1: the door was opened by the simulation and the robot saw inside.
+  const StepRecord& s1 = r.steps[1];
+  ASSERT_EQ(s1.moves.size(), 1u);
+  EXPECT_EQ(s1.moves[0].name, "sliding_door");
+  std::string events;
+  for (const auto& e : s1.events) events += e + "\n";
+  events += "manipulation pose " + std::to_string(s1.moves[0].manipulation_pose.x) + " " +
+            std::to_string(s1.moves[0].manipulation_pose.y) + " " +
+            std::to_string(s1.moves[0].manipulation_pose.yaw);
+  EXPECT_GE(s1.moves[0].p_achieved, 0.95) << events;
+  EXPECT_TRUE(s1.moves[0].has_manipulation_pose);
+  EXPECT_GT(s1.sim_approach_s, 0.0);
+  EXPECT_GT(s1.sim_articulate_s, 0.0);
+  EXPECT_EQ(s1.path_source, "grid");  // re-planned from the manipulation pose
+  EXPECT_GT(s1.ig_achieved, 0);
+  EXPECT_GT(s1.coverage, r.steps[0].coverage);
+
+  // Step 2: blocked drive, recorded, and the loop carried on from where the base stopped.
+  const StepRecord& s2 = r.steps[2];
+  EXPECT_EQ(s2.path_source, "planner");
+  EXPECT_TRUE(s2.drive_blocked);
+  EXPECT_TRUE(s2.blocked);
+  EXPECT_LT(s2.path_driven_m, s2.path_planned_m - 0.5);
+  EXPECT_LT(s2.achieved.base.y, -0.2);  // stopped in front of the cupboard
+
+  // The planner always planned from the state the simulation reported.
+  ASSERT_EQ(planner.seen.size(), 3u);
+  for (size_t i = 1; i < planner.seen.size(); ++i) {
+    EXPECT_DOUBLE_EQ(planner.seen[i].base.x, r.steps[i].achieved.base.x);
+    EXPECT_DOUBLE_EQ(planner.seen[i].base.y, r.steps[i].achieved.base.y);
+    EXPECT_DOUBLE_EQ(planner.seen[i].articulation[0], r.steps[i].achieved.articulation[0]);
+  }
+  // Simulated time: cumulative, and every phase of a step accounted for.
+  for (size_t i = 1; i < r.steps.size(); ++i) {
+    const StepRecord& s = r.steps[i];
+    EXPECT_NEAR(s.sim_time_s - r.steps[i - 1].sim_time_s,
+                s.sim_approach_s + s.sim_articulate_s + s.sim_drive_s + s.sim_camera_s, 1e-9);
+  }
+
+  // Files: complete, consistent, recountable.
+  const json manifest = CheckRunDirectory(out);
+  EXPECT_EQ(manifest.at("status"), "finished");
+  EXPECT_TRUE(fs::exists(out / "FINISHED"));
+  const Table steps = ReadCompleteCsv(out / "steps.csv");
+  ASSERT_EQ(steps.rows.size(), 3u);
+  const int64_t total = world.TotalRoiTexels();
+  for (size_t i = 0; i < steps.rows.size(); ++i) {
+    const int64_t observed = std::stoll(steps.at(i, "observed_texels"));
+    EXPECT_EQ(observed, r.steps[i].observed_texels);
+    EXPECT_NEAR(std::stod(steps.at(i, "coverage")), double(observed) / double(total), 1e-6);
+  }
+  EXPECT_EQ(steps.at(2, "blocked"), "1");
+  EXPECT_EQ(RecountObserved(out, manifest), r.steps.back().observed_texels);
+
+  // Replaying the logged achieved camera poses on a fresh evaluator gives the same counts: the
+  // log holds everything the coverage came from.
+  gpu::InfoGain replay(*gl, world, gpu::InfoGainParams{160, 120}.Resolve(world));
+  int64_t sum = 0;
+  for (const json& line : ReadJsonl(out / "steps.jsonl")) {
+    const json& a = line.at("execution").at("achieved");
+    WorldState s = WorldState::Initial(world);
+    s.articulation = a.at("articulation").get<std::vector<double>>();
+    s.base = {a.at("base").at("x").get<double>(), a.at("base").at("y").get<double>(),
+              a.at("base").at("yaw").get<double>()};
+    s.camera_pan_rad = a.at("camera_pan_rad").get<double>();
+    s.camera_tilt_rad = a.at("camera_tilt_rad").get<double>();
+    s.camera_height_m = a.at("camera_height_m").get<double>();
+    replay.SetState(s);
+    sum += replay.Commit(CameraPose(s));
+    EXPECT_EQ(sum, line.at("observation").at("observed_texels").get<int64_t>());
+  }
+
+  for (const char* f :
+       {"step_000_camera.png", "step_001_top.png", "step_002_camera.png", "final_top.png"}) {
+    EXPECT_TRUE(fs::exists(out / "snapshots" / f)) << f;
+  }
+  fs::remove_all(out);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Through the CLI with the real planner
+// ---------------------------------------------------------------------------------------------
+
+// Brute-force upper bound of what the cupboard allows: the union of the ROI texels visible (CPU
+// ray-cast oracle) from every collision-free base cell of a 0.3 m lattice over the reachable
+// plane, at the mast height, from 12 yaws x 5 pitches, with the door closed and fully open.
+double CupboardCoverageCeiling(const World& world) {
+  gpu::InfoGainRaycast ig(world, gpu::InfoGainParams{320, 240});
+  const ReachableSurface& plane = world.reachable.at(0);
+  for (double p : {0.0, 1.0}) {
+    WorldState s = WorldState::Initial(world);
+    s.articulation[0] = p;
+    ig.SetState(s);
+    const gpu::GridGeometry geo = gpu::MakeGridGeometry(world, world.grid.resolution_m);
+    const gpu::DistanceField d =
+        gpu::MakeDistanceTransform("cpu-edt", nullptr)
+            ->Compute(gpu::ComputeOccupancyCpu(world, s, geo, gpu::RobotHeightBand(world)));
+    for (double x = plane.region.min().x() + 0.15; x < plane.region.max().x(); x += 0.3) {
+      for (double y = plane.region.min().y() + 0.15; y < plane.region.max().y(); y += 0.3) {
+        const Eigen::Vector2i c = geo.CellOf(Vec2(x, y));
+        if (!geo.Contains(c.x(), c.y())) continue;
+        if (d.distance_m.at(c.x(), c.y()) <= world.robot.footprint_radius_m) continue;
+        for (int k = 0; k < 12; ++k) {
+          for (double pitch_deg : {-10.0, 10.0, 30.0, 50.0, 70.0}) {
+            ig.Commit(gpu::CameraPoseYawPitch(Vec3(x, y, plane.z_min), k * kPi / 6.0,
+                                              pitch_deg * kPi / 180.0));
+          }
+        }
+      }
+    }
+  }
+  return ig.Coverage().Fraction(world);
+}
+
+// The documented fraction of the brute-force ceiling the greedy planner must reach on the
+// cupboard (docs/closed_loop.md): the observation renders at 320x240, so texels seen only at
+// grazing angles or far away are sampled less densely than by the ray-cast ceiling.
+constexpr double kMinFractionOfCeiling = 0.75;
+
+TEST(ClosedLoopCli, CupboardSmokeOpensTheDoorAndCovers) {
+  const fs::path out = TempDir("smoke");
+  const pid_t pid = SpawnCli(CupboardArgs(out / "run", 8), out);
+  ASSERT_EQ(WaitExitCode(pid), 0) << Slurp(out / "stderr.txt");
+  const fs::path run = out / "run";
+  const json manifest = CheckRunDirectory(run);
+  EXPECT_EQ(manifest.at("status"), "finished");
+  EXPECT_TRUE(fs::exists(run / "FINISHED"));
+  EXPECT_EQ(manifest.at("planner").at("name"), "greedy-panorama");
+
+  const Table steps = ReadCompleteCsv(run / "steps.csv");
+  ASSERT_GE(steps.rows.size(), 2u);
+  bool opened = false;
+  for (size_t i = 0; i < steps.rows.size(); ++i) {
+    if (steps.at(i, "objects") == "sliding_door" &&
+        std::stod(steps.at(i, "opening_achieved")) >= 0.9) {
+      opened = true;
+    }
+  }
+  EXPECT_TRUE(opened) << "the sliding door was never opened";
+
+  const World world = LoadWorld(kCupboard);
+  const int64_t total = world.TotalRoiTexels();
+  const size_t last = steps.rows.size() - 1;
+  const int64_t observed = std::stoll(steps.at(last, "observed_texels"));
+  EXPECT_EQ(RecountObserved(run, manifest), observed);
+  EXPECT_NEAR(std::stod(steps.at(last, "coverage")), double(observed) / double(total), 1e-6);
+
+  const double ceiling = CupboardCoverageCeiling(world);
+  const double coverage = double(observed) / double(total);
+  std::printf("cupboard: coverage %.4f after %zu rows, brute-force ceiling %.4f\n", coverage,
+              steps.rows.size(), ceiling);
+  EXPECT_GE(coverage, kMinFractionOfCeiling * ceiling);
+  EXPECT_LE(coverage, ceiling + 0.02);  // the ceiling bounds what any run sees (sampling aside)
+  fs::remove_all(out);
+}
+
+TEST(ClosedLoopCli, SameSeedGivesByteIdenticalStepsCsv) {
+  const fs::path out = TempDir("determinism");
+  for (const char* name : {"a", "b"}) {
+    const pid_t pid = SpawnCli(CupboardArgs(out / name, 3), out);
+    ASSERT_EQ(WaitExitCode(pid), 0) << Slurp(out / "stderr.txt");
+  }
+  const std::string a = Slurp(out / "a" / "steps.csv"), b = Slurp(out / "b" / "steps.csv");
+  EXPECT_GE(Lines(a).size(), 3u);
+  EXPECT_EQ(a, b);
+  fs::remove_all(out);
+}
+
+TEST(ClosedLoopCli, KilledMidRunLeavesAValidLogOfTheFinishedSteps) {
+  const fs::path out = TempDir("kill");
+  const pid_t pid = SpawnCli(CupboardArgs(out / "run", 50), out);
+  ASSERT_TRUE(WaitForFirstPlannedStep(pid, out / "run")) << Slurp(out / "stderr.txt");
+  ::kill(pid, SIGKILL);
+  EXPECT_EQ(WaitExitCode(pid), 128 + SIGKILL);
+  const json manifest = CheckRunDirectory(out / "run", /*ended_by_itself=*/false);
+  EXPECT_EQ(manifest.at("status"), "running");  // nobody could write an end status
+  EXPECT_FALSE(fs::exists(out / "run" / "FINISHED"));
+  EXPECT_GE(ReadCompleteCsv(out / "run" / "steps.csv").rows.size(), 2u);  // step 0 and step 1
+  fs::remove_all(out);
+}
+
+TEST(ClosedLoopCli, SigtermEndsTheRunAsInterrupted) {
+  const fs::path out = TempDir("term");
+  const pid_t pid = SpawnCli(CupboardArgs(out / "run", 50), out);
+  ASSERT_TRUE(WaitForFirstPlannedStep(pid, out / "run")) << Slurp(out / "stderr.txt");
+  ::kill(pid, SIGTERM);
+  EXPECT_EQ(WaitExitCode(pid), 128 + SIGTERM) << Slurp(out / "stderr.txt");
+  const json manifest = CheckRunDirectory(out / "run");
+  EXPECT_EQ(manifest.at("status"), "interrupted");
+  EXPECT_EQ(manifest.at("stop_reason").get<std::string>().rfind("stop requested", 0), 0u);
+  EXPECT_FALSE(manifest.at("end_time_utc").is_null());
+  EXPECT_FALSE(fs::exists(out / "run" / "FINISHED"));
+  EXPECT_NE(Slurp(out / "stdout.txt").find("interrupted"), std::string::npos);
+  fs::remove_all(out);
+}
+
+}  // namespace
+}  // namespace articover::experiments

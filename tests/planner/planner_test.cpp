@@ -1,0 +1,156 @@
+// Planner strategies on tiny analytic worlds, CPU ray-cast IG (no GL needed).
+#include <gtest/gtest.h>
+
+#include "articover/planner/plan_json.h"
+#include "articover/planner/planner.h"
+#include "articover/sim/error.h"
+#include "planner_worlds.h"
+
+namespace articover::planner {
+namespace {
+
+using testing::AddCupboard;
+using testing::PlannerWorld;
+
+PlannerParams FastParams() {
+  PlannerParams p;
+  p.yaw_step_deg = 45.0;
+  p.pitch_step_deg = 30.0;
+  p.exhaustive_stride_cells = 2;
+  p.top_cells = 6;
+  p.height_samples = 1;
+  p.ig_backend = "cpu-raycast";
+  p.random_samples = 300;
+  return p;
+}
+
+StepPlan PlanOnce(const World& w, const std::string& name, const PlannerParams& p) {
+  auto planner = MakePlanner(name, w, nullptr, p);
+  return planner->Plan(WorldState::Initial(w), CoverageState::Empty(w));
+}
+
+nlohmann::json WithoutTimings(const StepPlan& s, const World& w) {
+  nlohmann::json j = ToJson(s, w);
+  j.erase("timings_ms");
+  return j;
+}
+
+TEST(Planner, OpensTheDoorWhenTheRoiIsOnlyVisibleBehindIt) {
+  World w = PlannerWorld();
+  const int door = AddCupboard(w, +1.0, "cupboard");
+  for (const std::string name : {"greedy-panorama", "greedy-exhaustive"}) {
+    SCOPED_TRACE(name);
+    const StepPlan s = PlanOnce(w, name, FastParams());
+    ASSERT_FALSE(s.stop) << s.stop_reason;
+    ASSERT_EQ(s.chosen.objects, std::vector<int>{door});
+    EXPECT_EQ(s.chosen.mode, "single");
+    EXPECT_DOUBLE_EQ(s.chosen.articulation[door], 1.0);
+    EXPECT_GT(s.chosen.ig_confirmed, 0);
+    EXPECT_GT(s.chosen.cost.articulation, 0.0);
+    EXPECT_NEAR(s.chosen.cost.articulation, w.objects[door].cost(0.0, 1.0), 1e-12);
+    EXPECT_GT(s.chosen.utility, 0.0);
+    EXPECT_EQ(s.ompl_status, "Exact solution");
+    EXPECT_GE(s.path_m.size(), 2u);
+    EXPECT_NEAR(s.path_m.back().x(), s.chosen.base.x, 1e-9);
+  }
+  // Static cannot see anything: it stops.
+  const StepPlan st = PlanOnce(w, "static", FastParams());
+  EXPECT_TRUE(st.stop);
+  EXPECT_EQ(st.stop_reason, "nothing unobserved reachable");
+}
+
+TEST(Planner, RoiInPlainViewPaysNoArticulationCost) {
+  World w = PlannerWorld();
+  AddCupboard(w, +1.0, "open_shelf", 20.0, /*with_door=*/false);
+  // An unrelated sliding door far away (articulating it gains nothing).
+  const int link = testing::AddSlider(w, "far_door", Vec3::UnitY(), 0.5);
+  testing::AddObstacle(w, testing::Box(Vec3(-1.6, -1.8, 0.0), Vec3(-1.5, -1.3, 1.0)), link);
+  for (const std::string name : {"greedy-panorama", "static", "greedy-exhaustive"}) {
+    SCOPED_TRACE(name);
+    const StepPlan s = PlanOnce(w, name, FastParams());
+    ASSERT_FALSE(s.stop) << s.stop_reason;
+    EXPECT_TRUE(s.chosen.objects.empty());
+    EXPECT_EQ(s.chosen.cost.articulation, 0.0);
+    EXPECT_GT(s.chosen.ig_confirmed, 0);
+  }
+}
+
+TEST(Planner, StopsWhenOpeningCostsMoreThanItGains) {
+  World w = PlannerWorld();
+  const int door = AddCupboard(w, +1.0, "cupboard");
+  w.objects[door].cost.fixed = 100.0;
+  const StepPlan s = PlanOnce(w, "greedy-panorama", FastParams());
+  EXPECT_TRUE(s.stop);
+  EXPECT_EQ(s.stop_reason, "utility below zero");
+  EXPECT_LT(s.chosen.utility, 0.0);
+  EXPECT_EQ(s.ompl_attempts, 0);
+}
+
+TEST(Planner, OfTwoEqualCandidatesTheCheaperPathWins) {
+  World w = PlannerWorld();
+  const int near = AddCupboard(w, +1.0, "near");
+  const int far = AddCupboard(w, -1.0, "far");
+  ASSERT_NE(near, far);
+  // Short sensing range: each ROI is seen only from its own side of the room, so the two
+  // configurations gain the same but the far one needs a longer drive.
+  w.robot.camera.far_m = 1.6;
+  const StepPlan s = PlanOnce(w, "greedy-panorama", FastParams());
+  ASSERT_FALSE(s.stop) << s.stop_reason;
+  ASSERT_EQ(s.chosen.objects, std::vector<int>{near}) << ToJson(s, w).dump(1);
+  // The mirrored alternative exists and has (about) the same gain but a longer path.
+  bool saw_far = false;
+  for (const Candidate& c : s.alternatives) {
+    if (c.objects == std::vector<int>{far}) {
+      saw_far = true;
+      EXPECT_GT(c.cost.travel, s.chosen.cost.travel);
+    }
+  }
+  EXPECT_TRUE(saw_far);
+}
+
+TEST(Planner, SameSeedGivesIdenticalSteps) {
+  World w = PlannerWorld();
+  AddCupboard(w, +1.0, "near");
+  AddCupboard(w, -1.0, "far");
+  for (const std::string name : {"greedy-panorama", "random", "open-all-first"}) {
+    SCOPED_TRACE(name);
+    PlannerParams p = FastParams();
+    p.seed = 7;
+    const nlohmann::json a = WithoutTimings(PlanOnce(w, name, p), w);
+    const nlohmann::json b = WithoutTimings(PlanOnce(w, name, p), w);
+    EXPECT_EQ(a.dump(), b.dump());
+  }
+}
+
+TEST(Planner, OpenAllFirstOpensEverythingAtOnce) {
+  World w = PlannerWorld();
+  AddCupboard(w, +1.0, "near");
+  AddCupboard(w, -1.0, "far");
+  const StepPlan s = PlanOnce(w, "open-all-first", FastParams());
+  ASSERT_FALSE(s.stop) << s.stop_reason;
+  EXPECT_EQ(s.chosen.mode, "open-all");
+  EXPECT_EQ(s.chosen.objects.size(), 2u);
+  EXPECT_NEAR(s.chosen.cost.articulation, w.objects[0].cost(0.0, 1.0) + w.objects[1].cost(0.0, 1.0),
+              1e-12);
+}
+
+TEST(Planner, RandomFindsAPositiveStep) {
+  World w = PlannerWorld();
+  AddCupboard(w, +1.0, "open_shelf", 20.0, false);
+  const StepPlan s = PlanOnce(w, "random", FastParams());
+  ASSERT_FALSE(s.stop) << s.stop_reason;
+  EXPECT_EQ(s.chosen.mode, "static");
+  EXPECT_GT(s.chosen.ig_confirmed, 0);
+}
+
+TEST(Planner, UnknownNameAndBadParamsAreInputErrors) {
+  World w = PlannerWorld();
+  AddCupboard(w, +1.0, "c");
+  EXPECT_THROW(MakePlanner("nope", w, nullptr, FastParams()), InputError);
+  PlannerParams p = FastParams();
+  p.openings = {1.5};
+  EXPECT_THROW(MakePlanner("static", w, nullptr, p), InputError);
+}
+
+}  // namespace
+}  // namespace articover::planner

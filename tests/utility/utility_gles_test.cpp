@@ -1,0 +1,182 @@
+// The GLES integrator of Alg. 6 against the CPU oracle (exact integers) on random synthetic
+// panoramas and on a rendered analytic scene, scan == propagation, and the utility estimator
+// end to end on tiny worlds (no objects / no anchors / poses that must not be scored).
+// FAILS (does not skip) without a GLES context.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "articover/gpu/context.h"
+#include "articover/gpu/navigation.h"
+#include "articover/gpu/occupancy.h"
+#include "articover/gpu/utility.h"
+#include "articover/sim/error.h"
+#include "test_worlds.h"
+
+namespace articover::gpu {
+namespace {
+
+using namespace articover::testing;
+
+class UtilityGles : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { ctx_ = GlContext::Create().release(); }
+  static void TearDownTestSuite() {
+    delete ctx_;
+    ctx_ = nullptr;
+  }
+  static GlContext* ctx_;
+};
+GlContext* UtilityGles::ctx_ = nullptr;
+
+Panorama Random(int W, int H, int cells, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> cls(0, 3), cell(-1, cells - 1);
+  Panorama p;
+  p.width = W;
+  p.height = H;
+  p.classes.resize(size_t(W) * H);
+  p.cells.resize(p.classes.size());
+  for (size_t i = 0; i < p.classes.size(); ++i) {
+    p.classes[i] = uint8_t(cls(rng));
+    p.cells[i] = p.classes[i] == 3 ? cell(rng) : -1;
+  }
+  return p;
+}
+
+TEST_F(UtilityGles, IntegralAndGainsEqualTheCpuOracleOnRandomPanoramas) {
+  auto cpu = MakePanoramaIntegrator("cpu", nullptr);
+  auto gles = MakePanoramaIntegrator("gles", ctx_);
+  EXPECT_EQ(gles->name(), "gles");
+  int seed = 1;
+  for (int W : {8, 62, 256}) {
+    const Panorama p = Random(W, W / 2, 37, uint32_t(seed++));
+    for (const ScanSpec spec : {ScanSpec{0, +1, 0}, ScanSpec{W / 3, -1, 0}, ScanSpec{W - 1, +1, 0},
+                                ScanSpec{W / 2, -1, W / 8 + 1}}) {
+      int passes = 0;
+      const auto scan = gles->Integral(p, spec, IntegralMethod::kScan, &passes);
+      int want = 0;
+      while ((1 << want) < W) ++want;
+      EXPECT_EQ(passes, want);
+      EXPECT_EQ(scan, cpu->Integral(p, spec, IntegralMethod::kScan)) << "W " << W;
+      EXPECT_EQ(gles->CellGains(p, spec, 37, IntegralMethod::kScan),
+                cpu->CellGains(p, spec, 37, IntegralMethod::kScan))
+          << "W " << W << " start " << spec.start_col;
+    }
+  }
+}
+
+TEST_F(UtilityGles, ScanEqualsThePropagationBaseline) {
+  auto gles = MakePanoramaIntegrator("gles", ctx_);
+  const Panorama p = Random(128, 64, 50, 7);
+  const ScanSpec spec{40, -1, 0};
+  int scan_passes = 0, prop_passes = 0;
+  const auto a = gles->Integral(p, spec, IntegralMethod::kScan, &scan_passes);
+  const auto b = gles->Integral(p, spec, IntegralMethod::kPropagation, &prop_passes);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(scan_passes, 7);
+  EXPECT_EQ(prop_passes, 127);
+  EXPECT_EQ(gles->CellGains(p, spec, 50, IntegralMethod::kScan),
+            gles->CellGains(p, spec, 50, IntegralMethod::kPropagation));
+}
+
+// A 4 x 4 m room with an open-fronted box ("cupboard") on the north wall, an ROI on its floor,
+// a sliding front panel (object "door") that slides out of the way along +x.
+World CupboardRoom() {
+  World w = EmptyWorld();
+  w.reachable[0].region = AlignedBox2(Vec2(-1.6, -1.6), Vec2(1.6, 1.6));
+  w.reachable[0].z_min = w.reachable[0].z_max = 1.0;
+  w.grid.resolution_m = 0.1;
+  w.costs.gain_per_texel = 1e-2;  // 800 ROI texels are worth 8, more than any path costs here
+  AddObstacle(w, Box(Vec3(-2, -2, -0.1), Vec3(2, 2, 0.0), "floor"), 0, GeometryRole::kFloor);
+  // Cupboard: x in [-0.4, 0.4], y in [1.0, 1.4], z in [0.3, 0.9]; sides, back, top, bottom.
+  AddObstacle(w, Box(Vec3(-0.42, 1.0, 0.3), Vec3(-0.4, 1.4, 0.9), "side_l"));
+  AddObstacle(w, Box(Vec3(0.4, 1.0, 0.3), Vec3(0.42, 1.4, 0.9), "side_r"));
+  AddObstacle(w, Box(Vec3(-0.42, 1.4, 0.3), Vec3(0.42, 1.42, 0.9), "back"));
+  AddObstacle(w, Box(Vec3(-0.42, 1.0, 0.9), Vec3(0.42, 1.42, 0.92), "top"));
+  AddObstacle(w, Box(Vec3(-0.42, 1.0, 0.28), Vec3(0.42, 1.42, 0.3), "bottom"));
+  AddRoi(w,
+         Quad(Vec3(-0.4, 1.0, 0.301), Vec3(0.4, 1.0, 0.301), Vec3(0.4, 1.4, 0.301),
+              Vec3(-0.4, 1.4, 0.301)),
+         50.0, "inside");
+  const int door = AddSlider(w, "door", Vec3::UnitX(), 0.85);
+  AddObstacle(w, Box(Vec3(-0.42, 0.97, 0.3), Vec3(0.42, 0.99, 0.9), "panel"), door);
+  return w;
+}
+
+TEST_F(UtilityGles, RenderedSceneGivesTheSameGainsOnBothBackendsAndAUsefulMap) {
+  const World w = CupboardRoom();
+  WorldState s = WorldState::Initial(w);
+  s.articulation[0] = 1.0;
+  Navigator nav(ctx_, w);
+  const NavigationMaps maps = nav.Compute(s, {0.0, -1.0});
+  const AnchorSet anchors = MakeUtilityAnchors(w, s, 0, {});
+  ASSERT_EQ(anchors.anchors.size(), 6u);
+  PanoramaParams pp;
+  pp.width_px = 256;
+  PanoramaRenderer renderer(*ctx_, w, nav.geometry(), pp);
+  renderer.SetState(s);
+  auto cpu = MakePanoramaIntegrator("cpu", nullptr);
+  auto gles = MakePanoramaIntegrator("gles", ctx_);
+  int nonzero = 0;
+  for (const auto& a : anchors.anchors) {
+    const Panorama p = renderer.Render(a.position_W);
+    const ScanSpec spec = ScanSpecFor(a, p.width);
+    const auto g = gles->CellGains(p, spec, int(nav.geometry().size()), IntegralMethod::kScan);
+    EXPECT_EQ(g, cpu->CellGains(p, spec, int(nav.geometry().size()), IntegralMethod::kScan));
+    for (int v : g) nonzero += v > 0;
+  }
+  EXPECT_GT(nonzero, 0);
+  UtilityParams up;
+  up.panorama = pp;
+  for (const char* backend : {"cpu", "gles"}) {
+    up.integrator = backend;
+    UtilityEstimator est(*ctx_, w, nav.geometry(), up);
+    const UtilityMap m =
+        est.Estimate(s, WorldState::Initial(w).articulation, CoverageState::Empty(w), maps, 0);
+    EXPECT_EQ(m.integrator, backend);
+    const int best = m.BestCell();
+    ASSERT_GE(best, 0);
+    // Impassable cells are never scored; the best cell lies in front of the cupboard (y < 1).
+    for (size_t c = 0; c < m.utility.data.size(); ++c) {
+      if (maps.costmap.nav2.data[c] > kMaxFreeCost) EXPECT_TRUE(std::isinf(m.utility.data[c]));
+    }
+    EXPECT_LT(m.geometry.CellCenter(best % m.geometry.width, best / m.geometry.width).y(), 1.0);
+    EXPECT_GT(m.ig_texels.data[size_t(best)], 0.0f);
+    // Poses in an obstacle / off the map are reported, not scored.
+    EXPECT_EQ(ScorePose(m, maps, {0.0, 1.2}).status, PoseStatus::kImpassable);
+    EXPECT_EQ(ScorePose(m, maps, {5.0, 0.0}).status, PoseStatus::kOffMap);
+    EXPECT_EQ(ScorePose(m, maps, {0.0, -1.0}).status, PoseStatus::kOk);
+  }
+}
+
+TEST_F(UtilityGles, WorldsWithoutObjectsOrAnchors) {
+  // ROI but no objects: ROI-corner anchors, a finite map.
+  World w = CupboardRoom();
+  w.objects.clear();
+  Navigator nav(ctx_, w);
+  const NavigationMaps maps = nav.Compute(WorldState::Initial(w), {0.0, -1.0});
+  UtilityParams up;
+  up.panorama.width_px = 128;
+  UtilityEstimator est(*ctx_, w, nav.geometry(), up);
+  const UtilityMap m = est.Estimate(WorldState::Initial(w), {}, CoverageState::Empty(w), maps, -1);
+  EXPECT_EQ(m.anchors.size(), 4u);
+  EXPECT_GE(m.BestCell(), 0);
+  // Neither ROI nor anchors: utility = -cost, with a note saying why.
+  World bare = EmptyWorld();
+  bare.grid.resolution_m = 0.2;
+  Navigator nav2(ctx_, bare);
+  const NavigationMaps m2 = nav2.Compute(WorldState::Initial(bare), {0.0, 0.0});
+  UtilityEstimator est2(*ctx_, bare, nav2.geometry(), up);
+  const UtilityMap u2 =
+      est2.Estimate(WorldState::Initial(bare), {}, CoverageState::Empty(bare), m2, -1);
+  EXPECT_TRUE(u2.anchors.empty());
+  ASSERT_FALSE(u2.notes.empty());
+  EXPECT_NE(u2.notes.back().find("no anchors"), std::string::npos);
+  const int c = m2.paths.source;
+  EXPECT_FLOAT_EQ(u2.utility.data[size_t(c)], -float(bare.costs.beta * u2.cost.data[size_t(c)]));
+}
+
+}  // namespace
+}  // namespace articover::gpu
