@@ -9,21 +9,8 @@ WORLD=worlds/kitchen/kitchen.yaml
 mkdir -p "$OUT"
 "$CLI" info "$WORLD" > "$OUT/info.txt"
 
-# The paper's planner; fall back to one that exists if it is not registered in this build.
 PLANNER=greedy-panorama
-set +e
-"$CLI" run "$WORLD" --planner "$PLANNER" --seed 1 --snapshots --max-steps 12 --out "$OUT" \
-  2> "$OUT/stderr.txt"
-rc=$?
-set -e
-if [ $rc -eq 2 ] && grep -q "unknown planner\|known:" "$OUT/stderr.txt"; then
-  PLANNER=static
-  echo "make run: planner greedy-panorama is not registered in this build; using '$PLANNER'"
-  "$CLI" run "$WORLD" --planner "$PLANNER" --seed 1 --snapshots --max-steps 12 --out "$OUT"
-elif [ $rc -ne 0 ]; then
-  cat "$OUT/stderr.txt" >&2
-  exit $rc
-fi
+"$CLI" run "$WORLD" --planner "$PLANNER" --seed 1 --snapshots --max-steps 12 --out "$OUT"
 
 # Debian's python3 with python3-matplotlib (scripts/setup.sh installs it).
 /usr/bin/python3 scripts/plot_coverage.py "$OUT" --out "$OUT/coverage.png"
