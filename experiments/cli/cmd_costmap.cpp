@@ -23,6 +23,7 @@
 #include "articover/gpu/shortest_path.h"
 #include "articover/sim/error.h"
 #include "articover/sim/loader.h"
+#include "cli_args.h"
 #include "command.h"
 
 namespace articover::cli {
@@ -54,20 +55,6 @@ double Ms(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
-double ParseNumber(const std::string& text, const std::string& element) {
-  size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(v)) {
-    throw InputError("", element, "'" + text + "' is not a number");
-  }
-  return v;
-}
-
 bool NeedsGl(const std::string& name) { return name.rfind("gles", 0) == 0; }
 
 void Run(const Options& o) {
@@ -80,26 +67,7 @@ void Run(const Options& o) {
   // ---- State ----
   WorldState state = WorldState::Initial(world);
   nlohmann::json articulation = nlohmann::json::object();
-  for (const std::string& a : o.articulations) {
-    const size_t eq = a.find('=');
-    if (eq == std::string::npos || eq == 0) {
-      throw InputError("", "--articulation", "'" + a + "' is not NAME=P");
-    }
-    const std::string name = a.substr(0, eq);
-    const int idx = world.FindObject(name);
-    if (idx < 0) {
-      std::string known;
-      for (const auto& obj : world.objects) known += (known.empty() ? "" : ", ") + obj.name;
-      throw InputError(o.world, "--articulation",
-                       "no articulated object '" + name + "' (known: " + known + ")");
-    }
-    const double p = ParseNumber(a.substr(eq + 1), "--articulation " + name);
-    if (p < 0.0 || p > 1.0) {
-      throw InputError("", "--articulation " + name,
-                       "p must be in [0, 1], got " + a.substr(eq + 1));
-    }
-    state.articulation[idx] = p;
-  }
+  cli::ApplyArticulations(world, o.world, o.articulations, state);
   for (size_t i = 0; i < world.objects.size(); ++i) {
     articulation[world.objects[i].name] = state.articulation[i];
   }
@@ -132,8 +100,8 @@ void Run(const Options& o) {
   if (!o.from.empty()) {
     const size_t comma = o.from.find(',');
     if (comma == std::string::npos) throw InputError("", "--from", "'" + o.from + "' is not x,y");
-    const Vec2 p(ParseNumber(o.from.substr(0, comma), "--from"),
-                 ParseNumber(o.from.substr(comma + 1), "--from"));
+    const Vec2 p(ParseFinite(o.from.substr(0, comma), "--from"),
+                 ParseFinite(o.from.substr(comma + 1), "--from"));
     try {
       maps = nav.Compute(state, p, o.snap ? gpu::SourceMode::kSnap : gpu::SourceMode::kStrict);
     } catch (const InputError& e) {
@@ -252,7 +220,7 @@ const Registrar kReg{
         Options copy = *o;
         if (res->count() > 0) {
           const std::string& text = copy.resolution_text;
-          copy.resolution_m = ParseNumber(text, "--resolution");
+          copy.resolution_m = ParseFinite(text, "--resolution");
           if (!(*copy.resolution_m > 0.0)) {
             throw InputError("", "--resolution",
                              "must be a positive number of metres, got " + text);

@@ -19,6 +19,7 @@
 #include "articover/sim/error.h"
 #include "articover/sim/loader.h"
 #include "articover/sim/world.h"
+#include "cli_args.h"
 #include "command.h"
 
 namespace {
@@ -35,29 +36,9 @@ struct PanoramaArgs {
   std::string out;
 };
 
-double ParseFinite(const std::string& text, const std::string& option) {
-  size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    throw InputError("", option, "'" + text + "' is not a number");
-  }
-  if (used != text.size()) throw InputError("", option, "'" + text + "' is not a number");
-  if (!std::isfinite(v)) throw InputError("", option, "must be finite, got '" + text + "'");
-  return v;
-}
-
 void Run(const PanoramaArgs& a) {
-  std::vector<double> at;
-  {
-    std::stringstream ss(a.at);
-    std::string item;
-    while (std::getline(ss, item, ',')) at.push_back(ParseFinite(item, "--at"));
-    if (at.size() != 3) {
-      throw InputError("", "--at", "expected x,y,z (3 numbers, metres), got '" + a.at + "'");
-    }
-  }
+  const std::vector<double> at =
+      articover::cli::ParseNumberList(a.at, "--at", 3, "x,y,z (3 numbers, metres)");
   articover::gpu::PanoramaParams params;
   params.width_px = a.size;
   params.face_px = a.face;
@@ -69,27 +50,7 @@ void Run(const PanoramaArgs& a) {
   }
   articover::World world = articover::LoadWorld(a.world);
   articover::WorldState state = articover::WorldState::Initial(world);
-  for (const std::string& s : a.articulations) {
-    const size_t eq = s.find('=');
-    if (eq == std::string::npos || eq == 0) {
-      throw InputError("", "--articulation", "'" + s + "' is not NAME=P");
-    }
-    const std::string name = s.substr(0, eq);
-    const int idx = world.FindObject(name);
-    if (idx < 0) {
-      std::string known;
-      for (const auto& o : world.objects) known += (known.empty() ? "" : ", ") + o.name;
-      throw InputError(a.world, "--articulation",
-                       "unknown articulated object '" + name +
-                           "' (known: " + (known.empty() ? "none" : known) + ")");
-    }
-    const double p = ParseFinite(s.substr(eq + 1), "--articulation " + name);
-    if (p < 0.0 || p > 1.0) {
-      throw InputError("", "--articulation " + name,
-                       "p must be in [0, 1], got " + s.substr(eq + 1));
-    }
-    state.articulation[size_t(idx)] = p;
-  }
+  articover::cli::ApplyArticulations(world, a.world, a.articulations, state);
   const articover::gpu::GridGeometry grid =
       articover::gpu::MakeGridGeometry(world, world.grid.resolution_m);
 

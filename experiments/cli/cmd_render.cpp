@@ -16,6 +16,7 @@
 #include "articover/sim/error.h"
 #include "articover/sim/loader.h"
 #include "articover/sim/world.h"
+#include "cli_args.h"
 #include "command.h"
 
 namespace {
@@ -32,58 +33,17 @@ struct RenderArgs {
   std::string out;
 };
 
-double ParseFinite(const std::string& text, const std::string& option) {
-  size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    throw InputError("", option, "'" + text + "' is not a number");
-  }
-  if (used != text.size()) throw InputError("", option, "'" + text + "' is not a number");
-  if (!std::isfinite(v)) throw InputError("", option, "must be finite, got '" + text + "'");
-  return v;
-}
-
 void Run(const RenderArgs& a) {
   // Validate everything about the command line before touching the GPU.
-  std::vector<double> pose;
-  {
-    std::stringstream ss(a.pose);
-    std::string item;
-    while (std::getline(ss, item, ',')) pose.push_back(ParseFinite(item, "--pose"));
-    if (pose.size() != 5) {
-      throw InputError("", "--pose",
-                       "expected x,y,z,yaw_deg,pitch_deg (5 numbers), got '" + a.pose + "'");
-    }
-  }
+  const std::vector<double> pose =
+      articover::cli::ParseNumberList(a.pose, "--pose", 5, "x,y,z,yaw_deg,pitch_deg (5 numbers)");
   if (a.width < 0 || a.height < 0 || a.width > 16384 || a.height > 16384) {
     throw InputError("", a.width < 0 || a.width > 16384 ? "--width" : "--height",
                      "must be between 1 and 16384 pixels");
   }
   articover::World world = articover::LoadWorld(a.world);
   articover::WorldState state = articover::WorldState::Initial(world);
-  for (const std::string& s : a.articulations) {
-    const size_t eq = s.find('=');
-    if (eq == std::string::npos || eq == 0) {
-      throw InputError("", "--articulation", "'" + s + "' is not NAME=P");
-    }
-    const std::string name = s.substr(0, eq);
-    const int idx = world.FindObject(name);
-    if (idx < 0) {
-      std::string known;
-      for (const auto& o : world.objects) known += (known.empty() ? "" : ", ") + o.name;
-      throw InputError(a.world, "--articulation",
-                       "unknown articulated object '" + name +
-                           "' (known: " + (known.empty() ? "none" : known) + ")");
-    }
-    const double p = ParseFinite(s.substr(eq + 1), "--articulation " + name);
-    if (p < 0.0 || p > 1.0) {
-      throw InputError("", "--articulation " + name,
-                       "p must be in [0, 1], got " + s.substr(eq + 1));
-    }
-    state.articulation[size_t(idx)] = p;
-  }
+  articover::cli::ApplyArticulations(world, a.world, a.articulations, state);
   constexpr double kDeg = std::numbers::pi / 180.0;
   state.base = articover::Pose2{pose[0], pose[1], pose[3] * kDeg};
   state.camera_height_m = pose[2];

@@ -372,20 +372,7 @@ const InfoGainParams& InfoGain::params() const { return impl_->params; }
 void InfoGain::SetState(const WorldState& state) { impl_->X_WL = LinkPoses(*impl_->world, state); }
 
 void InfoGain::SetCoverage(const CoverageState& coverage) {
-  const World& w = *impl_->world;
-  if (coverage.observed.size() != w.rois.size()) {
-    throw InputError("", "coverage",
-                     "has " + std::to_string(coverage.observed.size()) +
-                         " ROI masks, the world has " + std::to_string(w.rois.size()) + " ROIs");
-  }
-  for (size_t r = 0; r < w.rois.size(); ++r) {
-    if (coverage.observed[r].size() != w.rois[r].texel_mask.size()) {
-      throw InputError("", "coverage.observed[" + std::to_string(r) + "]",
-                       "size " + std::to_string(coverage.observed[r].size()) +
-                           " != " + std::to_string(w.rois[r].texel_mask.size()) +
-                           " texels of ROI '" + w.rois[r].name + "'");
-    }
-  }
+  coverage.CheckShape(*impl_->world);
   impl_->UploadState(coverage);
 }
 

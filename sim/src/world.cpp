@@ -167,6 +167,22 @@ CoverageState CoverageState::Empty(const World& world) {
   return c;
 }
 
+void CoverageState::CheckShape(const World& world) const {
+  if (observed.size() != world.rois.size()) {
+    throw InputError("", "coverage",
+                     "has " + std::to_string(observed.size()) + " ROI masks, the world has " +
+                         std::to_string(world.rois.size()) + " ROIs");
+  }
+  for (size_t r = 0; r < world.rois.size(); ++r) {
+    if (observed[r].size() != world.rois[r].texel_mask.size()) {
+      throw InputError("", "coverage.observed[" + std::to_string(r) + "]",
+                       "size " + std::to_string(observed[r].size()) +
+                           " != " + std::to_string(world.rois[r].texel_mask.size()) +
+                           " texels of ROI '" + world.rois[r].name + "'");
+    }
+  }
+}
+
 int64_t CoverageState::ObservedTexels() const {
   int64_t n = 0;
   for (const auto& m : observed) n += std::count(m.begin(), m.end(), uint8_t{1});

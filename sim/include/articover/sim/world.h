@@ -289,6 +289,8 @@ struct CoverageState {
   std::vector<std::vector<uint8_t>> observed;  // per ROI, same layout as RoiSurface::texel_mask
 
   static CoverageState Empty(const World& world);
+  /// Throws InputError unless there is one mask per ROI with that ROI's texel count.
+  void CheckShape(const World& world) const;
   int64_t ObservedTexels() const;
   double Fraction(const World& world) const;  // observed / total ROI texels
 };
