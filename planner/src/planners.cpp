@@ -66,16 +66,31 @@ class EnginePlanner : public Planner {
  protected:
   virtual std::vector<Candidate> Candidates(const WorldState& state, StepPlan* plan) = 0;
 
+  /// A cell of a configuration with its estimated utility and gain, before confirmation.
+  struct Ranked {
+    double u;
+    double ig;
+    ConfigMaps* m;
+    int cell;
+  };
+
+  /// Confirms the first top_cells entries of `ranked` (already sorted best first) with the full
+  /// orientation search of Alg. 4.
+  std::vector<Candidate> ConfirmTop(const std::vector<Ranked>& ranked) {
+    std::vector<Candidate> out;
+    const int top = engine_.params().top_cells;
+    for (size_t i = 0; i < ranked.size() && int(i) < top; ++i) {
+      Candidate c = engine_.Confirm(*ranked[i].m, ranked[i].cell);
+      c.ig_estimated = ranked[i].ig;
+      out.push_back(c);
+    }
+    return out;
+  }
+
   /// Ranks cells of each configuration (coarse Alg. 4 estimate minus priced cost), confirms
   /// the top_cells (over all configurations) with the full orientation search.
   std::vector<Candidate> RankAndConfirm(const std::vector<Configuration>& configs, int stride,
                                         StepPlan* plan) {
-    struct Ranked {
-      double u;
-      double ig;
-      ConfigMaps* m;
-      int cell;
-    };
     std::vector<Ranked> ranked;
     for (const Configuration& c : configs) {
       ConfigMaps& m = engine_.Maps(c);
@@ -94,14 +109,7 @@ class EnginePlanner : public Planner {
     }
     std::stable_sort(ranked.begin(), ranked.end(),
                      [](const Ranked& a, const Ranked& b) { return a.u > b.u; });
-    std::vector<Candidate> out;
-    const int top = engine_.params().top_cells;
-    for (size_t i = 0; i < ranked.size() && int(i) < top; ++i) {
-      Candidate c = engine_.Confirm(*ranked[i].m, ranked[i].cell);
-      c.ig_estimated = ranked[i].ig;
-      out.push_back(c);
-    }
-    return out;
+    return ConfirmTop(ranked);
   }
 
   /// Alg. 5-6 per configuration (utility.h), top_cells over all of them confirmed by Alg. 4.
@@ -114,12 +122,6 @@ class EnginePlanner : public Planner {
           "no GL context: utility maps estimated by the coarse Alg. 4 ranking instead of Alg. 6");
       return RankAndConfirm(configs, engine_.params().exhaustive_stride_cells, plan);
     }
-    struct Ranked {
-      double u;
-      double ig;
-      ConfigMaps* m;
-      int cell;
-    };
     std::vector<Ranked> ranked;
     for (const Configuration& c : configs) {
       ConfigMaps& m = engine_.Maps(c);
@@ -153,13 +155,7 @@ class EnginePlanner : public Planner {
       if (a.u != b.u) return a.u > b.u;
       return a.cell < b.cell;
     });
-    std::vector<Candidate> out;
-    const int top = engine_.params().top_cells;
-    for (size_t i = 0; i < ranked.size() && int(i) < top; ++i) {
-      Candidate c = engine_.Confirm(*ranked[i].m, ranked[i].cell);
-      c.ig_estimated = ranked[i].ig;
-      out.push_back(c);
-    }
+    std::vector<Candidate> out = ConfirmTop(ranked);
     // The heuristic can miss what Alg. 4 sees (anchors that do not face an ROI): the stop rule
     // "IG == 0 everywhere" must not rest on it. Fall back to the coarse Alg. 4 ranking.
     bool any_gain = false;
