@@ -20,11 +20,25 @@ endif()
 option(ARTICOVER_BUILD_TESTS "Build the test suite" ON)
 option(ARTICOVER_BUILD_BENCHMARKS "Build the benchmark target" ON)
 option(ARTICOVER_GL_CHECKS "glGetError after every pass (always on in tests)" ON)
-option(ARTICOVER_SANITIZE "Build with ASan + UBSan" OFF)
-
-if(ARTICOVER_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+# Sanitizers on every target: a -fsanitize list ("address,undefined"; ON means that list too).
+# UBSan findings abort (-fno-sanitize-recover) so that ctest sees them; `make test-asan` runs the
+# suite so (docs/reliability.md).
+set(ARTICOVER_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined")
+option(ARTICOVER_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
+if(ARTICOVER_SANITIZE STREQUAL "ON")
+  set(ARTICOVER_SANITIZE "address,undefined")
+endif()
+if(ARTICOVER_FUZZ)
+  # libFuzzer's coverage instrumentation on every library the targets link (tests/fuzz).
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "ARTICOVER_FUZZ needs clang (CC=clang CXX=clang++); `make fuzz` sets it")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(ARTICOVER_SANITIZE AND NOT ARTICOVER_SANITIZE STREQUAL "OFF")
+  add_compile_options(-fsanitize=${ARTICOVER_SANITIZE} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${ARTICOVER_SANITIZE})
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 

@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS  ?= $(shell nproc)
 OUT   ?= results/kitchen
 
-.PHONY: setup configure build run test format-check clean
+.PHONY: setup configure build run test test-asan fuzz format-check clean
 
 setup:
 	@bash scripts/setup.sh
@@ -19,6 +19,28 @@ run: build
 
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# The test suite built with ASan + UBSan (docs/reliability.md). ASAN_TEST_ARGS / ASAN_TEST_REGEX
+# narrow ctest (e.g. ASAN_TEST_ARGS="-L cpu", ASAN_TEST_REGEX='^Resume\.').
+ASAN_BUILD ?= build-asan
+ASAN_TEST_ARGS ?=
+ASAN_TEST_REGEX ?=
+SAN_FLAGS = -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+            -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1" -DARTICOVER_BUILD_BENCHMARKS=OFF
+test-asan: setup
+	@cmake -S . -B $(ASAN_BUILD) $(SAN_FLAGS) -DARTICOVER_SANITIZE=address,undefined >/dev/null
+	@. scripts/sanitizer_env.sh && cmake --build $(ASAN_BUILD) -j $(JOBS)
+	@. scripts/sanitizer_env.sh && cd $(ASAN_BUILD) && ctest --output-on-failure -j $(JOBS) $(ASAN_TEST_ARGS) \
+	  $(if $(ASAN_TEST_REGEX),-R '$(ASAN_TEST_REGEX)')
+
+# libFuzzer targets (clang, ASan + UBSan) run FUZZ_SECONDS each (tests/fuzz/README.md).
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 20
+fuzz: setup
+	@CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) $(SAN_FLAGS) -DARTICOVER_FUZZ=ON \
+	  -DARTICOVER_SANITIZE=address,undefined >/dev/null
+	@cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_targets
+	@bash scripts/fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
 
 format-check:
 	@bash scripts/check_format.sh

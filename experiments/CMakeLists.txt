@@ -6,6 +6,9 @@ add_library(articover_experiments STATIC ${ARTICOVER_EXP_SOURCES})
 target_include_directories(articover_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(articover_experiments PUBLIC articover_planner articover_gpu articover_sim
                       nlohmann_json::nlohmann_json)
+# yaml-cpp: sweep specs (src/sweep_spec.cpp); the source dir locates scripts/report.py.
+target_link_libraries(articover_experiments PRIVATE yaml-cpp)
+target_compile_definitions(articover_experiments PRIVATE ARTICOVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(articover_experiments PRIVATE ARTICOVER_GIT_REV="${ARTICOVER_GIT_REV}")
 
 file(GLOB ARTICOVER_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

@@ -1,6 +1,8 @@
 #version 320 es
 // Alg. 5 cube-face pass: class (and reachable grid cell) per fragment into an RG32I target.
-//  u_kind 1: ROI surface: class 2 if its texel is observed, else 1; back faces: class 0.
+//  u_kind 1: ROI surface: class 2 if its texel is observed, else 1, and the texel's global
+//            index (u_offset + row * width + column: ROIs in World order, each row-major);
+//            back faces: class 0.
 //  u_kind 3: reachable surface: class 3 and the index of the grid cell under the fragment
 //            (-1 outside the grid).
 #include "common.glsl"
@@ -11,6 +13,7 @@ uniform usampler2D u_observed;  // bound by SceneGpu::DrawRois (unit 0)
 uniform vec2 u_grid_origin_m;
 uniform float u_grid_resolution_m;
 uniform ivec2 u_grid_size;
+uniform int u_offset;  // global index of this ROI's texel (0, 0)
 layout(location = 0) out ivec2 o_class_cell;
 void main() {
   if (u_kind == 1) {
@@ -20,7 +23,7 @@ void main() {
     }
     ivec2 size = textureSize(u_observed, 0);
     ivec2 t = clamp(ivec2(floor(v_uv * vec2(size))), ivec2(0), size - ivec2(1));
-    o_class_cell = ivec2(texelFetch(u_observed, t, 0).r != 0u ? 2 : 1, -1);
+    o_class_cell = ivec2(texelFetch(u_observed, t, 0).r != 0u ? 2 : 1, u_offset + t.y * size.x + t.x);
   } else {
     ivec2 c = ivec2(floor((v_position_W.xy - u_grid_origin_m) / u_grid_resolution_m));
     bool inside = all(greaterThanEqual(c, ivec2(0))) && all(lessThan(c, u_grid_size));

@@ -6,7 +6,8 @@
 //   sssp/<solver>/<map>/<n>       ShortestPathSolver::Solve (weights -> distances, upload and
 //                                 readback included): cpu-dijkstra, cpu-dial, gles-bf-flags,
 //                                 gles-bf-xfb, gles-bf-tiles
-// Maps: "clutter" (random boxes) and "rooms" (rooms with doors), n x n cells at 5 cm, nav2
+// Maps (experiments/bench.h, shared with `articover bench`): "clutter" (random boxes) and
+// "rooms" (rooms with doors), n x n cells at 5 cm, nav2
 // inflation defaults, inflation_weight 1. Every GL iteration ends with a readback (a full
 // synchronisation), timed with steady_clock as manual time; one untimed warm-up run per case
 // (shader compilation and allocation happen before it). Counters: passes (= PathField::
@@ -29,10 +30,10 @@
 #include <filesystem>
 #include <map>
 #include <memory>
-#include <random>
 #include <string>
 #include <vector>
 
+#include "articover/experiments/bench.h"
 #include "articover/gpu/context.h"
 #include "articover/gpu/costmap.h"
 #include "articover/gpu/shortest_path.h"
@@ -42,67 +43,10 @@
 namespace articover::gpu {
 namespace {
 
-constexpr double kResolutionM = 0.05;
 constexpr double kInflationWeight = 1.0;
 
 std::unique_ptr<GlContext> g_ctx;
 std::string g_renderer = "no GL context";
-
-GridGeometry Geometry(int n) {
-  GridGeometry g;
-  g.width = n;
-  g.height = n;
-  g.resolution_m = kResolutionM;
-  return g;
-}
-
-void Fill(OccupancyGrid& o, int x0, int y0, int x1, int y1) {
-  for (int y = std::max(0, y0); y <= std::min(o.height() - 1, y1); ++y)
-    for (int x = std::max(0, x0); x <= std::min(o.width() - 1, x1); ++x) o.at(x, y) = 1;
-}
-
-// Random boxes 2..12 cells (10..60 cm) covering about 8 % of the map, plus the outer wall.
-OccupancyGrid Clutter(int n, uint32_t seed) {
-  OccupancyGrid o(Geometry(n), 0);
-  std::mt19937 rng(seed);
-  std::uniform_int_distribution<int> pos(0, n - 1), size(2, 12);
-  const int boxes = n * n / 625;
-  for (int i = 0; i < boxes; ++i) {
-    const int x = pos(rng), y = pos(rng);
-    Fill(o, x, y, x + size(rng) - 1, y + size(rng) - 1);
-  }
-  Fill(o, 0, 0, n - 1, 0);
-  Fill(o, 0, n - 1, n - 1, n - 1);
-  Fill(o, 0, 0, 0, n - 1);
-  Fill(o, n - 1, 0, n - 1, n - 1);
-  return o;
-}
-
-// Rooms 2.4 m (48 cells) apart, walls 2 cells, one 1.1 m (22 cells) door per wall segment at a
-// random place: long winding shortest paths (hop depth about 1-2 n).
-OccupancyGrid Rooms(int n, uint32_t seed) {
-  OccupancyGrid o(Geometry(n), 0);
-  std::mt19937 rng(seed);
-  const int pitch = 48, wall = 2, door = 22;
-  std::uniform_int_distribution<int> at(4, pitch - wall - door - 4);
-  for (int x = 0; x < n; x += pitch) Fill(o, x, 0, x + wall - 1, n - 1);
-  for (int y = 0; y < n; y += pitch) Fill(o, 0, y, n - 1, y + wall - 1);
-  Fill(o, n - wall, 0, n - 1, n - 1);
-  Fill(o, 0, n - wall, n - 1, n - 1);
-  for (int x = pitch; x < n - wall; x += pitch)
-    for (int y0 = 0; y0 + pitch <= n; y0 += pitch) {
-      const int y = y0 + wall + at(rng);
-      for (int yy = y; yy < y + door; ++yy)
-        for (int xx = x; xx < x + wall; ++xx) o.at(xx, yy) = 0;
-    }
-  for (int y = pitch; y < n - wall; y += pitch)
-    for (int x0 = 0; x0 + pitch <= n; x0 += pitch) {
-      const int x = x0 + wall + at(rng);
-      for (int xx = x; xx < x + door; ++xx)
-        for (int yy = y; yy < y + wall; ++yy) o.at(xx, yy) = 0;
-    }
-  return o;
-}
 
 struct Case {
   OccupancyGrid occupancy;
@@ -115,24 +59,15 @@ const Case& GetCase(const std::string& map, int n) {
   auto it = cache.find({map, n});
   if (it != cache.end()) return it->second;
   Case c;
-  c.occupancy = map == "rooms" ? Rooms(n, 7) : Clutter(n, 7);
+  c.occupancy =
+      map == "rooms" ? experiments::BenchRoomsMap(n, 7) : experiments::BenchClutterMap(n, 7);
   const InflationParams inflation;
   Costmap cm = MakeCostmap(MakeDistanceTransform("cpu-edt", nullptr)->Compute(c.occupancy),
                            inflation, "cpu-edt");
   c.weights = MakeEdgeWeights(cm.nav2, kInflationWeight);
   // Source: the passable cell nearest to the centre of the first room / the map centre.
-  const int cx = map == "rooms" ? 24 : n / 2, cy = cx;
-  int64_t best = -1;
-  for (int y = 0; y < n; ++y)
-    for (int x = 0; x < n; ++x) {
-      const int i = y * n + x;
-      if (c.weights.cell_cost[i] < 0) continue;
-      const int64_t d2 = int64_t(x - cx) * (x - cx) + int64_t(y - cy) * (y - cy);
-      if (best < 0 || d2 < best) {
-        best = d2;
-        c.source = i;
-      }
-    }
+  const int cx = map == "rooms" ? 24 : n / 2;
+  c.source = experiments::NearestPassableCell(c.weights.cell_cost, c.weights.geometry, cx, cx);
   return cache.emplace(std::make_pair(map, n), std::move(c)).first->second;
 }
 

@@ -6,13 +6,17 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "articover/experiments/closed_loop.h"
+#include "articover/experiments/overrides.h"
 #include "articover/gpu/context.h"
 #include "articover/planner/planner.h"
 #include "articover/sim/error.h"
@@ -38,7 +42,10 @@ struct RunArgs {
   std::vector<double> openings;
   double ompl_time_s = -1.0;
   bool consider_pairs = false;
+  std::vector<std::string> set;  // --set KEY=VALUE overrides (experiments/overrides.h)
   std::string out;
+  bool resume = false;           // --resume: continue the killed run in --out
+  bool resume_verified = false;  // internal: the arguments were rebuilt from the manifest
 };
 
 std::vector<std::string> OwnCommandLine() {
@@ -50,6 +57,7 @@ std::vector<std::string> OwnCommandLine() {
 }
 
 int Run(const RunArgs& a) {
+  if (a.world.empty()) throw InputError("", "world", "a world file is required (or --resume)");
   if (a.max_steps < 0) throw InputError("", "--max-steps", "must be >= 0");
   if (a.max_no_gain_steps < 0) throw InputError("", "--max-no-gain-steps", "must be >= 0");
   if (!(a.max_wall_s >= 0.0) || !std::isfinite(a.max_wall_s)) {
@@ -58,7 +66,7 @@ int Run(const RunArgs& a) {
   if (a.obs_width < 0 || a.obs_height < 0 || a.obs_width > 8192 || a.obs_height > 8192) {
     throw InputError("", "--obs-width/--obs-height", "must be between 1 and 8192 pixels");
   }
-  const World world = LoadWorld(a.world);
+  World world = LoadWorld(a.world);
 
   planner::PlannerParams pp;
   pp.seed = a.seed;
@@ -67,6 +75,11 @@ int Run(const RunArgs& a) {
   if (!a.openings.empty()) pp.openings = a.openings;
   if (a.ompl_time_s >= 0.0) pp.ompl_time_s = a.ompl_time_s;
   pp.consider_pairs = a.consider_pairs;
+  {
+    std::vector<experiments::Override> overrides;
+    for (const std::string& s : a.set) overrides.push_back(experiments::ParseOverride(s));
+    experiments::ApplyOverrides(overrides, world, pp);
+  }
   pp.Validate();
 
   gpu::ContextOptions copt;
@@ -98,6 +111,7 @@ int Run(const RunArgs& a) {
   opt.command_line = OwnCommandLine();
   opt.gpu_device = a.gpu_device;
   opt.sim.noise_seed = a.seed;  // noise is off by default; when enabled it follows the seed
+  opt.resume = a.resume;
 
   experiments::InstallStopSignalHandlers();
   const experiments::ClosedLoopResult r = experiments::RunClosedLoop(world, *gl, *planner, opt);
@@ -115,11 +129,120 @@ int Run(const RunArgs& a) {
   return 0;
 }
 
+// --resume: the run's parameters are the ones it was started with: the command line recorded
+// in its manifest, re-parsed by this subcommand's own options (so every option, --set included,
+// is restored), with the world's absolute path. An option given now must equal the recorded
+// one. Then the subcommand runs again on the rebuilt arguments; RunClosedLoop compares the
+// effective parameters with the manifest's once more and replays the finished steps.
+bool g_parse_only = false;  // ResumeRun is re-parsing a recorded command line
+
+void ResumeRun(const RunArgs& a, CLI::App& now) {
+  namespace fs = std::filesystem;
+  if (a.out.empty()) throw InputError("", "--out", "--resume needs the run's folder");
+  const fs::path mpath = fs::path(a.out) / "manifest.json";
+  const std::string ms = mpath.string();
+  nlohmann::json m;
+  {
+    std::ifstream in(mpath, std::ios::binary);
+    if (!in) throw InputError(ms, "", "cannot be read: --resume needs the folder of a started run");
+    try {
+      m = nlohmann::json::parse(in);
+    } catch (const std::exception& e) {
+      throw InputError(ms, "", std::string("not valid JSON: ") + e.what());
+    }
+  }
+  std::vector<std::string> cmd;
+  std::string world_abs;
+  try {
+    cmd = m.at("command_line").get<std::vector<std::string>>();
+    world_abs = m.at("world").at("path_absolute").get<std::string>();
+  } catch (const std::exception& e) {
+    throw InputError(ms, "command_line", std::string("missing or malformed: ") + e.what());
+  }
+  size_t k = 1;
+  while (k < cmd.size() && cmd[k] != "run") ++k;
+  if (k >= cmd.size()) throw InputError(ms, "command_line", "is not an `articover run` command");
+  const Command* run = nullptr;
+  for (const Command& c : Registry()) {
+    if (c.name == "run") run = &c;
+  }
+  ARTICOVER_CHECK(run != nullptr);
+  CLI::App app0;
+  CLI::App* s0 = app0.add_subcommand("run");
+  run->setup(*s0);
+  // While g_parse_only is set the callback returns at once (replacing the callback instead
+  // would free the RunArgs that the options write into: a use-after-free that ASan found).
+  std::vector<std::string> rev(cmd.rbegin(), cmd.rend() - std::ptrdiff_t(k));
+  try {
+    g_parse_only = true;
+    app0.parse(rev);
+    g_parse_only = false;
+  } catch (const CLI::ParseError& e) {
+    g_parse_only = false;
+    throw InputError(ms, "command_line", std::string("cannot be parsed: ") + e.what());
+  }
+  auto joined = [](const std::vector<std::string>& v) {
+    std::string s;
+    for (const auto& x : v) s += (s.empty() ? "" : " ") + x;
+    return s;
+  };
+  for (const CLI::Option* o : now.get_options()) {
+    const std::string name = o->get_name();
+    if (o->count() == 0 || name == "--resume" || name == "--resume-verified" ||
+        name == "--parse-only" || name == "--out" || name == "--quiet" || name == "--help") {
+      continue;
+    }
+    if (name == "world") {
+      std::error_code ec;
+      if (fs::weakly_canonical(o->results().at(0), ec) != fs::weakly_canonical(world_abs, ec)) {
+        throw InputError(ms, "world",
+                         "the run was started on " + world_abs + ", not " + o->results().at(0));
+      }
+      continue;
+    }
+    const CLI::Option* o0 = s0->get_option_no_throw(name);
+    const std::vector<std::string> was =
+        o0 && o0->count() > 0 ? o0->results() : std::vector<std::string>{};
+    if (was != o->results()) {
+      throw InputError(ms, name,
+                       "the run was started with " +
+                           (was.empty() ? std::string("the default") : "'" + joined(was) + "'") +
+                           ", --resume was given '" + joined(o->results()) + "'");
+    }
+  }
+  std::vector<std::string> args = {"run", world_abs};
+  for (const CLI::Option* o : s0->get_options()) {
+    const std::string name = o->get_name();
+    if (o->count() == 0 || o->get_positional() || name == "--out" || name == "--quiet" ||
+        name == "--help" || name == "--resume" || name == "--resume-verified" ||
+        name == "--parse-only") {
+      continue;
+    }
+    if (o->get_type_size_max() == 0) {  // a flag
+      for (size_t i = 0; i < o->count(); ++i) args.push_back(name);
+    } else {
+      for (const std::string& r : o->results()) {
+        args.push_back(name);
+        args.push_back(r);
+      }
+    }
+  }
+  if (a.quiet) args.push_back("--quiet");
+  for (const char* x : {"--out", a.out.c_str(), "--resume", "--resume-verified"}) {
+    args.push_back(x);
+  }
+  CLI::App app;
+  CLI::App* s = app.add_subcommand("run");
+  run->setup(*s);
+  std::vector<std::string> rargs(args.rbegin(), args.rend());
+  app.parse(rargs);
+}
+
 const Registrar kReg{
     "run", "the closed loop: plan, execute in Bullet, observe, log (docs/closed_loop.md)",
     [](CLI::App& sub) {
       auto a = std::make_shared<RunArgs>();
-      sub.add_option("world", a->world, "world file (.yaml, .urdf, .dae)")->required();
+      sub.add_option("world", a->world, "world file (.yaml, .urdf, .dae); not with --resume");
       sub.add_option("--planner", a->planner,
                      "planner name (greedy-panorama, static, open-all-first, random, "
                      "greedy-exhaustive)")
@@ -147,10 +270,22 @@ const Registrar kReg{
           ->delimiter(',');
       sub.add_option("--ompl-time-s", a->ompl_time_s, "OMPL budget per candidate (PlannerParams)");
       sub.add_flag("--consider-pairs", a->consider_pairs, "also articulate pairs of objects");
+      sub.add_option("--set", a->set,
+                     "KEY=VALUE parameter override, repeatable (alpha, beta, "
+                     "articulation_cost_scale[.KIND|.NAME], grid_resolution_m, far_m, "
+                     "yaw_step_deg, top_cells, openings, ...; docs/experiments.md)")
+          ->allow_extra_args(false)
+          ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
       sub.add_flag("--quiet", a->quiet, "no progress lines (the summary line is still printed)");
       sub.add_option("--gpu-device", a->gpu_device, "EGL device index (default: first that works)");
       sub.add_option("--out", a->out, "output directory (created)")->required();
-      sub.callback([a] {
+      sub.add_flag("--resume", a->resume,
+                   "continue the killed run in --out DIR with the parameters of its manifest "
+                   "(options given must equal them); docs/reliability.md");
+      sub.add_flag("--resume-verified", a->resume_verified)->group("");
+      sub.callback([a, &sub] {
+        if (g_parse_only) return;
+        if (a->resume && !a->resume_verified) return ResumeRun(*a, sub);
         const int code = Run(*a);
         if (code != 0) std::exit(code);  // everything of the run is closed by now
       });

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <csignal>
 #include <exception>
+#include <fstream>
+#include <limits>
 #include <numbers>
 #include <optional>
 
@@ -18,6 +20,7 @@
 #include "articover/gpu/context.h"
 #include "articover/gpu/costmap.h"
 #include "articover/gpu/image.h"
+#include "articover/gpu/navigation.h"
 #include "articover/gpu/occupancy.h"
 #include "articover/gpu/scene_renderer.h"
 #include "articover/gpu/shortest_path.h"
@@ -299,6 +302,165 @@ std::vector<std::string> TimingsRowOf(const StepRecord& r) {
           Joined(stages, ";")};
 }
 
+// ---- resume (docs/reliability.md, "Resume") ----
+
+// The achieved state exactly as steps.jsonl records it (doubles round-trip through JSON).
+json AchievedJson(const StepRecord& r) {
+  return {{"articulation", r.achieved.articulation},
+          {"base", ToJson(r.achieved.base)},
+          {"camera_pan_rad", r.achieved.camera_pan_rad},
+          {"camera_tilt_rad", r.achieved.camera_tilt_rad},
+          {"camera_height_m", r.achieved.camera_height_m},
+          {"camera_yaw_rad", r.camera_yaw_rad}};
+}
+
+// A number of a logged plan; JSON writes non-finite doubles as null.
+double JNum(const json& j) {
+  return j.is_number() ? j.get<double>() : std::numeric_limits<double>::quiet_NaN();
+}
+
+// The parts of a logged StepPlan (planner::ToJson) that executing and logging the step use.
+// Every other field is the planner's report and stays in steps.jsonl as written.
+planner::StepPlan PlanFromJson(const json& j, const World& world) {
+  planner::StepPlan p;
+  p.planner = j.at("planner").get<std::string>();
+  p.step_index = j.at("step_index").get<int>();
+  p.seed = j.at("seed").get<uint64_t>();
+  p.stop = j.at("stop").get<bool>();
+  p.stop_reason = j.at("stop_reason").get<std::string>();
+  for (const auto& v : j.at("path_m")) p.path_m.emplace_back(JNum(v.at(0)), JNum(v.at(1)));
+  p.path_length_m = JNum(j.at("path_length_m"));
+  p.grid_path_length_m = JNum(j.at("grid_path_length_m"));
+  p.ompl_status = j.at("ompl_status").get<std::string>();
+  p.events = j.at("events").get<std::vector<std::string>>();
+  const json& c = j.at("chosen");
+  planner::Candidate& k = p.chosen;
+  k.mode = c.at("mode").get<std::string>();
+  for (const auto& o : c.at("objects")) k.objects.push_back(o.at("index").get<int>());
+  const json& art = c.at("articulation");
+  if (!art.empty()) {
+    for (const ArticulatedObject& obj : world.objects)
+      k.articulation.push_back(JNum(art.at(obj.name)));
+  }
+  k.opening = JNum(c.at("opening"));
+  k.base = Pose2{JNum(c.at("base").at("x_m")), JNum(c.at("base").at("y_m")),
+                 JNum(c.at("base").at("yaw_rad"))};
+  k.camera_height_m = JNum(c.at("camera_height_m"));
+  k.camera_yaw_rad = JNum(c.at("camera_yaw_rad"));
+  k.camera_pitch_rad = JNum(c.at("camera_pitch_rad"));
+  k.ig_estimated = JNum(c.at("ig_estimated"));
+  k.ig_confirmed = c.at("ig_confirmed").get<int64_t>();
+  k.gain_utility = JNum(c.at("gain_utility"));
+  k.path_cost_m = JNum(c.at("path_cost_m"));
+  k.cost.inflation = JNum(c.at("cost").at("inflation"));
+  k.cost.travel = JNum(c.at("cost").at("travel"));
+  k.cost.articulation = JNum(c.at("cost").at("articulation"));
+  k.utility = JNum(c.at("utility"));
+  return p;
+}
+
+// The fields of one CSV row (the inverse of CsvRow for our own rows).
+std::vector<std::string> SplitCsvRow(const std::string& row) {
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (size_t i = 0; i < row.size(); ++i) {
+    const char ch = row[i];
+    if (quoted) {
+      if (ch == '"' && i + 1 < row.size() && row[i + 1] == '"') {
+        out.back().push_back('"');
+        ++i;
+      } else if (ch == '"') {
+        quoted = false;
+      } else {
+        out.back().push_back(ch);
+      }
+    } else if (ch == '"') {
+      quoted = true;
+    } else if (ch == ',') {
+      out.emplace_back();
+    } else {
+      out.back().push_back(ch);
+    }
+  }
+  return out;
+}
+
+// What a killed run left in its folder: the finished steps (steps.csv is the commit record; the
+// other logs are cut to it) and the manifest it was started with.
+struct ResumeLog {
+  json manifest;
+  bool has_header = false;            // steps.csv has its header (else: start from scratch)
+  std::vector<std::string> csv_rows;  // finished steps' rows, header excluded
+  std::vector<json> jsonl;            // their steps.jsonl lines
+  size_t timings_rows = 0;            // timings.csv data rows to keep
+};
+
+ResumeLog ReadResumeLog(const fs::path& out, bool observe_initial) {
+  ResumeLog log;
+  const fs::path mpath = out / "manifest.json";
+  const std::string ms = mpath.string();
+  if (!fs::exists(mpath)) {
+    throw InputError(ms, "", "does not exist: --resume needs the folder of a started run");
+  }
+  {
+    std::ifstream in(mpath, std::ios::binary);
+    try {
+      log.manifest = json::parse(in);
+    } catch (const std::exception& e) {
+      throw InputError(ms, "", std::string("not valid JSON: ") + e.what());
+    }
+  }
+  if (!log.manifest.is_object() || log.manifest.value("format", "") != "articover-run/1") {
+    throw InputError(ms, "format", "not an articover-run/1 manifest");
+  }
+  const std::string status = log.manifest.value("status", "");
+  if (status == "finished" || fs::exists(out / "FINISHED")) {
+    throw InputError(ms, "status", "the run has finished; there is nothing to resume");
+  }
+  const fs::path csv_path = out / "steps.csv";
+  const std::vector<std::string> csv = ReadCompleteLines(csv_path);
+  if (csv.empty()) return log;  // killed before the header: nothing finished
+  if (csv[0] != CsvRow(StepsCsvColumns())) {
+    throw InputError(csv_path.string(), "line 1",
+                     "the header differs from this binary's steps.csv columns");
+  }
+  log.has_header = true;
+  log.csv_rows.assign(csv.begin() + 1, csv.end());
+  const std::vector<std::string> lines = ReadCompleteLines(out / "steps.jsonl");
+  const std::string jpath = (out / "steps.jsonl").string();
+  if (lines.size() < log.csv_rows.size()) {
+    throw InputError(jpath, "",
+                     "has " + std::to_string(lines.size()) + " complete lines but " +
+                         "steps.csv has " + std::to_string(log.csv_rows.size()) +
+                         " rows (the JSON line is written first)");
+  }
+  int expect = observe_initial ? 0 : 1;
+  for (size_t k = 0; k < log.csv_rows.size(); ++k, ++expect) {
+    const std::string where = "line " + std::to_string(k + 2);
+    const std::vector<std::string> f = SplitCsvRow(log.csv_rows[k]);
+    if (f.size() != StepsCsvColumns().size() || f[0] != std::to_string(expect)) {
+      throw InputError(csv_path.string(), where,
+                       "expected the row of step " + std::to_string(expect) + " with " +
+                           std::to_string(StepsCsvColumns().size()) + " columns");
+    }
+    json j;
+    try {
+      j = json::parse(lines[k]);
+    } catch (const std::exception& e) {
+      throw InputError(jpath, "line " + std::to_string(k + 1),
+                       std::string("not valid JSON: ") + e.what());
+    }
+    if (!j.is_object() || j.value("step", -1) != expect) {
+      throw InputError(jpath, "line " + std::to_string(k + 1),
+                       "expected the line of step " + std::to_string(expect));
+    }
+    log.jsonl.push_back(std::move(j));
+  }
+  const std::vector<std::string> timings = ReadCompleteLines(out / "timings.csv");
+  log.timings_rows = timings.empty() ? 0 : std::min(timings.size() - 1, log.csv_rows.size());
+  return log;
+}
+
 json JsonOf(const World& world, const StepRecord& r) {
   json moves = json::array();
   for (const auto& m : r.moves) {
@@ -331,13 +493,7 @@ json JsonOf(const World& world, const StepRecord& r) {
               {"drive_reached", r.drive_reached},
               {"drive_blocked", r.drive_blocked},
               {"drive_blocked_by", r.drive_blocked_by},
-              {"achieved",
-               {{"articulation", r.achieved.articulation},
-                {"base", ToJson(r.achieved.base)},
-                {"camera_pan_rad", r.achieved.camera_pan_rad},
-                {"camera_tilt_rad", r.achieved.camera_tilt_rad},
-                {"camera_height_m", r.achieved.camera_height_m},
-                {"camera_yaw_rad", r.camera_yaw_rad}}},
+              {"achieved", AchievedJson(r)},
               {"sim_time_s", r.sim_time_s},
               {"sim_phase_s",
                {{"approach", r.sim_approach_s},
@@ -443,8 +599,11 @@ ClosedLoopResult RunClosedLoop(const World& world, gpu::GlContext& gl, planner::
   result.coverage = CoverageState::Empty(world);
   const bool files = !opt.out_dir.empty();
   const fs::path out = opt.out_dir;
+  if (opt.resume && !files) throw InputError("", "--resume", "needs the run's folder (--out)");
   DurableAppender csv, jsonl, timings;
   const gpu::Capabilities& caps = gl.caps();
+  ResumeLog resume;
+  if (opt.resume) resume = ReadResumeLog(out, opt.observe_initial);
 
   // ---- manifest (rewritten atomically at start, after every step and at the end) ----
   json manifest;
@@ -497,12 +656,70 @@ ClosedLoopResult RunClosedLoop(const World& world, gpu::GlContext& gl, planner::
                          {"timings_csv", "timings.csv"},
                          {"snapshots", opt.snapshots ? "snapshots/" : ""}};
     manifest["steps_completed"] = 0;
+    if (opt.resume) {
+      // A resumed run must be the run that was started: every parameter that decides what
+      // happens is compared with the manifest the run was started with.
+      const json& old = resume.manifest;
+      const std::string mpath = (out / "manifest.json").string();
+      auto same = [&](const json::json_pointer& ptr, const std::string& label) {
+        json want = old.contains(ptr) ? old.at(ptr) : json();
+        // Compared as written (non-finite numbers become null in the file). The world's
+        // "source" is the path as typed (relative to the first run's directory); the CLI
+        // resumes with the absolute path recorded next to it.
+        json have = json::parse(manifest.at(ptr).dump());
+        if (want.is_object() && have.is_object()) want.erase("source"), have.erase("source");
+        if (want != have) {
+          std::string detail =
+              "the run was started with " + want.dump() + ", this resume has " + have.dump();
+          if (detail.size() > 600) detail = "differs from the value the run was started with";
+          throw InputError(mpath, label, detail);
+        }
+      };
+      same("/world/effective"_json_pointer, "world");
+      same("/planner/name"_json_pointer, "planner.name");
+      same("/planner/params"_json_pointer, "planner.params");
+      same("/seed"_json_pointer, "seed");
+      same("/simulation"_json_pointer, "simulation");
+      same("/manipulation"_json_pointer, "manipulation");
+      same("/observation"_json_pointer, "observation");
+      same("/loop"_json_pointer, "loop");
+      manifest["start_time_utc"] = old.value("start_time_utc", json());
+      manifest["command_line"] = old.value("command_line", json::array());
+      json resumes = old.value("resumes", json::array());
+      json entry = {{"time_utc", start_time},
+                    {"command_line", opt.command_line},
+                    {"previous_status", old.value("status", "")},
+                    {"steps_replayed", resume.csv_rows.size()},
+                    {"git_revision", GetBuildInfo().git_revision}};
+      if (old.contains("build") && old["build"] != manifest["build"]) {
+        entry["warning"] = "the run was started by another build (" + old["build"].dump() +
+                           "); the replayed steps are verified, the new ones may differ";
+      }
+      resumes.push_back(entry);
+      manifest["resumes"] = resumes;
+    }
     WriteFileAtomic(out / "manifest.json", manifest.dump(2) + "\n");
-    csv = DurableAppender(out / "steps.csv");
-    csv.AppendLine(CsvRow(StepsCsvColumns()));
-    jsonl = DurableAppender(out / "steps.jsonl");
-    timings = DurableAppender(out / "timings.csv");
-    timings.AppendLine(CsvRow(TimingsCsvColumns()));
+    if (opt.resume && resume.has_header) {
+      // Drop what a killed run left after its last finished step: a half-written line, and the
+      // JSON / timing lines of a step whose steps.csv row (the commit record) is missing.
+      TruncateToLines(out / "steps.csv", 1 + resume.csv_rows.size());
+      TruncateToLines(out / "steps.jsonl", resume.csv_rows.size());
+      csv = DurableAppender::OpenExisting(out / "steps.csv");
+      jsonl = DurableAppender::OpenExisting(out / "steps.jsonl");
+      if (ReadCompleteLines(out / "timings.csv").empty()) {
+        timings = DurableAppender(out / "timings.csv");
+        timings.AppendLine(CsvRow(TimingsCsvColumns()));
+      } else {
+        TruncateToLines(out / "timings.csv", 1 + resume.timings_rows);
+        timings = DurableAppender::OpenExisting(out / "timings.csv");
+      }
+    } else {
+      csv = DurableAppender(out / "steps.csv");
+      csv.AppendLine(CsvRow(StepsCsvColumns()));
+      jsonl = DurableAppender(out / "steps.jsonl");
+      timings = DurableAppender(out / "timings.csv");
+      timings.AppendLine(CsvRow(TimingsCsvColumns()));
+    }
   }
 
   auto finish_manifest = [&](const std::string& status, const std::string& error) {
@@ -520,6 +737,34 @@ ClosedLoopResult RunClosedLoop(const World& world, gpu::GlContext& gl, planner::
     WriteFileAtomic(out / "manifest.json", manifest.dump(2) + "\n");
   };
 
+  // The step at which each ROI texel was first observed (0 = the initial view), -1 = never
+  // (or not an ROI texel): first_seen_<i>.npy, for object-search metrics (time to find).
+  std::vector<std::vector<int32_t>> first_seen(world.rois.size());
+  for (size_t i = 0; i < world.rois.size(); ++i) {
+    first_seen[i].assign(world.rois[i].texel_mask.size(), -1);
+  }
+  // The final masks; written at every end that is not a failure (finished, interrupted).
+  auto write_masks = [&] {
+    json masks = json::array(), seen = json::array();
+    for (size_t i = 0; i < world.rois.size(); ++i) {
+      const RoiSurface& roi = world.rois[i];
+      std::vector<uint8_t> m(roi.texel_mask.size(), 0);
+      if (i < result.coverage.observed.size()) {
+        for (size_t k = 0; k < m.size(); ++k) {
+          m[k] = (result.coverage.observed[i][k] && roi.texel_mask[k]) ? 1 : 0;
+        }
+      }
+      const std::string name = "observed_" + std::to_string(i) + ".npy";
+      WriteNpy((out / name).string(), m.data(), roi.texture_height, roi.texture_width);
+      masks.push_back({{"roi", roi.name}, {"file", name}});
+      const std::string sname = "first_seen_" + std::to_string(i) + ".npy";
+      WriteNpy((out / sname).string(), first_seen[i].data(), roi.texture_height, roi.texture_width);
+      seen.push_back({{"roi", roi.name}, {"file", sname}});
+    }
+    manifest["files"]["observed_masks"] = masks;
+    manifest["files"]["first_seen_masks"] = seen;
+  };
+
   try {
     Simulation sim(world, WorldState::Initial(world), opt.sim);
     gpu::InfoGain ig(gl, world, obs);
@@ -532,6 +777,32 @@ ClosedLoopResult RunClosedLoop(const World& world, gpu::GlContext& gl, planner::
     if (files) {
       json notes = sim.Notes();
       manifest["simulation_notes"] = notes;
+      // Which fallbacks this context leads to: the features ARTICOVER_GL_DISABLE forced off and
+      // the backends the navigation pipeline's "auto" policy (the planner's) picks here, with
+      // its reasons, so that a run on a driver without compute or transform feedback says so.
+      json nav_json;
+      try {
+        gpu::Navigator nav(&gl, world);
+        const WorldState s0 = sim.State();
+        const gpu::NavigationMaps nm =
+            nav.Compute(s0, Eigen::Vector2d(s0.base.x, s0.base.y), gpu::SourceMode::kSnap);
+        nav_json = {{"occupancy_backend", nm.occupancy_backend},
+                    {"distance_backend", nm.distance_backend},
+                    {"distance_reason", nm.distance_reason},
+                    {"path_backend", nm.path_backend},
+                    {"path_reason", nm.backend_reason}};
+      } catch (const std::exception& e) {
+        nav_json = {{"error", e.what()}};
+      }
+      manifest["gl"]["forced_off"] = caps.forced_off;
+      manifest["gl"]["features"] = {{"compute", caps.compute},
+                                    {"image_load_store", caps.image_load_store},
+                                    {"atomic_counters", caps.atomic_counters},
+                                    {"geometry_shader", caps.geometry_shader},
+                                    {"transform_feedback", caps.transform_feedback},
+                                    {"geometry_image_access", caps.geometry_image_access},
+                                    {"max_texture_size", caps.max_texture_size}};
+      manifest["gl"]["navigation"] = nav_json;
     }
 
     double mast_height_m = sim.State().camera_height_m;
@@ -545,13 +816,21 @@ ClosedLoopResult RunClosedLoop(const World& world, gpu::GlContext& gl, planner::
     const int64_t total = world.TotalRoiTexels();
     const bool tty = opt.progress && opt.progress_stream && isatty(fileno(opt.progress_stream));
 
-    auto observe_and_log = [&](StepRecord& rec, Clock::time_point t_step) {
+    // The observation (the only coverage update) of a step whose execution is done.
+    auto observe = [&](StepRecord& rec) {
       auto t_obs = Clock::now();
       rec.achieved = sim_state();
       rec.camera_yaw_rad = WrapAngle(rec.achieved.base.yaw + rec.achieved.camera_pan_rad);
       ig.SetState(rec.achieved);
       rec.ig_achieved = ig.Commit(CameraPose(rec.achieved));
       result.coverage = ig.Coverage();
+      for (size_t i = 0; i < first_seen.size() && i < result.coverage.observed.size(); ++i) {
+        const std::vector<uint8_t>& o = result.coverage.observed[i];
+        const std::vector<uint8_t>& mask = world.rois[i].texel_mask;
+        for (size_t k = 0; k < first_seen[i].size() && k < o.size(); ++k) {
+          if (o[k] && mask[k] && first_seen[i][k] < 0) first_seen[i][k] = rec.step;
+        }
+      }
       rec.observed_texels = result.coverage.ObservedTexels();
       rec.coverage = total > 0 ? double(rec.observed_texels) / double(total) : 0.0;
       rec.observe_wall_ms = MsSince(t_obs);
@@ -560,6 +839,11 @@ ClosedLoopResult RunClosedLoop(const World& world, gpu::GlContext& gl, planner::
       rec.cum_travel_cost = cum_travel;
       rec.cum_articulation_cost = cum_art;
       rec.cum_inflation_cost = cum_infl;
+      result.coverage_fraction = rec.coverage;
+      result.sim_time_s = rec.sim_time_s;
+    };
+
+    auto log_step = [&](StepRecord& rec, Clock::time_point t_step) {
       if (renderer) {
         auto t_snap = Clock::now();
         char name[64];
@@ -576,8 +860,6 @@ ClosedLoopResult RunClosedLoop(const World& world, gpu::GlContext& gl, planner::
         rec.snapshot_wall_ms = MsSince(t_snap);
       }
       rec.step_wall_ms = MsSince(t_step);
-      result.coverage_fraction = rec.coverage;
-      result.sim_time_s = rec.sim_time_s;
       if (files) {
         // Order matters for a crash between the writes: steps.jsonl, then timings.csv, then
         // steps.csv (the commit record), then the manifest. So jsonl lines >= timings rows >=
@@ -586,6 +868,10 @@ ClosedLoopResult RunClosedLoop(const World& world, gpu::GlContext& gl, planner::
         timings.AppendLine(CsvRow(TimingsRowOf(rec)));
         csv.AppendLine(CsvRow(CsvRowOf(rec)));
       }
+      // The per-step utility map (a float per grid cell) is for plots of one plan; kept for
+      // every step it would grow the process by a grid's worth per step (soak_test).
+      rec.plan.utility_map = {};
+      rec.plan.utility_map.shrink_to_fit();
       result.steps.push_back(rec);
       if (files) {
         manifest["steps_completed"] = result.steps.size();
@@ -610,62 +896,8 @@ ClosedLoopResult RunClosedLoop(const World& world, gpu::GlContext& gl, planner::
       }
     };
 
-    if (opt.observe_initial) {
-      StepRecord rec;
-      rec.step = 0;
-      rec.initial = true;
-      observe_and_log(rec, Clock::now());
-    }
-
-    auto stop_requested = [&] {
-      return StopSignalReceived() || (opt.stop_requested && opt.stop_requested());
-    };
-
-    int no_gain_steps = 0;
-    for (int step = 1;; ++step) {
-      if (stop_requested()) {
-        result.status = "interrupted";
-        result.stop_reason = "stop requested";
-        break;
-      }
-      if (step > opt.max_steps) {
-        result.status = "finished";
-        result.stop_reason = "max steps";
-        break;
-      }
-      if (opt.max_no_gain_steps > 0 && no_gain_steps >= opt.max_no_gain_steps) {
-        result.status = "finished";
-        result.stop_reason =
-            "no progress (" + std::to_string(no_gain_steps) + " steps without a new texel)";
-        break;
-      }
-      if (opt.max_wall_s > 0.0 &&
-          std::chrono::duration<double>(Clock::now() - t_start).count() >= opt.max_wall_s) {
-        result.status = "finished";
-        result.stop_reason = "wall-time limit";
-        break;
-      }
-      const auto t_step = Clock::now();
-      StepRecord rec;
-      rec.step = step;
-      const WorldState before = sim_state();
-      auto t_plan = Clock::now();
-      rec.plan = planner.Plan(before, result.coverage);
-      rec.plan_wall_ms = MsSince(t_plan);
-      if (rec.plan.stop) {
-        result.status = "finished";
-        result.stop_reason =
-            rec.plan.stop_reason.empty() ? "planner stopped" : rec.plan.stop_reason;
-        // A stop request that arrived while planning still makes the run "interrupted": the
-        // status says whether anybody asked the run to end before it ended by itself.
-        if (stop_requested()) {
-          result.status = "interrupted";
-          result.stop_reason =
-              "stop requested (the planner had also stopped: " + result.stop_reason + ")";
-        }
-        if (files) manifest["final_plan"] = planner::ToJson(rec.plan, world);
-        break;
-      }
+    // Executes rec.plan (not a stop plan) in the simulation: articulate, drive, point the camera.
+    auto execute = [&](StepRecord& rec) {
       const auto t_exec = Clock::now();
       const planner::Candidate& c = rec.plan.chosen;
       rec.path_planned_m = rec.plan.path_length_m;
@@ -676,7 +908,6 @@ ClosedLoopResult RunClosedLoop(const World& world, gpu::GlContext& gl, planner::
         for (const auto& p : r.waypoint_poses) trail.push_back(Vec2(p.x, p.y));
         trail.push_back(Vec2(r.achieved.base.x, r.achieved.base.y));
       };
-
       // 1. Articulate each moved object from its manipulation pose.
       for (int obj : c.objects) {
         if (obj < 0 || size_t(obj) >= world.objects.size() ||
@@ -813,9 +1044,129 @@ ClosedLoopResult RunClosedLoop(const World& world, gpu::GlContext& gl, planner::
       cum_infl += c.cost.inflation;
       rec.execute_wall_ms = MsSince(t_exec);
       for (const auto& e : rec.plan.events) rec.events.push_back("planner: " + e);
+    };
 
-      // 4. Observe (the only coverage update) and log.
-      observe_and_log(rec, t_step);
+    int no_gain_steps = 0;
+    int first_step = 1;
+    // ---- resume: re-execute the finished steps (deterministic Bullet, same observation) ----
+    if (opt.resume && !resume.jsonl.empty()) {
+      const std::string jpath = (out / "steps.jsonl").string();
+      int next_step_index = -1;
+      for (size_t k = 0; k < resume.jsonl.size(); ++k) {
+        const json& j = resume.jsonl[k];
+        StepRecord rec;
+        rec.step = j.at("step").get<int>();
+        rec.initial = j.value("initial", false);
+        const std::string where = "step " + std::to_string(rec.step);
+        if (!rec.initial) {
+          try {
+            rec.plan = PlanFromJson(j.at("plan"), world);
+          } catch (const json::exception& e) {
+            throw InputError(jpath, where + ": plan", std::string("unreadable: ") + e.what());
+          }
+          execute(rec);
+        }
+        observe(rec);
+        // The replay must reproduce the log exactly, or the continuation would not be the
+        // run that was started (another binary, world file or renderer).
+        const json logged =
+            j.contains("execution") ? j["execution"].value("achieved", json()) : json();
+        if (AchievedJson(rec) != logged) {
+          throw InputError(jpath, where,
+                           "re-executing the logged plan reached " + AchievedJson(rec).dump() +
+                               " but the run logged " + logged.dump() +
+                               " (the binary, world files or renderer differ from the run's)");
+        }
+        const std::vector<std::string> got = CsvRowOf(rec);
+        const std::vector<std::string> want = SplitCsvRow(resume.csv_rows[k]);
+        for (size_t f = 0; f < got.size() && f < want.size(); ++f) {
+          if (got[f] != want[f]) {
+            throw InputError((out / "steps.csv").string(), where + ": " + StepsCsvColumns()[f],
+                             "re-executing the step gave '" + got[f] + "', the run logged '" +
+                                 want[f] + "' (the binary, world files or renderer differ)");
+          }
+        }
+        result.steps.push_back(rec);
+        if (!rec.initial) {
+          no_gain_steps = rec.ig_achieved > 0 ? 0 : no_gain_steps + 1;
+          next_step_index = rec.plan.step_index + 1;
+        }
+        first_step = rec.step + 1;
+      }
+      if (next_step_index >= 0) planner.SetStepIndex(next_step_index);
+      if (files) {
+        manifest["steps_completed"] = result.steps.size();
+        WriteFileAtomic(out / "manifest.json", manifest.dump(2) + "\n");
+      }
+      if (opt.progress && opt.progress_stream) {
+        std::fprintf(opt.progress_stream,
+                     "resumed: re-executed and verified %zu finished step%s, coverage %.3f\n",
+                     resume.jsonl.size(), resume.jsonl.size() == 1 ? "" : "s",
+                     result.coverage_fraction);
+        std::fflush(opt.progress_stream);
+      }
+    } else if (opt.observe_initial) {
+      StepRecord rec;
+      rec.step = 0;
+      rec.initial = true;
+      const auto t0 = Clock::now();
+      observe(rec);
+      log_step(rec, t0);
+    }
+
+    auto stop_requested = [&] {
+      return StopSignalReceived() || (opt.stop_requested && opt.stop_requested());
+    };
+
+    for (int step = first_step;; ++step) {
+      if (stop_requested()) {
+        result.status = "interrupted";
+        result.stop_reason = "stop requested";
+        break;
+      }
+      if (step > opt.max_steps) {
+        result.status = "finished";
+        result.stop_reason = "max steps";
+        break;
+      }
+      if (opt.max_no_gain_steps > 0 && no_gain_steps >= opt.max_no_gain_steps) {
+        result.status = "finished";
+        result.stop_reason =
+            "no progress (" + std::to_string(no_gain_steps) + " steps without a new texel)";
+        break;
+      }
+      if (opt.max_wall_s > 0.0 &&
+          std::chrono::duration<double>(Clock::now() - t_start).count() >= opt.max_wall_s) {
+        result.status = "finished";
+        result.stop_reason = "wall-time limit";
+        break;
+      }
+      const auto t_step = Clock::now();
+      StepRecord rec;
+      rec.step = step;
+      const WorldState before = sim_state();
+      auto t_plan = Clock::now();
+      rec.plan = planner.Plan(before, result.coverage);
+      rec.plan_wall_ms = MsSince(t_plan);
+      if (rec.plan.stop) {
+        result.status = "finished";
+        result.stop_reason =
+            rec.plan.stop_reason.empty() ? "planner stopped" : rec.plan.stop_reason;
+        // A stop request that arrived while planning still makes the run "interrupted": the
+        // status says whether anybody asked the run to end before it ended by itself.
+        if (stop_requested()) {
+          result.status = "interrupted";
+          result.stop_reason =
+              "stop requested (the planner had also stopped: " + result.stop_reason + ")";
+        }
+        if (files) manifest["final_plan"] = planner::ToJson(rec.plan, world);
+        break;
+      }
+      execute(rec);
+
+      // Observe (the only coverage update) and log.
+      observe(rec);
+      log_step(rec, t_step);
       no_gain_steps = rec.ig_achieved > 0 ? 0 : no_gain_steps + 1;
       if (stop_requested()) {
         result.status = "interrupted";
@@ -826,21 +1177,7 @@ ClosedLoopResult RunClosedLoop(const World& world, gpu::GlContext& gl, planner::
     if (opt.progress && opt.progress_stream && tty) std::fputc('\n', opt.progress_stream);
 
     if (files) {
-      // The final observed masks (1 = observed ROI texel), one .npy per ROI, for recounts.
-      json masks = json::array();
-      for (size_t i = 0; i < world.rois.size(); ++i) {
-        const RoiSurface& roi = world.rois[i];
-        std::vector<uint8_t> m(roi.texel_mask.size(), 0);
-        if (i < result.coverage.observed.size()) {
-          for (size_t k = 0; k < m.size(); ++k) {
-            m[k] = (result.coverage.observed[i][k] && roi.texel_mask[k]) ? 1 : 0;
-          }
-        }
-        const std::string name = "observed_" + std::to_string(i) + ".npy";
-        WriteNpy((out / name).string(), m.data(), roi.texture_height, roi.texture_width);
-        masks.push_back({{"roi", roi.name}, {"file", name}});
-      }
-      manifest["files"]["observed_masks"] = masks;
+      write_masks();
       if (renderer) {
         gpu::WritePng(out / "snapshots" / "final_top.png",
                       RenderTop(*renderer, world, top, sim_state(), result.coverage, trail));

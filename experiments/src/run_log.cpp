@@ -10,6 +10,8 @@
 #include <cstdio>
 #include <cstring>
 #include <ctime>
+#include <fstream>
+#include <iterator>
 
 #include "articover/sim/error.h"
 
@@ -52,6 +54,14 @@ DurableAppender::DurableAppender(const std::filesystem::path& path) : path_(path
   if (fd_ < 0) throw InputError(path.string(), "", "cannot open for writing: " + Errno());
 }
 
+DurableAppender DurableAppender::OpenExisting(const std::filesystem::path& path) {
+  DurableAppender a;
+  a.path_ = path;
+  a.fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (a.fd_ < 0) throw InputError(path.string(), "", "cannot open for appending: " + Errno());
+  return a;
+}
+
 DurableAppender::~DurableAppender() {
   if (fd_ >= 0) ::close(fd_);
 }
@@ -77,6 +87,44 @@ void DurableAppender::AppendLine(const std::string& line) {
   buffer.push_back('\n');
   WriteAll(fd_, buffer.data(), buffer.size(), path_);
   if (::fsync(fd_) != 0) throw InputError(path_.string(), "", "fsync failed: " + Errno());
+}
+
+std::vector<std::string> ReadCompleteLines(const std::filesystem::path& path) {
+  std::vector<std::string> lines;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return lines;
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  size_t begin = 0;
+  for (size_t nl = text.find('\n'); nl != std::string::npos; nl = text.find('\n', begin)) {
+    lines.push_back(text.substr(begin, nl - begin));
+    begin = nl + 1;
+  }
+  return lines;
+}
+
+void TruncateToLines(const std::filesystem::path& path, size_t lines) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string(), "", "cannot open for reading: " + Errno());
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  size_t end = 0;
+  for (size_t n = 0; n < lines; ++n) {
+    const size_t nl = text.find('\n', end);
+    if (nl == std::string::npos) {
+      throw InputError(
+          path.string(), "line " + std::to_string(n + 1),
+          "expected " + std::to_string(lines) + " complete lines, found " + std::to_string(n));
+    }
+    end = nl + 1;
+  }
+  if (end == text.size()) return;
+  if (::truncate(path.c_str(), off_t(end)) != 0) {
+    throw InputError(path.string(), "", "truncate failed: " + Errno());
+  }
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+  if (fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
 }
 
 void WriteFileAtomic(const std::filesystem::path& path, const std::string& content) {

@@ -335,6 +335,19 @@ Capabilities QueryCaps(const std::string& platform) {
     }
     if (!c.geometry_shader) c.geometry_image_access = false;
   }
+  // ARTICOVER_GL_MAX_TEXTURE_SIZE=N lowers the texture-size limit every size check uses (tests
+  // of the "too big for this context" errors on drivers whose real limit is larger).
+  if (const char* env = std::getenv("ARTICOVER_GL_MAX_TEXTURE_SIZE")) {
+    char* end = nullptr;
+    const long n = std::strtol(env, &end, 10);
+    if (end == env || *end != '\0' || n < 1) {
+      throw InputError("ARTICOVER_GL_MAX_TEXTURE_SIZE", env, "expected a positive integer");
+    }
+    if (n < c.max_texture_size) {
+      c.max_texture_size = int(n);
+      c.forced_off.push_back("max_texture_size=" + std::to_string(n));
+    }
+  }
   return c;
 }
 

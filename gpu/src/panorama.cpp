@@ -4,10 +4,12 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "articover/gpu/context.h"
 #include "articover/sim/error.h"
+#include "cube_faces.h"
 #include "gl/gl.h"
 #include "scene_gpu.h"
 
@@ -17,27 +19,8 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Face basis of the cube-map selection table: sc = S . r, tc = T . r, ma = A . r.
-struct FaceBasis {
-  Eigen::Vector3d S, T, A;
-};
-FaceBasis Basis(int face) {
-  using V = Eigen::Vector3d;
-  switch (face) {
-    case 0:
-      return {V(0, 0, -1), V(0, -1, 0), V(1, 0, 0)};  // +X
-    case 1:
-      return {V(0, 0, 1), V(0, -1, 0), V(-1, 0, 0)};  // -X
-    case 2:
-      return {V(1, 0, 0), V(0, 0, 1), V(0, 1, 0)};  // +Y
-    case 3:
-      return {V(1, 0, 0), V(0, 0, -1), V(0, -1, 0)};  // -Y
-    case 4:
-      return {V(1, 0, 0), V(0, -1, 0), V(0, 0, 1)};  // +Z
-    default:
-      return {V(-1, 0, 0), V(0, -1, 0), V(0, 0, -1)};  // -Z
-  }
-}
+using detail::FaceBasis;
+FaceBasis Basis(int face) { return detail::CubeFaceBasis(face); }
 
 }  // namespace
 
@@ -96,6 +79,27 @@ Eigen::Vector3d CubeTexelDirection(int face, int i, int j, int n) {
   return (sc * b.S + tc * b.T + b.A).normalized();
 }
 
+std::vector<int64_t> RoiTexelOffsets(const World& world) {
+  std::vector<int64_t> off = {0};
+  for (const RoiSurface& r : world.rois)
+    off.push_back(off.back() + int64_t(r.texture_width) * r.texture_height);
+  return off;
+}
+
+void Reclassify(const World& world, const CoverageState& coverage, Panorama* p) {
+  coverage.CheckShape(world);
+  const std::vector<int64_t> off = RoiTexelOffsets(world);
+  for (size_t k = 0; k < p->classes.size(); ++k) {
+    const int32_t t = p->texels[k];
+    if (t < 0) continue;
+    const size_t r = size_t(std::upper_bound(off.begin(), off.end(), int64_t(t)) - off.begin()) - 1;
+    ARTICOVER_CHECK(r < world.rois.size());
+    p->classes[k] =
+        uint8_t(coverage.observed[r][size_t(t - off[r])] ? PanoramaClass::kRoiObserved
+                                                         : PanoramaClass::kRoiUnobserved);
+  }
+}
+
 Image PanoramaImage(const Panorama& p) {
   Image img(p.width, p.height);
   for (int r = 0; r < p.height; ++r) {
@@ -142,21 +146,25 @@ struct PanoramaRenderer::Impl {
   gl::Buffer reach_positions, reach_uvs;
   GLsizei reach_vertices = 0;
   std::vector<Iso3> X_WL;
+  std::vector<int64_t> texel_offsets;
 
   Eigen::Matrix4f FaceClip(int face, const Eigen::Vector3d& c) const {
-    const FaceBasis b = Basis(face);
-    const double n = params.near_m, f = params.far_m;
-    const double za = (f + n) / (f - n), zb = -2.0 * f * n / (f - n);
-    Eigen::Matrix4d M = Eigen::Matrix4d::Zero();
-    M.block<1, 3>(0, 0) = b.S.transpose();
-    M(0, 3) = -b.S.dot(c);
-    M.block<1, 3>(1, 0) = b.T.transpose();
-    M(1, 3) = -b.T.dot(c);
-    M.block<1, 3>(3, 0) = b.A.transpose();
-    M(3, 3) = -b.A.dot(c);
-    M.row(2) = za * M.row(3);
-    M(2, 3) += zb;
-    return M.cast<float>();
+    return detail::CubeFaceClip(face, c, params.near_m, params.far_m);
+  }
+  // World boxes of the drawn geometries and ROIs at X_WL, for culling draws per face.
+  std::vector<AlignedBox3> geometry_box_W, roi_box_W;
+  void SetPoses(std::vector<Iso3> poses) {
+    X_WL = std::move(poses);
+    geometry_box_W.clear();
+    for (const Geometry& g : world->geometries) {
+      const TriangleMesh& mesh = world->meshes[size_t(g.mesh)];
+      geometry_box_W.push_back(g.visual && !mesh.indices.empty()
+                                   ? detail::WorldBox(mesh.bounds(), X_WL[size_t(g.link)])
+                                   : AlignedBox3());
+    }
+    roi_box_W.clear();
+    for (const RoiSurface& r : world->rois)
+      roi_box_W.push_back(detail::WorldBox(r.mesh.bounds(), X_WL[size_t(r.link)]));
   }
 };
 
@@ -170,6 +178,21 @@ PanoramaRenderer::PanoramaRenderer(GlContext& ctx, const World& world, const Gri
   m.params = params;
   m.face_px = params.face_px > 0 ? params.face_px : params.width_px / 2;
   ctx.MakeCurrent();
+  {
+    // Before any allocation: the cube faces and the equirectangular target must fit.
+    GLint max_cube = 0;
+    glGetIntegerv(GL_MAX_CUBE_MAP_TEXTURE_SIZE, &max_cube);
+    const int max_tex = ctx.caps().max_texture_size;
+    if (m.face_px > max_cube || m.face_px > max_tex || params.width_px > max_tex) {
+      throw InputError("", "panorama",
+                       "faces of " + std::to_string(m.face_px) + " px and a " +
+                           std::to_string(params.width_px) + " x " +
+                           std::to_string(params.width_px / 2) +
+                           " panorama exceed this context's limits (GL_MAX_CUBE_MAP_TEXTURE_SIZE " +
+                           std::to_string(max_cube) + ", GL_MAX_TEXTURE_SIZE " +
+                           std::to_string(max_tex) + " on " + ctx.caps().renderer + ")");
+    }
+  }
   m.scene = std::make_unique<SceneGpu>(world);
   m.depth_program = gl::Program::Build({"ig_depth.vert", "ig_depth.frag"});
   m.scene_program = gl::Program::Build({"pano_scene.vert", "pano_scene.frag"});
@@ -220,14 +243,19 @@ PanoramaRenderer::PanoramaRenderer(GlContext& ctx, const World& world, const Gri
   }
   glBindVertexArray(0);
   glBindBuffer(GL_ARRAY_BUFFER, 0);
-  m.X_WL = LinkPoses(world, WorldState::Initial(world));
+  m.SetPoses(LinkPoses(world, WorldState::Initial(world)));
+  m.texel_offsets = RoiTexelOffsets(world);
+  if (m.texel_offsets.back() > int64_t(std::numeric_limits<int32_t>::max())) {
+    throw InputError(world.source.string(), "rois",
+                     "more than 2^31 ROI texels in all: panorama texel ids do not fit");
+  }
   gl::Check("gpu/panorama/init");
 }
 
 PanoramaRenderer::~PanoramaRenderer() = default;
 
 void PanoramaRenderer::SetState(const WorldState& state) {
-  impl_->X_WL = LinkPoses(*impl_->world, state);
+  impl_->SetPoses(LinkPoses(*impl_->world, state));
 }
 
 void PanoramaRenderer::SetCoverage(const CoverageState& coverage) {
@@ -261,6 +289,11 @@ Panorama PanoramaRenderer::Render(const Eigen::Vector3d& center_W) {
     glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
     DrawOptions visual;
     visual.require_visual = true;
+    // Draws that cannot land on this face are skipped (identical pixels, fewer draw calls).
+    visual.only.resize(m.geometry_box_W.size());
+    for (size_t k = 0; k < visual.only.size(); ++k)
+      visual.only[k] =
+          detail::CubeFaceMayCover(face, center_W, m.geometry_box_W[k], m.params.far_m);
     m.scene->DrawGeometry(m.X_WL, clip, kRoleAll, m.depth_program, visual);
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     // ROI surfaces (both sides; the shader gives back faces class 0).
@@ -269,7 +302,13 @@ Panorama PanoramaRenderer::Render(const Eigen::Vector3d& center_W) {
     DrawOptions rois;
     rois.cull_back_faces = false;
     rois.polygon_offset = true;
-    m.scene->DrawRois(m.X_WL, clip, m.scene_program, rois);
+    std::vector<bool> roi_only(m.roi_box_W.size());
+    for (size_t r = 0; r < roi_only.size(); ++r)
+      roi_only[r] = detail::CubeFaceMayCover(face, center_W, m.roi_box_W[r], m.params.far_m);
+    m.scene->DrawRois(
+        m.X_WL, clip, m.scene_program, rois,
+        [&](int roi) { m.scene_program.Set("u_offset", int(m.texel_offsets[size_t(roi)])); },
+        roi_only);
     // Reachable surfaces.
     if (m.reach_vertices > 0) {
       m.scene_program.Use();
@@ -309,10 +348,14 @@ Panorama PanoramaRenderer::Render(const Eigen::Vector3d& center_W) {
   p.width = W;
   p.height = H;
   p.classes.resize(size_t(W) * H);
-  p.cells.resize(size_t(W) * H);
+  p.cells.assign(size_t(W) * H, -1);
+  p.texels.assign(size_t(W) * H, -1);
   for (size_t k = 0; k < p.classes.size(); ++k) {
-    p.classes[k] = uint8_t(std::clamp(rgba[4 * k], 0, 3));
-    p.cells[k] = rgba[4 * k + 1];
+    const uint8_t c = uint8_t(std::clamp(rgba[4 * k], 0, 3));
+    p.classes[k] = c;
+    if (c == uint8_t(PanoramaClass::kReachable)) p.cells[k] = rgba[4 * k + 1];
+    if (c == uint8_t(PanoramaClass::kRoiUnobserved) || c == uint8_t(PanoramaClass::kRoiObserved))
+      p.texels[k] = rgba[4 * k + 1];
   }
   return p;
 }

@@ -97,7 +97,9 @@ void SceneGpu::DrawGeometry(const std::vector<Iso3>& X_WL, const Eigen::Matrix4f
   program.Use();
   program.Set("u_view_proj", view_proj);
   const bool has_color = program.Uniform("u_color") >= 0;
-  for (const Geometry& g : world_.geometries) {
+  for (size_t k = 0; k < world_.geometries.size(); ++k) {
+    const Geometry& g = world_.geometries[k];
+    if (!options.only.empty() && (k >= options.only.size() || !options.only[k])) continue;
     if (!(roles & RoleBit(g.role))) continue;
     if (options.require_visual && !g.visual) continue;
     if (options.require_collision && !g.collision) continue;

@@ -49,6 +49,9 @@ constexpr RoleMask kRoleAll = kRoleObstacle | kRoleFloor | kRoleVisualOnly;
 struct DrawOptions {
   bool require_visual = false;     // skip geometries with Geometry::visual == false
   bool require_collision = false;  // skip geometries with Geometry::collision == false
+  // DrawGeometry only: when not empty, World::geometries entry k is drawn only if only[k]
+  // (callers cull draws that cannot reach their view).
+  std::vector<bool> only;
   // DrawRois only: enable GL_CULL_FACE (back faces; ROIs are one-sided, counter-clockwise
   // front) and a polygon offset of (-1, -1) so an ROI wins the depth test over the surface it
   // lies on. Both are restored to disabled afterwards.

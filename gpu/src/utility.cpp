@@ -3,11 +3,14 @@
 #include "articover/gpu/utility.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <numeric>
+#include <tuple>
 
 #include "articover/gpu/context.h"
 #include "articover/sim/error.h"
@@ -624,6 +627,30 @@ struct UtilityEstimator::Impl {
   std::unique_ptr<PanoramaRenderer> renderer;
   std::unique_ptr<PanoramaIntegrator> integrator;
   double camera_height_m = 0.0;
+  // Panorama cache (UtilityParams::panorama_cache_entries).
+  struct CacheKey {
+    std::vector<double> articulation;
+    std::array<double, 3> position;
+    bool operator<(const CacheKey& o) const {
+      return std::tie(position, articulation) < std::tie(o.position, o.articulation);
+    }
+  };
+  struct CacheEntry {
+    Panorama pano;
+    bool any_reachable = false;
+    uint64_t last_use = 0;
+  };
+  std::map<CacheKey, CacheEntry> cache;
+  uint64_t use_clock = 0;
+
+  void Evict() {
+    while (int(cache.size()) > params.panorama_cache_entries) {
+      auto oldest = cache.begin();
+      for (auto it = cache.begin(); it != cache.end(); ++it)
+        if (it->second.last_use < oldest->second.last_use) oldest = it;
+      cache.erase(oldest);
+    }
+  }
 };
 
 UtilityEstimator::UtilityEstimator(GlContext& gl, const World& world, const GridGeometry& grid,
@@ -631,6 +658,10 @@ UtilityEstimator::UtilityEstimator(GlContext& gl, const World& world, const Grid
     : impl_(std::make_unique<Impl>()) {
   params.panorama.Validate();
   params.anchors.Validate();
+  if (params.panorama_cache_entries < 0) {
+    throw InputError("", "panorama_cache_entries",
+                     "must be >= 0, got " + std::to_string(params.panorama_cache_entries));
+  }
   if (params.texels_per_pixel < 0.0 || !std::isfinite(params.texels_per_pixel)) {
     throw InputError("", "texels_per_pixel", "must be >= 0, got " + Num(params.texels_per_pixel));
   }
@@ -675,21 +706,69 @@ UtilityMap UtilityEstimator::EstimateWithAnchors(const WorldState& tested,
   map.camera_height_m = impl_->camera_height_m;
   map.integrator = impl_->integrator->name();
   auto t0 = Clock::now();
-  impl_->renderer->SetState(tested);
-  impl_->renderer->SetCoverage(coverage);
+  coverage.CheckShape(world);
+  Impl& m = *impl_;
+  bool renderer_ready = false;  // state and coverage uploaded (only when something renders)
   const std::vector<Iso3> X_WL = LinkPoses(world, tested);
   std::vector<std::vector<int32_t>> gains;
   std::vector<double> scale;
   double render_ms = 0.0, integral_ms = 0.0;
-  const int W = impl_->params.panorama.width_px, H = W / 2;
+  int rendered = 0, cached = 0, skipped = 0;
+  const int W = m.params.panorama.width_px, H = W / 2;
   for (const UtilityAnchor& a : anchors.anchors) {
     const auto r0 = Clock::now();
-    const Panorama pano = impl_->renderer->Render(a.position_W);
+    Panorama local;
+    const Panorama* pano_ptr = nullptr;
+    bool any_reachable = false;
+    Impl::CacheEntry* entry = nullptr;
+    if (m.params.panorama_cache_entries > 0) {
+      const Impl::CacheKey key{tested.articulation,
+                               {a.position_W.x(), a.position_W.y(), a.position_W.z()}};
+      auto it = m.cache.find(key);
+      if (it != m.cache.end()) {
+        entry = &it->second;
+        ++cached;
+      } else {
+        if (!renderer_ready) {
+          m.renderer->SetState(tested);
+          m.renderer->SetCoverage(coverage);
+          renderer_ready = true;
+        }
+        Impl::CacheEntry e;
+        e.pano = m.renderer->Render(a.position_W);
+        for (uint8_t c : e.pano.classes) e.any_reachable |= c == uint8_t(PanoramaClass::kReachable);
+        entry = &m.cache.emplace(key, std::move(e)).first->second;
+        ++rendered;
+      }
+      entry->last_use = ++m.use_clock;
+      Reclassify(world, coverage, &entry->pano);
+      pano_ptr = &entry->pano;
+      any_reachable = entry->any_reachable;
+    } else {
+      if (!renderer_ready) {
+        m.renderer->SetState(tested);
+        m.renderer->SetCoverage(coverage);
+        renderer_ready = true;
+      }
+      local = m.renderer->Render(a.position_W);
+      for (uint8_t c : local.classes) any_reachable |= c == uint8_t(PanoramaClass::kReachable);
+      pano_ptr = &local;
+      ++rendered;
+    }
+    const Panorama& pano = *pano_ptr;
     const auto r1 = Clock::now();
-    gains.push_back(impl_->integrator->CellGains(pano, ScanSpecFor(a, W), int(impl_->grid.size()),
-                                                 impl_->params.method, &map.passes));
-    const auto r2 = Clock::now();
     render_ms += Ms(r0, r1);
+    bool any_unobserved = false;
+    for (uint8_t c : pano.classes) any_unobserved |= c == uint8_t(PanoramaClass::kRoiUnobserved);
+    if (!any_reachable || !any_unobserved) {
+      // Gain 0 at every cell: no reachable pixel to look up, or nothing unobserved to count
+      // (CombineUtility sums max(0, gain)). Exactly what the integral would give, for free.
+      ++skipped;
+      continue;
+    }
+    gains.push_back(m.integrator->CellGains(pano, ScanSpecFor(a, W), int(m.grid.size()),
+                                            m.params.method, &map.passes));
+    const auto r2 = Clock::now();
     integral_ms += Ms(r1, r2);
     // T_a: the ROI texels this panorama shows.
     double r = std::numeric_limits<double>::infinity(), tpm = 100.0;
@@ -718,6 +797,11 @@ UtilityMap UtilityEstimator::EstimateWithAnchors(const WorldState& tested,
     }
     scale.push_back(a.weight * tpp);
   }
+  if (m.params.panorama_cache_entries > 0) m.Evict();
+  if (!anchors.anchors.empty())
+    map.notes.push_back("panoramas: " + std::to_string(rendered) + " rendered, " +
+                        std::to_string(cached) + " from the cache, " + std::to_string(skipped) +
+                        " without a reachable or an unobserved pixel (gain 0)");
   const double artic = ArticulationCostBetween(world, p_prev, tested.articulation);
   const auto t1 = Clock::now();
   CombineUtility(world, nav, gains, scale, artic, &map);

@@ -64,6 +64,12 @@ Engine::Engine(const World& world, gpu::GlContext* gl, const PlannerParams& para
   ig_ = MakeIg(params_.ig_backend, gl, world, params_.ig_width_px, params_.ig_height_px);
   ig_coarse_ = MakeIg(params_.ig_backend, gl, world, std::max(8, params_.ig_width_px / 2),
                       std::max(6, params_.ig_height_px / 2));
+  if (params_.orientation_search == "panorama" && gl && ig_->name() == "gles") {
+    // The id cubes score the frustum of the same Alg. 4 camera that confirms them.
+    gpu::OrientationScorerParams sp;
+    sp.face_px = params_.orientation_face_px;
+    scorer_ = gpu::MakeOrientationScorer("gles", gl, world, ig_->params(), sp);
+  }
 }
 
 gpu::UtilityEstimator* Engine::Estimator() {
@@ -72,10 +78,16 @@ gpu::UtilityEstimator* Engine::Estimator() {
     gpu::UtilityParams up;
     up.panorama.width_px = params_.panorama_width_px;
     up.panorama.face_px = params_.panorama_width_px / 2;
-    up.anchors.points_per_edge = params_.anchor_points_per_edge;
+    up.anchors = AnchorOptions();
     utility_ = std::make_unique<gpu::UtilityEstimator>(*gl_, world_, nav_->geometry(), up);
   }
   return utility_.get();
+}
+
+gpu::AnchorOptions Engine::AnchorOptions() const {
+  gpu::AnchorOptions a;
+  a.points_per_edge = params_.anchor_points_per_edge;
+  return a;
 }
 
 void Engine::AddTiming(const std::string& name, double ms) {
@@ -97,8 +109,15 @@ void Engine::BeginStep(const WorldState& state, const CoverageState& coverage, S
   timing_order_.clear();
   ig_->SetCoverage(coverage);
   ig_coarse_->SetCoverage(coverage);
+  if (scorer_) scorer_->SetCoverage(coverage);
   ig_state_.clear();
   ig_coarse_state_.clear();
+  scorer_state_.clear();
+  if (params_.orientation_search == "panorama" && !scorer_) {
+    plan->events.push_back(
+        "orientation search: every sample by Alg. 4 (the id-cube scorer needs the GLES IG "
+        "backend)");
+  }
   plan->step_index = step_index_;
   plan->seed = params_.seed;
   const gpu::GridGeometry& g = nav_->geometry();
@@ -128,7 +147,7 @@ Configuration Engine::Multi(const std::vector<int>& objects, double opening,
   c.opening = opening;
   c.label.clear();
   for (int j : objects) {
-    if (std::abs(c.articulation[j] - opening) < 1e-12) continue;
+    if (std::abs(c.articulation[j] - opening) <= params_.opening_tolerance) continue;
     c.articulation[j] = opening;
     c.moved.push_back(j);
     c.label += (c.label.empty() ? "" : "+") + world_.objects[j].name;
@@ -145,7 +164,7 @@ std::vector<Configuration> Engine::GreedyConfigurations() const {
   std::vector<Configuration> out = {Current()};
   for (int j = 0; j < int(world_.objects.size()); ++j) {
     for (double o : params_.openings) {
-      if (std::abs(state_->articulation[j] - o) < 1e-12) continue;
+      if (std::abs(state_->articulation[j] - o) <= params_.opening_tolerance) continue;
       out.push_back(Single(j, o));
     }
   }
@@ -300,7 +319,27 @@ Candidate Engine::Confirm(ConfigMaps& m, int cell) {
   const gpu::OrientationSamples s = Orientations();
   Candidate best = MakeCandidate(m, cell);
   int64_t best_gain = -1;
-  for (double z : Heights()) {
+  if (scorer_) {
+    if (scorer_state_ != m.state.articulation) {
+      scorer_->SetState(m.state);
+      scorer_state_ = m.state.articulation;
+    }
+    std::vector<Vec3> positions;
+    for (double z : Heights()) positions.emplace_back(p.x(), p.y(), z);
+    const std::vector<gpu::ConfirmedOrientation> r =
+        gpu::ConfirmTopOrientations(*scorer_, *ig_, positions, s, params_.orientation_confirm);
+    for (size_t h = 0; h < r.size(); ++h) {
+      plan_->ig_renders += int(r[h].confirmed.size());
+      if (r[h].best.gain > best_gain) {
+        best_gain = r[h].best.gain;
+        best.camera_height_m = positions[h].z();
+        best.camera_yaw_rad = r[h].best.yaw_rad;
+        best.camera_pitch_rad = r[h].best.pitch_rad;
+      }
+    }
+    plan_->id_cubes += int(positions.size());
+  }
+  for (double z : scorer_ ? std::vector<double>{} : Heights()) {
     const gpu::OrientationResult r = gpu::BestOrientation(*ig_, Vec3(p.x(), p.y(), z), s);
     plan_->ig_renders += s.yaw_samples * s.pitch_samples;
     if (r.gain > best_gain) {

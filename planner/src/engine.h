@@ -10,6 +10,7 @@
 
 #include "articover/gpu/info_gain.h"
 #include "articover/gpu/navigation.h"
+#include "articover/gpu/orientation_scorer.h"
 #include "articover/gpu/utility.h"
 #include "articover/planner/planner.h"
 
@@ -79,13 +80,16 @@ class Engine {
   /// Sorts `candidates`, decides stop / chooses, validates with OMPL, fills *plan.
   void Finish(std::vector<Candidate> candidates, StepPlan* plan);
 
-  /// Alg. 5-6 utility maps (null without a GL context).
+  /// Alg. 5-6 utility maps (null without a GL context), and the anchor options they use.
   gpu::UtilityEstimator* Estimator();
+  gpu::AnchorOptions AnchorOptions() const;
   const WorldState& state() const { return *state_; }
   const CoverageState& coverage() const { return *coverage_; }
   void AddTiming(const std::string& name, double ms);
   double Ms(std::chrono::steady_clock::time_point since) const;
   int step_index() const { return step_index_; }
+  /// The next BeginStep gets step index `next` (resume).
+  void SetStepIndex(int next) { step_index_ = next - 1; }
 
  private:
   void SetIgState(gpu::InfoGainEvaluator& ig, const ConfigMaps& m, bool* flag_state);
@@ -96,6 +100,8 @@ class Engine {
   PlannerParams params_;
   std::unique_ptr<gpu::Navigator> nav_;
   std::unique_ptr<gpu::InfoGainEvaluator> ig_, ig_coarse_;
+  std::unique_ptr<gpu::OrientationScorer> scorer_;  // null: exhaustive orientation search
+  std::vector<double> scorer_state_;
   std::unique_ptr<gpu::UtilityEstimator> utility_;
   const WorldState* state_ = nullptr;
   const CoverageState* coverage_ = nullptr;

@@ -56,6 +56,7 @@ nlohmann::json ToJson(const StepPlan& plan, const World& world) {
           {"start_snapped", plan.start_snapped},
           {"candidates_evaluated", plan.candidates_evaluated},
           {"ig_renders", plan.ig_renders},
+          {"id_cubes", plan.id_cubes},
           {"alternatives", alternatives},
           {"events", plan.events},
           {"timings_ms", timings}};
@@ -64,8 +65,14 @@ nlohmann::json ToJson(const StepPlan& plan, const World& world) {
 nlohmann::json ToJson(const PlannerParams& p) {
   return {{"openings", p.openings},
           {"consider_pairs", p.consider_pairs},
+          {"pair_candidates", p.pair_candidates},
           {"include_handle_detour", p.include_handle_detour},
           {"top_cells", p.top_cells},
+          {"cells_per_config", p.cells_per_config},
+          {"opening_tolerance", p.opening_tolerance},
+          {"orientation_search", p.orientation_search},
+          {"orientation_confirm", p.orientation_confirm},
+          {"orientation_face_px", p.orientation_face_px},
           {"yaw_step_deg", p.yaw_step_deg},
           {"pitch_step_deg", p.pitch_step_deg},
           {"random_samples", p.random_samples},

@@ -2,10 +2,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <map>
 #include <random>
 
 #include "articover/planner/planner.h"
+#include "articover/sim/collision.h"
 #include "articover/sim/error.h"
 #include "engine.h"
 
@@ -36,11 +39,23 @@ void PlannerParams::Validate() const {
         "must be a positive multiple of 4, got " + std::to_string(panorama_width_px));
   }
   if (anchor_points_per_edge < 1) bad("anchor_points_per_edge", "must be >= 1");
+  if (cells_per_config < 0) bad("cells_per_config", "must be >= 0");
+  if (pair_candidates < 2) bad("pair_candidates", "must be >= 2");
+  if (orientation_search != "panorama" && orientation_search != "exhaustive") {
+    bad("orientation_search",
+        "must be 'panorama' or 'exhaustive', got '" + orientation_search + "'");
+  }
+  if (orientation_confirm < 1) bad("orientation_confirm", "must be >= 1");
+  if (orientation_face_px < 0 || orientation_face_px > 4096)
+    bad("orientation_face_px", "must be in [0, 4096] (0: the default)");
+  if (!(opening_tolerance >= 0.0 && opening_tolerance < 0.5))
+    bad("opening_tolerance", "must be in [0, 0.5)");
 }
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
+constexpr double kInfD = std::numeric_limits<double>::infinity();
 
 using detail::ConfigMaps;
 using detail::Configuration;
@@ -51,6 +66,8 @@ class EnginePlanner : public Planner {
   EnginePlanner(std::string name, const World& world, gpu::GlContext* gl, const PlannerParams& p)
       : name_(std::move(name)), engine_(world, gl, p) {}
   std::string name() const override { return name_; }
+  // The engine's only cross-call state is its step counter (per-step caches are cleared).
+  void SetStepIndex(int next) override { engine_.SetStepIndex(next); }
 
   StepPlan Plan(const WorldState& state, const CoverageState& coverage) override {
     const auto t0 = Clock::now();
@@ -74,12 +91,18 @@ class EnginePlanner : public Planner {
     int cell;
   };
 
-  /// Confirms the first top_cells entries of `ranked` (already sorted best first) with the full
-  /// orientation search of Alg. 4.
+  /// Confirms with the full orientation search of Alg. 4 the first top_cells entries of
+  /// `ranked` (sorted best first) and, per configuration, its first cells_per_config entries
+  /// (each cell once).
   std::vector<Candidate> ConfirmTop(const std::vector<Ranked>& ranked) {
     std::vector<Candidate> out;
     const int top = engine_.params().top_cells;
-    for (size_t i = 0; i < ranked.size() && int(i) < top; ++i) {
+    const int per = engine_.params().cells_per_config;
+    std::map<const ConfigMaps*, int> taken;
+    for (size_t i = 0; i < ranked.size(); ++i) {
+      int& n = taken[ranked[i].m];
+      if (int(i) >= top && n >= per) continue;
+      ++n;
       Candidate c = engine_.Confirm(*ranked[i].m, ranked[i].cell);
       c.ig_estimated = ranked[i].ig;
       out.push_back(c);
@@ -120,36 +143,101 @@ class EnginePlanner : public Planner {
     if (!est) {
       plan->events.push_back(
           "no GL context: utility maps estimated by the coarse Alg. 4 ranking instead of Alg. 6");
+      if (engine_.params().consider_pairs) {
+        plan->events.push_back(
+            "pairs not considered: they are ranked by Alg. 6 utility maps, which need a GL "
+            "context");
+      }
       return RankAndConfirm(configs, engine_.params().exhaustive_stride_cells, plan);
     }
     std::vector<Ranked> ranked;
-    for (const Configuration& c : configs) {
+    // Best estimated utility of each single-object configuration (for the pairs).
+    std::vector<std::pair<double, const Configuration*>> singles;
+    auto estimate = [&](const Configuration& c) -> double {
       ConfigMaps& m = engine_.Maps(c);
-      if (!m.ok) continue;
+      if (!m.ok) return -kInfD;
       const auto t0 = Clock::now();
-      const int object = c.moved.empty() ? -1 : c.moved.front();
       gpu::UtilityMap um;
       try {
-        um =
-            est->Estimate(m.state, engine_.state().articulation, engine_.coverage(), m.nav, object);
+        gpu::AnchorSet anchors;
+        bool any_opener = false;
+        for (int object : c.moved) {
+          // A closing object leaves no opening to place anchors at.
+          if (c.articulation[size_t(object)] <= engine_.params().opening_tolerance) continue;
+          any_opener = true;
+          gpu::AnchorSet a =
+              gpu::MakeUtilityAnchors(engine_.world(), m.state, object, engine_.AnchorOptions());
+          anchors.anchors.insert(anchors.anchors.end(), a.anchors.begin(), a.anchors.end());
+          anchors.notes.insert(anchors.notes.end(), a.notes.begin(), a.notes.end());
+        }
+        if (!any_opener) {
+          anchors = gpu::MakeUtilityAnchors(engine_.world(), m.state, -1, engine_.AnchorOptions());
+        }
+        um = est->EstimateWithAnchors(m.state, engine_.state().articulation, engine_.coverage(),
+                                      m.nav, anchors);
       } catch (const InputError& e) {
         plan->events.push_back("utility map of " + c.label + " skipped: " + e.what());
         engine_.AddTiming("plan/utility/" + c.label, engine_.Ms(t0));
-        continue;
+        return -kInfD;
       }
       for (const auto& [stage, ms] : um.timings_ms)
         engine_.AddTiming("plan/utility-stage/" + stage, ms);
-      plan->events.push_back("utility map " + c.label + ": " + std::to_string(um.anchors.size()) +
-                             " anchors, integrator " + um.integrator);
+      int positive = 0;
+      double best_u = -kInfD, best_ig = 0.0;
       for (int cell : m.reachable) {
         const float u = um.utility.data[size_t(cell)];
         if (!std::isfinite(u)) continue;
         float& comb = plan->utility_map[size_t(cell)];
         comb = std::max(comb, u);
         const float ig = um.ig_texels.data[size_t(cell)];
-        if (ig > 0.0f) ranked.push_back({double(u), double(ig), &m, cell});
+        if (ig > 0.0f) {
+          ranked.push_back({double(u), double(ig), &m, cell});
+          ++positive;
+          if (u > best_u) best_u = u, best_ig = ig;
+        }
       }
+      char best[96] = "no cell with an estimated gain";
+      if (positive > 0) std::snprintf(best, sizeof best, "best U %.3f (IG %.0f)", best_u, best_ig);
+      plan->events.push_back(
+          "utility map " + c.label + ": " + std::to_string(um.anchors.size()) +
+          " anchors, integrator " + um.integrator + ", " + std::to_string(positive) + " of " +
+          std::to_string(m.reachable.size()) + " reachable cells with gain, " + best);
       engine_.AddTiming("plan/utility/" + c.label, engine_.Ms(t0));
+      return best_u;
+    };
+    for (const Configuration& c : configs) {
+      const double u = estimate(c);
+      if (c.moved.size() == 1 && std::isfinite(u)) singles.emplace_back(u, &c);
+    }
+    const PlannerParams& pp = engine_.params();
+    if (pp.consider_pairs && singles.size() >= 2) {
+      const auto t0 = Clock::now();
+      std::stable_sort(singles.begin(), singles.end(),
+                       [](const auto& a, const auto& b) { return a.first > b.first; });
+      singles.resize(std::min(singles.size(), size_t(pp.pair_candidates)));
+      std::vector<Configuration> pairs;
+      for (size_t i = 0; i < singles.size(); ++i) {
+        for (size_t j = i + 1; j < singles.size(); ++j) {
+          const Configuration& a = *singles[i].second;
+          const Configuration& b = *singles[j].second;
+          const int oa = a.moved.front(), ob = b.moved.front();
+          if (oa == ob) continue;  // the same object at two openings
+          const double pa = a.articulation[oa], pb = b.articulation[ob];
+          if (Collisions().Collide(engine_.state(), oa, pa, ob, pb)) {
+            plan->events.push_back("pair " + a.label + "+" + b.label +
+                                   " skipped: their motions collide");
+            continue;
+          }
+          Configuration c = engine_.Multi({oa}, pa, "pair");
+          c.articulation[ob] = pb;
+          c.moved.push_back(ob);
+          c.label += "+" + b.label;
+          c.opening = std::max(pa, pb);
+          pairs.push_back(c);
+        }
+      }
+      engine_.AddTiming("plan/pairs", engine_.Ms(t0));
+      for (const Configuration& c : pairs) estimate(c);
     }
     std::stable_sort(ranked.begin(), ranked.end(), [](const Ranked& a, const Ranked& b) {
       if (a.u != b.u) return a.u > b.u;
@@ -186,8 +274,15 @@ class EnginePlanner : public Planner {
     return out;
   }
 
+  /// The pair collision check, built on first use (sim/collision.h).
+  const ObjectCollisionChecker& Collisions() {
+    if (!collisions_) collisions_ = std::make_unique<ObjectCollisionChecker>(engine_.world());
+    return *collisions_;
+  }
+
   std::string name_;
   Engine engine_;
+  std::unique_ptr<ObjectCollisionChecker> collisions_;
 };
 
 /// "greedy-panorama" (the paper): Alg. 6 utility maps for "move nothing" and every object x
@@ -200,11 +295,50 @@ class GreedyRanked : public EnginePlanner {
 
  protected:
   std::vector<Candidate> Candidates(const WorldState&, StepPlan* plan) override {
-    const std::vector<Configuration> configs = articulate_
-                                                   ? engine_.GreedyConfigurations()
-                                                   : std::vector<Configuration>{engine_.Current()};
+    std::vector<Configuration> configs = articulate_
+                                             ? engine_.GreedyConfigurations()
+                                             : std::vector<Configuration>{engine_.Current()};
+    if (articulate_) AddClosingConfigurations(&configs, plan);
     return PanoramaRankAndConfirm(configs, plan);
   }
+
+  /// Open objects can wall the robot in (an open fridge door and the pantry make a pocket): a
+  /// greedy step that only opens would then never leave it. For each open object whose closing
+  /// alone makes at least 10 % more cells reachable, also consider closing it ("close") and
+  /// closing it before opening each closed object ("single+close"; the closing object moves
+  /// first). The original closed every other object at each step; we close only what is in the
+  /// way, because closing costs and shows nothing by itself.
+  void AddClosingConfigurations(std::vector<Configuration>* configs, StepPlan* plan) {
+    const PlannerParams& p = engine_.params();
+    const ConfigMaps& now = engine_.Maps(engine_.Current());
+    const double reachable_now = now.ok ? double(now.reachable.size()) : 0.0;
+    const size_t n = configs->size();
+    for (int j = 0; j < int(engine_.state().articulation.size()); ++j) {
+      if (engine_.state().articulation[size_t(j)] <= p.opening_tolerance) continue;
+      const Configuration closed = engine_.Multi({j}, 0.0, "close");
+      if (closed.moved.empty()) continue;
+      const ConfigMaps& m = engine_.Maps(closed);
+      if (!m.ok || double(m.reachable.size()) < 1.1 * reachable_now) continue;
+      plan->events.push_back("open " + closed.label + " blocks the way: closing it makes " +
+                             std::to_string(m.reachable.size()) + " cells reachable (now " +
+                             std::to_string(int64_t(reachable_now)) +
+                             "); closing configurations considered");
+      configs->push_back(closed);
+      for (size_t i = 0; i < n; ++i) {
+        const Configuration& single = (*configs)[i];
+        if (single.mode != "single") continue;
+        Configuration c = closed;
+        c.mode = "single+close";
+        const int k = single.moved.front();
+        c.articulation[size_t(k)] = single.articulation[size_t(k)];
+        c.moved.push_back(k);
+        c.opening = single.opening;
+        c.label = single.label + " (closing " + closed.label + ")";
+        configs->push_back(c);
+      }
+    }
+  }
+
   bool articulate_;
 };
 

@@ -342,9 +342,12 @@ UrdfModel ReadUrdf(const fs::path& path, LoadContext& ctx) {
     }
     if (const XMLElement* i = in->FirstChildElement("inertia")) {
       auto get = [&](const char* a) { return r.Number(i, a, el + ".inertia", 0.0); };
+      // Read every value before building the matrix: a bad number throws, and an exception out
+      // of an Eigen comma initializer asserts in its destructor (found by fuzz_urdf).
+      const double ixx = get("ixx"), ixy = get("ixy"), ixz = get("ixz"), iyy = get("iyy"),
+                   iyz = get("iyz"), izz = get("izz");
       Eigen::Matrix3d I;
-      I << get("ixx"), get("ixy"), get("ixz"), get("ixy"), get("iyy"), get("iyz"), get("ixz"),
-          get("iyz"), get("izz");
+      I << ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz;
       const Eigen::Matrix3d I_L = X_LI.linear() * I * X_LI.linear().transpose();
       link.inertia_diag_kgm2 = I_L.diagonal();
     }

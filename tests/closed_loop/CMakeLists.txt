@@ -5,3 +5,7 @@ articover_add_test(NAME run_log_test SOURCES run_log_test.cpp LIBS articover_exp
 articover_add_test(NAME closed_loop_test SOURCES closed_loop_test.cpp LIBS articover_experiments GL)
 target_compile_definitions(closed_loop_test PRIVATE ARTICOVER_CLI="$<TARGET_FILE:articover>")
 add_dependencies(closed_loop_test articover)
+# Crash safety / resume / first_seen masks through the CLI (SIGKILL at seeded random steps).
+articover_add_test(NAME resume_test SOURCES resume_test.cpp LIBS articover_experiments GL)
+target_compile_definitions(resume_test PRIVATE ARTICOVER_CLI="$<TARGET_FILE:articover>")
+add_dependencies(resume_test articover)

@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <memory>
 #include <optional>
 
 #include "../info_gain/test_worlds.h"
@@ -214,6 +216,34 @@ TEST_F(PanoramaTest, BadParamsAreInputErrors) {
   p.width_px = 256;
   p.near_m = 0;
   EXPECT_THROW(p.Validate(), InputError);
+}
+
+// A panorama too big for the context is rejected before allocation, naming the limit. The
+// real limits of llvmpipe are above what PanoramaParams accepts, so the test lowers the limit
+// the size checks use (ARTICOVER_GL_MAX_TEXTURE_SIZE).
+TEST(PanoramaLimits, TooBigForTheContextIsRejectedWithTheLimitNamed) {
+  ::setenv("ARTICOVER_GL_MAX_TEXTURE_SIZE", "64", 1);
+  std::unique_ptr<GlContext> ctx;
+  try {
+    ctx = GlContext::Create();
+  } catch (...) {
+    ::unsetenv("ARTICOVER_GL_MAX_TEXTURE_SIZE");
+    throw;
+  }
+  ::unsetenv("ARTICOVER_GL_MAX_TEXTURE_SIZE");
+  EXPECT_EQ(ctx->caps().max_texture_size, 64);
+  const World w = EmptyWorld();
+  const GridGeometry g = MakeGridGeometry(w, 0.5);
+  PanoramaParams p;
+  p.width_px = 256;  // faces of 128 > 64
+  try {
+    PanoramaRenderer r(*ctx, w, g, p);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("GL_MAX_TEXTURE_SIZE 64"), std::string::npos) << e.what();
+  }
+  p.width_px = 64;  // faces of 32, a 64 x 32 panorama: fits
+  EXPECT_NO_THROW(PanoramaRenderer(*ctx, w, g, p));
 }
 
 }  // namespace

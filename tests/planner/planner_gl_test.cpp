@@ -55,5 +55,87 @@ TEST(PlannerGl, CupboardWorldOpensTheSlidingDoorFromTheUtilityMap) {
   EXPECT_GT(s.grid_path_length_m, 0.0);
 }
 
+// Beyond the paper: pairs. Two cupboards side by side, both visible from one viewpoint, doors
+// sliding apart: opening both in one step saves a drive and wins (mode "pair"). Doors sliding
+// towards each other collide: the pair is skipped (an event) and one door is opened.
+TEST(PlannerGl, OpensAPairWhenBothAreSeenFromOneViewAndTheirMotionsDoNotCollide) {
+  auto ctx = gpu::GlContext::Create();
+  for (const bool apart : {true, false}) {
+    SCOPED_TRACE(apart ? "doors slide apart" : "doors slide towards each other");
+    World w = testing::PlannerWorld();
+    w.robot.initial_pose = Pose2{-0.6, 0.0, 0.0};
+    const int a = testing::AddCupboard(w, +1.0, "left", 40.0, true, -0.31, apart ? -1.0 : 1.0);
+    const int b = testing::AddCupboard(w, +1.0, "right", 40.0, true, 0.31, apart ? 1.0 : -1.0);
+    PlannerParams p;
+    p.yaw_step_deg = 30.0;
+    p.pitch_step_deg = 30.0;
+    p.top_cells = 6;
+    p.height_samples = 1;
+    p.ig_backend = "gles";
+    for (const bool pairs : {false, true}) {
+      SCOPED_TRACE(pairs ? "pairs" : "singles only");
+      p.consider_pairs = pairs;
+      auto planner = MakePlanner("greedy-panorama", w, ctx.get(), p);
+      const StepPlan s = planner->Plan(WorldState::Initial(w), CoverageState::Empty(w));
+      ASSERT_FALSE(s.stop) << s.stop_reason;
+      int pair_maps = 0, skipped = 0;
+      for (const std::string& e : s.events) {
+        pair_maps += e.rfind("utility map left+right", 0) == 0;
+        skipped += e.find("left+right skipped: their motions collide") != std::string::npos;
+      }
+      if (pairs && apart) {
+        EXPECT_EQ(pair_maps, 1);
+        EXPECT_EQ(s.chosen.mode, "pair");
+        EXPECT_EQ(s.chosen.objects, (std::vector<int>{a, b}));
+        EXPECT_NEAR(s.chosen.cost.articulation,
+                    w.objects[a].cost(0.0, 1.0) + w.objects[b].cost(0.0, 1.0), 1e-12);
+      } else {
+        EXPECT_EQ(pair_maps, 0);
+        EXPECT_EQ(skipped, pairs ? 1 : 0);
+        EXPECT_EQ(s.chosen.mode, "single");
+        EXPECT_EQ(s.chosen.objects.size(), 1u);
+      }
+    }
+  }
+}
+
+// Beyond the paper: an open object that walls the robot in. A panel slides into the only gap
+// of a wall between the robot and a closed cupboard; with the panel in the gap nothing can be
+// seen or reached, so the planner closes the panel and opens the cupboard in one step
+// ("single+close", the closing object first).
+TEST(PlannerGl, ClosesAnOpenObjectThatBlocksTheWay) {
+  auto ctx = gpu::GlContext::Create();
+  World w = testing::PlannerWorld();
+  w.robot.initial_pose = Pose2{-1.0, 0.0, 0.0};
+  const int cupboard = testing::AddCupboard(w, +1.0, "cupboard", 40.0);
+  // Wall at x in [0.55, 0.6] with a gap at |y| < 0.5; the panel (p = 1) fills the gap.
+  testing::AddObstacle(w, testing::Box(Vec3(0.55, -2.0, 0.0), Vec3(0.6, -0.5, 1.8)), 0);
+  testing::AddObstacle(w, testing::Box(Vec3(0.55, 0.5, 0.0), Vec3(0.6, 2.0, 1.8)), 0);
+  const int link = testing::AddSlider(w, "panel", -Vec3::UnitY(), 1.0);
+  testing::AddObstacle(w, testing::Box(Vec3(0.55, 0.5, 0.0), Vec3(0.6, 1.5, 1.8)), link);
+  const int panel = int(w.objects.size()) - 1;
+  WorldState s = WorldState::Initial(w);
+  s.articulation[size_t(panel)] = 1.0;
+  PlannerParams p;
+  p.yaw_step_deg = 30.0;
+  p.pitch_step_deg = 30.0;
+  p.height_samples = 1;
+  p.ig_backend = "gles";
+  auto planner = MakePlanner("greedy-panorama", w, ctx.get(), p);
+  const StepPlan step = planner->Plan(s, CoverageState::Empty(w));
+  ASSERT_FALSE(step.stop) << step.stop_reason;
+  int blocking = 0;
+  for (const std::string& e : step.events) blocking += e.rfind("open panel blocks the way", 0) == 0;
+  EXPECT_EQ(blocking, 1);
+  EXPECT_EQ(step.chosen.mode, "single+close");
+  EXPECT_EQ(step.chosen.objects, (std::vector<int>{panel, cupboard}));
+  EXPECT_DOUBLE_EQ(step.chosen.articulation[size_t(panel)], 0.0);
+  EXPECT_DOUBLE_EQ(step.chosen.articulation[size_t(cupboard)], 1.0);
+  EXPECT_GT(step.chosen.ig_confirmed, 0);
+  EXPECT_NEAR(step.chosen.cost.articulation,
+              w.objects[size_t(panel)].cost(1.0, 0.0) + w.objects[size_t(cupboard)].cost(0.0, 1.0),
+              1e-12);
+}
+
 }  // namespace
 }  // namespace articover::planner

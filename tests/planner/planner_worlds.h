@@ -30,22 +30,25 @@ inline TriangleMesh FacingPlusX(double x_m, double y0, double y1, double z0, dou
 }
 
 /// A cupboard whose opening faces the origin: side s = +1 puts it at x in [1.0, 1.4], s = -1 at
-/// x in [-1.4, -1.0]. Its back wall carries an ROI facing the opening; a sliding door (an
-/// articulated object, travel 0.7 m along +Y) closes the front. Returns the object index.
+/// x in [-1.4, -1.0]; y in [-0.3, 0.3] + y_offset. Its back wall carries an ROI facing the
+/// opening; a sliding door (an articulated object, travel 0.7 m along slide * Y) closes the
+/// front. Returns the object index.
 inline int AddCupboard(World& w, double s, const std::string& name, double texels_per_m = 20.0,
-                       bool with_door = true) {
+                       bool with_door = true, double y_offset = 0.0, double slide = 1.0) {
   auto box = [&](double x0, double x1, double y0, double y1, double z0, double z1) {
-    return Box(Vec3(std::min(s * x0, s * x1), y0, z0), Vec3(std::max(s * x0, s * x1), y1, z1));
+    return Box(Vec3(std::min(s * x0, s * x1), y0 + y_offset, z0),
+               Vec3(std::max(s * x0, s * x1), y1 + y_offset, z1));
   };
   AddObstacle(w, box(1.0, 1.4, -0.3, 0.3, 0.58, 0.6), 0);   // top
   AddObstacle(w, box(1.38, 1.4, -0.3, 0.3, 0.0, 0.6), 0);   // back
   AddObstacle(w, box(1.0, 1.4, -0.3, -0.28, 0.0, 0.6), 0);  // side
   AddObstacle(w, box(1.0, 1.4, 0.28, 0.3, 0.0, 0.6), 0);    // side
+  const double y0 = -0.25 + y_offset, y1 = 0.25 + y_offset;
   const TriangleMesh roi =
-      s > 0 ? FacingMinusX(1.37, -0.25, 0.25, 0.1, 0.5) : FacingPlusX(-1.37, -0.25, 0.25, 0.1, 0.5);
+      s > 0 ? FacingMinusX(1.37, y0, y1, 0.1, 0.5) : FacingPlusX(-1.37, y0, y1, 0.1, 0.5);
   AddRoi(w, roi, texels_per_m, name + "_back", 0);
   if (!with_door) return -1;
-  const int link = AddSlider(w, name, Vec3::UnitY(), 0.7);
+  const int link = AddSlider(w, name, slide * Vec3::UnitY(), 0.7);
   AddObstacle(w, box(0.96, 0.99, -0.3, 0.3, 0.0, 0.6), link);
   return int(w.objects.size()) - 1;
 }

@@ -151,6 +151,59 @@ TEST_F(UtilityGles, RenderedSceneGivesTheSameGainsOnBothBackendsAndAUsefulMap) {
   }
 }
 
+TEST_F(UtilityGles, PanoramaTexelIdsReclassifyExactlyAndTheCacheEqualsFreshRenders) {
+  const World w = CupboardRoom();
+  WorldState s = WorldState::Initial(w);
+  s.articulation[0] = 1.0;
+  Navigator nav(ctx_, w);
+  const NavigationMaps maps = nav.Compute(s, {0.0, -1.0});
+  PanoramaParams pp;
+  pp.width_px = 256;
+  PanoramaRenderer renderer(*ctx_, w, nav.geometry(), pp);
+  renderer.SetState(s);
+  // Observe every other texel of every ROI: a render with that coverage and a reclassified
+  // render with none give identical classes.
+  CoverageState half = CoverageState::Empty(w);
+  for (auto& obs : half.observed)
+    for (size_t k = 0; k < obs.size(); k += 2) obs[k] = 1;
+  const AnchorSet anchors = MakeUtilityAnchors(w, s, 0, {});
+  int roi_pixels = 0;
+  for (const auto& a : anchors.anchors) {
+    renderer.SetCoverage(half);
+    const Panorama truth = renderer.Render(a.position_W);
+    renderer.SetCoverage(CoverageState::Empty(w));
+    Panorama p = renderer.Render(a.position_W);
+    Reclassify(w, half, &p);
+    EXPECT_EQ(p.classes, truth.classes);
+    EXPECT_EQ(p.cells, truth.cells);
+    for (size_t k = 0; k < p.classes.size(); ++k) {
+      const bool roi = p.classes[k] == 1 || p.classes[k] == 2;
+      EXPECT_EQ(roi, p.texels[k] >= 0) << k;
+      roi_pixels += roi;
+    }
+  }
+  EXPECT_GT(roi_pixels, 0);
+  // The estimator with and without its cache, over a sequence of coverages (the cache is
+  // filled by the first call, reused by the next).
+  UtilityParams cached, fresh;
+  cached.panorama = fresh.panorama = pp;
+  fresh.panorama_cache_entries = 0;
+  UtilityEstimator a(*ctx_, w, nav.geometry(), cached), b(*ctx_, w, nav.geometry(), fresh);
+  const auto p0 = WorldState::Initial(w).articulation;
+  for (const CoverageState& cov : {CoverageState::Empty(w), half, CoverageState::Empty(w)}) {
+    const UtilityMap ma = a.Estimate(s, p0, cov, maps, 0), mb = b.Estimate(s, p0, cov, maps, 0);
+    EXPECT_EQ(ma.ig_texels.data, mb.ig_texels.data);
+    EXPECT_EQ(ma.utility.data, mb.utility.data);
+  }
+  EXPECT_THROW(UtilityEstimator(*ctx_, w, nav.geometry(),
+                                [] {
+                                  UtilityParams bad;
+                                  bad.panorama_cache_entries = -1;
+                                  return bad;
+                                }()),
+               InputError);
+}
+
 TEST_F(UtilityGles, WorldsWithoutObjectsOrAnchors) {
   // ROI but no objects: ROI-corner anchors, a finite map.
   World w = CupboardRoom();

@@ -48,6 +48,11 @@ struct ClosedLoopOptions {
   bool progress = true;  // a progress line per step (in place on a terminal)
   std::FILE* progress_stream = stdout;
   std::function<bool()> stop_requested;  // polled after every step; true ends the run
+  /// Continue the run in out_dir that was killed: its finished steps (the rows of steps.csv)
+  /// are re-executed from their logged plans and verified against the log, the planner's step
+  /// counter is restored, a half-written tail is dropped, then the loop goes on. Every option
+  /// that decides the outcome must equal the manifest's (InputError otherwise).
+  bool resume = false;
 
   // Metadata, recorded in the manifest only.
   std::string world_path;
@@ -114,7 +119,7 @@ struct ClosedLoopResult {
   std::string status;       // "finished", "interrupted" (a stop request)
   std::string stop_reason;  // the planner's, "max steps", "wall-time limit", "no progress ...",
                             // "stop requested"
-  std::vector<StepRecord> steps;
+  std::vector<StepRecord> steps;  // plan.utility_map is not kept (memory of long runs)
   CoverageState coverage;
   double coverage_fraction = 0.0;
   double sim_time_s = 0.0;

@@ -20,6 +20,9 @@ class DurableAppender {
   DurableAppender() = default;
   /// Creates (truncates) `path`. Throws InputError(path, "", why) when it cannot be opened.
   explicit DurableAppender(const std::filesystem::path& path);
+  /// Opens an existing `path` for appending after its last byte (resume). Throws InputError
+  /// when it does not exist or cannot be opened.
+  static DurableAppender OpenExisting(const std::filesystem::path& path);
   ~DurableAppender();
   DurableAppender(DurableAppender&& other) noexcept;
   DurableAppender& operator=(DurableAppender&& other) noexcept;
@@ -36,6 +39,14 @@ class DurableAppender {
   int fd_ = -1;
   std::filesystem::path path_;
 };
+
+/// The complete lines of a log file (each ended by '\n', the '\n' not included): a line that a
+/// killed writer left without its '\n' is not returned. A missing file gives no lines.
+std::vector<std::string> ReadCompleteLines(const std::filesystem::path& path);
+
+/// Cuts `path` after its first `lines` complete lines (truncate(2) + fsync): what a resumed run
+/// drops of a half-written or uncommitted tail. Throws InputError when the file has fewer.
+void TruncateToLines(const std::filesystem::path& path, size_t lines);
 
 /// Replaces `path` with `content` atomically (tmp + fsync + rename + directory fsync).
 /// Throws InputError(path, "", why) on an I/O error.

@@ -55,11 +55,24 @@ struct Panorama {
   int height = 0;
   std::vector<uint8_t> classes;  // PanoramaClass values
   std::vector<int32_t> cells;    // GridGeometry::Index of the reachable cell, else -1
+  /// The global ROI texel index of ROI pixels (classes 1 and 2), else -1. Global index: the
+  /// ROIs in World::rois order, each texture row-major, offset by the texel counts
+  /// (width x height) of the ROIs before it (RoiTexelOffsets). With it a panorama can be
+  /// re-classified for another coverage without rendering again (Reclassify).
+  std::vector<int32_t> texels;
   PanoramaClass ClassAt(int col, int row) const {
     return PanoramaClass(classes[size_t(row) * width + col]);
   }
   int32_t CellAt(int col, int row) const { return cells[size_t(row) * width + col]; }
 };
+
+/// First global texel index of each ROI (size World::rois.size() + 1; the last entry is the
+/// total).
+std::vector<int64_t> RoiTexelOffsets(const World& world);
+/// Sets the ROI classes of `panorama` from its texel ids for `coverage` (observed -> class 2,
+/// else 1): the same classes a render with that coverage gives. Throws InputError if the
+/// coverage does not match the world.
+void Reclassify(const World& world, const CoverageState& coverage, Panorama* panorama);
 
 /// World-frame unit direction of continuous panorama coordinates (col, row) (pixel centres at
 /// +0.5), by the convention above.

@@ -171,6 +171,12 @@ struct UtilityParams {
   IntegralMethod method = IntegralMethod::kScan;
   double texels_per_pixel = 0.0;  // > 0: T_a = that * ROI pixels; 0: solid angle * r^2 *
                                   // texels_per_m^2 per ROI pixel (step 4; docs/utility.md)
+  /// Panoramas kept between calls (least recently used dropped first; 0 = none), keyed by
+  /// (anchor position, articulation vector): the geometry of a panorama depends on nothing
+  /// else, and its ROI classes are re-derived from its texel ids for each call's coverage
+  /// (Reclassify), so a cached panorama equals a fresh render exactly. About 160 KB each at
+  /// 256 x 128.
+  int panorama_cache_entries = 512;
 };
 
 /// Maps in the costmap's grid. utility: -inf where the cell is unreachable (impassable or not

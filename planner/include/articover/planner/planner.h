@@ -11,6 +11,7 @@
 // statically).
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -71,6 +72,7 @@ struct StepPlan {
   uint64_t seed = 0;             // PlannerParams::seed
   int candidates_evaluated = 0;  // positions whose orientations were searched (Alg. 4)
   int ig_renders = 0;            // Alg. 4 evaluations this step
+  int id_cubes = 0;              // id cubes rendered by the orientation scorer this step
   int ompl_attempts = 0;         // candidates handed to OMPL (dropped ones included)
   bool start_snapped = false;    // the start cell was impassable and was escaped from
   /// The combined utility map of the step (max over the configurations considered, per cell,
@@ -85,9 +87,13 @@ struct StepPlan {
 struct PlannerParams {
   std::vector<double> openings = {1.0};  // candidate openings p per object
   bool consider_pairs = false;           // also pairs of non-colliding objects
-  bool include_handle_detour = false;    // add the detour to the handle to the travel cost
-  int top_cells = 10;                    // cells of the utility map confirmed with Alg. 4
-  double yaw_step_deg = 20.0;            // orientation sampling
+  /// With consider_pairs: pairs are formed among the pair_candidates single objects whose
+  /// utility maps have the highest best estimate (all pairs of all objects would cost a utility
+  /// map each: 120 on the kitchen); a pair whose motions collide (sim/collision.h) is skipped.
+  int pair_candidates = 4;
+  bool include_handle_detour = false;  // add the detour to the handle to the travel cost
+  int top_cells = 10;                  // cells of the utility map confirmed with Alg. 4
+  double yaw_step_deg = 20.0;          // orientation sampling
   double pitch_step_deg = 20.0;
   int random_samples = 200;  // "random": best of N
   double ompl_time_s = 0.5;  // OMPL budget per candidate
@@ -101,8 +107,23 @@ struct PlannerParams {
   int max_ompl_attempts = 10;       // candidates tried with OMPL before giving up
   std::string ig_backend = "auto";  // "auto" (gles with a context, else cpu-raycast), or a name
   int panorama_width_px = 256;      // Alg. 5 equirectangular width (faces width/2) for Alg. 6
-  int anchor_points_per_edge = 1;   // utility.h AnchorOptions::points_per_edge
-  void Validate() const;            // throws InputError naming the field
+  int anchor_points_per_edge = 3;   // utility.h AnchorOptions::points_per_edge
+  /// Besides the top_cells best cells over all configurations, the best cells_per_config cells
+  /// of EACH configuration are confirmed with Alg. 4, so that one configuration whose estimates
+  /// run high cannot crowd out every other one (docs/planner.md).
+  int cells_per_config = 1;
+  /// Orientation search at a confirmed cell: "panorama" (every yaw x pitch sample estimated
+  /// from one id cube per camera height, gpu/orientation_scorer.h, then the best
+  /// orientation_confirm samples of each height evaluated by the exact Alg. 4) or "exhaustive"
+  /// (every sample by Alg. 4, as the paper). "panorama" needs a GL context; without one the
+  /// search is exhaustive (an event says so).
+  std::string orientation_search = "panorama";
+  int orientation_confirm = 3;
+  int orientation_face_px = 0;  // id cube face side; 0 = gpu::DefaultFacePx (304 at 160 px)
+  /// An object whose p is within this of a candidate opening counts as being at it (physics
+  /// stops a drawer at 0.99 of its travel; re-opening it to 1.0 would pay the fixed cost again).
+  double opening_tolerance = 0.05;
+  void Validate() const;  // throws InputError naming the field
 };
 
 class Planner {
@@ -110,6 +131,12 @@ class Planner {
   virtual ~Planner() = default;
   virtual std::string name() const = 0;
   virtual StepPlan Plan(const WorldState& state, const CoverageState& coverage) = 0;
+  /// Resuming a killed run (`articover run --resume`): the next Plan call is the planner's
+  /// `next`-th (0-based), as if the earlier calls had happened (StepPlan::step_index and the
+  /// seeds derived from it follow). Planners that keep other state across calls cannot resume.
+  virtual void SetStepIndex(int next) {
+    throw std::runtime_error("planner " + name() + " cannot resume a run");
+  }
 };
 
 /// Throws InputError for an unknown name (listing the known ones). `gl` may be null for

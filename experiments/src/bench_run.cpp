@@ -1,0 +1,872 @@
+// `articover bench` (bench.h): times Alg. 1-6 at the paper's and articover's default sizes, the
+// NBV step on the kitchen and the cupboard, a closed-loop kitchen run and peak memory, into one
+// JSON report.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "articover/experiments/bench.h"
+#include "articover/experiments/build_info.h"
+#include "articover/experiments/closed_loop.h"
+#include "articover/gpu/context.h"
+#include "articover/gpu/costmap.h"
+#include "articover/gpu/info_gain.h"
+#include "articover/gpu/navigation.h"
+#include "articover/gpu/occupancy.h"
+#include "articover/gpu/panorama.h"
+#include "articover/gpu/shortest_path.h"
+#include "articover/gpu/utility.h"
+#include "articover/planner/planner.h"
+#include "articover/sim/error.h"
+#include "articover/sim/loader.h"
+#include "bench_internal.h"
+
+namespace articover::experiments {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+const std::set<std::string> kSections = {"alg1", "alg2", "alg3", "alg4",
+                                         "alg5", "alg6", "nbv",  "run"};
+const std::set<std::string> kSizeSets = {"paper", "default", "tiny"};
+
+std::vector<std::string> SplitComma(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+double MsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+json StatsJson(const std::vector<double>& v) {
+  if (v.empty()) return nullptr;
+  double mean = 0.0;
+  for (double x : v) mean += x;
+  mean /= double(v.size());
+  double var = 0.0;
+  for (double x : v) var += (x - mean) * (x - mean);
+  const double sd = v.size() > 1 ? std::sqrt(var / double(v.size() - 1)) : 0.0;
+  return {{"n", v.size()},
+          {"mean_ms", mean},
+          {"sd_ms", sd},
+          {"min_ms", *std::min_element(v.begin(), v.end())},
+          {"max_ms", *std::max_element(v.begin(), v.end())}};
+}
+
+std::string ReadFirstLine(const std::string& path) {
+  std::ifstream f(path);
+  std::string line;
+  std::getline(f, line);
+  return line;
+}
+
+std::string UtcNow() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string SizeName(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
+
+// The Table II row an entry belongs to (the paper's names).
+const char* AlgName(int alg) {
+  switch (alg) {
+    case 1:
+      return "Alg. 1: costmap";
+    case 2:
+      return "Alg. 2: Bellman-Ford XFB";
+    case 3:
+      return "Alg. 3: Bellman-Ford";
+    case 4:
+      return "Alg. 4: information gain";
+    case 5:
+      return "Alg. 5: panorama rendering";
+    case 6:
+      return "Alg. 6: utility map";
+  }
+  return "?";
+}
+
+// Inputs of one size set.
+struct SizeSet {
+  std::string name;
+  std::string grid_source;  // "synthetic clutter 256x256", "kitchen navigation grid"
+  gpu::OccupancyGrid occupancy;
+  gpu::EdgeWeights weights;
+  int source = -1;
+  int ig_w = 0, ig_h = 0, ig_poses = 144, raycast_poses = 16;
+  int pano_w = 0, pano_face = 0;
+};
+
+// Records the wall time and stage timings of every Plan call, the stop plan included (the
+// closed loop keeps no record of the plan that stopped it).
+class TimedPlanner final : public planner::Planner {
+ public:
+  struct Call {
+    double ms = 0.0;
+    bool stop = false;
+    std::vector<std::pair<std::string, double>> timings_ms;
+  };
+  explicit TimedPlanner(std::unique_ptr<planner::Planner> inner) : inner_(std::move(inner)) {}
+  std::string name() const override { return inner_->name(); }
+  planner::StepPlan Plan(const WorldState& state, const CoverageState& coverage) override {
+    const auto t0 = Clock::now();
+    planner::StepPlan p = inner_->Plan(state, coverage);
+    calls.push_back({MsSince(t0), p.stop, p.timings_ms});
+    return p;
+  }
+  std::vector<Call> calls;
+
+ private:
+  std::unique_ptr<planner::Planner> inner_;
+};
+
+class Runner {
+ public:
+  explicit Runner(const BenchOptions& o) : o_(o) {}
+
+  BenchReport Run();
+
+ private:
+  void Log(const char* fmt, ...) {
+    if (!o_.progress) return;
+    va_list ap;
+    va_start(ap, fmt);
+    std::fprintf(o_.progress, "bench: ");
+    std::vfprintf(o_.progress, fmt, ap);
+    std::fprintf(o_.progress, "\n");
+    std::fflush(o_.progress);
+    va_end(ap);
+  }
+
+  std::string Resolve(const std::string& p) const {
+    if (fs::path(p).is_absolute() || fs::exists(p)) return p;
+    return (fs::path(o_.source_dir) / p).string();
+  }
+
+  const World& Kitchen() {
+    if (!kitchen_) kitchen_ = std::make_unique<World>(LoadWorld(Resolve(o_.kitchen)));
+    return *kitchen_;
+  }
+
+  json Machine();
+  void Nbv(json* report);
+  void Algorithms(json* report);
+  SizeSet MakeSizeSet(const std::string& name);
+
+  // Times `fn` (one frame) o_.frames times after o_.warmup untimed runs; per-frame values are
+  // divided by `divide` (a batch of poses -> per view). gl: bracket with glFinish and the timer
+  // query.
+  template <typename Fn>
+  json TimeFrames(bool gl, double divide, Fn&& fn) {
+    const auto warm = Clock::now();
+    for (int i = 0; i < o_.warmup; ++i) {
+      // A case of seconds per frame is warm after one frame; more would only eat the budget.
+      if (i >= 1 && MsSince(warm) > 0.25e3 * o_.budget_s) break;
+      if (gl) ctx_->MakeCurrent();
+      fn();
+    }
+    std::optional<bench::GlTimeQuery> query;
+    if (gl) {
+      ctx_->MakeCurrent();
+      query.emplace(timer_);
+    }
+    std::vector<double> wall, gpu;
+    const auto start = Clock::now();
+    for (int i = 0; i < o_.frames; ++i) {
+      if (i >= 2 && MsSince(start) > 1e3 * o_.budget_s) break;
+      if (gl) {
+        ctx_->MakeCurrent();
+        ctx_->Finish();
+      }
+      const auto t0 = Clock::now();
+      if (query) query->Begin();
+      fn();
+      if (query) query->End();
+      if (gl) ctx_->Finish();
+      wall.push_back(MsSince(t0) / divide);
+      if (query) {
+        if (auto ms = query->ResultMs()) gpu.push_back(*ms / divide);
+      }
+    }
+    json t;
+    t["frames"] = wall.size();
+    t["warmup"] = o_.warmup;
+    t["wall"] = StatsJson(wall);
+    t["gl_timer"] = gl && gpu.size() == wall.size() ? StatsJson(gpu) : json(nullptr);
+    if (!gl) {
+      t["gl_timer_note"] = "CPU backend";
+    } else if (!timer_) {
+      t["gl_timer_note"] = timer_note_;
+    } else if (gpu.size() != wall.size()) {
+      t["gl_timer_note"] = "disjoint event during some frames: GPU time not reported";
+    } else if (!wall.empty() &&
+               t["gl_timer"]["mean_ms"].get<double>() < 0.05 * t["wall"]["mean_ms"].get<double>()) {
+      // llvmpipe's time-elapsed query covers rasterisation, not compute dispatches or the
+      // CPU-side waits of readbacks.
+      t["gl_timer_note"] =
+          "the GL timer saw under 5 % of the wall time (work outside the "
+          "query's reach, e.g. compute dispatches on llvmpipe)";
+    }
+    budget_note_ = int(wall.size()) < o_.frames;
+    return t;
+  }
+
+  std::string BudgetText() const {
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "%g", o_.budget_s);
+    return buf;
+  }
+
+  json Row(int alg, const std::string& set, const std::string& size, const std::string& backend,
+           const std::string& kind) {
+    json r;
+    r["alg"] = alg;
+    r["algorithm"] = AlgName(alg);
+    r["size_set"] = set;
+    r["size"] = size;
+    r["backend"] = backend;
+    r["kind"] = kind;
+    r["status"] = "ok";
+    r["auto"] = false;
+    r["iterations"] = nullptr;
+    r["floor"] = nullptr;
+    r["ratio_to_floor"] = nullptr;
+    return r;
+  }
+
+  void Finish(json& r, const json& timing, std::optional<double> floor_ms = std::nullopt,
+              const std::string& floor_formula = "") {
+    r["timing"] = timing;
+    if (budget_note_) {
+      r["notes"].push_back("stopped after " + std::to_string(timing["frames"].get<int>()) +
+                           " frames: the per-case budget of " + BudgetText() + " s ran out");
+    }
+    if (floor_ms && cal_.ok && timing["wall"].is_object()) {
+      r["floor"] = {{"ms", *floor_ms}, {"formula", floor_formula}};
+      r["ratio_to_floor"] = timing["wall"]["mean_ms"].get<double>() / std::max(1e-9, *floor_ms);
+    }
+    const json& w = timing["wall"];
+    Log("%-28s %-8s %-10s %-18s %9.3f ms (n=%d)%s", r["algorithm"].get<std::string>().c_str(),
+        r["size_set"].get<std::string>().c_str(), r["size"].get<std::string>().c_str(),
+        r["backend"].get<std::string>().c_str(), w.is_object() ? w["mean_ms"].get<double>() : 0.0,
+        timing["frames"].get<int>(),
+        r["iterations"].is_null()
+            ? ""
+            : (" [" + std::to_string(r["iterations"].get<int>()) + " passes]").c_str());
+    rows_.push_back(r);
+  }
+
+  void Unavailable(json r, const std::string& status, const std::string& why) {
+    r["status"] = status;
+    r["notes"].push_back(why);
+    r["timing"] = nullptr;
+    Log("%-28s %-8s %-10s %-18s %s: %s", r["algorithm"].get<std::string>().c_str(),
+        r["size_set"].get<std::string>().c_str(), r["size"].get<std::string>().c_str(),
+        r["backend"].get<std::string>().c_str(), status.c_str(), why.c_str());
+    rows_.push_back(std::move(r));
+  }
+
+  const BenchOptions& o_;
+  std::unique_ptr<gpu::GlContext> ctx_;
+  std::string no_gl_;
+  bool timer_ = false;
+  std::string timer_note_;
+  bench::Calibration cal_;
+  std::unique_ptr<World> kitchen_;
+  json rows_ = json::array();
+  bool budget_note_ = false;
+  std::string auto_distance_, auto_path_, auto_ig_, auto_integrator_;
+};
+
+json Runner::Machine() {
+  json m;
+  m["cpu_model"] = CpuModel();
+  m["cpu_count"] = CpuCount();
+  m["hardware_concurrency"] = std::thread::hardware_concurrency();
+  m["load_average_at_start"] = ReadFirstLine("/proc/loadavg");
+  m["date_utc"] = UtcNow();
+  if (const char* lp = std::getenv("LP_NUM_THREADS")) m["LP_NUM_THREADS"] = lp;
+  const BuildInfo b = GetBuildInfo();
+  m["build"] = {{"version", b.version},
+                {"git_revision", b.git_revision},
+                {"build_type", b.build_type},
+                {"host", b.host}};
+  if (ctx_) {
+    const gpu::Capabilities& c = ctx_->caps();
+    m["gl"] = {{"renderer", c.renderer}, {"version", c.version},   {"vendor", c.vendor},
+               {"platform", c.platform}, {"software", c.software}, {"timer_query", c.timer_query},
+               {"caps", c.Describe()}};
+  } else {
+    m["gl"] = {{"renderer", nullptr}, {"error", no_gl_}};
+  }
+  m["timer_query_note"] = timer_ ? "GL_EXT_disjoint_timer_query present: the GL column is "
+                                   "GL_TIME_ELAPSED of the commands of one frame"
+                                 : timer_note_;
+  return m;
+}
+
+SizeSet Runner::MakeSizeSet(const std::string& name) {
+  SizeSet s;
+  s.name = name;
+  if (name == "default") {
+    // articover's defaults: the kitchen's navigation grid (world resolution), PlannerParams'
+    // Alg. 4 and Alg. 5 resolutions.
+    const World& w = Kitchen();
+    gpu::Navigator nav(ctx_.get(), w);
+    const WorldState st = WorldState::Initial(w);
+    const gpu::NavigationMaps m =
+        nav.Compute(st, Eigen::Vector2d(st.base.x, st.base.y), gpu::SourceMode::kSnap);
+    s.grid_source = "kitchen navigation grid (" + w.name + ", initial state)";
+    s.occupancy = m.occupancy;
+    s.weights = m.weights;
+    s.source = m.weights.geometry.Index(m.source_cell.x(), m.source_cell.y());
+    if (auto_distance_.empty()) {
+      auto_distance_ = m.distance_backend + ": " + m.distance_reason;
+      auto_path_ = m.path_backend + ": " + m.backend_reason;
+    }
+    const planner::PlannerParams pp;
+    s.ig_w = pp.ig_width_px;
+    s.ig_h = pp.ig_height_px;
+    s.pano_w = pp.panorama_width_px;
+    s.pano_face = 0;
+    return s;
+  }
+  const int n = name == "paper" ? 256 : 32;
+  s.grid_source = "synthetic clutter map (random boxes, 8 %, seed " + std::to_string(o_.seed) +
+                  "), " + SizeName(n, n);
+  s.occupancy = BenchClutterMap(n, uint32_t(o_.seed));
+  const gpu::InflationParams inflation;
+  gpu::Costmap cm = gpu::MakeCostmap(
+      gpu::MakeDistanceTransform("cpu-edt", nullptr)->Compute(s.occupancy), inflation, "cpu-edt");
+  s.weights = gpu::MakeEdgeWeights(cm.nav2, 1.0);
+  s.source = NearestPassableCell(s.weights.cell_cost, s.weights.geometry, n / 2, n / 2);
+  if (name == "paper") {
+    s.ig_w = 1280;
+    s.ig_h = 960;
+    s.pano_w = 1024;
+    s.pano_face = 1024;
+  } else {
+    s.ig_w = 64;
+    s.ig_h = 48;
+    s.ig_poses = 8;
+    s.raycast_poses = 2;
+    s.pano_w = 64;
+    s.pano_face = 32;
+  }
+  return s;
+}
+
+void Runner::Algorithms(json* report) {
+  const bool gl = ctx_ != nullptr;
+  const World& world = Kitchen();
+  const WorldState state0 = WorldState::Initial(world);
+  const Vec3 at(state0.base.x, state0.base.y, state0.camera_height_m);
+  auto_ig_ = gl ? "gles: PlannerParams::ig_backend \"auto\" = gles when a GL context exists"
+                : "cpu-raycast: no GL context";
+  auto_integrator_ =
+      gl && ctx_->caps().compute && !ctx_->caps().software
+          ? "gles: UtilityParams::integrator \"auto\" = gles on a hardware renderer with compute"
+          : "cpu: UtilityParams::integrator \"auto\" = cpu on a software renderer or without "
+            "compute shaders";
+  // The auto choices of Alg. 1-3 as the planner's navigator makes them on the kitchen (a
+  // software renderer decides without measuring; hardware measures at the kitchen grid).
+  MakeSizeSet("default");
+  json sets = json::array();
+  for (const std::string& set_name : o_.sizes) {
+    const SizeSet s = MakeSizeSet(set_name);
+    const gpu::GridGeometry& g = s.weights.geometry;
+    const double px = double(g.size());
+    const std::string grid = SizeName(g.width, g.height);
+    sets.push_back({{"name", s.name},
+                    {"grid", grid},
+                    {"grid_source", s.grid_source},
+                    {"ig_camera", SizeName(s.ig_w, s.ig_h)},
+                    {"ig_poses_per_frame", s.ig_poses},
+                    {"raycast_poses_per_frame", s.raycast_poses},
+                    {"panorama", SizeName(s.pano_w, s.pano_w / 2)},
+                    {"cube_face", s.pano_face > 0 ? s.pano_face : s.pano_w / 2}});
+    const std::string auto_dt = auto_distance_.substr(0, auto_distance_.find(':'));
+    const std::string auto_sp = auto_path_.substr(0, auto_path_.find(':'));
+
+    // ---- Alg. 1 ----
+    if (o_.Selected("alg1")) {
+      for (const char* b : {"gles-jfa", "gles-jfa-bounded", "cpu-edt"}) {
+        const std::string name = b;
+        const bool is_gl = name.rfind("gles", 0) == 0;
+        json r = Row(1, s.name, grid, name, is_gl ? "gles" : "cpu");
+        r["auto"] = name == auto_dt;
+        if (is_gl && !gl) {
+          Unavailable(r, "n/a", no_gl_);
+          continue;
+        }
+        try {
+          auto dt = gpu::MakeDistanceTransform(name, is_gl ? ctx_.get() : nullptr,
+                                               gpu::InflationParams{}.inflation_radius_m);
+          gpu::DistanceField f;
+          const json t = TimeFrames(is_gl, 1.0, [&] { f = dt->Compute(s.occupancy); });
+          r["iterations"] = f.passes;
+          r["iterations_kind"] =
+              is_gl ? "JFA shader passes (init + jumps + final)" : "separable EDT passes";
+          if (is_gl) {
+            const int jumps = std::max(0, f.passes - 2);
+            Finish(r, t, cal_.PassesMs(jumps, px, 9) + cal_.PassesMs(2, px, 1),
+                   std::to_string(jumps) + " 9-tap + 2 1-tap passes over " + grid);
+          } else {
+            Finish(r, t);
+          }
+        } catch (const std::exception& e) {
+          Unavailable(r, "n/a", e.what());
+        }
+      }
+      json ocv = Row(1, s.name, grid, "opencv-distanceTransform", "external");
+#if __has_include(<opencv2/imgproc.hpp>)
+      Unavailable(ocv, "n/a",
+                  "OpenCV is installed but articover does not link it (no CMake dependency); "
+                  "not measured");
+#else
+      Unavailable(ocv, "not installed",
+                  "OpenCV's distanceTransform(DIST_L2, DIST_MASK_PRECISE) is the usual CPU "
+                  "baseline; OpenCV is not installed on this machine (no opencv2 headers)");
+#endif
+    }
+
+    // ---- Alg. 2 / 3 ----
+    if (o_.Selected("alg2") || o_.Selected("alg3")) {
+      int64_t reached = 0;
+      for (const char* b :
+           {"gles-bf-xfb", "gles-bf-flags", "gles-bf-tiles", "cpu-dial", "cpu-dijkstra"}) {
+        const std::string name = b;
+        const bool is_gl = name.rfind("gles", 0) == 0;
+        const int alg = name == "gles-bf-xfb" ? 2 : 3;
+        if (!o_.Selected(alg == 2 ? "alg2" : "alg3") && is_gl) continue;
+        json r = Row(alg, s.name, grid, name, is_gl ? "gles" : "cpu");
+        r["auto"] = name == auto_sp;
+        if (!is_gl) r["notes"].push_back("CPU baseline of Alg. 2-3");
+        if (name == "gles-bf-tiles") {
+          r["notes"].push_back("compute-shader variant: tiles relaxed to convergence");
+        }
+        if (is_gl && !gl) {
+          Unavailable(r, "n/a", no_gl_);
+          continue;
+        }
+        try {
+          auto solver = gpu::MakeShortestPathSolver(name, is_gl ? ctx_.get() : nullptr);
+          gpu::PathField f;
+          const json t = TimeFrames(is_gl, 1.0, [&] { f = solver->Solve(s.weights, s.source); });
+          reached = 0;
+          for (int32_t d : f.dist.data) reached += d != gpu::kUnreachable;
+          r["reached_cells"] = reached;
+          if (is_gl) {
+            r["iterations"] = f.iterations;
+            r["iterations_kind"] = "Bellman-Ford passes";
+            r["global_passes"] = f.global_passes;
+          }
+          if (name == "gles-bf-flags") {
+            // Flags stop 3 passes after the fixpoint (the counter is read back 3 passes late).
+            const int hop = std::max(1, f.iterations - 3);
+            Finish(r, t, cal_.PassesMs(hop, px, 9),
+                   "hop depth ~" + std::to_string(hop) + " x 9-tap pass over " + grid);
+          } else if (is_gl) {
+            const int passes =
+                name == "gles-bf-tiles" && f.global_passes > 0 ? f.global_passes : f.iterations;
+            Finish(r, t, passes * cal_.sync_ms + cal_.WorkMs(double(reached), 9),
+                   std::to_string(passes) + " synchronised passes + " + std::to_string(reached) +
+                       " reached cells x 9 taps");
+          } else {
+            Finish(r, t);
+          }
+        } catch (const std::exception& e) {
+          Unavailable(r, "n/a", e.what());
+        }
+      }
+    }
+
+    // ---- Alg. 4 ----
+    if (o_.Selected("alg4")) {
+      const gpu::OrientationSamples samples = gpu::OrientationSamples::ForRobot(world.robot);
+      std::vector<Iso3> poses;
+      for (double yaw : samples.Yaws())
+        for (double pitch : samples.Pitches())
+          poses.push_back(gpu::CameraPoseYawPitch(at, yaw, pitch));
+      for (const char* b : {"gles", "cpu-raycast"}) {
+        const std::string name = b;
+        const bool is_gl = name == "gles";
+        json r = Row(4, s.name, SizeName(s.ig_w, s.ig_h), name, is_gl ? "gles" : "cpu");
+        r["auto"] = name == auto_ig_.substr(0, auto_ig_.find(':'));
+        if (is_gl && !gl) {
+          Unavailable(r, "n/a", no_gl_);
+          continue;
+        }
+        // Ray casting costs per ROI texel, so it evaluates a spread subset of the poses.
+        std::vector<Iso3> batch;
+        const int want = is_gl ? s.ig_poses : s.raycast_poses;
+        for (int k = 0; k < want; ++k) {
+          batch.push_back(poses[size_t(k) * poses.size() / size_t(want)]);
+        }
+        r["poses_per_frame"] = batch.size();
+        r["notes"].push_back("time per view: one EvaluateBatch of " + std::to_string(batch.size()) +
+                             " orientations at the robot's start "
+                             "position / " +
+                             std::to_string(batch.size()));
+        if (!is_gl)
+          r["notes"].push_back(
+              "external baseline: CPU ray casting (BVH), one ray per "
+              "unobserved ROI texel");
+        try {
+          gpu::InfoGainParams p;
+          p.width_px = s.ig_w;
+          p.height_px = s.ig_h;
+          auto ig = gpu::MakeInfoGain(name, is_gl ? ctx_.get() : nullptr, world, p);
+          ig->SetState(state0);
+          int64_t sum = 0;
+          const json t = TimeFrames(is_gl, double(batch.size()), [&] {
+            sum = 0;
+            for (int64_t v : ig->EvaluateBatch(batch)) sum += v;
+          });
+          r["gain_sum"] = sum;
+          if (is_gl) {
+            const double pixels = double(s.ig_w) * s.ig_h;
+            // Every camera pixel touched once (the ROI pass only adds ROI fragments).
+            Finish(r, t, cal_.WorkMs(pixels, 0) + cal_.sync_ms / double(batch.size()),
+                   SizeName(s.ig_w, s.ig_h) + " pixels written once + 1 sync per batch");
+          } else {
+            Finish(r, t);
+          }
+        } catch (const std::exception& e) {
+          Unavailable(r, "n/a", e.what());
+        }
+      }
+    }
+
+    // ---- Alg. 5 / 6 ----
+    gpu::Panorama pano;
+    const gpu::GridGeometry world_grid = gpu::MakeGridGeometry(world, world.grid.resolution_m);
+    const int face = s.pano_face > 0 ? s.pano_face : s.pano_w / 2;
+    if ((o_.Selected("alg5") || o_.Selected("alg6")) && gl) {
+      gpu::PanoramaParams pp;
+      pp.width_px = s.pano_w;
+      pp.face_px = s.pano_face;
+      gpu::PanoramaRenderer renderer(*ctx_, world, world_grid, pp);
+      renderer.SetState(state0);
+      json r = Row(5, s.name, SizeName(s.pano_w, s.pano_w / 2) + " face " + std::to_string(face),
+                   "gles", "gles");
+      r["auto"] = true;
+      r["notes"].push_back("no CPU backend (rasterisation only)");
+      const json t = TimeFrames(true, 1.0, [&] { pano = renderer.Render(at); });
+      if (o_.Selected("alg5")) {
+        const double work = 6.0 * face * face + double(s.pano_w) * (s.pano_w / 2);
+        Finish(r, t, cal_.WorkMs(work, 0) + cal_.sync_ms,
+               "6 x " + SizeName(face, face) + " + " + SizeName(s.pano_w, s.pano_w / 2) +
+                   " pixels written once + 1 sync");
+      }
+    } else if (o_.Selected("alg5")) {
+      Unavailable(Row(5, s.name, SizeName(s.pano_w, s.pano_w / 2), "gles", "gles"), "n/a", no_gl_);
+    }
+    if (o_.Selected("alg6")) {
+      struct Variant {
+        const char* integrator;
+        gpu::IntegralMethod method;
+        const char* label;
+      };
+      for (const Variant& v :
+           {Variant{"gles", gpu::IntegralMethod::kPropagation, "gles-propagation"},
+            Variant{"gles", gpu::IntegralMethod::kScan, "gles-scan"},
+            Variant{"cpu", gpu::IntegralMethod::kScan, "cpu-scan"}}) {
+        const bool is_gl = std::string(v.integrator) == "gles";
+        json r = Row(6, s.name, SizeName(s.pano_w, s.pano_w / 2), v.label, is_gl ? "gles" : "cpu");
+        r["auto"] =
+            std::string(v.integrator) == auto_integrator_.substr(0, auto_integrator_.find(':')) &&
+            v.method == gpu::IntegralMethod::kScan;
+        if (v.method == gpu::IntegralMethod::kPropagation) {
+          r["notes"].push_back("the paper's neighbour propagation (W - 1 passes)");
+        }
+        if (!gl) {
+          Unavailable(r, "n/a", "needs a panorama (Alg. 5, GLES): " + no_gl_);
+          continue;
+        }
+        try {
+          auto in = gpu::MakePanoramaIntegrator(v.integrator, is_gl ? ctx_.get() : nullptr);
+          const gpu::ScanSpec spec{s.pano_w / 4, -1, 0};
+          int passes = 0;
+          const json t = TimeFrames(is_gl, 1.0, [&] {
+            in->CellGains(pano, spec, int(world_grid.size()), v.method, &passes);
+          });
+          r["iterations"] = passes;
+          r["iterations_kind"] = "integral passes";
+          const double pixels = double(s.pano_w) * (s.pano_w / 2);
+          if (is_gl) {
+            Finish(r, t, cal_.WorkMs(3.0 * pixels, 1) + cal_.sync_ms,
+                   "3 x " + SizeName(s.pano_w, s.pano_w / 2) +
+                       " (2-pass summed-area scan + lookup) + 1 sync");
+          } else {
+            Finish(r, t);
+          }
+        } catch (const std::exception& e) {
+          Unavailable(r, "n/a", e.what());
+        }
+      }
+    }
+  }
+  (*report)["size_sets"] = sets;
+  (*report)["auto"] = {{"distance", auto_distance_},
+                       {"path", auto_path_},
+                       {"info_gain", auto_ig_},
+                       {"integrator", auto_integrator_},
+                       {"panorama", "gles (the only backend)"}};
+  (*report)["auto"]["note"] =
+      "Alg. 1-3: the choice of the planner's Navigator on the kitchen (NavigationParams "
+      "\"auto\"); rows marked auto at other sizes use the same name";
+}
+
+void Runner::Nbv(json* report) {
+  if (!ctx_) {
+    throw EnvironmentError(
+        "articover bench: the NBV step and the closed loop need an OpenGL ES 3.2 context (Mesa "
+        "llvmpipe works without a GPU): " +
+        no_gl_);
+  }
+  const bool want_nbv = o_.Selected("nbv");
+  const bool want_run = o_.Selected("run") && o_.closed_loop;
+  json nbv = json::array();
+  std::vector<std::string> worlds;
+  if (want_nbv) worlds = o_.nbv_worlds;
+  const std::string kitchen_path = Resolve(o_.kitchen);
+  if (want_run && std::find_if(worlds.begin(), worlds.end(), [&](const std::string& w) {
+                    return Resolve(w) == kitchen_path;
+                  }) == worlds.end()) {
+    worlds.insert(worlds.begin(), o_.kitchen);
+  }
+  for (const std::string& wpath : worlds) {
+    const std::string path = Resolve(wpath);
+    const bool full = want_run && path == kitchen_path;
+    const World world = LoadWorld(path);
+    // The first nbv_steps Plan calls of closed-loop runs (seeded: every run repeats the same
+    // steps). A world whose run stops earlier (the cupboard: one step, then the stop plan) is
+    // run again with a fresh planner until enough calls are timed, at most 3 runs.
+    std::vector<TimedPlanner::Call> calls;
+    int runs = 0;
+    for (; runs < 3 && (runs == 0 || int(calls.size()) < o_.nbv_steps); ++runs) {
+      planner::PlannerParams pp;
+      pp.seed = o_.seed;
+      TimedPlanner planner(planner::MakePlanner("greedy-panorama", world, ctx_.get(), pp));
+      ClosedLoopOptions opt;
+      const bool this_full = full && runs == 0;
+      opt.max_steps = this_full ? o_.closed_loop_max_steps : o_.nbv_steps;
+      opt.progress = false;
+      opt.seed = o_.seed;
+      opt.sim.noise_seed = o_.seed;
+      opt.world_path = path;
+      opt.planner_name = "greedy-panorama";
+      opt.planner_params = pp;
+      Log("closed loop on %s (%s, %d steps at most)...", world.name.c_str(),
+          this_full ? "to the planner's stop" : "NBV steps", opt.max_steps);
+      const auto t0 = Clock::now();
+      const ClosedLoopResult res = RunClosedLoop(world, *ctx_, planner, opt);
+      const double wall_s = MsSince(t0) * 1e-3;
+      for (size_t i = 0; i < planner.calls.size() && int(calls.size()) < o_.nbv_steps; ++i) {
+        calls.push_back(planner.calls[i]);
+      }
+      if (this_full) {
+        std::vector<double> all;
+        for (const auto& c : planner.calls) all.push_back(c.ms);
+        int planned = 0;
+        for (const StepRecord& step : res.steps) planned += step.initial ? 0 : 1;
+        json run;
+        run["world"] = world.name;
+        run["world_file"] = wpath;
+        run["planner"] = "greedy-panorama";
+        run["seed"] = o_.seed;
+        run["wall_s"] = wall_s;
+        run["loop_wall_s"] = res.wall_s;
+        run["planned_steps"] = planned;
+        run["plan_calls"] = planner.calls.size();
+        run["status"] = res.status;
+        run["stop_reason"] = res.stop_reason;
+        run["coverage"] = res.coverage_fraction;
+        run["sim_time_s"] = res.sim_time_s;
+        run["plan_wall_all_steps"] = StatsJson(all);
+        run["peak_rss_mib_after_run"] = PeakRssMiB();
+        (*report)["closed_loop"] = run;
+        Log("closed loop on %s: %.1f s wall, %d steps, %s, coverage %.2f", world.name.c_str(),
+            wall_s, planned, res.stop_reason.c_str(), res.coverage_fraction);
+      }
+    }
+    std::vector<double> plan_ms;
+    std::vector<std::string> order;
+    std::map<std::string, std::vector<double>> stages;
+    int stops = 0;
+    for (const auto& c : calls) {
+      plan_ms.push_back(c.ms);
+      stops += c.stop;
+      std::map<std::string, double> sum;
+      for (const auto& [stage, ms] : c.timings_ms) {
+        // Per-object utility maps are summed into one line.
+        const std::string key =
+            stage.rfind("plan/utility/", 0) == 0 ? "plan/utility/* (sum over objects)" : stage;
+        if (std::find(order.begin(), order.end(), key) == order.end()) order.push_back(key);
+        sum[key] += ms;
+      }
+      for (const auto& [k, v] : sum) stages[k].push_back(v);
+    }
+    json w;
+    w["world"] = world.name;
+    w["world_file"] = wpath;
+    w["planner"] = "greedy-panorama";
+    w["steps_timed"] = calls.size();
+    w["stop_plans"] = stops;
+    w["runs"] = runs;
+    w["plan_wall"] = StatsJson(plan_ms);
+    json st = json::array();
+    for (const std::string& k : order) {
+      // Stages missing from some calls (a stop plan skips OMPL) average over the calls that
+      // have them.
+      const json s = StatsJson(stages[k]);
+      st.push_back({{"stage", k}, {"mean_ms", s["mean_ms"]}, {"sd_ms", s["sd_ms"]}});
+    }
+    w["stages"] = st;
+    w["note"] = "wall time of the first Planner::Plan calls of " + std::to_string(runs) +
+                " closed-loop run(s), seed " + std::to_string(o_.seed) + "; " +
+                std::to_string(stops) + " of them the planner's stop plan";
+    if (want_nbv) nbv.push_back(w);
+    Log("NBV step on %s: %.0f ms mean over %zu plan calls", world.name.c_str(),
+        plan_ms.empty() ? 0.0 : w["plan_wall"]["mean_ms"].get<double>(), plan_ms.size());
+  }
+  if (want_nbv) (*report)["nbv"] = nbv;
+  if (o_.Selected("run") && !o_.closed_loop) {
+    (*report)["closed_loop"] = {{"skipped", "--quick (or closed_loop off)"}};
+  }
+}
+
+BenchReport Runner::Run() {
+  o_.Validate();
+  json report;
+  report["schema"] = "articover-bench/1";
+  try {
+    gpu::ContextOptions copt;
+    copt.device_index = o_.gpu_device;
+    ctx_ = gpu::GlContext::Create(copt);
+    timer_ = ctx_->caps().timer_query;
+    if (!timer_) {
+      timer_note_ = "n/a: the context does not expose GL_EXT_disjoint_timer_query";
+      if (std::find(ctx_->caps().forced_off.begin(), ctx_->caps().forced_off.end(), "timer") !=
+          ctx_->caps().forced_off.end()) {
+        timer_note_ += " (turned off by ARTICOVER_GL_DISABLE)";
+      }
+    }
+  } catch (const std::exception& e) {
+    no_gl_ = std::string("no GL context: ") + e.what();
+    timer_note_ = "n/a: no GL context";
+  }
+  report["machine"] = Machine();
+  report["options"] = {{"frames", o_.frames},
+                       {"warmup", o_.warmup},
+                       {"budget_s", o_.budget_s},
+                       {"sizes", o_.sizes},
+                       {"only", o_.only},
+                       {"nbv_steps", o_.nbv_steps},
+                       {"closed_loop", o_.closed_loop},
+                       {"seed", o_.seed},
+                       {"gpu_device", o_.gpu_device}};
+  const auto t0 = Clock::now();
+  // The NBV steps and the run come first so that the peak RSS after them is the kitchen run's
+  // (ru_maxrss only grows; the 1280x960 and 1024^2 buffers of Alg. 4-5 come later).
+  if (o_.Selected("nbv") || o_.Selected("run")) Nbv(&report);
+  report["memory"]["peak_rss_mib_after_nbv_and_run"] = PeakRssMiB();
+  bool any_alg = false;
+  for (int a = 1; a <= 6; ++a) any_alg |= o_.Selected("alg" + std::to_string(a));
+  if (any_alg) {
+    if (ctx_) {
+      ctx_->MakeCurrent();
+      cal_ = bench::Calibrate(o_.sizes.size() == 1 && o_.sizes[0] == "tiny" ? 64 : 512, 7);
+      Log("calibration: sync %.3f ms, %.2f / %.2f / %.2f ns/fragment (0 / 1 / 9 taps)%s",
+          cal_.sync_ms, cal_.ns_per_frag_0, cal_.ns_per_frag_1, cal_.ns_per_frag_9,
+          cal_.ok ? "" : (" -- " + cal_.note).c_str());
+      report["calibration"] = {{"ok", cal_.ok},
+                               {"note", cal_.note},
+                               {"size", cal_.size},
+                               {"reps", cal_.reps},
+                               {"sync_ms", cal_.sync_ms},
+                               {"pass0_ms", cal_.pass0_ms},
+                               {"pass1_ms", cal_.pass1_ms},
+                               {"pass9_ms", cal_.pass9_ms},
+                               {"ns_per_fragment_0_taps", cal_.ns_per_frag_0},
+                               {"ns_per_fragment_1_tap", cal_.ns_per_frag_1},
+                               {"ns_per_fragment_9_taps", cal_.ns_per_frag_9}};
+    } else {
+      report["calibration"] = {{"ok", false}, {"note", no_gl_}};
+    }
+    Algorithms(&report);
+  }
+  report["algorithms"] = rows_;
+  report["memory"]["peak_rss_mib_end"] = PeakRssMiB();
+  report["total_wall_s"] = MsSince(t0) * 1e-3;
+  ctx_.reset();
+  return BenchReport{report};
+}
+
+}  // namespace
+
+void BenchOptions::ApplyQuick() {
+  frames = 3;
+  warmup = 1;
+  budget_s = 2.0;
+  nbv_steps = 2;
+  closed_loop = false;
+}
+
+void BenchOptions::Validate() const {
+  if (frames < 1) throw InputError("", "--frames", "must be >= 1");
+  if (warmup < 0) throw InputError("", "--warmup", "must be >= 0");
+  if (!(budget_s > 0.0)) throw InputError("", "--budget-s", "must be > 0");
+  if (nbv_steps < 1) throw InputError("", "--nbv-steps", "must be >= 1");
+  if (sizes.empty()) throw InputError("", "--sizes", "needs at least one of paper, default");
+  for (const std::string& s : sizes) {
+    if (!kSizeSets.count(s)) {
+      throw InputError("", "--sizes", "unknown size set '" + s + "' (known: paper, default, tiny)");
+    }
+  }
+  for (const std::string& s : SplitComma(only)) {
+    if (!kSections.count(s)) {
+      throw InputError("", "--only", "unknown section '" + s + "' (known: alg1..alg6, nbv, run)");
+    }
+  }
+}
+
+bool BenchOptions::Selected(const std::string& what) const {
+  if (only.empty()) return true;
+  for (const std::string& s : SplitComma(only)) {
+    if (s == what) return true;
+  }
+  return false;
+}
+
+BenchReport RunBench(const BenchOptions& options) { return Runner(options).Run(); }
+
+}  // namespace articover::experiments

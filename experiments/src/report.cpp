@@ -1,0 +1,824 @@
+// `articover report`: aggregation of run folders (docs/experiments.md lists every metric).
+#include "articover/experiments/report.h"
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <set>
+#include <sstream>
+
+#include "articover/experiments/npy.h"
+#include "articover/experiments/run_log.h"
+#include "articover/sim/error.h"
+#include "articover/sim/loader.h"
+#include "json_file.h"
+
+namespace articover::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+json ReadJson(const fs::path& p) { return detail::ReadJsonOrNull(p); }
+
+double ToDouble(const std::string& s) {
+  if (s.empty()) return kNaN;
+  try {
+    return std::stod(s);
+  } catch (const std::exception&) {
+    return kNaN;
+  }
+}
+
+// Columns of a CSV by name.
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  int Col(const std::string& name) const {
+    for (size_t i = 0; i < header.size(); ++i) {
+      if (header[i] == name) return int(i);
+    }
+    return -1;
+  }
+  double Num(size_t row, int col) const {
+    return col >= 0 && size_t(col) < rows[row].size() ? ToDouble(rows[row][size_t(col)]) : kNaN;
+  }
+};
+
+Table LoadTable(const fs::path& p) {
+  Table t;
+  auto all = ReadCsvFile(p);
+  if (all.empty()) return t;
+  t.header = all[0];
+  t.rows.assign(all.begin() + 1, all.end());
+  return t;
+}
+
+struct Curve {
+  std::vector<double> step, coverage, sim_time, cost;
+};
+
+struct RunData {
+  RunMetrics m;
+  fs::path dir;
+  std::string group;  // grouping key
+  Curve curve;
+  json comparison;  // utility jobs
+  std::vector<std::string> first_seen_files;
+  std::vector<std::string> roi_names;
+  bool has_first_seen = false;
+};
+
+// The objects of the search metric: placements on ROI texels of one world.
+struct Placements {
+  bool ok = false;
+  std::string note;
+  std::vector<std::pair<int, int64_t>> targets;  // (roi, texel index in the texture)
+};
+
+Placements MakePlacements(const std::string& world_file, const std::string& label, int count,
+                          uint64_t seed) {
+  Placements p;
+  World world;
+  try {
+    world = LoadWorld(world_file);
+  } catch (const std::exception& e) {
+    p.note = std::string("object search skipped: the world cannot be loaded: ") + e.what();
+    return p;
+  }
+  const int64_t total = world.TotalRoiTexels();
+  if (total <= 0) {
+    p.note = "object search skipped: the world has no ROI texels";
+    return p;
+  }
+  // Seeded by the world label too, so that two worlds do not share placement indices; the
+  // same for every run of the world (every planner and seed searches the same targets).
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : label) h = (h ^ c) * 1099511628211ull;
+  std::mt19937_64 rng(seed ^ h);
+  for (int i = 0; i < count; ++i) {
+    int64_t k = int64_t(rng() % uint64_t(total));
+    for (size_t r = 0; r < world.rois.size(); ++r) {
+      const RoiSurface& roi = world.rois[r];
+      if (k >= roi.texel_count) {
+        k -= roi.texel_count;
+        continue;
+      }
+      for (size_t t = 0; t < roi.texel_mask.size(); ++t) {
+        if (roi.texel_mask[t] && k-- == 0) {
+          p.targets.push_back({int(r), int64_t(t)});
+          break;
+        }
+      }
+      break;
+    }
+  }
+  p.ok = true;
+  return p;
+}
+
+double Mean(const std::vector<double>& v) {
+  double s = 0.0;
+  int n = 0;
+  for (double x : v) {
+    if (std::isfinite(x)) {
+      s += x;
+      ++n;
+    }
+  }
+  return n ? s / n : kNaN;
+}
+
+// Sample standard deviation (n - 1) of the finite values; 0 for a single value.
+double Sd(const std::vector<double>& v) {
+  const double m = Mean(v);
+  double s = 0.0;
+  int n = 0;
+  for (double x : v) {
+    if (std::isfinite(x)) {
+      s += (x - m) * (x - m);
+      ++n;
+    }
+  }
+  if (n == 0) return kNaN;
+  return n > 1 ? std::sqrt(s / (n - 1)) : 0.0;
+}
+
+std::string Fmt(double v, int decimals = 6) { return std::isfinite(v) ? Num(v, decimals) : ""; }
+
+// The area under a step curve (y_i holds from x_i to x_{i+1}, the last one to `extent`),
+// divided by extent: the mean coverage over [0, extent]. extent 0: the last value.
+double NormalisedArea(const std::vector<double>& x, const std::vector<double>& y, double extent) {
+  if (x.empty()) return kNaN;
+  if (!(extent > 0.0)) return y.back();
+  double area = 0.0;
+  for (size_t i = 0; i < x.size(); ++i) {
+    const double a = std::min(std::max(x[i], 0.0), extent);
+    const double b = i + 1 < x.size() ? std::min(std::max(x[i + 1], 0.0), extent) : extent;
+    if (b > a) area += y[i] * (b - a);
+  }
+  return area / extent;
+}
+
+// "--set k=v" pairs of a recorded command line.
+std::map<std::string, std::string> SetArgs(const json& cmd) {
+  std::map<std::string, std::string> p;
+  if (!cmd.is_array()) return p;
+  for (size_t i = 0; i + 1 < cmd.size(); ++i) {
+    if (cmd[i].is_string() && cmd[i] == "--set" && cmd[i + 1].is_string()) {
+      const std::string kv = cmd[i + 1];
+      const size_t eq = kv.find('=');
+      if (eq != std::string::npos) p[kv.substr(0, eq)] = kv.substr(eq + 1);
+    }
+  }
+  return p;
+}
+
+bool IsJobFolder(const fs::path& d) {
+  return fs::exists(d / "sweep_run.json") || fs::exists(d / "manifest.json") ||
+         fs::exists(d / "comparison.json");
+}
+
+void Discover(const fs::path& dir, int depth, std::vector<fs::path>& out) {
+  if (IsJobFolder(dir)) {
+    out.push_back(dir);
+    return;
+  }
+  if (depth <= 0) return;
+  std::vector<fs::path> subs;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (e.is_directory() && e.path().filename() != "worlds") subs.push_back(e.path());
+  }
+  std::sort(subs.begin(), subs.end());
+  for (const auto& s : subs) Discover(s, depth - 1, out);
+}
+
+std::string FolderStatus(const fs::path& d) {
+  if (fs::exists(d / "FINISHED")) return "finished";
+  const json m = ReadJson(d / "manifest.json");
+  if (m.is_object() && m.contains("status") && m["status"].is_string()) {
+    return m["status"].get<std::string>() == "running" ? "unfinished (killed?)"
+                                                       : m["status"].get<std::string>();
+  }
+  const json e = ReadJson(d / "sweep_exit.json");
+  if (e.is_object() && e.value("exit_code", 0) != 0) {
+    return "failed, exit " + std::to_string(e.value("exit_code", 0));
+  }
+  return "unfinished";
+}
+
+// Fills a closed-loop run's curve and metrics from steps.csv, timings.csv and first_seen.
+bool LoadRun(RunData& r, std::string* why) {
+  const Table t = LoadTable(r.dir / "steps.csv");
+  if (t.rows.empty()) {
+    *why = "steps.csv has no rows";
+    return false;
+  }
+  const int c_step = t.Col("step"), c_cov = t.Col("coverage"), c_time = t.Col("sim_time_s"),
+            c_tr = t.Col("cum_travel_cost"), c_ar = t.Col("cum_articulation_cost"),
+            c_in = t.Col("cum_inflation_cost"), c_dr = t.Col("cum_driven_m");
+  if (c_step < 0 || c_cov < 0 || c_time < 0 || c_tr < 0 || c_ar < 0 || c_in < 0) {
+    *why = "steps.csv lacks a column";
+    return false;
+  }
+  for (size_t i = 0; i < t.rows.size(); ++i) {
+    r.curve.step.push_back(t.Num(i, c_step));
+    r.curve.coverage.push_back(t.Num(i, c_cov));
+    r.curve.sim_time.push_back(t.Num(i, c_time));
+    r.curve.cost.push_back(t.Num(i, c_tr) + t.Num(i, c_ar) + t.Num(i, c_in));
+  }
+  const size_t last = t.rows.size() - 1;
+  auto& v = r.m.values;
+  v["final_coverage"] = t.Num(last, c_cov);
+  v["steps"] = t.Num(last, c_step);
+  v["sim_time_s"] = t.Num(last, c_time);
+  v["travel_cost"] = t.Num(last, c_tr);
+  v["articulation_cost"] = t.Num(last, c_ar);
+  v["total_cost"] = r.curve.cost.back();
+  v["driven_m"] = t.Num(last, c_dr);
+  const Table tm = LoadTable(r.dir / "timings.csv");
+  std::vector<double> plan;
+  const int c_ts = tm.Col("step"), c_pm = tm.Col("plan_wall_ms");
+  for (size_t i = 0; i < tm.rows.size(); ++i) {
+    if (tm.Num(i, c_ts) >= 1) plan.push_back(tm.Num(i, c_pm));
+  }
+  v["plan_ms_per_step"] = Mean(plan);
+  const json m = ReadJson(r.dir / "manifest.json");
+  if (m.is_object() && m.contains("files") && m["files"].contains("first_seen_masks")) {
+    for (const auto& f : m["files"]["first_seen_masks"]) {
+      r.first_seen_files.push_back(f.value("file", ""));
+      r.roi_names.push_back(f.value("roi", ""));
+    }
+    r.has_first_seen = !r.first_seen_files.empty();
+  }
+  return true;
+}
+
+// Object search for one run: the mean step / sim time / cost at which the targets were first
+// seen (found ones only) and the fraction found.
+void SearchMetrics(RunData& r, const Placements& p) {
+  auto& v = r.m.values;
+  v["search_found"] = v["search_step"] = v["search_time_s"] = v["search_cost"] = kNaN;
+  if (!p.ok || !r.has_first_seen) return;
+  std::vector<std::vector<int32_t>> seen(r.first_seen_files.size());
+  for (size_t i = 0; i < seen.size(); ++i) {
+    try {
+      seen[i] = ReadNpy((r.dir / r.first_seen_files[i]).string()).As<int32_t>();
+    } catch (const InputError&) {
+      return;
+    }
+  }
+  std::vector<double> steps, times, costs;
+  int found = 0;
+  for (const auto& [roi, texel] : p.targets) {
+    if (size_t(roi) >= seen.size() || size_t(texel) >= seen[size_t(roi)].size()) return;
+    const int32_t s = seen[size_t(roi)][size_t(texel)];
+    if (s < 0) continue;
+    ++found;
+    steps.push_back(s);
+    double t = kNaN, c = kNaN;
+    for (size_t k = 0; k < r.curve.step.size(); ++k) {
+      if (r.curve.step[k] == s) {
+        t = r.curve.sim_time[k];
+        c = r.curve.cost[k];
+      }
+    }
+    times.push_back(t);
+    costs.push_back(c);
+  }
+  v["search_found"] = p.targets.empty() ? kNaN : double(found) / double(p.targets.size());
+  v["search_step"] = Mean(steps);
+  v["search_time_s"] = Mean(times);
+  v["search_cost"] = Mean(costs);
+}
+
+std::string ParamsText(const std::map<std::string, std::string>& params,
+                       const std::vector<std::string>& keys) {
+  std::string s;
+  for (const auto& k : keys) {
+    auto it = params.find(k);
+    s += (s.empty() ? "" : " ") + k + "=" + (it == params.end() ? "-" : it->second);
+  }
+  return s.empty() ? "default" : s;
+}
+
+fs::path FindScript(const ReportOptions& o) {
+  if (!o.script.empty()) return o.script;
+  if (const char* env = std::getenv("ARTICOVER_REPORT_SCRIPT")) return env;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  std::vector<fs::path> candidates;
+#ifdef ARTICOVER_SOURCE_DIR
+  candidates.push_back(fs::path(ARTICOVER_SOURCE_DIR) / "scripts" / "report.py");
+#endif
+  if (!ec) {
+    candidates.push_back(exe.parent_path() / ".." / "share" / "articover" / "report.py");
+    candidates.push_back(exe.parent_path() / ".." / ".." / "scripts" / "report.py");
+  }
+  for (const auto& c : candidates) {
+    if (fs::exists(c)) return c;
+  }
+  throw EnvironmentError(
+      "articover report: scripts/report.py not found (set ARTICOVER_REPORT_SCRIPT, or pass "
+      "--no-plots for the tables only)");
+}
+
+void RunPython(const ReportOptions& o, const fs::path& data, const fs::path& out) {
+  if (::access(o.python.c_str(), X_OK) != 0) {
+    throw EnvironmentError("articover report: " + o.python.string() +
+                           " not found; the plots need Debian's python3 and python3-matplotlib "
+                           "(scripts/setup.sh), or pass --no-plots");
+  }
+  const fs::path script = FindScript(o);
+  std::vector<std::string> args = {o.python.string(), script.string(), data.string(), out.string()};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::fflush(stdout);
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
+  if (pid == 0) {
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  if (code == 3) {
+    throw EnvironmentError(
+        "articover report: matplotlib is missing (apt install python3-matplotlib, see "
+        "scripts/setup.sh), or pass --no-plots");
+  }
+  if (code != 0) {
+    throw std::runtime_error("articover report: " + script.string() + " failed (exit " +
+                             std::to_string(code) + ")");
+  }
+}
+
+}  // namespace
+
+std::vector<std::vector<std::string>> ReadCsvFile(const fs::path& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InputError(path.string(), "", "cannot read");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const std::string s = ss.str();
+  std::vector<std::vector<std::string>> rows;
+  std::vector<std::string> row;
+  std::string field;
+  bool quoted = false, any = false;
+  for (size_t i = 0; i < s.size(); ++i) {
+    const char c = s[i];
+    if (quoted) {
+      if (c == '"') {
+        if (i + 1 < s.size() && s[i + 1] == '"') {
+          field.push_back('"');
+          ++i;
+        } else {
+          quoted = false;
+        }
+      } else {
+        field.push_back(c);
+      }
+      continue;
+    }
+    if (c == '"') {
+      quoted = true;
+      any = true;
+    } else if (c == ',') {
+      row.push_back(field);
+      field.clear();
+      any = true;
+    } else if (c == '\n' || c == '\r') {
+      if (c == '\r' && i + 1 < s.size() && s[i + 1] == '\n') ++i;
+      if (any || !field.empty()) {
+        row.push_back(field);
+        rows.push_back(row);
+      }
+      row.clear();
+      field.clear();
+      any = false;
+    } else {
+      field.push_back(c);
+      any = true;
+    }
+  }
+  if (any || !field.empty()) {
+    row.push_back(field);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+const std::vector<std::string>& ReportMetricNames() {
+  static const std::vector<std::string> names = {
+      "final_coverage", "steps",       "sim_time_s",       "travel_cost", "articulation_cost",
+      "total_cost",     "driven_m",    "plan_ms_per_step", "auc_cost",    "auc_time",
+      "search_found",   "search_step", "search_time_s",    "search_cost"};
+  return names;
+}
+
+ReportResult MakeReport(const ReportOptions& o) {
+  ReportResult res;
+  if (o.inputs.empty()) throw InputError("", "DIR", "no run or sweep folder given");
+  std::vector<fs::path> folders;
+  for (const auto& in : o.inputs) {
+    if (!fs::is_directory(in)) throw InputError(in.string(), "", "not a directory");
+    Discover(in, 3, folders);
+  }
+  std::vector<RunData> runs;
+  std::set<std::string> identities;
+  std::vector<std::string> notes;
+  for (const auto& d : folders) {
+    const std::string status = FolderStatus(d);
+    if (status != "finished") {
+      res.excluded.push_back(d.string() + " (" + status + ")");
+      continue;
+    }
+    RunData r;
+    r.dir = d;
+    r.m.folder = d.string();
+    const json sj = ReadJson(d / "sweep_run.json");
+    const json man = ReadJson(d / "manifest.json");
+    if (sj.is_object()) {
+      r.m.kind = sj.value("kind", "run");
+      r.m.world = sj.value("world", "");
+      r.m.world_file = sj.value("world_file", "");
+      r.m.planner = sj.value("planner", "");
+      r.m.object = sj.value("object", "");
+      r.m.seed = sj.value("seed", uint64_t(0));
+      if (sj.contains("params") && sj["params"].is_object()) {
+        for (auto it = sj["params"].begin(); it != sj["params"].end(); ++it) {
+          r.m.params[it.key()] = it.value().get<std::string>();
+        }
+      }
+    } else if (man.is_object()) {  // a bare `articover run` folder
+      r.m.kind = "run";
+      r.m.world = man["world"].value("name", "world");
+      r.m.world_file = man["world"].value("path_absolute", man["world"].value("path", ""));
+      r.m.planner = man["planner"].value("name", "");
+      r.m.seed = man.value("seed", uint64_t(0));
+      r.m.params = SetArgs(man.value("command_line", json::array()));
+    } else {
+      const json u = ReadJson(d / "utility.json");
+      r.m.kind = "utility";
+      r.m.world = u.value("world", "world");
+      r.m.world_file = u.value("world_file", "");
+      r.m.object = u.value("object", "");
+    }
+    std::string identity = r.m.kind + "|" + r.m.world + "|" + r.m.planner + "|" + r.m.object + "|" +
+                           std::to_string(r.m.seed);
+    for (const auto& [k, v] : r.m.params) identity += "|" + k + "=" + v;
+    if (!identities.insert(identity).second) {
+      res.duplicates.push_back(d.string());
+      continue;
+    }
+    std::string why;
+    if (r.m.kind == "utility") {
+      r.comparison = ReadJson(d / "comparison.json");
+      if (!r.comparison.is_object()) {
+        res.excluded.push_back(d.string() + " (no comparison.json)");
+        continue;
+      }
+      for (const char* k : {"spearman", "pearson", "ig_spearman", "ig_pearson", "top10_overlap",
+                            "regret_relative", "cells"}) {
+        r.m.values[k] = r.comparison.contains(k) && r.comparison[k].is_number()
+                            ? r.comparison[k].get<double>()
+                            : kNaN;
+      }
+    } else if (!LoadRun(r, &why)) {
+      res.excluded.push_back(d.string() + " (" + why + ")");
+      continue;
+    }
+    runs.push_back(std::move(r));
+  }
+
+  // Parameters that differ between runs name the groups; the others are common.
+  std::vector<std::string> all_keys;
+  for (const auto& r : runs) {
+    for (const auto& [k, v] : r.m.params) {
+      if (std::find(all_keys.begin(), all_keys.end(), k) == all_keys.end()) all_keys.push_back(k);
+    }
+  }
+  std::sort(all_keys.begin(), all_keys.end());
+  std::vector<std::string> varying;
+  for (const auto& k : all_keys) {
+    std::set<std::string> vals;
+    for (const auto& r : runs) {
+      if (r.m.kind != "run") continue;
+      auto it = r.m.params.find(k);
+      vals.insert(it == r.m.params.end() ? std::string("\x01") : it->second);
+    }
+    if (vals.size() > 1) varying.push_back(k);
+  }
+
+  // Normalisation of the areas: per world, the largest final cost / simulated time in the set.
+  std::map<std::string, double> max_cost, max_time;
+  for (const auto& r : runs) {
+    if (r.m.kind != "run") continue;
+    max_cost[r.m.world] = std::max(max_cost[r.m.world], r.curve.cost.back());
+    max_time[r.m.world] = std::max(max_time[r.m.world], r.curve.sim_time.back());
+  }
+  std::map<std::string, Placements> placements;
+  for (auto& r : runs) {
+    if (r.m.kind != "run") continue;
+    r.m.values["auc_cost"] = NormalisedArea(r.curve.cost, r.curve.coverage, max_cost[r.m.world]);
+    r.m.values["auc_time"] =
+        NormalisedArea(r.curve.sim_time, r.curve.coverage, max_time[r.m.world]);
+    if (!placements.count(r.m.world)) {
+      placements[r.m.world] =
+          MakePlacements(r.m.world_file, r.m.world, o.placements, o.search_seed);
+      if (!placements[r.m.world].note.empty()) {
+        notes.push_back(r.m.world + ": " + placements[r.m.world].note);
+      }
+    }
+    if (!r.has_first_seen) {
+      notes.push_back(r.dir.string() + ": no first_seen_<i>.npy (an older run); no object search");
+    }
+    SearchMetrics(r, placements[r.m.world]);
+    std::string g = r.m.world + "|" + r.m.planner;
+    for (const auto& [k, v] : r.m.params) g += "|" + k + "=" + v;
+    r.group = g;
+  }
+  std::sort(runs.begin(), runs.end(), [](const RunData& a, const RunData& b) {
+    if (a.m.kind != b.m.kind) return a.m.kind < b.m.kind;
+    if (a.group != b.group) return a.group < b.group;
+    if (a.m.object != b.m.object) return a.m.object < b.m.object;
+    if (a.m.seed != b.m.seed) return a.m.seed < b.m.seed;
+    return a.m.folder < b.m.folder;
+  });
+
+  std::error_code ec;
+  fs::create_directories(o.out_dir, ec);
+  if (ec) throw InputError(o.out_dir.string(), "--out", "cannot create: " + ec.message());
+  const fs::path out = o.out_dir;
+
+  // ---- groups ----
+  struct Group {
+    std::string world, planner, params_text, key;
+    std::vector<const RunData*> runs;
+  };
+  std::vector<Group> groups;
+  for (const auto& r : runs) {
+    if (r.m.kind != "run") continue;
+    if (groups.empty() || groups.back().key != r.group) {
+      groups.push_back({r.m.world, r.m.planner, ParamsText(r.m.params, varying), r.group, {}});
+    }
+    groups.back().runs.push_back(&r);
+  }
+  res.groups = int(groups.size());
+  const auto& names = ReportMetricNames();
+  std::vector<std::string> header = {"world", "planner", "params", "runs", "seeds"};
+  for (const auto& n : names) {
+    header.push_back(n + "_mean");
+    header.push_back(n + "_sd");
+  }
+  std::string csv = CsvRow(header) + "\n";
+  json jgroups = json::array();
+  for (const auto& g : groups) {
+    std::string seeds;
+    for (const auto* r : g.runs) seeds += (seeds.empty() ? "" : ";") + std::to_string(r->m.seed);
+    std::vector<std::string> row = {g.world, g.planner, g.params_text,
+                                    std::to_string(g.runs.size()), seeds};
+    json jg = {{"world", g.world},
+               {"planner", g.planner},
+               {"params", g.params_text},
+               {"runs", g.runs.size()},
+               {"seeds", seeds}};
+    for (const auto& n : names) {
+      std::vector<double> v;
+      for (const auto* r : g.runs) v.push_back(r->m.values.at(n));
+      const double mean = Mean(v), sd = Sd(v);
+      row.push_back(Fmt(mean));
+      row.push_back(Fmt(sd));
+      jg[n] = {{"mean", std::isfinite(mean) ? json(mean) : json(nullptr)},
+               {"sd", std::isfinite(sd) ? json(sd) : json(nullptr)}};
+    }
+    json folders = json::array();
+    for (const auto* r : g.runs) folders.push_back(r->m.folder);
+    jg["folders"] = folders;
+    jgroups.push_back(jg);
+    csv += CsvRow(row) + "\n";
+  }
+  WriteFileAtomic(out / "summary.csv", csv);
+  res.files.push_back("summary.csv");
+
+  // ---- per-run metrics ----
+  std::vector<std::string> rh = {"kind", "world", "planner", "object", "seed", "params", "folder"};
+  for (const auto& n : names) rh.push_back(n);
+  for (const char* k : {"spearman", "pearson", "ig_spearman", "top10_overlap", "regret_relative"}) {
+    rh.push_back(k);
+  }
+  std::string rcsv = CsvRow(rh) + "\n";
+  json jruns = json::array(), jutil = json::array();
+  for (const auto& r : runs) {
+    std::vector<std::string> row = {r.m.kind,
+                                    r.m.world,
+                                    r.m.planner,
+                                    r.m.object,
+                                    r.m.kind == "run" ? std::to_string(r.m.seed) : "",
+                                    ParamsText(r.m.params, varying),
+                                    r.m.folder};
+    for (size_t i = 7; i < rh.size(); ++i) {
+      auto it = r.m.values.find(rh[i]);
+      row.push_back(it == r.m.values.end() ? "" : Fmt(it->second));
+    }
+    rcsv += CsvRow(row) + "\n";
+    if (r.m.kind == "run") {
+      json params = json::object();
+      for (const auto& [k, v] : r.m.params) params[k] = v;
+      json vals = json::object();
+      for (const auto& [k, v] : r.m.values) vals[k] = std::isfinite(v) ? json(v) : json(nullptr);
+      jruns.push_back({{"folder", r.m.folder},
+                       {"world", r.m.world},
+                       {"planner", r.m.planner},
+                       {"seed", r.m.seed},
+                       {"params", params},
+                       {"params_text", ParamsText(r.m.params, varying)},
+                       {"group", r.group},
+                       {"values", vals},
+                       {"step", r.curve.step},
+                       {"coverage", r.curve.coverage},
+                       {"sim_time", r.curve.sim_time},
+                       {"cost", r.curve.cost}});
+    } else {
+      jutil.push_back({{"folder", r.m.folder},
+                       {"world", r.m.world},
+                       {"object", r.m.object},
+                       {"comparison", r.comparison}});
+    }
+  }
+  WriteFileAtomic(out / "report_runs.csv", rcsv);
+  res.files.push_back("report_runs.csv");
+  res.runs = int(jruns.size());
+  res.utility_jobs = int(jutil.size());
+
+  // ---- markdown ----
+  auto pm = [](const json& g, const std::string& n, int d) {
+    const json& v = g[n];
+    if (v["mean"].is_null()) return std::string("n/a");
+    return Num(v["mean"].get<double>(), d) + " ± " + Num(v["sd"].get<double>(), d);
+  };
+  std::ostringstream md;
+  md << "# articover report\n\n"
+     << res.runs << " finished runs in " << groups.size() << " groups (mean ± sd across seeds)";
+  if (res.utility_jobs) md << ", " << res.utility_jobs << " heuristic-quality jobs";
+  md << ".\n\n";
+  json common = json::object();
+  if (!runs.empty()) {
+    for (const auto& k : all_keys) {
+      if (std::find(varying.begin(), varying.end(), k) != varying.end()) continue;
+      for (const auto& r : runs) {
+        auto it = r.m.params.find(k);
+        if (it != r.m.params.end()) {
+          common[k] = it->second;
+          break;
+        }
+      }
+    }
+  }
+  if (!common.empty()) {
+    md << "Parameters common to all runs:";
+    for (auto it = common.begin(); it != common.end(); ++it) {
+      md << " `" << it.key() << "=" << it.value().get<std::string>() << "`";
+    }
+    md << ".\n\n";
+  }
+  std::vector<std::vector<std::string>> table;
+  const std::vector<std::string> th = {"world",         "planner",          "params",
+                                       "runs",          "final coverage",   "steps",
+                                       "sim time [s]",  "travel cost",      "articulation cost",
+                                       "plan ms/step",  "AUC cov-cost",     "AUC cov-time",
+                                       "search: found", "search: time [s]", "search: steps"};
+  if (!groups.empty()) {
+    md << "| " << th[0];
+    for (size_t i = 1; i < th.size(); ++i) md << " | " << th[i];
+    md << " |\n|";
+    for (size_t i = 0; i < th.size(); ++i) md << (i < 3 ? "---|" : "---:|");
+    md << "\n";
+    for (const auto& g : jgroups) {
+      std::vector<std::string> cells = {
+          g["world"].get<std::string>(),  g["planner"].get<std::string>(),
+          g["params"].get<std::string>(), std::to_string(g["runs"].get<int>()),
+          pm(g, "final_coverage", 3),     pm(g, "steps", 1),
+          pm(g, "sim_time_s", 1),         pm(g, "travel_cost", 3),
+          pm(g, "articulation_cost", 3),  pm(g, "plan_ms_per_step", 0),
+          pm(g, "auc_cost", 3),           pm(g, "auc_time", 3),
+          pm(g, "search_found", 2),       pm(g, "search_time_s", 1),
+          pm(g, "search_step", 2)};
+      table.push_back(cells);
+      md << "|";
+      for (const auto& c : cells) md << " " << c << " |";
+      md << "\n";
+    }
+    md << "\n";
+  }
+  std::vector<std::vector<std::string>> utable;
+  if (!jutil.empty()) {
+    md << "## Heuristic quality (estimated Alg. 6 vs exhaustive Alg. 4 utility)\n\n"
+       << "| world | object | cells | Spearman | Pearson | IG Spearman | top-10 overlap | regret "
+          "(rel.) |\n|---|---|---:|---:|---:|---:|---:|---:|\n";
+    for (const auto& u : jutil) {
+      const json& c = u["comparison"];
+      auto f = [&](const char* k, int d) {
+        return c.contains(k) && c[k].is_number() ? Num(c[k].get<double>(), d) : std::string("n/a");
+      };
+      std::vector<std::string> cells = {
+          u["world"].get<std::string>(),
+          u["object"].is_string() ? u["object"].get<std::string>() : "",
+          f("cells", 0),
+          f("spearman", 3),
+          f("pearson", 3),
+          f("ig_spearman", 3),
+          f("top10_overlap", 2),
+          f("regret_relative", 3)};
+      utable.push_back(cells);
+      md << "|";
+      for (const auto& x : cells) md << " " << x << " |";
+      md << "\n";
+    }
+    std::vector<double> sp, pe;
+    for (const auto& r : runs) {
+      if (r.m.kind == "utility") {
+        sp.push_back(r.m.values.at("spearman"));
+        pe.push_back(r.m.values.at("pearson"));
+      }
+    }
+    md << "\nMean over jobs: Spearman " << Fmt(Mean(sp), 3) << " ± " << Fmt(Sd(sp), 3)
+       << ", Pearson " << Fmt(Mean(pe), 3) << " ± " << Fmt(Sd(pe), 3) << ".\n\n";
+  }
+  md << "Definitions (docs/experiments.md): coverage = observed / total ROI texels; cost = the "
+        "chosen steps' planned Eq. 1 terms summed (travel + articulation + inflation); AUC = "
+        "area under coverage vs cumulative cost (resp. simulated time) up to the largest final "
+        "cost (time) among the runs of the same world, divided by it; object search: "
+     << o.placements << " target placements per world on random ROI texels (seed " << o.search_seed
+     << "), found = fraction seen before the run ended, time/steps = mean over found ones.\n";
+  if (!res.excluded.empty()) {
+    md << "\nNot counted (unfinished):\n";
+    for (const auto& e : res.excluded) md << "- " << e << "\n";
+  }
+  if (!res.duplicates.empty()) {
+    md << "\nDuplicates (the same run found twice; the first is counted):\n";
+    for (const auto& e : res.duplicates) md << "- " << e << "\n";
+  }
+  std::sort(notes.begin(), notes.end());
+  notes.erase(std::unique(notes.begin(), notes.end()), notes.end());
+  if (!notes.empty()) {
+    md << "\nNotes:\n";
+    for (const auto& n : notes) md << "- " << n << "\n";
+  }
+  WriteFileAtomic(out / "summary.md", md.str());
+  res.files.push_back("summary.md");
+
+  // ---- data for the plots and the HTML ----
+  json snap = json::array();
+  for (const auto& r : runs) {
+    if (r.m.kind != "run" || !fs::is_directory(r.dir / "snapshots")) continue;
+    std::vector<std::string> files;
+    for (const auto& e : fs::directory_iterator(r.dir / "snapshots", ec)) {
+      const std::string n = e.path().filename().string();
+      if (n.find("_camera.png") != std::string::npos) files.push_back(e.path().string());
+    }
+    std::sort(files.begin(), files.end());
+    if (files.empty()) continue;
+    if (files.size() > 8) files.resize(8);
+    if (fs::exists(r.dir / "snapshots" / "final_top.png")) {
+      files.push_back((r.dir / "snapshots" / "final_top.png").string());
+    }
+    snap = {{"folder", r.m.folder}, {"files", files}};
+    break;
+  }
+  json data = {{"groups", jgroups},
+               {"runs", jruns},
+               {"utility", jutil},
+               {"varying", varying},
+               {"common", common},
+               {"table_header", th},
+               {"table", table},
+               {"utility_table", utable},
+               {"summary_md", md.str()},
+               {"excluded", res.excluded},
+               {"duplicates", res.duplicates},
+               {"snapshots", snap}};
+  WriteFileAtomic(out / "report_data.json", data.dump(1) + "\n");
+  res.files.push_back("report_data.json");
+  if (o.plots) {
+    RunPython(o, out / "report_data.json", out);
+    res.files.push_back("report.html");
+  }
+  for (auto& r : runs) res.metrics.push_back(r.m);
+  return res;
+}
+
+}  // namespace articover::experiments

@@ -1,0 +1,743 @@
+// Orientation scoring from one id cube per position (see articover/gpu/orientation_scorer.h and
+// docs/orientation-scoring.md): the shared counting step, the GLES id cube and the CPU
+// ray-casting id cube.
+#include "articover/gpu/orientation_scorer.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <numeric>
+#include <string>
+
+#include "articover/gpu/context.h"
+#include "articover/gpu/panorama.h"
+#include "articover/sim/error.h"
+#include "cube_faces.h"
+#include "gl/gl.h"
+#include "raycast_bvh.h"
+#include "scene_gpu.h"
+
+namespace articover::gpu {
+
+namespace {
+
+using detail::FaceBasis;
+FaceBasis Basis(int face) { return detail::CubeFaceBasis(face); }
+
+void CheckSamples(const OrientationSamples& s) {
+  if (s.yaw_samples < 1 || s.pitch_samples < 1) {
+    throw InputError("", "orientation samples",
+                     "yaw_samples and pitch_samples must be >= 1, got " +
+                         std::to_string(s.yaw_samples) + " and " + std::to_string(s.pitch_samples));
+  }
+}
+
+}  // namespace
+
+// ---- Parameters ----------------------------------------------------------------------------
+
+int64_t IdCube::Valid() const {
+  return std::count_if(ids.begin(), ids.end(), [](uint32_t v) { return v != kNone; });
+}
+
+void OrientationScorerParams::Validate() const {
+  if (face_px < 0 || face_px > 4096) {
+    throw InputError("", "orientation_scorer",
+                     "face_px must be in [0, 4096], got " + std::to_string(face_px));
+  }
+  if (tile_px < 1) {
+    throw InputError("", "orientation_scorer",
+                     "tile_px must be >= 1, got " + std::to_string(tile_px));
+  }
+}
+
+const char* OrientationEstimateName(OrientationEstimate e) {
+  return e == OrientationEstimate::kDistinct ? "distinct" : "sampled";
+}
+
+OrientationEstimate ParseOrientationEstimate(const std::string& name) {
+  if (name == "distinct") return OrientationEstimate::kDistinct;
+  if (name == "sampled") return OrientationEstimate::kSampled;
+  throw InputError("", "orientation estimate",
+                   "unknown estimate '" + name + "' (expected distinct or sampled)");
+}
+
+int DefaultFacePx(const InfoGainParams& p) {
+  const double n = std::ceil(double(p.width_px) / std::tan(0.5 * p.fov_h_rad) - 1e-9);
+  const int k = int(std::min(4096.0, n));
+  return std::max(16, (k + 15) / 16 * 16);
+}
+
+// ---- Counting --------------------------------------------------------------------------------
+
+struct OrientationCounter::Impl {
+  int n = 0, tile = 16, tiles_per_side = 0;
+  float tan_h = 0.f, tan_v = 0.f;
+  size_t total_texels = 0;
+  OrientationEstimate estimate = OrientationEstimate::kSampled;
+  float camera_density = 0.f;         // Alg. 4 pixels per steradian on the optical axis
+  std::vector<Eigen::Vector3f> dirs;  // per cube pixel: unit direction of its centre
+  std::vector<float> omega;           // per cube pixel: its solid angle (sr)
+  std::vector<float> acc;             // kSampled: per global id, the summed sampling chance
+  std::vector<uint32_t> touched;      // kSampled: ids with acc set in this orientation
+  struct TileCone {
+    Eigen::Vector3f centre;  // unit
+    float sin_radius = 0.f;  // sine of the cone's half-angle (it holds every pixel centre)
+  };
+  std::vector<TileCone> cones;  // per tile: face * tiles_per_side^2 + ty * tiles_per_side + tx
+  std::vector<uint32_t> stamp;  // per global id: the generation that last counted it
+  uint32_t generation = 0;
+
+  // Per-cube scratch: the valid pixels and distinct ids of every non-empty tile.
+  struct TileList {
+    int tile = 0;
+    uint32_t pix_begin = 0, pix_end = 0;    // into pix / pix_id
+    uint32_t uniq_begin = 0, uniq_end = 0;  // into uniq
+  };
+  std::vector<TileList> lists;
+  std::vector<uint32_t> pix, pix_id, uniq;
+
+  uint32_t NextGeneration() {
+    if (generation == 0xFFFFFFFFu) {
+      std::fill(stamp.begin(), stamp.end(), 0u);
+      generation = 0;
+    }
+    return ++generation;
+  }
+
+  void Prepare(const IdCube& cube) {
+    if (cube.face_px != n || cube.ids.size() != size_t(6) * n * n) {
+      throw InputError("", "orientation scorer",
+                       "id cube of face " + std::to_string(cube.face_px) +
+                           " does not match the counter's face " + std::to_string(n));
+    }
+    lists.clear();
+    pix.clear();
+    pix_id.clear();
+    uniq.clear();
+    for (int face = 0; face < 6; ++face) {
+      for (int ty = 0; ty < tiles_per_side; ++ty) {
+        for (int tx = 0; tx < tiles_per_side; ++tx) {
+          TileList l;
+          l.tile = (face * tiles_per_side + ty) * tiles_per_side + tx;
+          l.pix_begin = uint32_t(pix.size());
+          l.uniq_begin = uint32_t(uniq.size());
+          const uint32_t g = NextGeneration();
+          const int j1 = std::min(n, (ty + 1) * tile), i1 = std::min(n, (tx + 1) * tile);
+          for (int j = ty * tile; j < j1; ++j) {
+            const size_t row = (size_t(face) * n + j) * n;
+            for (int i = tx * tile; i < i1; ++i) {
+              const uint32_t id = cube.ids[row + i];
+              if (id == IdCube::kNone) continue;
+              ARTICOVER_CHECK(id < total_texels);
+              pix.push_back(uint32_t(row + i));
+              pix_id.push_back(id);
+              if (stamp[id] != g) {
+                stamp[id] = g;
+                uniq.push_back(id);
+              }
+            }
+          }
+          l.pix_end = uint32_t(pix.size());
+          l.uniq_end = uint32_t(uniq.size());
+          if (l.pix_end > l.pix_begin) lists.push_back(l);
+        }
+      }
+    }
+  }
+
+  // The estimate for R_WC over the prepared lists.
+  int64_t CountPrepared(const Eigen::Matrix3d& R_WC) {
+    const Eigen::Vector3f f = R_WC.col(0).cast<float>(), l = R_WC.col(1).cast<float>(),
+                          u = R_WC.col(2).cast<float>();
+    // Inside <=> |y_C| <= x_C tan_h and |z_C| <= x_C tan_v (InfoGainRaycast's frustum test):
+    // four half-spaces through the camera centre.
+    const Eigen::Vector3f planes[4] = {f * tan_h - l, f * tan_h + l, f * tan_v - u, f * tan_v + u};
+    Eigen::Vector3f unit[4];
+    for (int k = 0; k < 4; ++k) unit[k] = planes[k].normalized();
+    const bool sampled = estimate == OrientationEstimate::kSampled;
+    const uint32_t g = NextGeneration();
+    int64_t count = 0;
+    touched.clear();
+    // kSampled: adds pixel k's chance of being hit by an Alg. 4 pixel centre to its id.
+    auto add_sample = [&](uint32_t k) {
+      const uint32_t id = pix_id[k];
+      const Eigen::Vector3f& d = dirs[pix[k]];
+      const float c = f.dot(d);  // > 0 inside the frustum
+      const float w = omega[pix[k]] * camera_density / (c * c * c);
+      if (stamp[id] != g) {
+        stamp[id] = g;
+        acc[id] = 0.f;
+        touched.push_back(id);
+      }
+      acc[id] += w;
+    };
+    for (const TileList& tl : lists) {
+      const TileCone& c = cones[size_t(tl.tile)];
+      bool outside = false, inside = true;
+      for (int k = 0; k < 4; ++k) {
+        const float d = unit[k].dot(c.centre);
+        if (d < -c.sin_radius) {
+          outside = true;
+          break;
+        }
+        if (d < c.sin_radius) inside = false;
+      }
+      if (outside) continue;
+      if (inside && sampled) {
+        for (uint32_t k = tl.pix_begin; k < tl.pix_end; ++k) add_sample(k);
+        continue;
+      }
+      if (inside) {
+        for (uint32_t k = tl.uniq_begin; k < tl.uniq_end; ++k) {
+          const uint32_t id = uniq[k];
+          if (stamp[id] != g) {
+            stamp[id] = g;
+            ++count;
+          }
+        }
+        continue;
+      }
+      for (uint32_t k = tl.pix_begin; k < tl.pix_end; ++k) {
+        const uint32_t id = pix_id[k];
+        if (!sampled && stamp[id] == g) continue;
+        const Eigen::Vector3f& d = dirs[pix[k]];
+        if (planes[0].dot(d) >= 0.f && planes[1].dot(d) >= 0.f && planes[2].dot(d) >= 0.f &&
+            planes[3].dot(d) >= 0.f) {
+          if (sampled) {
+            add_sample(k);
+          } else {
+            stamp[id] = g;
+            ++count;
+          }
+        }
+      }
+    }
+    if (!sampled) return count;
+    double expected = 0.0;
+    for (uint32_t id : touched) expected += std::min(1.0, double(acc[id]));
+    return int64_t(std::llround(expected));
+  }
+};
+
+OrientationCounter::OrientationCounter(int face_px, int tile_px, const InfoGainParams& resolved,
+                                       size_t total_texels, OrientationEstimate estimate)
+    : impl_(std::make_unique<Impl>()) {
+  ARTICOVER_CHECK(face_px >= 1 && tile_px >= 1);
+  Impl& m = *impl_;
+  m.n = face_px;
+  m.tile = std::min(tile_px, face_px);
+  m.tiles_per_side = (face_px + m.tile - 1) / m.tile;
+  const double tan_h = std::tan(0.5 * resolved.fov_h_rad),
+               tan_v = std::tan(0.5 * resolved.fov_v_rad);
+  m.tan_h = float(tan_h);
+  m.tan_v = float(tan_v);
+  m.total_texels = total_texels;
+  m.estimate = estimate;
+  // An Alg. 4 pixel covers (2 tan_h / W) (2 tan_v / H) of the image plane at distance 1, i.e.
+  // that many steradians times cos^3 of its angle to the optical axis.
+  m.camera_density = float(double(resolved.width_px) * resolved.height_px / (4.0 * tan_h * tan_v));
+  m.stamp.assign(std::max<size_t>(total_texels, 1), 0u);
+  m.acc.assign(std::max<size_t>(total_texels, 1), 0.f);
+  const int n = face_px;
+  m.dirs.resize(size_t(6) * n * n);
+  m.omega.resize(m.dirs.size());
+  const double face_pixel = (2.0 / n) * (2.0 / n);  // tangent-plane area at distance 1
+  for (int face = 0; face < 6; ++face) {
+    for (int j = 0; j < n; ++j) {
+      for (int i = 0; i < n; ++i) {
+        const Vec3 d = CubeTexelDirection(face, i, j, n);
+        const double c = d.cwiseAbs().maxCoeff();  // cosine to the face axis
+        m.dirs[(size_t(face) * n + j) * n + i] = d.cast<float>();
+        m.omega[(size_t(face) * n + j) * n + i] = float(face_pixel * c * c * c);
+      }
+    }
+  }
+  m.cones.resize(size_t(6) * m.tiles_per_side * m.tiles_per_side);
+  for (int face = 0; face < 6; ++face) {
+    const FaceBasis b = Basis(face);
+    for (int ty = 0; ty < m.tiles_per_side; ++ty) {
+      for (int tx = 0; tx < m.tiles_per_side; ++tx) {
+        const int i0 = tx * m.tile, j0 = ty * m.tile;
+        const int i1 = std::min(n, i0 + m.tile) - 1, j1 = std::min(n, j0 + m.tile) - 1;
+        // Centre of the tile's pixel centres on the face plane; the cone through the four corner
+        // pixel centres holds every pixel centre of the tile (a cone is convex).
+        const double sc = (i0 + i1 + 1.0) / n - 1.0, tc = (j0 + j1 + 1.0) / n - 1.0;
+        const Vec3 c = (sc * b.S + tc * b.T + b.A).normalized();
+        double max_angle = 0.0;
+        for (int ci : {i0, i1}) {
+          for (int cj : {j0, j1}) {
+            const Vec3 d = CubeTexelDirection(face, ci, cj, n);
+            max_angle = std::max(max_angle, std::acos(std::clamp(c.dot(d), -1.0, 1.0)));
+          }
+        }
+        // A margin for the float dot products of the tile test.
+        Impl::TileCone& cone =
+            m.cones[size_t((face * m.tiles_per_side + ty) * m.tiles_per_side + tx)];
+        cone.centre = c.cast<float>();
+        cone.sin_radius = float(std::sin(std::min(max_angle + 1e-4, 0.5 * M_PI)));
+      }
+    }
+  }
+}
+
+OrientationCounter::~OrientationCounter() = default;
+
+int OrientationCounter::face_px() const { return impl_->n; }
+
+std::vector<int64_t> OrientationCounter::Count(const IdCube& cube,
+                                               const OrientationSamples& samples) {
+  CheckSamples(samples);
+  impl_->Prepare(cube);
+  std::vector<int64_t> out;
+  const std::vector<double> yaws = samples.Yaws(), pitches = samples.Pitches();
+  out.reserve(yaws.size() * pitches.size());
+  for (double y : yaws) {
+    for (double p : pitches) {
+      out.push_back(impl_->CountPrepared(CameraPoseYawPitch(Vec3::Zero(), y, p).linear()));
+    }
+  }
+  return out;
+}
+
+int64_t OrientationCounter::CountOne(const IdCube& cube, const Eigen::Matrix3d& R_WC) {
+  impl_->Prepare(cube);
+  return impl_->CountPrepared(R_WC);
+}
+
+// ---- Shared scorer ---------------------------------------------------------------------------
+
+OrientationScorer::OrientationScorer(const World& world, const InfoGainParams& params,
+                                     const OrientationScorerParams& scorer)
+    : world_(world), params_(params.Resolve(world)) {
+  scorer.Validate();
+  for (const RoiSurface& r : world.rois) {
+    roi_offset_.push_back(uint32_t(total_texels_));
+    total_texels_ += r.texel_mask.size();
+  }
+  if (total_texels_ >= size_t(IdCube::kNone)) {
+    throw InputError("", "orientation scorer",
+                     std::to_string(total_texels_) + " ROI texels exceed the 32-bit id space");
+  }
+  const int n = scorer.face_px > 0 ? scorer.face_px : DefaultFacePx(params_);
+  counter_ = std::make_unique<OrientationCounter>(n, scorer.tile_px, params_, total_texels_,
+                                                  scorer.estimate);
+}
+
+OrientationScorer::~OrientationScorer() = default;
+
+std::vector<int64_t> OrientationScorer::Score(const Vec3& position_W,
+                                              const OrientationSamples& samples) {
+  CheckSamples(samples);
+  return Count(RenderIds(position_W), samples);
+}
+
+std::vector<std::vector<int64_t>> OrientationScorer::ScoreBatch(
+    const std::vector<Vec3>& positions_W, const OrientationSamples& samples) {
+  CheckSamples(samples);
+  std::vector<std::vector<int64_t>> out;
+  if (positions_W.empty()) return out;
+  for (const IdCube& c : RenderIds(positions_W)) out.push_back(Count(c, samples));
+  return out;
+}
+
+std::unique_ptr<OrientationScorer> MakeOrientationScorer(const std::string& backend, GlContext* ctx,
+                                                         const World& world,
+                                                         const InfoGainParams& params,
+                                                         const OrientationScorerParams& scorer) {
+  if (backend == "gles") {
+    if (ctx == nullptr) throw EnvironmentError("orientation scorer 'gles' needs a GL context");
+    return std::make_unique<PanoramaOrientationScorer>(*ctx, world, params, scorer);
+  }
+  if (backend == "cpu-raycast") {
+    return std::make_unique<PanoramaOrientationScorerRaycast>(world, params, scorer);
+  }
+  throw InputError("", "orientation scorer backend",
+                   "unknown backend '" + backend + "' (expected gles or cpu-raycast)");
+}
+
+std::vector<int> TopOrientations(const std::vector<int64_t>& estimates, int k) {
+  std::vector<int> idx(estimates.size());
+  std::iota(idx.begin(), idx.end(), 0);
+  if (idx.empty()) return idx;
+  k = std::clamp(k, 1, int(idx.size()));
+  std::partial_sort(idx.begin(), idx.begin() + k, idx.end(), [&](int a, int b) {
+    return estimates[size_t(a)] != estimates[size_t(b)]
+               ? estimates[size_t(a)] > estimates[size_t(b)]
+               : a < b;
+  });
+  idx.resize(size_t(k));
+  return idx;
+}
+
+std::vector<ConfirmedOrientation> ConfirmTopOrientations(OrientationScorer& scorer,
+                                                         InfoGainEvaluator& ig,
+                                                         const std::vector<Vec3>& positions_W,
+                                                         const OrientationSamples& samples, int k) {
+  CheckSamples(samples);
+  if (k < 1) throw InputError("", "top-k", "k must be >= 1, got " + std::to_string(k));
+  std::vector<ConfirmedOrientation> out(positions_W.size());
+  if (positions_W.empty()) return out;
+  const std::vector<double> yaws = samples.Yaws(), pitches = samples.Pitches();
+  const std::vector<std::vector<int64_t>> est = scorer.ScoreBatch(positions_W, samples);
+  std::vector<Iso3> poses;
+  for (size_t p = 0; p < positions_W.size(); ++p) {
+    out[p].estimates = est[p];
+    out[p].confirmed = TopOrientations(est[p], k);
+    for (int s : out[p].confirmed) {
+      poses.push_back(CameraPoseYawPitch(positions_W[p], yaws[size_t(s) / pitches.size()],
+                                         pitches[size_t(s) % pitches.size()]));
+    }
+  }
+  const std::vector<int64_t> gains = ig.EvaluateBatch(poses);
+  size_t g = 0;
+  for (size_t p = 0; p < positions_W.size(); ++p) {
+    ConfirmedOrientation& c = out[p];
+    int64_t best = -1;
+    for (int s : c.confirmed) {
+      const int64_t v = gains[g];
+      c.confirmed_gains.push_back(v);
+      if (v > best) {
+        best = v;
+        c.best.X_WC = poses[g];
+        c.best.gain = v;
+        c.best.yaw_rad = yaws[size_t(s) / pitches.size()];
+        c.best.pitch_rad = pitches[size_t(s) % pitches.size()];
+      }
+      ++g;
+    }
+  }
+  return out;
+}
+
+// ---- GLES id cube ----------------------------------------------------------------------------
+
+struct PanoramaOrientationScorer::Impl {
+  const World* world = nullptr;
+  InfoGainParams params;
+  int n = 0;
+  std::unique_ptr<SceneGpu> scene;
+  gl::Program depth_program, id_program;
+  // One face at a time: an n x n R32UI target read back after each face. (Measured on
+  // llvmpipe: six faces side by side in one 6n x n target, or several positions stacked in one
+  // target with one readback, took 1.5-5x longer than face by face; the software rasteriser's
+  // cost grows with the framebuffer it bins into, and its readback is a memcpy anyway.)
+  gl::Texture target;
+  gl::Renderbuffer depth;
+  gl::Framebuffer fbo;
+  GLenum read_format = GL_RGBA_INTEGER;
+  int read_channels = 4;
+  std::vector<Iso3> X_WL;
+  std::vector<uint32_t> roi_offset;
+  std::vector<uint32_t> readback;
+  // World-frame bounding boxes at X_WL, for culling draws per face: per World::geometries
+  // entry (empty when it is not drawn: not visual, or no triangles) and per ROI.
+  std::vector<AlignedBox3> geometry_box_W, roi_box_W;
+
+  void SetPoses(std::vector<Iso3> poses) {
+    X_WL = std::move(poses);
+    const auto world_box = detail::WorldBox;
+    geometry_box_W.clear();
+    for (const Geometry& g : world->geometries) {
+      const TriangleMesh& mesh = world->meshes[size_t(g.mesh)];
+      geometry_box_W.push_back(g.visual && !mesh.indices.empty()
+                                   ? world_box(mesh.bounds(), X_WL[size_t(g.link)])
+                                   : AlignedBox3());
+    }
+    roi_box_W.clear();
+    for (const RoiSurface& r : world->rois) {
+      roi_box_W.push_back(world_box(r.mesh.bounds(), X_WL[size_t(r.link)]));
+    }
+  }
+
+  // False when nothing of `box` can land on face `face` around c within the range: the box
+  // is farther than the far plane, or entirely behind one of the face's four side planes
+  // (the planes through c and the face's edges). Conservative: a kept box may still miss.
+  bool MayCover(int face, const Vec3& c, const AlignedBox3& box) const {
+    return detail::CubeFaceMayCover(face, c, box, params.far_m * 1.01);
+  }
+
+  Eigen::Matrix4f FaceClip(int face, const Vec3& c) const {
+    // Near plane along the face axis; far a little beyond the range (the range itself is a
+    // per-fragment Euclidean test; an axis depth beyond far_m is out of range anyway).
+    return detail::CubeFaceClip(face, c, params.near_m, params.far_m * 1.01);
+  }
+
+  void CreateTarget() {
+    target = gl::Texture::Create2D(GL_R32UI, n, n);
+    depth = gl::Renderbuffer::Create(GL_DEPTH_COMPONENT32F, n, n);
+    fbo = gl::Framebuffer::Create();
+    fbo.AttachColor(target);
+    fbo.AttachDepth(depth);
+    fbo.CheckComplete("gpu/orientation_scorer/fbo");
+    // GL_RGBA_INTEGER + GL_UNSIGNED_INT is always readable; the implementation's own format
+    // (GL_RED_INTEGER on Mesa) reads a quarter of the bytes.
+    GLint format = 0, type = 0;
+    glGetIntegerv(GL_IMPLEMENTATION_COLOR_READ_FORMAT, &format);
+    glGetIntegerv(GL_IMPLEMENTATION_COLOR_READ_TYPE, &type);
+    if (format == GL_RED_INTEGER && type == GL_UNSIGNED_INT) {
+      read_format = GL_RED_INTEGER;
+      read_channels = 1;
+    } else {
+      read_format = GL_RGBA_INTEGER;
+      read_channels = 4;
+    }
+    readback.resize(size_t(n) * n * size_t(read_channels));
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    gl::Check("gpu/orientation_scorer/target");
+  }
+
+  // Renders face `face` around c and reads it into out (n * n ids, row j = t).
+  void RenderFace(int face, const Vec3& c, uint32_t* out) {
+    glViewport(0, 0, n, n);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glDepthMask(GL_TRUE);
+    const GLuint none[4] = {IdCube::kNone, IdCube::kNone, IdCube::kNone, IdCube::kNone};
+    glClearBufferuiv(GL_COLOR, 0, none);
+    const GLfloat far_depth = 1.f;
+    glClearBufferfv(GL_DEPTH, 0, &far_depth);
+    const Eigen::Matrix4f clip = FaceClip(face, c);
+    // Keep gl_FrontFacing meaning "front" on mirrored faces (as in gpu/src/panorama.cpp).
+    const FaceBasis b = Basis(face);
+    glFrontFace(b.S.dot(b.T.cross(b.A)) < 0 ? GL_CCW : GL_CW);
+    // Depth of every visual geometry that may cover this face (SceneGpu::DrawGeometry's loop
+    // with per-face culling: most of a room lies outside any one 90 degree face).
+    glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    depth_program.Use();
+    depth_program.Set("u_view_proj", clip);
+    for (size_t k = 0; k < world->geometries.size(); ++k) {
+      const Geometry& g = world->geometries[k];
+      if (!MayCover(face, c, geometry_box_W[k])) continue;
+      const SceneGpu::Mesh& mesh = scene->mesh(g.mesh);
+      if (mesh.index_count == 0) continue;
+      depth_program.Set("u_model", ToMatrix4f(X_WL[size_t(g.link)]));
+      glBindVertexArray(mesh.vao.id());
+      glDrawElements(GL_TRIANGLES, mesh.index_count, GL_UNSIGNED_INT, nullptr);
+    }
+    glBindVertexArray(0);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    std::vector<bool> only(world->rois.size());
+    bool any_roi = false;
+    for (size_t r = 0; r < only.size(); ++r) {
+      only[r] = MayCover(face, c, roi_box_W[r]);
+      any_roi = any_roi || only[r];
+    }
+    id_program.Use();
+    id_program.Set("u_center_W", Eigen::Vector3f(c.cast<float>()));
+    id_program.Set("u_far_m", float(params.far_m));
+    DrawOptions rois;
+    rois.cull_back_faces = false;  // an ROI's back side occludes (and writes "none")
+    rois.polygon_offset = true;    // Alg. 4's offset: an ROI wins over the surface it lies on
+    if (any_roi) {
+      scene->DrawRois(
+          X_WL, clip, id_program, rois,
+          [&](int r) { id_program.Set("u_offset", unsigned(roi_offset[size_t(r)])); }, only);
+    }
+    glFrontFace(GL_CCW);
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    glReadPixels(0, 0, n, n, read_format, GL_UNSIGNED_INT, readback.data());
+    if (read_channels == 1) {
+      std::memcpy(out, readback.data(), size_t(n) * n * sizeof(uint32_t));
+    } else {
+      for (size_t k = 0; k < size_t(n) * n; ++k) out[k] = readback[k * 4];
+    }
+    gl::Check("gpu/orientation_scorer/face");
+  }
+};
+
+PanoramaOrientationScorer::PanoramaOrientationScorer(GlContext& ctx, const World& world,
+                                                     const InfoGainParams& params,
+                                                     const OrientationScorerParams& scorer)
+    : OrientationScorer(world, params, scorer), impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.world = &world;
+  m.params = params_;
+  m.n = face_px();
+  m.roi_offset = roi_offset_;
+  ctx.MakeCurrent();
+  GLint max_tex = 0, max_rb = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_tex);
+  glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_rb);
+  if (m.n > std::min(max_tex, max_rb)) {
+    throw EnvironmentError("orientation scorer: a cube face of " + std::to_string(m.n) +
+                           " px exceeds the texture/renderbuffer limit " +
+                           std::to_string(std::min(max_tex, max_rb)) + " on " +
+                           ctx.caps().renderer);
+  }
+  m.scene = std::make_unique<SceneGpu>(world);
+  m.depth_program = gl::Program::Build({"ig_depth.vert", "ig_depth.frag"});
+  m.id_program = gl::Program::Build({"pano_scene.vert", "oscore_ids.frag"});
+  m.SetPoses(LinkPoses(world, WorldState::Initial(world)));
+  m.CreateTarget();
+  gl::Check("gpu/orientation_scorer/init");
+}
+
+PanoramaOrientationScorer::~PanoramaOrientationScorer() = default;
+
+void PanoramaOrientationScorer::SetState(const WorldState& state) {
+  impl_->SetPoses(LinkPoses(world_, state));
+}
+
+void PanoramaOrientationScorer::SetCoverage(const CoverageState& coverage) {
+  coverage.CheckShape(world_);
+  impl_->scene->UploadCoverage(coverage);
+}
+
+std::vector<IdCube> PanoramaOrientationScorer::RenderIds(const std::vector<Vec3>& positions_W) {
+  Impl& m = *impl_;
+  std::vector<IdCube> out;
+  const int n = m.n;
+  glBindFramebuffer(GL_FRAMEBUFFER, m.fbo.id());
+  glDisable(GL_SCISSOR_TEST);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  for (const Vec3& c : positions_W) {
+    IdCube cube;
+    cube.face_px = n;
+    cube.position_W = c;
+    cube.ids.resize(size_t(6) * n * n);
+    for (int face = 0; face < 6; ++face) {
+      m.RenderFace(face, c, cube.ids.data() + size_t(face) * n * n);
+    }
+    out.push_back(std::move(cube));
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  return out;
+}
+
+// ---- CPU id cube -----------------------------------------------------------------------------
+
+struct PanoramaOrientationScorerRaycast::Impl {
+  const World* world = nullptr;
+  InfoGainParams params;
+  double eps_m = 1e-4;
+  int n = 0;
+  std::vector<Vec3> dirs;  // per cube pixel
+  struct RoiTriangle {
+    int roi = -1;  // -1: not an ROI triangle
+    Eigen::Vector2d uv0, uv1, uv2;
+  };
+  std::vector<detail::Triangle> tris;  // world frame, in Build's input order
+  std::vector<RoiTriangle> info;       // same order
+  detail::Bvh bvh;
+  std::vector<Iso3> X_WL;
+  CoverageState coverage;
+  std::vector<uint32_t> roi_offset;
+
+  void Append(const TriangleMesh& mesh, const Iso3& X, int roi) {
+    const bool has_uv = roi >= 0 && mesh.uvs.size() == mesh.positions.size();
+    for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+      const uint32_t i0 = mesh.indices[t], i1 = mesh.indices[t + 1], i2 = mesh.indices[t + 2];
+      const Vec3 a = X * mesh.positions[i0].cast<double>();
+      const Vec3 b = X * mesh.positions[i1].cast<double>();
+      const Vec3 c = X * mesh.positions[i2].cast<double>();
+      if ((b - a).cross(c - a).squaredNorm() == 0.0) continue;
+      tris.push_back({a, b - a, c - a});
+      RoiTriangle r;
+      if (has_uv) {
+        r.roi = roi;
+        r.uv0 = mesh.uvs[i0].cast<double>();
+        r.uv1 = mesh.uvs[i1].cast<double>();
+        r.uv2 = mesh.uvs[i2].cast<double>();
+      }
+      info.push_back(r);
+    }
+  }
+
+  void Rebuild() {
+    tris.clear();
+    info.clear();
+    for (const Geometry& g : world->geometries) {
+      if (!g.visual) continue;
+      Append(world->meshes[size_t(g.mesh)], X_WL[size_t(g.link)], -1);
+    }
+    for (size_t r = 0; r < world->rois.size(); ++r) {
+      Append(world->rois[r].mesh, X_WL[size_t(world->rois[r].link)], int(r));
+    }
+    bvh.Build(tris);  // a copy: tris keeps Build's input order for the hit index
+    bvh.SetMaxBias(eps_m);
+  }
+
+  uint32_t Trace(const Vec3& c, const Vec3& d) const {
+    // The GL near plane clips along the face axis: ignore what is nearer than near_m there.
+    const double axis = d.cwiseAbs().maxCoeff();
+    const double s_min = params.near_m / axis;
+    const double s_max = params.far_m - s_min;
+    if (s_max <= 0.0) return IdCube::kNone;
+    const Vec3 o = c + s_min * d;
+    int hit = -1;
+    double s = 0.0;
+    const auto bias = [&](int i) { return info[size_t(i)].roi >= 0 ? eps_m : 0.0; };
+    if (!bvh.ClosestHit(o, d, s_max, bias, &hit, &s)) return IdCube::kNone;
+    const RoiTriangle& r = info[size_t(hit)];
+    if (r.roi < 0) return IdCube::kNone;
+    const detail::Triangle& t = tris[size_t(hit)];
+    if (t.e1.cross(t.e2).dot(d) >= 0.0) return IdCube::kNone;  // back face (or edge-on)
+    // Barycentrics of the hit point: p - a = beta e1 + gamma e2.
+    const Vec3 w = o + s * d - t.a;
+    const double d00 = t.e1.dot(t.e1), d01 = t.e1.dot(t.e2), d11 = t.e2.dot(t.e2);
+    const double d20 = w.dot(t.e1), d21 = w.dot(t.e2);
+    const double den = d00 * d11 - d01 * d01;
+    const double beta = (d11 * d20 - d01 * d21) / den, gamma = (d00 * d21 - d01 * d20) / den;
+    const Eigen::Vector2d uv = r.uv0 + beta * (r.uv1 - r.uv0) + gamma * (r.uv2 - r.uv0);
+    const RoiSurface& roi = world->rois[size_t(r.roi)];
+    const int W = roi.texture_width, H = roi.texture_height;
+    const int i = std::clamp(int(std::floor(uv.x() * W)), 0, W - 1);
+    const int j = std::clamp(int(std::floor(uv.y() * H)), 0, H - 1);
+    const size_t k = size_t(j) * W + i;
+    if (!roi.texel_mask[k] || coverage.observed[size_t(r.roi)][k]) return IdCube::kNone;
+    return roi_offset[size_t(r.roi)] + uint32_t(k);
+  }
+};
+
+PanoramaOrientationScorerRaycast::PanoramaOrientationScorerRaycast(
+    const World& world, const InfoGainParams& params, const OrientationScorerParams& scorer,
+    double occlusion_epsilon_m)
+    : OrientationScorer(world, params, scorer), impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.world = &world;
+  m.params = params_;
+  m.eps_m = occlusion_epsilon_m;
+  m.n = face_px();
+  m.roi_offset = roi_offset_;
+  m.dirs.resize(size_t(6) * m.n * m.n);
+  for (int face = 0; face < 6; ++face) {
+    for (int j = 0; j < m.n; ++j) {
+      for (int i = 0; i < m.n; ++i) {
+        m.dirs[(size_t(face) * m.n + j) * m.n + i] = CubeTexelDirection(face, i, j, m.n);
+      }
+    }
+  }
+  m.coverage = CoverageState::Empty(world);
+  SetState(WorldState::Initial(world));
+}
+
+PanoramaOrientationScorerRaycast::~PanoramaOrientationScorerRaycast() = default;
+
+void PanoramaOrientationScorerRaycast::SetState(const WorldState& state) {
+  impl_->X_WL = LinkPoses(world_, state);
+  impl_->Rebuild();
+}
+
+void PanoramaOrientationScorerRaycast::SetCoverage(const CoverageState& coverage) {
+  coverage.CheckShape(world_);
+  impl_->coverage = coverage;
+}
+
+std::vector<IdCube> PanoramaOrientationScorerRaycast::RenderIds(
+    const std::vector<Vec3>& positions_W) {
+  const Impl& m = *impl_;
+  std::vector<IdCube> out;
+  for (const Vec3& c : positions_W) {
+    IdCube cube;
+    cube.face_px = m.n;
+    cube.position_W = c;
+    cube.ids.resize(m.dirs.size());
+    for (size_t k = 0; k < m.dirs.size(); ++k) cube.ids[k] = m.Trace(c, m.dirs[k]);
+    out.push_back(std::move(cube));
+  }
+  return out;
+}
+
+}  // namespace articover::gpu

@@ -1,0 +1,204 @@
+// Smoke test of `articover bench` (experiments/bench.h) at tiny sizes with 2 frames: every
+// section produces the JSON fields and markdown tables docs/performance.md is built from. No
+// timing thresholds: only structure, counts and consistency.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "articover/experiments/bench.h"
+#include "articover/sim/error.h"
+
+namespace articover::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+BenchOptions Tiny() {
+  BenchOptions o;
+  o.sizes = {"tiny"};
+  o.frames = 2;
+  o.warmup = 0;
+  o.budget_s = 30.0;
+  o.nbv_steps = 2;  // the cupboard: one step and the stop plan
+  o.nbv_worlds = {"worlds/cupboard/cupboard.yaml"};
+  o.closed_loop = false;  // the full kitchen run takes about a minute
+  o.source_dir = ARTICOVER_SOURCE_DIR;
+  o.progress = nullptr;
+  return o;
+}
+
+// One report for all tests (a few seconds on llvmpipe).
+const json& Report() {
+  static const json r = [] {
+    BenchOptions o = Tiny();
+    o.only = "alg1,alg2,alg3,alg4,alg5,alg6,nbv,run";
+    return RunBench(o).json;
+  }();
+  return r;
+}
+
+std::string ReadFile(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+TEST(BenchTest, MachineAndRendererAreRecorded) {
+  const json& m = Report()["machine"];
+  EXPECT_FALSE(m["cpu_model"].get<std::string>().empty());
+  EXPECT_GE(m["cpu_count"].get<int>(), 1);
+  ASSERT_TRUE(m["gl"]["renderer"].is_string()) << m.dump();  // GL tests need a context
+  EXPECT_FALSE(m["gl"]["renderer"].get<std::string>().empty());
+  EXPECT_TRUE(m["gl"]["timer_query"].is_boolean());
+  EXPECT_FALSE(m["timer_query_note"].get<std::string>().empty());
+  EXPECT_TRUE(Report()["calibration"]["ok"].get<bool>()) << Report()["calibration"].dump();
+}
+
+TEST(BenchTest, EveryAlgorithmHasTimedRowsWithIterationsAndFloors) {
+  const json& rows = Report()["algorithms"];
+  std::set<int> algs_ok;
+  std::set<std::string> backends;
+  for (const auto& r : rows) {
+    SCOPED_TRACE(r.dump());
+    EXPECT_EQ(r["size_set"], "tiny");
+    backends.insert(r["backend"].get<std::string>());
+    if (r["status"] != "ok") continue;
+    algs_ok.insert(r["alg"].get<int>());
+    const json& t = r["timing"];
+    EXPECT_EQ(t["frames"].get<int>(), 2);
+    EXPECT_EQ(t["wall"]["n"].get<int>(), 2);
+    EXPECT_GE(t["wall"]["mean_ms"].get<double>(), 0.0);
+    EXPECT_GE(t["wall"]["sd_ms"].get<double>(), 0.0);
+    EXPECT_LE(t["wall"]["min_ms"].get<double>(), t["wall"]["max_ms"].get<double>());
+    if (r["kind"] == "gles") {
+      // A floor for every GLES formulation, and the ratio is the mean over it.
+      ASSERT_TRUE(r["floor"].is_object());
+      const double floor_ms = r["floor"]["ms"].get<double>();
+      EXPECT_GT(floor_ms, 0.0);
+      EXPECT_NEAR(r["ratio_to_floor"].get<double>(), t["wall"]["mean_ms"].get<double>() / floor_ms,
+                  1e-9);
+      // Timer-query frames are reported exactly when the context has the extension.
+      EXPECT_EQ(t["gl_timer"].is_object(), Report()["machine"]["gl"]["timer_query"].get<bool>());
+    } else {
+      EXPECT_TRUE(t["gl_timer"].is_null());
+    }
+  }
+  EXPECT_EQ(algs_ok, (std::set<int>{1, 2, 3, 4, 5, 6}));
+  for (const char* b : {"cpu-edt", "gles-jfa", "gles-jfa-bounded", "opencv-distanceTransform",
+                        "cpu-dial", "cpu-dijkstra", "gles-bf-xfb", "gles-bf-flags", "gles-bf-tiles",
+                        "gles", "cpu-raycast", "cpu-scan", "gles-scan", "gles-propagation"}) {
+    EXPECT_TRUE(backends.count(b)) << b;
+  }
+  for (const auto& r : rows) {
+    const std::string b = r["backend"].get<std::string>();
+    if (b == "gles-jfa" || b == "gles-bf-flags" || b == "gles-bf-xfb" || b == "gles-propagation") {
+      ASSERT_TRUE(r["iterations"].is_number()) << b;
+      EXPECT_GT(r["iterations"].get<int>(), 1) << b;
+    }
+    if (b == "gles-propagation") {
+      // The paper's propagation needs W - 1 passes over the 64-wide tiny panorama.
+      EXPECT_EQ(r["iterations"].get<int>(), 63);
+    }
+    if (b == "opencv-distanceTransform") {
+      EXPECT_NE(r["status"], "ok");  // never linked into articover
+    }
+  }
+}
+
+TEST(BenchTest, AutoChoicesAreNamedAndMarked) {
+  const json& a = Report()["auto"];
+  for (const char* k : {"distance", "path", "info_gain", "integrator"}) {
+    EXPECT_FALSE(a[k].get<std::string>().empty()) << k;
+  }
+  int marked_alg1 = 0;
+  for (const auto& r : Report()["algorithms"]) {
+    if (r["alg"] == 1 && r["auto"].get<bool>()) {
+      ++marked_alg1;
+      EXPECT_EQ(a["distance"].get<std::string>().rfind(r["backend"].get<std::string>() + ":", 0),
+                0u);
+    }
+  }
+  EXPECT_EQ(marked_alg1, 1);
+}
+
+TEST(BenchTest, NbvStepHasStageBreakdownAndRunIsSkipped) {
+  const json& nbv = Report()["nbv"];
+  ASSERT_EQ(nbv.size(), 1u);
+  EXPECT_EQ(nbv[0]["world"], "cupboard");
+  EXPECT_EQ(nbv[0]["steps_timed"].get<int>(), 2);
+  EXPECT_GT(nbv[0]["plan_wall"]["mean_ms"].get<double>(), 0.0);
+  bool total = false;
+  for (const auto& s : nbv[0]["stages"]) total |= s["stage"] == "plan/total";
+  EXPECT_TRUE(total) << nbv[0]["stages"].dump();
+  EXPECT_TRUE(Report()["closed_loop"].contains("skipped"));
+  EXPECT_GT(Report()["memory"]["peak_rss_mib_end"].get<double>(), 0.0);
+  EXPECT_GE(Report()["memory"]["peak_rss_mib_end"].get<double>(),
+            Report()["memory"]["peak_rss_mib_after_nbv_and_run"].get<double>());
+}
+
+TEST(BenchTest, MarkdownHasTableTwoLayoutAndSections) {
+  const std::string md = BenchMarkdown(Report());
+  for (const char* s :
+       {"| Algorithm | backend | Smartphone (Adreno 530) | Notebook (HD 4600) | "
+        "Desktop (GTX 660 Ti) | Server (GTX 1080) | this machine, tiny sizes |",
+        "| Alg. 1: costmap | cpu-edt", "| Alg. 2: Bellman-Ford XFB |", "| Alg. 3: Bellman-Ford |",
+        "| Alg. 4: information gain |", "| Alg. 5: panorama rendering |", "| Alg. 6: utility map |",
+        "575.2 ± 32.17", "not installed", "#### What `auto` picks here", "#### NBV step",
+        "| plan/total |", "#### Closed-loop run", "#### Targets of issue #9 in this run",
+        "within 3x of its floor", "Peak resident memory"}) {
+    EXPECT_NE(md.find(s), std::string::npos) << s << "\n" << md;
+  }
+  // The markdown of the JSON round trip is identical: a stored report regenerates the doc.
+  EXPECT_EQ(BenchMarkdown(json::parse(Report().dump())), md);
+}
+
+TEST(BenchTest, MarkdownSectionReplacesOnlyBetweenMarkers) {
+  const fs::path dir = fs::temp_directory_path() / "articover_bench_test";
+  fs::create_directories(dir);
+  const fs::path doc = dir / "doc.md";
+  {
+    std::ofstream f(doc);
+    // Prose may quote the markers inline; only markers on lines of their own count.
+    f << "# Prose with `<!-- articover-bench:begin -->` quoted\n\n<!-- articover-bench:begin "
+         "-->\nold table\n<!-- articover-bench:end -->\n\nMore prose.\n";
+  }
+  WriteMarkdownSection(doc.string(), "new table\n");
+  WriteMarkdownSection(doc.string(), "newer table\n");
+  const std::string text = ReadFile(doc);
+  EXPECT_EQ(text,
+            "# Prose with `<!-- articover-bench:begin -->` quoted\n\n<!-- articover-bench:begin "
+            "-->\nnewer table\n<!-- articover-bench:end -->\n\nMore prose.\n");
+  // Without markers the whole file is the generated section.
+  const fs::path fresh = dir / "fresh.md";
+  fs::remove(fresh);
+  WriteMarkdownSection(fresh.string(), "t\n");
+  EXPECT_EQ(ReadFile(fresh), "<!-- articover-bench:begin -->\nt\n<!-- articover-bench:end -->\n");
+  fs::remove_all(dir);
+}
+
+TEST(BenchTest, BadOptionsAreInputErrors) {
+  BenchOptions o = Tiny();
+  o.sizes = {"huge"};
+  EXPECT_THROW(o.Validate(), InputError);
+  o = Tiny();
+  o.only = "alg7";
+  EXPECT_THROW(o.Validate(), InputError);
+  o = Tiny();
+  o.frames = 0;
+  EXPECT_THROW(o.Validate(), InputError);
+  o = Tiny();
+  o.only = "alg1,nbv";
+  EXPECT_NO_THROW(o.Validate());
+  EXPECT_TRUE(o.Selected("alg1"));
+  EXPECT_FALSE(o.Selected("alg2"));
+  EXPECT_TRUE(o.Selected("nbv"));
+}
+
+}  // namespace
+}  // namespace articover::experiments

@@ -1,0 +1,15 @@
+# libFuzzer targets (ARTICOVER_FUZZ=ON, clang only; `make fuzz`, tests/fuzz/README.md). Not
+# tests: they are built and run by scripts/fuzz.sh, never by ctest.
+if(NOT ARTICOVER_FUZZ)
+  return()
+endif()
+foreach(_t fuzz_world_yaml fuzz_urdf fuzz_sweep_spec)
+  add_executable(${_t} ${_t}.cpp)
+  target_link_options(${_t} PRIVATE -fsanitize=fuzzer)
+  target_compile_definitions(${_t} PRIVATE ARTICOVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()
+target_link_libraries(fuzz_world_yaml PRIVATE articover_sim)
+target_link_libraries(fuzz_urdf PRIVATE articover_sim)
+target_link_libraries(fuzz_sweep_spec PRIVATE articover_experiments)
+add_custom_target(fuzz_targets)
+add_dependencies(fuzz_targets fuzz_world_yaml fuzz_urdf fuzz_sweep_spec)
