@@ -2,7 +2,7 @@
 // Alg. 5 cube-face pass: class (and reachable grid cell) per fragment into an RG32I target.
 //  u_kind 1: ROI surface: class 2 if its texel is observed, else 1, and the texel's global
 //            index (u_offset + row * width + column: ROIs in World order, each row-major);
-//            back faces: class 0.
+//            back faces: class 0 and -(u_link + 2), as shaders/pano_obstacle.frag.
 //  u_kind 3: reachable surface: class 3 and the index of the grid cell under the fragment
 //            (-1 outside the grid).
 #include "common.glsl"
@@ -14,11 +14,12 @@ uniform vec2 u_grid_origin_m;
 uniform float u_grid_resolution_m;
 uniform ivec2 u_grid_size;
 uniform int u_offset;  // global index of this ROI's texel (0, 0)
+uniform int u_link;    // World::links index of the ROI's link (SceneGpu::DrawRois)
 layout(location = 0) out ivec2 o_class_cell;
 void main() {
   if (u_kind == 1) {
     if (!gl_FrontFacing) {
-      o_class_cell = ivec2(0, -1);
+      o_class_cell = ivec2(0, -(u_link + 2));
       return;
     }
     ivec2 size = textureSize(u_observed, 0);

@@ -253,9 +253,14 @@ struct InfoGain::Impl {
     glDepthFunc(GL_LESS);
     glClear(GL_DEPTH_BUFFER_BIT);
     // 1. Depth of everything that blocks sight (both sides).
-    DrawOptions all_visual;
-    all_visual.require_visual = true;
-    scene->DrawGeometry(X_WL, view_proj, kRoleAll, depth_program, all_visual);
+    // Back faces of closed meshes may go (SceneGpu::DepthCulling): the frustum's points in
+    // front of the near plane lie within near * sqrt(1 + tan^2(h/2) + tan^2(v/2)) of the eye.
+    SceneGpu::DepthCulling culling;
+    culling.eye_W = X_WC.translation();
+    const double th = std::tan(0.5 * params.fov_h_rad), tv = std::tan(0.5 * params.fov_v_rad);
+    culling.clearance_m = 1.01 * params.near_m * std::sqrt(1.0 + th * th + tv * tv);
+    glFrontFace(GL_CCW);
+    scene->DrawVisualDepth(X_WL, view_proj, depth_program, {}, &culling);
     roi_program.Use();
     roi_program.Set("u_count", 0);
     DrawOptions roi_depth;

@@ -431,20 +431,14 @@ struct PanoramaOrientationScorer::Impl {
   std::vector<Iso3> X_WL;
   std::vector<uint32_t> roi_offset;
   std::vector<uint32_t> readback;
-  // World-frame bounding boxes at X_WL, for culling draws per face: per World::geometries
-  // entry (empty when it is not drawn: not visual, or no triangles) and per ROI.
+  // World-frame bounding boxes at X_WL, for culling draws per face: per depth chunk of the
+  // scene (SceneGpu::DepthChunkBoxes) and per ROI.
   std::vector<AlignedBox3> geometry_box_W, roi_box_W;
 
   void SetPoses(std::vector<Iso3> poses) {
     X_WL = std::move(poses);
     const auto world_box = detail::WorldBox;
-    geometry_box_W.clear();
-    for (const Geometry& g : world->geometries) {
-      const TriangleMesh& mesh = world->meshes[size_t(g.mesh)];
-      geometry_box_W.push_back(g.visual && !mesh.indices.empty()
-                                   ? world_box(mesh.bounds(), X_WL[size_t(g.link)])
-                                   : AlignedBox3());
-    }
+    geometry_box_W = scene->DepthChunkBoxes(X_WL);
     roi_box_W.clear();
     for (const RoiSurface& r : world->rois) {
       roi_box_W.push_back(world_box(r.mesh.bounds(), X_WL[size_t(r.link)]));
@@ -501,21 +495,15 @@ struct PanoramaOrientationScorer::Impl {
     // Keep gl_FrontFacing meaning "front" on mirrored faces (as in gpu/src/panorama.cpp).
     const FaceBasis b = Basis(face);
     glFrontFace(b.S.dot(b.T.cross(b.A)) < 0 ? GL_CCW : GL_CW);
-    // Depth of every visual geometry that may cover this face (SceneGpu::DrawGeometry's loop
-    // with per-face culling: most of a room lies outside any one 90 degree face).
+    // Depth of the visual geometry's chunks that may cover this face (per-face culling: most
+    // of a room lies outside any one 90 degree face).
     glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-    depth_program.Use();
-    depth_program.Set("u_view_proj", clip);
-    for (size_t k = 0; k < world->geometries.size(); ++k) {
-      const Geometry& g = world->geometries[k];
-      if (!MayCover(face, c, geometry_box_W[k])) continue;
-      const SceneGpu::Mesh& mesh = scene->mesh(g.mesh);
-      if (mesh.index_count == 0) continue;
-      depth_program.Set("u_model", ToMatrix4f(X_WL[size_t(g.link)]));
-      glBindVertexArray(mesh.vao.id());
-      glDrawElements(GL_TRIANGLES, mesh.index_count, GL_UNSIGNED_INT, nullptr);
-    }
-    glBindVertexArray(0);
+    std::vector<bool> keep(geometry_box_W.size());
+    for (size_t k = 0; k < keep.size(); ++k) keep[k] = MayCover(face, c, geometry_box_W[k]);
+    SceneGpu::DepthCulling culling;  // as in gpu/src/panorama.cpp
+    culling.eye_W = c;
+    culling.clearance_m = 1.01 * std::sqrt(3.0) * params.near_m;
+    scene->DrawVisualDepth(X_WL, clip, depth_program, keep, &culling);
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     std::vector<bool> only(world->rois.size());
     bool any_roi = false;

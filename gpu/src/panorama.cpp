@@ -151,17 +151,11 @@ struct PanoramaRenderer::Impl {
   Eigen::Matrix4f FaceClip(int face, const Eigen::Vector3d& c) const {
     return detail::CubeFaceClip(face, c, params.near_m, params.far_m);
   }
-  // World boxes of the drawn geometries and ROIs at X_WL, for culling draws per face.
+  // World boxes of the depth chunks and ROIs at X_WL, for culling draws per face.
   std::vector<AlignedBox3> geometry_box_W, roi_box_W;
   void SetPoses(std::vector<Iso3> poses) {
     X_WL = std::move(poses);
-    geometry_box_W.clear();
-    for (const Geometry& g : world->geometries) {
-      const TriangleMesh& mesh = world->meshes[size_t(g.mesh)];
-      geometry_box_W.push_back(g.visual && !mesh.indices.empty()
-                                   ? detail::WorldBox(mesh.bounds(), X_WL[size_t(g.link)])
-                                   : AlignedBox3());
-    }
+    geometry_box_W = scene->DepthChunkBoxes(X_WL);
     roi_box_W.clear();
     for (const RoiSurface& r : world->rois)
       roi_box_W.push_back(detail::WorldBox(r.mesh.bounds(), X_WL[size_t(r.link)]));
@@ -194,7 +188,7 @@ PanoramaRenderer::PanoramaRenderer(GlContext& ctx, const World& world, const Gri
     }
   }
   m.scene = std::make_unique<SceneGpu>(world);
-  m.depth_program = gl::Program::Build({"ig_depth.vert", "ig_depth.frag"});
+  m.depth_program = gl::Program::Build({"ig_depth.vert", "pano_obstacle.frag"});
   m.scene_program = gl::Program::Build({"pano_scene.vert", "pano_scene.frag"});
   m.equirect_program = gl::Program::Build({"fullscreen.vert", "pano_equirect.frag"});
 
@@ -285,17 +279,17 @@ Panorama PanoramaRenderer::Render(const Eigen::Vector3d& center_W) {
     const GLint clear_value[4] = {0, -1, 0, 0};
     glClearBufferiv(GL_COLOR, 0, clear_value);
     glClear(GL_DEPTH_BUFFER_BIT);
-    // Obstacles: depth only (their pixels keep class 0).
-    glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-    DrawOptions visual;
-    visual.require_visual = true;
-    // Draws that cannot land on this face are skipped (identical pixels, fewer draw calls).
-    visual.only.resize(m.geometry_box_W.size());
-    for (size_t k = 0; k < visual.only.size(); ++k)
-      visual.only[k] =
-          detail::CubeFaceMayCover(face, center_W, m.geometry_box_W[k], m.params.far_m);
-    m.scene->DrawGeometry(m.X_WL, clip, kRoleAll, m.depth_program, visual);
-    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    // Obstacles: class 0 and their link (shaders/pano_obstacle.frag).
+    // Chunks that cannot land on this face are skipped (identical pixels, fewer draw calls).
+    std::vector<bool> keep(m.geometry_box_W.size());
+    for (size_t k = 0; k < keep.size(); ++k)
+      keep[k] = detail::CubeFaceMayCover(face, center_W, m.geometry_box_W[k], m.params.far_m);
+    // Back faces of closed meshes may go (SceneGpu::DepthCulling; a face's points in front
+    // of its near plane lie within sqrt(3) near of the centre).
+    SceneGpu::DepthCulling culling;
+    culling.eye_W = center_W;
+    culling.clearance_m = 1.01 * std::sqrt(3.0) * m.params.near_m;
+    m.scene->DrawVisualDepth(m.X_WL, clip, m.depth_program, keep, &culling);
     // ROI surfaces (both sides; the shader gives back faces class 0).
     m.scene_program.Use();
     m.scene_program.Set("u_kind", 1);
@@ -350,12 +344,25 @@ Panorama PanoramaRenderer::Render(const Eigen::Vector3d& center_W) {
   p.classes.resize(size_t(W) * H);
   p.cells.assign(size_t(W) * H, -1);
   p.texels.assign(size_t(W) * H, -1);
+  const int links = int(m.world->links.size());
+  p.links_seen.assign(size_t(links), 0);
+  std::vector<uint8_t> roi_seen(m.world->rois.size(), 0);
   for (size_t k = 0; k < p.classes.size(); ++k) {
     const uint8_t c = uint8_t(std::clamp(rgba[4 * k], 0, 3));
+    const int32_t v = rgba[4 * k + 1];
     p.classes[k] = c;
-    if (c == uint8_t(PanoramaClass::kReachable)) p.cells[k] = rgba[4 * k + 1];
-    if (c == uint8_t(PanoramaClass::kRoiUnobserved) || c == uint8_t(PanoramaClass::kRoiObserved))
-      p.texels[k] = rgba[4 * k + 1];
+    if (c == uint8_t(PanoramaClass::kReachable)) p.cells[k] = v;
+    if (c == uint8_t(PanoramaClass::kRoiUnobserved) || c == uint8_t(PanoramaClass::kRoiObserved)) {
+      p.texels[k] = v;
+      // The ROI of a global texel id: the last offset <= v.
+      const auto it = std::upper_bound(m.texel_offsets.begin(), m.texel_offsets.end(), int64_t(v));
+      const size_t roi = size_t(it - m.texel_offsets.begin()) - 1;
+      if (roi < roi_seen.size()) roi_seen[roi] = 1;
+    }
+    if (c == 0 && v <= -2 && -(v + 2) < links) p.links_seen[size_t(-(v + 2))] = 1;
+  }
+  for (size_t r = 0; r < roi_seen.size(); ++r) {
+    if (roi_seen[r]) p.links_seen[size_t(m.world->rois[r].link)] = 1;
   }
   return p;
 }

@@ -1,6 +1,11 @@
 #include "scene_gpu.h"
 
 #include <algorithm>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <numeric>
+#include <tuple>
 
 #include "articover/sim/error.h"
 
@@ -35,7 +40,79 @@ void SetIfPresent(const gl::Program& p, const char* name, int v) {
   if (p.Uniform(name) >= 0) p.Set(name, v);
 }
 
+// Whether a link-frame box lies entirely outside the clip volume of view_proj * X_WL.
+bool OutsideClipL(const Eigen::Matrix4f& view_proj, const Iso3& X_WL, const AlignedBox3& box_L) {
+  if (box_L.isEmpty()) return true;
+  const Eigen::Matrix4d M = view_proj.cast<double>() * X_WL.matrix();
+  uint32_t all_out = 0x3f;  // bit p: every corner so far violates plane p
+  for (int k = 0; k < 8 && all_out != 0; ++k) {
+    const Eigen::Vector4d q = M * box_L.corner(AlignedBox3::CornerType(k)).homogeneous();
+    uint32_t out = 0;
+    for (int a = 0; a < 3; ++a) {
+      if (q[a] < -q[3]) out |= 1u << (2 * a);
+      if (q[a] > q[3]) out |= 1u << (2 * a + 1);
+    }
+    all_out &= out;
+  }
+  return all_out != 0;
+}
+
 }  // namespace
+
+bool ClosedSolid(const TriangleMesh& mesh, std::vector<uint32_t>* indices) {
+  const size_t nt = mesh.indices.size() / 3;
+  if (nt == 0) return false;
+  // Weld equal positions (meshes often repeat a corner per face for their normals).
+  std::map<std::tuple<float, float, float>, uint32_t> ids;
+  std::vector<uint32_t> weld(mesh.positions.size());
+  for (size_t v = 0; v < mesh.positions.size(); ++v) {
+    const Vec3f& p = mesh.positions[v];
+    weld[v] = ids.emplace(std::make_tuple(p.x(), p.y(), p.z()), uint32_t(ids.size())).first->second;
+  }
+  std::map<std::pair<uint32_t, uint32_t>, int> directed;
+  std::vector<uint32_t> parent(ids.size());
+  std::iota(parent.begin(), parent.end(), 0u);
+  std::function<uint32_t(uint32_t)> find = [&](uint32_t a) {
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
+    return a;
+  };
+  for (size_t t = 0; t < nt; ++t) {
+    const uint32_t w[3] = {weld[mesh.indices[3 * t]], weld[mesh.indices[3 * t + 1]],
+                           weld[mesh.indices[3 * t + 2]]};
+    if (w[0] == w[1] || w[1] == w[2] || w[0] == w[2]) return false;
+    for (int e = 0; e < 3; ++e) {
+      if (++directed[{w[e], w[(e + 1) % 3]}] > 1) return false;
+      parent[find(w[e])] = find(w[(e + 1) % 3]);
+    }
+  }
+  for (const auto& [edge, count] : directed) {
+    const auto it = directed.find({edge.second, edge.first});
+    if (it == directed.end() || it->second != 1) return false;
+  }
+  // Signed volume per component (about any origin: the surface is closed).
+  std::map<uint32_t, double> volume;
+  for (size_t t = 0; t < nt; ++t) {
+    const Vec3 a = mesh.positions[mesh.indices[3 * t]].cast<double>(),
+               b = mesh.positions[mesh.indices[3 * t + 1]].cast<double>(),
+               c = mesh.positions[mesh.indices[3 * t + 2]].cast<double>();
+    volume[find(weld[mesh.indices[3 * t]])] += a.dot(b.cross(c)) / 6.0;
+  }
+  for (const auto& [root, v] : volume) {
+    if (!(std::abs(v) > 0.0)) return false;  // flat or cancelling: not a solid
+  }
+  indices->resize(nt * 3);
+  for (size_t t = 0; t < nt; ++t) {
+    const bool flip = volume[find(weld[mesh.indices[3 * t]])] < 0.0;
+    (*indices)[3 * t] = mesh.indices[3 * t];
+    (*indices)[3 * t + 1] = mesh.indices[3 * t + (flip ? 2 : 1)];
+    (*indices)[3 * t + 2] = mesh.indices[3 * t + (flip ? 1 : 2)];
+  }
+  return true;
+}
+
+bool OutsideClip(const Eigen::Matrix4f& view_proj, const AlignedBox3& box_W) {
+  return OutsideClipL(view_proj, Iso3::Identity(), box_W);
+}
 
 SceneGpu::Mesh SceneGpu::Upload(const TriangleMesh& m) {
   Mesh out;
@@ -69,7 +146,11 @@ SceneGpu::Mesh SceneGpu::Upload(const TriangleMesh& m) {
 
 SceneGpu::SceneGpu(const World& world) : world_(world) {
   meshes_.reserve(world.meshes.size());
-  for (const TriangleMesh& m : world.meshes) meshes_.push_back(Upload(m));
+  for (const TriangleMesh& m : world.meshes) {
+    meshes_.push_back(Upload(m));
+    mesh_box_L_.push_back(m.bounds());
+  }
+  BuildDepthChunks();
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   for (const RoiSurface& r : world.rois) {
     ARTICOVER_CHECK(r.texture_width > 0 && r.texture_height > 0);
@@ -78,6 +159,7 @@ SceneGpu::SceneGpu(const World& world) : world_(world) {
     roi.mesh = Upload(r.mesh);
     roi.width = r.texture_width;
     roi.height = r.texture_height;
+    roi.box_L = r.mesh.bounds();
     roi.mask = gl::Texture::Create2D(GL_R8UI, r.texture_width, r.texture_height);
     glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, r.texture_width, r.texture_height, GL_RED_INTEGER,
                     GL_UNSIGNED_BYTE, r.texel_mask.data());
@@ -88,6 +170,128 @@ SceneGpu::SceneGpu(const World& world) : world_(world) {
   glBindTexture(GL_TEXTURE_2D, 0);
   ClearCoverage();
   gl::Check("gpu/scene/upload");
+}
+
+void SceneGpu::BuildDepthChunks() {
+  // Per mesh: its outward-oriented indices when it is a closed surface.
+  std::vector<int8_t> closed(world_.meshes.size(), -1);  // -1 unknown, 0 open, 1 closed
+  std::vector<std::vector<uint32_t>> solid(world_.meshes.size());
+  // (link, closed, cell) -> geometries, in World::geometries order.
+  std::map<std::tuple<int, int, int64_t, int64_t, int64_t>, std::vector<size_t>> cells;
+  for (size_t k = 0; k < world_.geometries.size(); ++k) {
+    const Geometry& g = world_.geometries[k];
+    const TriangleMesh& m = world_.meshes[size_t(g.mesh)];
+    if (!g.visual || m.indices.size() < 3) continue;
+    if (closed[size_t(g.mesh)] < 0)
+      closed[size_t(g.mesh)] = ClosedSolid(m, &solid[size_t(g.mesh)]) ? 1 : 0;
+    const Vec3 c = m.bounds().center() / kDepthChunkCellM;
+    cells[{g.link, closed[size_t(g.mesh)], int64_t(std::floor(c.x())), int64_t(std::floor(c.y())),
+           int64_t(std::floor(c.z()))}]
+        .push_back(k);
+  }
+  struct Group {
+    int link = 0;
+    bool closed = false;
+    std::vector<size_t> geometries;
+  };
+  std::vector<Group> order;
+  for (auto& [key, list] : cells)
+    order.push_back(Group{std::get<0>(key), std::get<1>(key) == 1, std::move(list)});
+  // Chunks in the order of their first geometry (deterministic).
+  std::sort(order.begin(), order.end(), [](const Group& a, const Group& b) {
+    return a.geometries.front() < b.geometries.front();
+  });
+  for (const Group& group : order) {
+    std::vector<Vec3f> positions;
+    std::vector<uint32_t> indices;
+    DepthChunk chunk;
+    chunk.link = group.link;
+    chunk.closed = group.closed;
+    for (size_t k : group.geometries) {
+      const int mesh = world_.geometries[k].mesh;
+      const TriangleMesh& m = world_.meshes[size_t(mesh)];
+      const uint32_t base = uint32_t(positions.size());
+      positions.insert(positions.end(), m.positions.begin(), m.positions.end());
+      chunk.mesh_boxes_L.push_back(m.bounds());
+      chunk.box_L.extend(chunk.mesh_boxes_L.back());
+      const std::vector<uint32_t>& src = group.closed ? solid[size_t(mesh)] : m.indices;
+      const size_t n = src.size() / 3 * 3;
+      for (size_t t = 0; t < n; ++t) indices.push_back(base + src[t]);
+    }
+    chunk.vao = gl::VertexArray::Create();
+    glBindVertexArray(chunk.vao.id());
+    chunk.positions = gl::Buffer::Create(
+        GL_ARRAY_BUFFER, GLsizeiptr(positions.size() * sizeof(Vec3f)), positions.data());
+    Attribute(0, 3, chunk.positions);
+    chunk.indices = gl::Buffer::Create(
+        GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(indices.size() * sizeof(uint32_t)), indices.data());
+    chunk.index_count = GLsizei(indices.size());
+    glBindVertexArray(0);
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+    depth_chunks_.push_back(std::move(chunk));
+  }
+  gl::Check("gpu/scene/depth_chunks");
+}
+
+std::vector<AlignedBox3> SceneGpu::DepthChunkBoxes(const std::vector<Iso3>& X_WL) const {
+  ARTICOVER_CHECK(X_WL.size() == world_.links.size());
+  std::vector<AlignedBox3> out;
+  out.reserve(depth_chunks_.size());
+  for (const DepthChunk& c : depth_chunks_) {
+    AlignedBox3 b;
+    for (int k = 0; k < 8; ++k)
+      b.extend(X_WL[size_t(c.link)] * c.box_L.corner(AlignedBox3::CornerType(k)));
+    out.push_back(b);
+  }
+  return out;
+}
+
+void SceneGpu::DrawVisualDepth(const std::vector<Iso3>& X_WL, const Eigen::Matrix4f& view_proj,
+                               const gl::Program& program, const std::vector<bool>& keep,
+                               const DepthCulling* culling) const {
+  ARTICOVER_CHECK(X_WL.size() == world_.links.size());
+  ARTICOVER_CHECK(keep.empty() || keep.size() == depth_chunks_.size());
+  program.Use();
+  program.Set("u_view_proj", view_proj);
+  const bool has_link = program.Uniform("u_link") >= 0;
+  const bool culling_before = glIsEnabled(GL_CULL_FACE) == GL_TRUE;
+  if (culling_before) glDisable(GL_CULL_FACE);
+  bool culling_on = false;
+  for (size_t c = 0; c < depth_chunks_.size(); ++c) {
+    if (!keep.empty() && !keep[c]) continue;
+    const DepthChunk& chunk = depth_chunks_[c];
+    const Iso3& X = X_WL[size_t(chunk.link)];
+    if (OutsideClipL(view_proj, X, chunk.box_L)) continue;
+    bool cull = culling != nullptr && chunk.closed;
+    if (cull) {
+      const Vec3 eye_L = X.inverse() * culling->eye_W;
+      const double c2 = culling->clearance_m * culling->clearance_m;
+      for (const AlignedBox3& b : chunk.mesh_boxes_L)
+        cull = cull && b.squaredExteriorDistance(eye_L) > c2;
+    }
+    if (cull != culling_on) {
+      if (cull) {
+        glEnable(GL_CULL_FACE);
+        glCullFace(GL_BACK);
+      } else {
+        glDisable(GL_CULL_FACE);
+      }
+      culling_on = cull;
+    }
+    program.Set("u_model", ToMatrix4f(X));
+    if (has_link) program.Set("u_link", chunk.link);
+    glBindVertexArray(chunk.vao.id());
+    glDrawElements(GL_TRIANGLES, chunk.index_count, GL_UNSIGNED_INT, nullptr);
+  }
+  if (culling_on != culling_before) {
+    if (culling_before) {
+      glEnable(GL_CULL_FACE);
+    } else {
+      glDisable(GL_CULL_FACE);
+    }
+  }
+  glBindVertexArray(0);
+  gl::Check("gpu/scene/draw_visual_depth");
 }
 
 void SceneGpu::DrawGeometry(const std::vector<Iso3>& X_WL, const Eigen::Matrix4f& view_proj,
@@ -105,6 +309,7 @@ void SceneGpu::DrawGeometry(const std::vector<Iso3>& X_WL, const Eigen::Matrix4f
     if (options.require_collision && !g.collision) continue;
     const Mesh& m = meshes_[size_t(g.mesh)];
     if (m.index_count == 0) continue;
+    if (OutsideClipL(view_proj, X_WL[size_t(g.link)], mesh_box_L_[size_t(g.mesh)])) continue;
     program.Set("u_model", ToMatrix4f(X_WL[size_t(g.link)]));
     if (has_color) program.Set("u_color", world_.meshes[size_t(g.mesh)].material.diffuse);
     SetIfPresent(program, "u_role", int(g.role));
@@ -141,8 +346,10 @@ void SceneGpu::DrawRois(const std::vector<Iso3>& X_WL, const Eigen::Matrix4f& vi
     if (!only.empty() && (i >= only.size() || !only[i])) continue;
     const Roi& r = rois_[i];
     if (r.mesh.index_count == 0) continue;
+    if (OutsideClipL(view_proj, X_WL[size_t(world_.rois[i].link)], r.box_L)) continue;
     program.Set("u_model", ToMatrix4f(X_WL[size_t(world_.rois[i].link)]));
     SetIfPresent(program, "u_roi", int(i));
+    SetIfPresent(program, "u_link", world_.rois[i].link);
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, r.observed.id());
     glActiveTexture(GL_TEXTURE1);

@@ -23,6 +23,7 @@
 //    uniform vec3 u_color;      // optional: material diffuse (DrawGeometry), if declared
 //    uniform int u_role;        // optional: GeometryRole as int (DrawGeometry), if declared
 //    uniform int u_roi;         // optional: ROI index (DrawRois), if declared
+//    uniform int u_link;        // optional: World::links index of the drawn ROI or chunk
 //    uniform usampler2D u_observed;  // optional (DrawRois): bound to texture unit 0
 //    uniform usampler2D u_mask;      // optional (DrawRois): bound to texture unit 1
 // The draws call program.Use() themselves, leave the caller's framebuffer, viewport, depth
@@ -69,7 +70,8 @@ class SceneGpu {
   const World& world() const { return world_; }
 
   /// Draws every Geometry whose role is in `roles` at the link poses X_WL (LinkPoses(world,
-  /// state)) as indexed triangles, with the layout contract above.
+  /// state)) as indexed triangles, with the layout contract above. Geometries entirely outside
+  /// the clip volume are skipped (OutsideClip), as in every draw below.
   void DrawGeometry(const std::vector<Iso3>& X_WL, const Eigen::Matrix4f& view_proj, RoleMask roles,
                     const gl::Program& program, const DrawOptions& options = {}) const;
 
@@ -104,19 +106,76 @@ class SceneGpu {
   const Mesh& mesh(int i) const { return meshes_[size_t(i)]; }
   const Mesh& roi_mesh(int roi) const { return rois_[size_t(roi)].mesh; }
 
+  /// Depth chunks: every visual Geometry's triangles merged per link and per cell of a
+  /// kDepthChunkCellM grid (by the centre of the geometry's link-frame box), positions only.
+  /// Depth-only passes draw these instead of one call per geometry: on the kitchen 458
+  /// geometries become 66 chunks; llvmpipe's cost per draw call dominated those passes
+  /// (docs/performance.md, optimisation log). The cell keeps per-face culling effective.
+  static constexpr double kDepthChunkCellM = 1.0;
+  struct DepthChunk {
+    int link = 0;
+    bool closed = false;  // only closed meshes, each component oriented outwards (ClosedSolid)
+    AlignedBox3 box_L;    // of the chunk's vertices, link frame
+    std::vector<AlignedBox3> mesh_boxes_L;  // of each of its meshes, link frame
+    gl::VertexArray vao;
+    gl::Buffer positions, indices;
+    GLsizei index_count = 0;
+  };
+  int depth_chunk_count() const { return int(depth_chunks_.size()); }
+  const DepthChunk& depth_chunk(int c) const { return depth_chunks_[size_t(c)]; }
+  /// World boxes of the depth chunks at X_WL (for culling).
+  std::vector<AlignedBox3> DepthChunkBoxes(const std::vector<Iso3>& X_WL) const;
+  /// Draws the depth of all visual geometry (what DrawGeometry draws for kRoleAll with
+  /// require_visual, the same triangles at the same transforms) chunk by chunk: attribute
+  /// location 0 only, u_model, u_view_proj and u_link as in the layout contract. Chunk c is skipped
+  /// when `keep` is not empty and keep[c] is false.
+  ///
+  /// With `culling`, back faces of closed chunks are culled where that cannot change a depth:
+  /// every mesh of a closed chunk is a closed surface with outward-facing fronts, so the first
+  /// surface a ray from an eye outside it meets is a front face; the chunk is drawn with
+  /// GL_CULL_FACE only when the eye lies farther than clearance_m from each of its meshes' boxes
+  /// (outside every mesh of it, and no point of it so near that the near plane could clip its front
+  /// away: clearance_m = the largest distance of a frustum point in front of the near plane). On
+  /// llvmpipe this saves the setup and rasterisation of about half of the triangles. The
+  /// caller's glFrontFace decides what "back" is (mirrored cube faces set it).
+  struct DepthCulling {
+    Vec3 eye_W = Vec3::Zero();
+    double clearance_m = 0.0;
+  };
+  void DrawVisualDepth(const std::vector<Iso3>& X_WL, const Eigen::Matrix4f& view_proj,
+                       const gl::Program& program, const std::vector<bool>& keep = {},
+                       const DepthCulling* culling = nullptr) const;
+
  private:
   struct Roi {
     Mesh mesh;
     gl::Texture observed;  // R32UI
     gl::Texture mask;      // R8UI
     int width = 0, height = 0;
+    AlignedBox3 box_L;  // of the ROI mesh, link frame
   };
   static Mesh Upload(const TriangleMesh& m);
+  void BuildDepthChunks();
 
   const World& world_;
   std::vector<Mesh> meshes_;
+  std::vector<AlignedBox3> mesh_box_L_;  // per World::meshes entry
   std::vector<Roi> rois_;
+  std::vector<DepthChunk> depth_chunks_;
 };
+
+/// True when no point of `box_W` can be inside the clip volume of view_proj: all eight
+/// corners violate the same one of -w <= x, y, z <= w (exact for the convex hull, whatever the
+/// sign of w). Draws of such boxes produce no fragment; the draws below skip them, because on
+/// llvmpipe every submitted triangle costs vertex shading, clipping and setup on the CPU.
+bool OutsideClip(const Eigen::Matrix4f& view_proj, const AlignedBox3& box_W);
+
+/// The triangle indices of `mesh` with every connected component oriented outwards (positive
+/// signed volume; components of negative volume get their triangles reversed), if the mesh is
+/// a closed surface: after welding equal positions, every directed edge of a triangle occurs
+/// exactly once and its reverse exactly once, and no triangle is degenerate. Returns false
+/// (and leaves `indices` alone) otherwise, e.g. for single planes or open boxes.
+bool ClosedSolid(const TriangleMesh& mesh, std::vector<uint32_t>* indices);
 
 /// Eigen float matrix of an isometry (for u_model).
 inline Eigen::Matrix4f ToMatrix4f(const Iso3& X) { return X.matrix().cast<float>(); }

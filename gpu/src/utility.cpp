@@ -639,7 +639,27 @@ struct UtilityEstimator::Impl {
     Panorama pano;
     bool any_reachable = false;
     uint64_t last_use = 0;
+    std::vector<Iso3> X_WL;  // the link poses it was rendered at
   };
+  // An entry at the same centre that shows no reachable pixel, and none of whose seen links
+  // (Panorama::links_seen) is posed differently in X_WL: then a render at X_WL shows no
+  // reachable pixel either (the links that moved were not visible, so nothing behind them is
+  // revealed; where they now stand they can only hide more), i.e. the anchor's gain is 0 at
+  // every cell without rendering. Typical: anchors inside closed furniture while some other
+  // object is opened. Returns nullptr when there is none.
+  CacheEntry* EnclosedAt(const std::array<double, 3>& position, const std::vector<Iso3>& X_WL) {
+    for (auto it = cache.lower_bound(CacheKey{{}, position});
+         it != cache.end() && it->first.position == position; ++it) {
+      CacheEntry& e = it->second;
+      if (e.any_reachable) continue;
+      bool same = true;
+      for (size_t l = 0; l < X_WL.size() && same; ++l) {
+        same = !e.pano.links_seen[l] || e.X_WL[l].matrix() == X_WL[l].matrix();
+      }
+      if (same) return &e;
+    }
+    return nullptr;
+  }
   std::map<CacheKey, CacheEntry> cache;
   uint64_t use_clock = 0;
 
@@ -713,7 +733,7 @@ UtilityMap UtilityEstimator::EstimateWithAnchors(const WorldState& tested,
   std::vector<std::vector<int32_t>> gains;
   std::vector<double> scale;
   double render_ms = 0.0, integral_ms = 0.0;
-  int rendered = 0, cached = 0, skipped = 0;
+  int rendered = 0, cached = 0, skipped = 0, derived = 0;
   const int W = m.params.panorama.width_px, H = W / 2;
   for (const UtilityAnchor& a : anchors.anchors) {
     const auto r0 = Clock::now();
@@ -725,9 +745,15 @@ UtilityMap UtilityEstimator::EstimateWithAnchors(const WorldState& tested,
       const Impl::CacheKey key{tested.articulation,
                                {a.position_W.x(), a.position_W.y(), a.position_W.z()}};
       auto it = m.cache.find(key);
+      Impl::CacheEntry* enclosed = nullptr;
       if (it != m.cache.end()) {
         entry = &it->second;
         ++cached;
+      } else if ((enclosed = m.EnclosedAt(key.position, X_WL)) != nullptr) {
+        enclosed->last_use = ++m.use_clock;
+        ++derived;
+        render_ms += Ms(r0, Clock::now());
+        continue;  // no reachable pixel: gain 0 at every cell, as for `skipped` below
       } else {
         if (!renderer_ready) {
           m.renderer->SetState(tested);
@@ -736,6 +762,7 @@ UtilityMap UtilityEstimator::EstimateWithAnchors(const WorldState& tested,
         }
         Impl::CacheEntry e;
         e.pano = m.renderer->Render(a.position_W);
+        e.X_WL = X_WL;
         for (uint8_t c : e.pano.classes) e.any_reachable |= c == uint8_t(PanoramaClass::kReachable);
         entry = &m.cache.emplace(key, std::move(e)).first->second;
         ++rendered;
@@ -800,7 +827,8 @@ UtilityMap UtilityEstimator::EstimateWithAnchors(const WorldState& tested,
   if (m.params.panorama_cache_entries > 0) m.Evict();
   if (!anchors.anchors.empty())
     map.notes.push_back("panoramas: " + std::to_string(rendered) + " rendered, " +
-                        std::to_string(cached) + " from the cache, " + std::to_string(skipped) +
+                        std::to_string(cached) + " from the cache, " + std::to_string(derived) +
+                        " enclosed as in a cached one (gain 0), " + std::to_string(skipped) +
                         " without a reachable or an unobserved pixel (gain 0)");
   const double artic = ArticulationCostBetween(world, p_prev, tested.articulation);
   const auto t1 = Clock::now();

@@ -297,6 +297,40 @@ TEST(Occupancy, ShippedWorldsAgreeWithCpu) {
   }
 }
 
+// The renderer keeps one grid per group of links (the static ones, each movable link) and pose,
+// and ORs them: over a sequence of states with one or two objects moved at a time (what a
+// planner step asks for), every grid equals a fresh renderer's single-pass render, bit for bit.
+TEST(Occupancy, CachedLinkGroupsEqualFreshRenders) {
+  const World world = LoadWorld(std::string(ARTICOVER_SOURCE_DIR) + "/worlds/kitchen/kitchen.yaml");
+  OccupancyRenderer cached(Ctx(), world);
+  const GridGeometry g = MakeGridGeometry(world, 0.05);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  WorldState s = WorldState::Initial(world);
+  int differing_from_initial = 0;
+  const OccupancyGrid initial = cached.Render(s, g);
+  for (int k = 0; k < 24; ++k) {
+    // Move one or two objects; sometimes go back to a state seen before (a cache hit).
+    if (k % 5 == 4) s = WorldState::Initial(world);
+    for (int m = 0; m < 1 + k % 2; ++m) {
+      s.articulation[size_t(rng() % s.articulation.size())] = k % 3 == 0 ? 1.0 : u(rng);
+    }
+    const OccupancyGrid a = cached.Render(s, g);
+    OccupancyRenderer fresh(Ctx(), world);
+    const OccupancyGrid b = fresh.Render(s, g);
+    EXPECT_EQ(a.data, b.data) << "state " << k;
+    differing_from_initial += CountDiff(a, initial) > 0;
+  }
+  EXPECT_GT(differing_from_initial, 10);  // the states really moved obstacles
+  // Another grid and another band are not served from the cache of the first.
+  const GridGeometry g2 = MakeGridGeometry(world, 0.02);
+  OccupancyRenderer fresh(Ctx(), world);
+  EXPECT_EQ(cached.Render(s, g2).data, fresh.Render(s, g2).data);
+  const HeightBand low{0.0, 0.3};
+  EXPECT_EQ(cached.Render(s, g2, low).data, fresh.Render(s, g2, low).data);
+  EXPECT_NE(cached.Render(s, g2, low).data, cached.Render(s, g2).data);
+}
+
 TEST(Occupancy, GridLargerThanTextureLimitIsAnInputError) {
   World world = BaseWorld();
   OccupancyRenderer renderer(Ctx(), world);

@@ -1,5 +1,5 @@
 # Core GPU tests: EGL context, GL utilities, the scene renderer (all need a GLES 3.2 context).
-foreach(_t context_test gl_test camera_test scene_renderer_test)
+foreach(_t context_test gl_test camera_test scene_renderer_test depth_chunks_test)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_t}.cpp)
     if(_t STREQUAL "camera_test")
       articover_add_test(NAME gpu_core_${_t} SOURCES ${_t}.cpp LIBS articover_gpu)

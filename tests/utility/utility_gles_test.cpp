@@ -5,13 +5,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
+#include <string>
 
 #include "articover/gpu/context.h"
 #include "articover/gpu/navigation.h"
 #include "articover/gpu/occupancy.h"
+#include "articover/gpu/panorama.h"
 #include "articover/gpu/utility.h"
 #include "articover/sim/error.h"
+#include "articover/sim/loader.h"
 #include "test_worlds.h"
 
 namespace articover::gpu {
@@ -202,6 +206,82 @@ TEST_F(UtilityGles, PanoramaTexelIdsReclassifyExactlyAndTheCacheEqualsFreshRende
                                   return bad;
                                 }()),
                InputError);
+}
+
+// Panorama::links_seen and the estimator's reuse of enclosed anchors: on the kitchen, a
+// sequence of configurations like a planner step's (nothing moved, each of a few objects
+// opened, one left open and another opened) gives exactly the maps of an estimator without a
+// cache, while many of the "move nothing" map's ROI-corner anchors (inside closed furniture)
+// are not rendered again once some object elsewhere is opened.
+TEST_F(UtilityGles, EnclosedAnchorsReusedWhenOnlyUnseenLinksMoveGiveTheFreshMaps) {
+  const World w = LoadWorld(std::string(ARTICOVER_SOURCE_DIR) + "/worlds/kitchen/kitchen.yaml");
+  auto object = [&](const std::string& name) {
+    for (size_t i = 0; i < w.objects.size(); ++i)
+      if (w.objects[i].name == name) return int(i);
+    ADD_FAILURE() << "no object " << name;
+    return 0;
+  };
+  auto roi_link = [&](const std::string& name) {
+    for (const RoiSurface& r : w.rois)
+      if (r.name == name) return r.link;
+    ADD_FAILURE() << "no ROI " << name;
+    return 0;
+  };
+  Navigator nav(ctx_, w);
+  UtilityParams cached, fresh;
+  cached.panorama.width_px = fresh.panorama.width_px = 128;
+  fresh.panorama_cache_entries = 0;
+  UtilityEstimator a(*ctx_, w, nav.geometry(), cached), b(*ctx_, w, nav.geometry(), fresh);
+  const WorldState s0 = WorldState::Initial(w);
+  const CoverageState cov = CoverageState::Empty(w);
+  std::vector<WorldState> states{s0};
+  for (const char* name : {"fridge_door", "pantry_door", "drawer_a1"}) {
+    WorldState s = s0;
+    s.articulation[size_t(object(name))] = 1.0;
+    states.push_back(s);
+  }
+  WorldState both = states[1];
+  both.articulation[size_t(object("pantry_door"))] = 1.0;
+  states.push_back(both);
+  states.push_back(s0);  // back to the start: plain cache hits
+  int derived = 0;
+  for (const WorldState& s : states) {
+    const NavigationMaps maps = nav.Compute(s, {1.3, 0.8});
+    const AnchorSet anchors = MakeUtilityAnchors(w, s, -1, {});
+    const UtilityMap ma = a.EstimateWithAnchors(s, s0.articulation, cov, maps, anchors);
+    const UtilityMap mb = b.EstimateWithAnchors(s, s0.articulation, cov, maps, anchors);
+    EXPECT_EQ(ma.ig_texels.data, mb.ig_texels.data);
+    EXPECT_EQ(ma.utility.data, mb.utility.data);
+    for (const std::string& note : ma.notes) {
+      int rendered = 0, from_cache = 0, enclosed = 0;
+      if (std::sscanf(note.c_str(), "panoramas: %d rendered, %d from the cache, %d enclosed",
+                      &rendered, &from_cache, &enclosed) == 3)
+        derived += enclosed;
+    }
+  }
+  std::printf("[ stats    ] %d anchor panoramas derived as enclosed\n", derived);
+  EXPECT_GT(derived, 50);
+  // links_seen: from inside the closed fridge the panorama shows the fridge (its shelves) and
+  // its door, nothing of the pantry or of its door.
+  PanoramaRenderer r(*ctx_, w, nav.geometry(), cached.panorama);
+  r.SetState(s0);
+  r.SetCoverage(cov);
+  const RoiSurface* shelf = nullptr;
+  for (const RoiSurface& roi : w.rois)
+    if (roi.name == "fridge_shelf_1") shelf = &roi;
+  ASSERT_NE(shelf, nullptr);
+  const std::vector<Iso3> X_WL = LinkPoses(w, s0);
+  const Vec3 inside = X_WL[size_t(shelf->link)] * shelf->mesh.bounds().center() + Vec3(0, 0, 0.1);
+  const Panorama p = r.Render(inside);
+  ASSERT_EQ(p.links_seen.size(), w.links.size());
+  const int fridge_door =
+      w.joints[size_t(w.objects[size_t(object("fridge_door"))].joint)].child_link;
+  const int pantry_door =
+      w.joints[size_t(w.objects[size_t(object("pantry_door"))].joint)].child_link;
+  EXPECT_EQ(p.links_seen[size_t(roi_link("fridge_shelf_1"))], 1);
+  EXPECT_EQ(p.links_seen[size_t(fridge_door)], 1);
+  EXPECT_EQ(p.links_seen[size_t(pantry_door)], 0);
+  EXPECT_EQ(p.links_seen[size_t(roi_link("pantry_shelf_0"))], 0);
 }
 
 TEST_F(UtilityGles, WorldsWithoutObjectsOrAnchors) {

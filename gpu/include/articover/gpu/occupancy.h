@@ -57,6 +57,10 @@ OccupancyGrid ComputeOccupancyCpu(const World& world, const WorldState& state,
 /// Occupancy by rendering. Uploads the world's obstacle meshes once; Render() draws them with the
 /// link poses of a state into an R8 target of grid.width x grid.height (one triangle pass plus
 /// one line pass whose geometry shader clips each triangle to the band and draws its outline).
+/// The grid is the OR of per-group grids (the static links together, each movable link alone),
+/// each kept for its links' poses (up to 32 MiB of cell indices; cleared on another grid or
+/// band): a state that differs from earlier ones in a few objects draws only their links,
+/// bit-identical to drawing everything (tests/gles_costmap: CachedLinkGroupsEqualFreshRenders).
 /// Needs a current GLES 3.2 context with geometry shaders; not thread-safe (one per context).
 class OccupancyRenderer {
  public:
