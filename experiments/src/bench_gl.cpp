@@ -46,13 +46,27 @@ GLuint Compile(GLenum type, const std::string& src, std::string* err) {
   return s;
 }
 
-GLuint Program(int taps, std::string* err) {
-  const std::string vs =
-      "#version 320 es\n"
-      "void main() {\n"
-      "  vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));\n"
-      "  gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);\n"
-      "}\n";
+// The full-screen triangle of the fragment passes.
+const char* kFullScreenVs =
+    "#version 320 es\n"
+    "void main() {\n"
+    "  vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));\n"
+    "  gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);\n"
+    "}\n";
+// The triangle pass: a lattice of (kLatticeW + 1) x (kLatticeH + 1) vertices 0.002 px apart
+// inside pixel (0, 0), drawn as 2 kLatticeW kLatticeH indexed triangles (vertices shared as in
+// a mesh): each is shaded, clipped, set up and binned into one tile; none covers a pixel centre.
+constexpr int kLatticeW = 256, kLatticeH = 128;
+const char* kTinyTrianglesVs =
+    "#version 320 es\n"
+    "uniform int n_side;\n"
+    "void main() {\n"
+    "  int i = gl_VertexID % 257, j = gl_VertexID / 257;\n"
+    "  vec2 p = vec2(0.05) + 0.002 * vec2(float(i), float(j));\n"
+    "  gl_Position = vec4(p / float(n_side) * 2.0 - 1.0, 0.0, 1.0);\n"
+    "}\n";
+
+GLuint Program(int taps, std::string* err, const char* vs = kFullScreenVs) {
   // taps = 0: a constant (every pixel touched once); 1: the centre; 9: the 3x3 neighbourhood
   // (a JFA or Bellman-Ford pass's fetches).
   const std::string fs =
@@ -145,6 +159,10 @@ double Calibration::PassesMs(double passes, double pixels, int taps) const {
   return passes * sync_ms + WorkMs(passes * pixels, taps);
 }
 
+double Calibration::TrianglesMs(double triangles) const {
+  return triangles * ns_per_triangle * 1e-6;
+}
+
 double Calibration::WorkMs(double pixels, int taps) const {
   // Linear in the fetches between the two measured kernels (1 and 9 taps).
   const double ns = taps <= 0 ? ns_per_frag_0
@@ -158,10 +176,11 @@ Calibration Calibrate(int size, int reps) {
   c.reps = reps;
   std::string err;
   GLuint p0 = Program(0, &err), p1 = p0 ? Program(1, &err) : 0, p9 = p1 ? Program(9, &err) : 0;
-  if (!p0 || !p1 || !p9) {
+  GLuint pt = p9 ? Program(0, &err, kTinyTrianglesVs) : 0;
+  if (!p0 || !p1 || !p9 || !pt) {
     c.note = "calibration shader failed: " + err;
-    if (p0) glDeleteProgram(p0);
-    if (p1) glDeleteProgram(p1);
+    for (GLuint p : {p0, p1, p9})
+      if (p) glDeleteProgram(p);
     return c;
   }
   GLuint src = IntTexture(size), dst = IntTexture(size);
@@ -185,15 +204,20 @@ Calibration Calibrate(int size, int reps) {
     glBindTexture(GL_TEXTURE_2D, src);
     // The fastest of `reps` synchronised passes: a floor is the best case, and the minimum is
     // the statistic least disturbed by other processes on a shared machine.
-    auto time = [&](GLuint prog, int w) {
+    auto time = [&](GLuint prog, int w, int indices = 0) {
       glUseProgram(prog);
       glUniform1i(glGetUniformLocation(prog, "src"), 0);
+      glUniform1i(glGetUniformLocation(prog, "n_side"), w);
       glViewport(0, 0, w, w);
       std::vector<double> ms;
       for (int i = 0; i < reps + 1; ++i) {
         glFinish();
         const auto t0 = std::chrono::steady_clock::now();
-        glDrawArrays(GL_TRIANGLES, 0, 3);
+        if (indices > 0) {
+          glDrawElements(GL_TRIANGLES, indices, GL_UNSIGNED_INT, nullptr);
+        } else {
+          glDrawArrays(GL_TRIANGLES, 0, 3);
+        }
         glFinish();
         const double d =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
@@ -206,6 +230,46 @@ Calibration Calibrate(int size, int reps) {
     c.pass0_ms = time(p0, size);
     c.pass1_ms = time(p1, size);
     c.pass9_ms = time(p9, size);
+    std::vector<uint32_t> lattice;
+    for (int j = 0; j < kLatticeH; ++j) {
+      for (int i = 0; i < kLatticeW; ++i) {
+        const uint32_t v = uint32_t(j * (kLatticeW + 1) + i), r = uint32_t(kLatticeW + 1);
+        for (uint32_t k : {v, v + 1, v + r + 1, v, v + r + 1, v + r}) lattice.push_back(k);
+      }
+    }
+    GLuint ibo = 0;
+    glGenBuffers(1, &ibo);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo);  // VAO state: the calibration VAO is bound
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(lattice.size() * sizeof(uint32_t)),
+                 lattice.data(), GL_STATIC_DRAW);
+    c.triangles = int(lattice.size() / 3);
+    c.triangles_ms = time(pt, size, int(lattice.size()));
+    // Draw calls: kDraws draws of 2 of those triangles, a uniform changed before each (as a
+    // per-object u_model is), one glFinish for all.
+    {
+      constexpr int kDraws = 2000;
+      glUseProgram(pt);
+      const GLint loc = glGetUniformLocation(pt, "n_side");
+      std::vector<double> ms;
+      for (int i = 0; i < reps + 1; ++i) {
+        glFinish();
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int d = 0; d < kDraws; ++d) {
+          glUniform1i(loc, size + (d & 1));
+          glDrawElements(GL_TRIANGLES, 6, GL_UNSIGNED_INT, nullptr);
+        }
+        glFinish();
+        const double t =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count();
+        if (i > 0) ms.push_back(t);
+      }
+      c.us_per_draw =
+          std::max(0.0, *std::min_element(ms.begin(), ms.end()) - c.sync_ms) / kDraws * 1e3;
+    }
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+    glDeleteBuffers(1, &ibo);
+    c.ns_per_triangle = std::max(0.0, c.triangles_ms - c.sync_ms) / c.triangles * 1e6;
     const double px = double(size) * size;
     c.ns_per_frag_0 = std::max(0.0, c.pass0_ms - c.sync_ms) / px * 1e6;
     c.ns_per_frag_1 = std::max(0.0, c.pass1_ms - c.sync_ms) / px * 1e6;
@@ -223,6 +287,7 @@ Calibration Calibrate(int size, int reps) {
   glDeleteProgram(p0);
   glDeleteProgram(p1);
   glDeleteProgram(p9);
+  glDeleteProgram(pt);
   return c;
 }
 

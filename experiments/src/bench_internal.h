@@ -32,19 +32,27 @@ class GlTimeQuery {
 /// in-process: the floor of every GLES formulation is built from these numbers.
 struct Calibration {
   bool ok = false;
-  std::string note;            // why not, when !ok
-  int size = 0;                // n of the n x n calibration target
-  int reps = 0;                // timed passes per kind (the fastest is kept)
-  double sync_ms = 0.0;        // a 1x1 pass + glFinish: the fixed cost of one synchronised pass
-  double pass0_ms = 0.0;       // one n^2 pass writing a constant (every pixel touched once)
-  double pass1_ms = 0.0;       // one n^2 pass with 1 texelFetch per fragment (+ glFinish)
-  double pass9_ms = 0.0;       // the same with 9 texelFetches (a 3x3 neighbourhood)
-  double ns_per_frag_0 = 0.0;  // (pass0_ms - sync_ms) / n^2
-  double ns_per_frag_1 = 0.0;  // (pass1_ms - sync_ms) / n^2
-  double ns_per_frag_9 = 0.0;  // (pass9_ms - sync_ms) / n^2
+  std::string note;              // why not, when !ok
+  int size = 0;                  // n of the n x n calibration target
+  int reps = 0;                  // timed passes per kind (the fastest is kept)
+  double sync_ms = 0.0;          // a 1x1 pass + glFinish: the fixed cost of one synchronised pass
+  double pass0_ms = 0.0;         // one n^2 pass writing a constant (every pixel touched once)
+  double pass1_ms = 0.0;         // one n^2 pass with 1 texelFetch per fragment (+ glFinish)
+  double pass9_ms = 0.0;         // the same with 9 texelFetches (a 3x3 neighbourhood)
+  double ns_per_frag_0 = 0.0;    // (pass0_ms - sync_ms) / n^2
+  double ns_per_frag_1 = 0.0;    // (pass1_ms - sync_ms) / n^2
+  double ns_per_frag_9 = 0.0;    // (pass9_ms - sync_ms) / n^2
+  int triangles = 0;             // of the triangle pass: tiny triangles that cover no pixel centre
+  double triangles_ms = 0.0;     // one draw of them (+ glFinish)
+  double ns_per_triangle = 0.0;  // (triangles_ms - sync_ms) / triangles: vertex, setup, binning
+  double us_per_draw = 0.0;      // one draw call of 2 such triangles after a uniform change (not
+                                 // part of any floor: an implementation may merge its draws)
   /// Floor of `passes` synchronised passes over `pixels` fragments with `taps` fetches each
   /// (taps = 0: the fragment only writes).
   double PassesMs(double passes, double pixels, int taps) const;
+  /// Floor of submitting `triangles` triangles that reach the clip volume (without their
+  /// fragments): a renderer must at least set each of them up.
+  double TrianglesMs(double triangles) const;
   /// Floor of `pixels` fragments of `taps` fetches without synchronisation cost.
   double WorkMs(double pixels, int taps) const;
 };

@@ -121,7 +121,16 @@ std::string BenchMarkdown(const json& report) {
                                                       " ns/fragment writing a constant, "
                                                 : std::string())
        << Num(c["ns_per_fragment_1_tap"].get<double>()) << " ns/fragment with 1 texelFetch, "
-       << Num(c["ns_per_fragment_9_taps"].get<double>()) << " ns/fragment with 9\n";
+       << Num(c["ns_per_fragment_9_taps"].get<double>()) << " ns/fragment with 9"
+       << (c.contains("ns_per_triangle")
+               ? "; one draw of " + Str(c, "triangles") + " tiny triangles (no fragment): " +
+                     Num(c["ns_per_triangle"].get<double>()) + " ns/triangle"
+               : std::string())
+       << (c.contains("us_per_draw")
+               ? "; a draw call (2 such triangles, a uniform changed before it) " +
+                     Num(c["us_per_draw"].get<double>()) + " us, in no floor"
+               : std::string())
+       << "\n";
   }
   md << "\n";
 

@@ -94,6 +94,71 @@ std::string UtcNow() {
 
 std::string SizeName(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
 
+// A view for counting triangles: frame rows R (world -> x forward, y, z), origin, half-FOV
+// tangents, near and far along x.
+struct CountView {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Vec3 origin = Vec3::Zero();
+  double tan_y = 1.0, tan_z = 1.0, near_m = 0.01, far_m = 100.0;
+};
+
+// Triangles of the visual geometry and the ROIs not entirely outside the view's frustum (all
+// three corners beyond one of its six planes): the triangles any rasteriser has to set up.
+double TrianglesInView(const World& world, const WorldState& state, const CountView& v) {
+  const std::vector<Iso3> X_WL = LinkPoses(world, state);
+  int64_t n = 0;
+  auto count = [&](const TriangleMesh& m, const Iso3& X) {
+    std::vector<Vec3> q(m.positions.size());
+    for (size_t k = 0; k < q.size(); ++k)
+      q[k] = v.R * (X * m.positions[k].cast<double>() - v.origin);
+    auto out = [&](const Vec3& p) {
+      uint32_t c = 0;
+      c |= (p.x() < v.near_m) << 0;
+      c |= (p.x() > v.far_m) << 1;
+      c |= (p.y() > p.x() * v.tan_y) << 2;
+      c |= (p.y() < -p.x() * v.tan_y) << 3;
+      c |= (p.z() > p.x() * v.tan_z) << 4;
+      c |= (p.z() < -p.x() * v.tan_z) << 5;
+      return c;
+    };
+    for (size_t t = 0; t + 2 < m.indices.size(); t += 3) {
+      n += (out(q[m.indices[t]]) & out(q[m.indices[t + 1]]) & out(q[m.indices[t + 2]])) == 0;
+    }
+  };
+  for (const Geometry& g : world.geometries) {
+    if (g.visual) count(world.meshes[size_t(g.mesh)], X_WL[size_t(g.link)]);
+  }
+  for (const RoiSurface& r : world.rois) count(r.mesh, X_WL[size_t(r.link)]);
+  return double(n);
+}
+
+// The information-gain camera at X_WC (x forward, y left, z up: CameraPoseYawPitch).
+CountView IgView(const gpu::InfoGainParams& resolved, const Iso3& X_WC) {
+  CountView v;
+  v.R = X_WC.linear().transpose();
+  v.origin = X_WC.translation();
+  v.tan_y = std::tan(0.5 * resolved.fov_h_rad);
+  v.tan_z = std::tan(0.5 * resolved.fov_v_rad);
+  v.near_m = resolved.near_m;
+  v.far_m = resolved.far_m;
+  return v;
+}
+
+// Cube face f (0..5: +X, -X, +Y, -Y, +Z, -Z) around c: 90 degrees each way.
+CountView FaceView(int f, const Vec3& c, const gpu::PanoramaParams& p) {
+  CountView v;
+  const int a = f / 2;
+  const double sign = f % 2 == 0 ? 1.0 : -1.0;
+  v.R.setZero();
+  v.R(0, a) = sign;
+  v.R(1, (a + 1) % 3) = 1.0;
+  v.R(2, (a + 2) % 3) = 1.0;
+  v.origin = c;
+  v.near_m = p.near_m;
+  v.far_m = p.far_m;
+  return v;
+}
+
 // The Table II row an entry belongs to (the paper's names).
 const char* AlgName(int alg) {
   switch (alg) {
@@ -553,9 +618,20 @@ void Runner::Algorithms(json* report) {
           r["gain_sum"] = sum;
           if (is_gl) {
             const double pixels = double(s.ig_w) * s.ig_h;
-            // Every camera pixel touched once (the ROI pass only adds ROI fragments).
-            Finish(r, t, cal_.WorkMs(pixels, 0) + cal_.sync_ms / double(batch.size()),
-                   SizeName(s.ig_w, s.ig_h) + " pixels written once + 1 sync per batch");
+            // Every camera pixel touched once (the ROI pass only adds ROI fragments), every
+            // triangle that reaches the view set up once.
+            double tris = 0.0;
+            const gpu::InfoGainParams resolved = p.Resolve(world);
+            for (const Iso3& X_WC : batch)
+              tris += TrianglesInView(world, state0, IgView(resolved, X_WC));
+            tris /= double(batch.size());
+            r["triangles_in_view"] = tris;
+            Finish(r, t,
+                   cal_.WorkMs(pixels, 0) + cal_.TrianglesMs(tris) +
+                       cal_.sync_ms / double(batch.size()),
+                   SizeName(s.ig_w, s.ig_h) + " pixels written once + " +
+                       std::to_string(std::llround(tris)) +
+                       " triangles in the view set up once + 1 sync per batch");
           } else {
             Finish(r, t);
           }
@@ -582,9 +658,13 @@ void Runner::Algorithms(json* report) {
       const json t = TimeFrames(true, 1.0, [&] { pano = renderer.Render(at); });
       if (o_.Selected("alg5")) {
         const double work = 6.0 * face * face + double(s.pano_w) * (s.pano_w / 2);
-        Finish(r, t, cal_.WorkMs(work, 0) + cal_.sync_ms,
+        double tris = 0.0;
+        for (int f = 0; f < 6; ++f) tris += TrianglesInView(world, state0, FaceView(f, at, pp));
+        r["triangles_in_view"] = tris;
+        Finish(r, t, cal_.WorkMs(work, 0) + cal_.TrianglesMs(tris) + cal_.sync_ms,
                "6 x " + SizeName(face, face) + " + " + SizeName(s.pano_w, s.pano_w / 2) +
-                   " pixels written once + 1 sync");
+                   " pixels written once + " + std::to_string(std::llround(tris)) +
+                   " triangles in the 6 faces set up once + 1 sync");
       }
     } else if (o_.Selected("alg5")) {
       Unavailable(Row(5, s.name, SizeName(s.pano_w, s.pano_w / 2), "gles", "gles"), "n/a", no_gl_);
@@ -805,9 +885,10 @@ BenchReport Runner::Run() {
     if (ctx_) {
       ctx_->MakeCurrent();
       cal_ = bench::Calibrate(o_.sizes.size() == 1 && o_.sizes[0] == "tiny" ? 64 : 512, 7);
-      Log("calibration: sync %.3f ms, %.2f / %.2f / %.2f ns/fragment (0 / 1 / 9 taps)%s",
+      Log("calibration: sync %.3f ms, %.2f / %.2f / %.2f ns/fragment (0 / 1 / 9 taps), %.1f "
+          "ns/triangle, %.2f us/draw call%s",
           cal_.sync_ms, cal_.ns_per_frag_0, cal_.ns_per_frag_1, cal_.ns_per_frag_9,
-          cal_.ok ? "" : (" -- " + cal_.note).c_str());
+          cal_.ns_per_triangle, cal_.us_per_draw, cal_.ok ? "" : (" -- " + cal_.note).c_str());
       report["calibration"] = {{"ok", cal_.ok},
                                {"note", cal_.note},
                                {"size", cal_.size},
@@ -818,7 +899,11 @@ BenchReport Runner::Run() {
                                {"pass9_ms", cal_.pass9_ms},
                                {"ns_per_fragment_0_taps", cal_.ns_per_frag_0},
                                {"ns_per_fragment_1_tap", cal_.ns_per_frag_1},
-                               {"ns_per_fragment_9_taps", cal_.ns_per_frag_9}};
+                               {"ns_per_fragment_9_taps", cal_.ns_per_frag_9},
+                               {"triangles", cal_.triangles},
+                               {"triangles_ms", cal_.triangles_ms},
+                               {"ns_per_triangle", cal_.ns_per_triangle},
+                               {"us_per_draw", cal_.us_per_draw}};
     } else {
       report["calibration"] = {{"ok", false}, {"note", no_gl_}};
     }

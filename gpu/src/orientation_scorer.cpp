@@ -338,8 +338,15 @@ std::vector<std::vector<int64_t>> OrientationScorer::ScoreBatch(
   CheckSamples(samples);
   std::vector<std::vector<int64_t>> out;
   if (positions_W.empty()) return out;
-  for (const IdCube& c : RenderIds(positions_W)) out.push_back(Count(c, samples));
+  for (const Vec3& p : positions_W) {
+    RenderIdsInto(p, &scratch_);
+    out.push_back(Count(scratch_, samples));
+  }
   return out;
+}
+
+void OrientationScorer::RenderIdsInto(const Vec3& position_W, IdCube* cube) {
+  *cube = RenderIds(std::vector<Vec3>{position_W}).front();
 }
 
 std::unique_ptr<OrientationScorer> MakeOrientationScorer(const std::string& backend, GlContext* ctx,
@@ -573,25 +580,25 @@ void PanoramaOrientationScorer::SetCoverage(const CoverageState& coverage) {
 }
 
 std::vector<IdCube> PanoramaOrientationScorer::RenderIds(const std::vector<Vec3>& positions_W) {
+  std::vector<IdCube> out(positions_W.size());
+  for (size_t k = 0; k < positions_W.size(); ++k) RenderIdsInto(positions_W[k], &out[k]);
+  return out;
+}
+
+void PanoramaOrientationScorer::RenderIdsInto(const Vec3& c, IdCube* cube) {
   Impl& m = *impl_;
-  std::vector<IdCube> out;
   const int n = m.n;
   glBindFramebuffer(GL_FRAMEBUFFER, m.fbo.id());
   glDisable(GL_SCISSOR_TEST);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
-  for (const Vec3& c : positions_W) {
-    IdCube cube;
-    cube.face_px = n;
-    cube.position_W = c;
-    cube.ids.resize(size_t(6) * n * n);
-    for (int face = 0; face < 6; ++face) {
-      m.RenderFace(face, c, cube.ids.data() + size_t(face) * n * n);
-    }
-    out.push_back(std::move(cube));
+  cube->face_px = n;
+  cube->position_W = c;
+  cube->ids.resize(size_t(6) * n * n);
+  for (int face = 0; face < 6; ++face) {
+    m.RenderFace(face, c, cube->ids.data() + size_t(face) * n * n);
   }
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  return out;
 }
 
 // ---- CPU id cube -----------------------------------------------------------------------------

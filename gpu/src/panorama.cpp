@@ -147,6 +147,7 @@ struct PanoramaRenderer::Impl {
   GLsizei reach_vertices = 0;
   std::vector<Iso3> X_WL;
   std::vector<int64_t> texel_offsets;
+  std::vector<int32_t> readback;  // RGBA of the equirectangular target
 
   Eigen::Matrix4f FaceClip(int face, const Eigen::Vector3d& c) const {
     return detail::CubeFaceClip(face, c, params.near_m, params.far_m);
@@ -332,7 +333,8 @@ Panorama PanoramaRenderer::Render(const Eigen::Vector3d& center_W) {
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);
   glBindTexture(GL_TEXTURE_CUBE_MAP, 0);
-  std::vector<int32_t> rgba(size_t(W) * H * 4);
+  std::vector<int32_t>& rgba = m.readback;  // kept: a fresh buffer costs page faults per render
+  rgba.resize(size_t(W) * H * 4);
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
   glReadPixels(0, 0, W, H, GL_RGBA_INTEGER, GL_INT, rgba.data());
   glBindFramebuffer(GL_FRAMEBUFFER, 0);

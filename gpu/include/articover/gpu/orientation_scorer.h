@@ -129,6 +129,10 @@ class OrientationScorer {
   virtual void SetCoverage(const CoverageState& coverage) = 0;
   /// One id cube per position.
   virtual std::vector<IdCube> RenderIds(const std::vector<Vec3>& positions_W) = 0;
+  /// The id cube at position_W into *cube (its storage reused: ScoreBatch renders every cube
+  /// into one scratch cube, as a fresh 6 n^2 buffer per cube costs page faults). The default
+  /// calls RenderIds.
+  virtual void RenderIdsInto(const Vec3& position_W, IdCube* cube);
   IdCube RenderIds(const Vec3& position_W) {
     return RenderIds(std::vector<Vec3>{position_W}).front();
   }
@@ -150,6 +154,7 @@ class OrientationScorer {
   std::vector<uint32_t> roi_offset_;  // first global id of each ROI
   size_t total_texels_ = 0;
   std::unique_ptr<OrientationCounter> counter_;
+  IdCube scratch_;  // ScoreBatch's cube
 };
 
 /// Id cubes on OpenGL ES 3.2: per face an n x n R32UI target, a depth pass of the visual
@@ -166,6 +171,7 @@ class PanoramaOrientationScorer final : public OrientationScorer {
   void SetState(const WorldState& state) override;
   void SetCoverage(const CoverageState& coverage) override;
   std::vector<IdCube> RenderIds(const std::vector<Vec3>& positions_W) override;
+  void RenderIdsInto(const Vec3& position_W, IdCube* cube) override;
   using OrientationScorer::RenderIds;
 
  private:
