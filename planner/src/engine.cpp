@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numeric>
 
 #include "articover/gpu/shortest_path.h"
@@ -312,6 +313,7 @@ double Engine::Estimate(ConfigMaps& m, int cell) {
 }
 
 Candidate Engine::Confirm(ConfigMaps& m, int cell) {
+  if (scorer_) return ConfirmMany({{&m, cell}}).front();
   const auto t0 = Clock::now();
   SetIgState(*ig_, m, nullptr);
   const gpu::GridGeometry& g = nav_->geometry();
@@ -319,27 +321,7 @@ Candidate Engine::Confirm(ConfigMaps& m, int cell) {
   const gpu::OrientationSamples s = Orientations();
   Candidate best = MakeCandidate(m, cell);
   int64_t best_gain = -1;
-  if (scorer_) {
-    if (scorer_state_ != m.state.articulation) {
-      scorer_->SetState(m.state);
-      scorer_state_ = m.state.articulation;
-    }
-    std::vector<Vec3> positions;
-    for (double z : Heights()) positions.emplace_back(p.x(), p.y(), z);
-    const std::vector<gpu::ConfirmedOrientation> r =
-        gpu::ConfirmTopOrientations(*scorer_, *ig_, positions, s, params_.orientation_confirm);
-    for (size_t h = 0; h < r.size(); ++h) {
-      plan_->ig_renders += int(r[h].confirmed.size());
-      if (r[h].best.gain > best_gain) {
-        best_gain = r[h].best.gain;
-        best.camera_height_m = positions[h].z();
-        best.camera_yaw_rad = r[h].best.yaw_rad;
-        best.camera_pitch_rad = r[h].best.pitch_rad;
-      }
-    }
-    plan_->id_cubes += int(positions.size());
-  }
-  for (double z : scorer_ ? std::vector<double>{} : Heights()) {
+  for (double z : Heights()) {
     const gpu::OrientationResult r = gpu::BestOrientation(*ig_, Vec3(p.x(), p.y(), z), s);
     plan_->ig_renders += s.yaw_samples * s.pitch_samples;
     if (r.gain > best_gain) {
@@ -349,13 +331,71 @@ Candidate Engine::Confirm(ConfigMaps& m, int cell) {
       best.camera_pitch_rad = r.pitch_rad;
     }
   }
+  FinishConfirmed(&best, best_gain);
+  AddTiming("plan/orientation", Ms(t0));
+  return best;
+}
+
+std::vector<Candidate> Engine::ConfirmMany(const std::vector<std::pair<ConfigMaps*, int>>& items) {
+  std::vector<Candidate> out(items.size());
+  if (!scorer_) {
+    for (size_t i = 0; i < items.size(); ++i) out[i] = Confirm(*items[i].first, items[i].second);
+    return out;
+  }
+  const auto t0 = Clock::now();
+  const gpu::GridGeometry& g = nav_->geometry();
+  const gpu::OrientationSamples s = Orientations();
+  const std::vector<double> heights = Heights();
+  // Items per configuration, configurations in the order they first appear.
+  std::vector<ConfigMaps*> order;
+  std::map<ConfigMaps*, std::vector<size_t>> groups;
+  for (size_t i = 0; i < items.size(); ++i) {
+    if (!groups.count(items[i].first)) order.push_back(items[i].first);
+    groups[items[i].first].push_back(i);
+  }
+  for (ConfigMaps* m : order) {
+    SetIgState(*ig_, *m, nullptr);
+    if (scorer_state_ != m->state.articulation) {
+      scorer_->SetState(m->state);
+      scorer_state_ = m->state.articulation;
+    }
+    std::vector<Vec3> positions;
+    for (size_t i : groups[m]) {
+      const int cell = items[i].second;
+      const Vec2 p = g.CellCenter(cell % g.width, cell / g.width);
+      for (double z : heights) positions.emplace_back(p.x(), p.y(), z);
+    }
+    const std::vector<gpu::ConfirmedOrientation> r =
+        gpu::ConfirmTopOrientations(*scorer_, *ig_, positions, s, params_.orientation_confirm);
+    size_t q = 0;
+    for (size_t i : groups[m]) {
+      Candidate best = MakeCandidate(*m, items[i].second);
+      int64_t best_gain = -1;
+      for (size_t h = 0; h < heights.size(); ++h, ++q) {
+        plan_->ig_renders += int(r[q].confirmed.size());
+        if (r[q].best.gain > best_gain) {
+          best_gain = r[q].best.gain;
+          best.camera_height_m = positions[q].z();
+          best.camera_yaw_rad = r[q].best.yaw_rad;
+          best.camera_pitch_rad = r[q].best.pitch_rad;
+        }
+      }
+      plan_->id_cubes += int(heights.size());
+      FinishConfirmed(&best, best_gain);
+      out[i] = std::move(best);
+    }
+  }
+  AddTiming("plan/orientation", Ms(t0));
+  return out;
+}
+
+void Engine::FinishConfirmed(Candidate* c, int64_t best_gain) {
+  Candidate& best = *c;
   best.base.yaw = best.camera_yaw_rad;  // pan 0: the base faces the view
   best.ig_confirmed = best_gain;
   best.gain_utility = GainUtility(world_, double(best_gain));
   best.utility = Utility(world_, best.gain_utility, best.cost);
   ++plan_->candidates_evaluated;
-  AddTiming("plan/orientation", Ms(t0));
-  return best;
 }
 
 std::vector<int64_t> Engine::EvaluatePoses(ConfigMaps& m, const std::vector<Iso3>& poses) {

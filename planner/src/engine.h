@@ -70,6 +70,12 @@ class Engine {
 
   /// Full Alg. 4 orientation search at one cell (all heights): the best candidate.
   Candidate Confirm(ConfigMaps& m, int cell);
+  /// Confirm for several (configuration, cell) pairs, the same candidates in the same order:
+  /// with the id-cube scorer, the cells of one configuration share one Alg. 4 batch (one
+  /// synchronisation instead of one per cell).
+  std::vector<Candidate> ConfirmMany(const std::vector<std::pair<ConfigMaps*, int>>& items);
+  /// The confirmed gain's IG, utility and base yaw (pan 0) of a candidate; counts it.
+  void FinishConfirmed(Candidate* c, int64_t best_gain);
   /// Cheap ranking estimate (coarse Alg. 4: low resolution, few orientations, mid height).
   double Estimate(ConfigMaps& m, int cell);
   /// A candidate for one explicit pose (random baseline), IG confirmed at that pose.

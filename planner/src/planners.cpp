@@ -99,14 +99,17 @@ class EnginePlanner : public Planner {
     const int top = engine_.params().top_cells;
     const int per = engine_.params().cells_per_config;
     std::map<const ConfigMaps*, int> taken;
+    std::vector<std::pair<ConfigMaps*, int>> items;
+    std::vector<double> estimated;
     for (size_t i = 0; i < ranked.size(); ++i) {
       int& n = taken[ranked[i].m];
       if (int(i) >= top && n >= per) continue;
       ++n;
-      Candidate c = engine_.Confirm(*ranked[i].m, ranked[i].cell);
-      c.ig_estimated = ranked[i].ig;
-      out.push_back(c);
+      items.emplace_back(ranked[i].m, ranked[i].cell);
+      estimated.push_back(ranked[i].ig);
     }
+    out = engine_.ConfirmMany(items);
+    for (size_t i = 0; i < out.size(); ++i) out[i].ig_estimated = estimated[i];
     return out;
   }
 
