@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "../common/cli_util.h"
 #include "articover/experiments/closed_loop.h"
 #include "articover/experiments/npy.h"
 #include "articover/gpu/context.h"
@@ -43,19 +44,10 @@ constexpr double kPi = std::numbers::pi;
 // ---------------------------------------------------------------------------------------------
 
 fs::path TempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() /
-                     ("articover_closed_loop_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return articover::testing::FreshDir("closed_loop_" + name);
 }
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using articover::testing::Slurp;
+using articover::testing::Wait;
 
 std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> lines;
@@ -179,31 +171,9 @@ json CheckRunDirectory(const fs::path& dir, bool ended_by_itself = true) {
   return manifest;
 }
 
-// fork + exec of the CLI with stdout/stderr to files in `dir`.
+// The CLI with stdout/stderr to dir/cli.out and dir/cli.err.
 pid_t SpawnCli(const std::vector<std::string>& args, const fs::path& dir) {
-  std::vector<std::string> argv_s{ARTICOVER_CLI};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int out = ::open((dir / "stdout.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int err = ::open((dir / "stderr.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    ::dup2(out, 1);
-    ::dup2(err, 2);
-    std::vector<char*> argv;
-    for (auto& s : argv_s) argv.push_back(s.data());
-    argv.push_back(nullptr);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
-int WaitExitCode(pid_t pid) {
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-  return -1;
+  return articover::testing::Spawn(ARTICOVER_CLI, args, dir, "cli");
 }
 
 // Polls until steps.csv holds a row of a planned step (step >= 1), or the child ended.
@@ -419,7 +389,7 @@ constexpr double kMinFractionOfCeiling = 0.75;
 TEST(ClosedLoopCli, CupboardSmokeOpensTheDoorAndCovers) {
   const fs::path out = TempDir("smoke");
   const pid_t pid = SpawnCli(CupboardArgs(out / "run", 8), out);
-  ASSERT_EQ(WaitExitCode(pid), 0) << Slurp(out / "stderr.txt");
+  ASSERT_EQ(Wait(pid), 0) << Slurp(out / "cli.err");
   const fs::path run = out / "run";
   const json manifest = CheckRunDirectory(run);
   EXPECT_EQ(manifest.at("status"), "finished");
@@ -457,7 +427,7 @@ TEST(ClosedLoopCli, SameSeedGivesByteIdenticalStepsCsv) {
   const fs::path out = TempDir("determinism");
   for (const char* name : {"a", "b"}) {
     const pid_t pid = SpawnCli(CupboardArgs(out / name, 3), out);
-    ASSERT_EQ(WaitExitCode(pid), 0) << Slurp(out / "stderr.txt");
+    ASSERT_EQ(Wait(pid), 0) << Slurp(out / "cli.err");
   }
   const std::string a = Slurp(out / "a" / "steps.csv"), b = Slurp(out / "b" / "steps.csv");
   EXPECT_GE(Lines(a).size(), 3u);
@@ -468,9 +438,9 @@ TEST(ClosedLoopCli, SameSeedGivesByteIdenticalStepsCsv) {
 TEST(ClosedLoopCli, KilledMidRunLeavesAValidLogOfTheFinishedSteps) {
   const fs::path out = TempDir("kill");
   const pid_t pid = SpawnCli(CupboardArgs(out / "run", 50), out);
-  ASSERT_TRUE(WaitForFirstPlannedStep(pid, out / "run")) << Slurp(out / "stderr.txt");
+  ASSERT_TRUE(WaitForFirstPlannedStep(pid, out / "run")) << Slurp(out / "cli.err");
   ::kill(pid, SIGKILL);
-  EXPECT_EQ(WaitExitCode(pid), 128 + SIGKILL);
+  EXPECT_EQ(Wait(pid), 128 + SIGKILL);
   const json manifest = CheckRunDirectory(out / "run", /*ended_by_itself=*/false);
   EXPECT_EQ(manifest.at("status"), "running");  // nobody could write an end status
   EXPECT_FALSE(fs::exists(out / "run" / "FINISHED"));
@@ -481,15 +451,15 @@ TEST(ClosedLoopCli, KilledMidRunLeavesAValidLogOfTheFinishedSteps) {
 TEST(ClosedLoopCli, SigtermEndsTheRunAsInterrupted) {
   const fs::path out = TempDir("term");
   const pid_t pid = SpawnCli(CupboardArgs(out / "run", 50), out);
-  ASSERT_TRUE(WaitForFirstPlannedStep(pid, out / "run")) << Slurp(out / "stderr.txt");
+  ASSERT_TRUE(WaitForFirstPlannedStep(pid, out / "run")) << Slurp(out / "cli.err");
   ::kill(pid, SIGTERM);
-  EXPECT_EQ(WaitExitCode(pid), 128 + SIGTERM) << Slurp(out / "stderr.txt");
+  EXPECT_EQ(Wait(pid), 128 + SIGTERM) << Slurp(out / "cli.err");
   const json manifest = CheckRunDirectory(out / "run");
   EXPECT_EQ(manifest.at("status"), "interrupted");
   EXPECT_EQ(manifest.at("stop_reason").get<std::string>().rfind("stop requested", 0), 0u);
   EXPECT_FALSE(manifest.at("end_time_utc").is_null());
   EXPECT_FALSE(fs::exists(out / "run" / "FINISHED"));
-  EXPECT_NE(Slurp(out / "stdout.txt").find("interrupted"), std::string::npos);
+  EXPECT_NE(Slurp(out / "cli.out").find("interrupted"), std::string::npos);
   fs::remove_all(out);
 }
 

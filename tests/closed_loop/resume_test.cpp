@@ -24,6 +24,7 @@
 #include <thread>
 #include <vector>
 
+#include "../common/cli_util.h"
 #include "articover/experiments/npy.h"
 #include "articover/sim/loader.h"
 
@@ -35,20 +36,9 @@ using nlohmann::json;
 
 const std::string kCupboard = std::string(ARTICOVER_SOURCE_DIR) + "/worlds/cupboard/cupboard.yaml";
 
-fs::path TempDir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("articover_resume_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+fs::path TempDir(const std::string& name) { return articover::testing::FreshDir("resume_" + name); }
+using articover::testing::Slurp;
+using articover::testing::Wait;
 
 // Complete lines only (a killed writer's tail without '\n' is not a line).
 std::vector<std::string> CompleteLines(const std::string& text) {
@@ -61,32 +51,9 @@ std::vector<std::string> CompleteLines(const std::string& text) {
   return out;
 }
 
+// The CLI with stdout/stderr to log_dir/TAG.out and TAG.err.
 pid_t Spawn(const std::vector<std::string>& args, const fs::path& log_dir, const std::string& tag) {
-  std::vector<std::string> argv_s{ARTICOVER_CLI};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int out =
-        ::open((log_dir / (tag + ".stdout")).c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int err =
-        ::open((log_dir / (tag + ".stderr")).c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    ::dup2(out, 1);
-    ::dup2(err, 2);
-    std::vector<char*> argv;
-    for (auto& s : argv_s) argv.push_back(s.data());
-    argv.push_back(nullptr);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
-int Wait(pid_t pid) {
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-  return -1;
+  return articover::testing::Spawn(ARTICOVER_CLI, args, log_dir, tag);
 }
 
 int RunCli(const std::vector<std::string>& args, const fs::path& log_dir, const std::string& tag) {
@@ -147,7 +114,7 @@ const Reference& Uninterrupted() {
     Reference r;
     r.dir = TempDir("reference");
     const int code = RunCli(Args(r.dir / "run"), r.dir, "run");
-    EXPECT_EQ(code, 0) << Slurp(r.dir / "run.stderr");
+    EXPECT_EQ(code, 0) << Slurp(r.dir / "run.err");
     r.csv = Slurp(r.dir / "run" / "steps.csv");
     r.rows = CompleteLines(r.csv);
     return r;
@@ -211,7 +178,7 @@ TEST(FirstSeen, WrittenAtAnInterruptedEnd) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   ::kill(pid, SIGTERM);
-  EXPECT_EQ(Wait(pid), 128 + SIGTERM) << Slurp(dir / "run.stderr");
+  EXPECT_EQ(Wait(pid), 128 + SIGTERM) << Slurp(dir / "run.err");
   const json manifest = json::parse(Slurp(dir / "run" / "manifest.json"));
   EXPECT_EQ(manifest.at("status"), "interrupted");
   ASSERT_TRUE(manifest.at("files").contains("first_seen_masks"));
@@ -250,13 +217,13 @@ TEST(Resume, SigkillAtRandomStepsThenResumeGivesTheUninterruptedResult) {
       const size_t have = CompleteLines(Slurp(out / "steps.csv")).size() - 1;
       if (have + 1 < data_rows) {
         const pid_t p2 = Spawn(resume, dir, "resume_killed");
-        ASSERT_TRUE(KillAfterRows(p2, out, have + 1, 0)) << Slurp(dir / "resume_killed.stderr");
+        ASSERT_TRUE(KillAfterRows(p2, out, have + 1, 0)) << Slurp(dir / "resume_killed.err");
         ExpectRowsArePrefix(out, ref.rows, "after killing the resumed run");
       }
       resume.insert(resume.end(), {"--seed", "3", "--planner", "greedy-panorama"});
     }
     const int code = RunCli(resume, dir, "resume" + std::to_string(trial));
-    ASSERT_EQ(code, 0) << Slurp(dir / ("resume" + std::to_string(trial) + ".stderr"));
+    ASSERT_EQ(code, 0) << Slurp(dir / ("resume" + std::to_string(trial) + ".err"));
     EXPECT_EQ(Slurp(out / "steps.csv"), ref.csv) << "resume must reproduce the whole steps.csv";
     EXPECT_TRUE(fs::exists(out / "FINISHED"));
     EXPECT_EQ(CompleteLines(Slurp(out / "steps.jsonl")).size(), data_rows);
@@ -279,10 +246,10 @@ TEST(Resume, RejectsWhatIsNotTheSameRun) {
   const fs::path dir = TempDir("reject");
   // A finished run: nothing to resume.
   EXPECT_EQ(RunCli({"run", "--resume", "--out", (ref.dir / "run").string()}, dir, "finished"), 2);
-  EXPECT_NE(Slurp(dir / "finished.stderr").find("nothing to resume"), std::string::npos);
+  EXPECT_NE(Slurp(dir / "finished.err").find("nothing to resume"), std::string::npos);
   // Not a run folder.
   EXPECT_EQ(RunCli({"run", "--resume", "--out", (dir / "empty").string()}, dir, "empty"), 2);
-  EXPECT_NE(Slurp(dir / "empty.stderr").find("manifest.json"), std::string::npos);
+  EXPECT_NE(Slurp(dir / "empty.err").find("manifest.json"), std::string::npos);
 
   // A killed run (cut by hand: the first two rows, a half-written third).
   const fs::path out = dir / "cut";
@@ -307,8 +274,7 @@ TEST(Resume, RejectsWhatIsNotTheSameRun) {
 
   // A parameter that differs from the manifest's.
   EXPECT_EQ(RunCli({"run", "--resume", "--seed", "4", "--out", out.string()}, dir, "seed"), 2);
-  EXPECT_NE(Slurp(dir / "seed.stderr").find("--seed"), std::string::npos)
-      << Slurp(dir / "seed.stderr");
+  EXPECT_NE(Slurp(dir / "seed.err").find("--seed"), std::string::npos) << Slurp(dir / "seed.err");
   EXPECT_EQ(RunCli({"run", "--resume", "--max-steps", "9", "--out", out.string()}, dir, "steps"),
             2);
   EXPECT_EQ(Slurp(out / "steps.csv"), Slurp(backup / "steps.csv")) << "a rejection changes nothing";
@@ -325,12 +291,12 @@ TEST(Resume, RejectsWhatIsNotTheSameRun) {
     std::ofstream(out / "steps.jsonl", std::ios::binary | std::ios::trunc) << text;
   }
   EXPECT_EQ(RunCli({"run", "--resume", "--out", out.string()}, dir, "tampered"), 2);
-  EXPECT_NE(Slurp(dir / "tampered.stderr").find("re-executing"), std::string::npos)
-      << Slurp(dir / "tampered.stderr");
+  EXPECT_NE(Slurp(dir / "tampered.err").find("re-executing"), std::string::npos)
+      << Slurp(dir / "tampered.err");
 
   // The untampered copy resumes to the reference.
   EXPECT_EQ(RunCli({"run", "--resume", "--out", backup.string()}, dir, "ok"), 0)
-      << Slurp(dir / "ok.stderr");
+      << Slurp(dir / "ok.err");
   EXPECT_EQ(Slurp(backup / "steps.csv"), ref.csv);
 }
 

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/gl_suite.h"
 #include "articover/gpu/context.h"
 #include "articover/sim/loader.h"
 #include "cube_faces.h"
@@ -113,15 +114,8 @@ TEST(ClosedSolid, OpenInconsistentAndDegenerateMeshesAreNot) {
   EXPECT_EQ(idx, std::vector<uint32_t>{42});  // untouched on failure
 }
 
-class DepthChunks : public ::testing::Test {
+class DepthChunks : public articover::testing::GlSuite {
  protected:
-  static void SetUpTestSuite() { ctx_ = GlContext::Create().release(); }
-  static void TearDownTestSuite() {
-    delete ctx_;
-    ctx_ = nullptr;
-  }
-  static GlContext* ctx_;
-
   // Depth bits (gl_FragCoord.z as uint) of one n x n view: either SceneGpu::DrawVisualDepth with
   // clip-volume and back-face culling, or one draw per visual geometry, nothing culled.
   struct Target {
@@ -175,7 +169,6 @@ class DepthChunks : public ::testing::Test {
     }
   };
 };
-GlContext* DepthChunks::ctx_ = nullptr;
 
 TEST_F(DepthChunks, CulledChunkedDepthEqualsUnculledPerGeometryDepth) {
   for (const char* file : {"worlds/kitchen/kitchen.yaml", "worlds/cupboard/cupboard.yaml"}) {

@@ -9,6 +9,7 @@
 // rasterised count must equal the closed form EXACTLY, and it does. Only the curved range limit
 // (SensingRangeIsEuclidean) gets a tolerance: the texels its arc crosses.
 #include "articover/gpu/info_gain.h"
+#include "../common/gl_suite.h"
 
 #include <gtest/gtest.h>
 
@@ -33,22 +34,15 @@ using articover::testing::FacingMinusX;
 
 constexpr double kDeg = M_PI / 180.0;
 
-class InfoGainTest : public ::testing::Test {
+class InfoGainTest : public articover::testing::GlSuite {
  protected:
-  static void SetUpTestSuite() { ctx_ = GlContext::Create().release(); }
-  static void TearDownTestSuite() {
-    delete ctx_;
-    ctx_ = nullptr;
-  }
   static InfoGainParams Params640() {
     InfoGainParams p;
     p.width_px = 640;
     p.height_px = 480;
     return p;
   }
-  static GlContext* ctx_;
 };
-GlContext* InfoGainTest::ctx_ = nullptr;
 
 Iso3 At(const Vec3& p, double yaw_deg = 0.0, double pitch_deg = 0.0) {
   return CameraPoseYawPitch(p, yaw_deg * kDeg, pitch_deg * kDeg);

@@ -10,6 +10,7 @@
 // least one pixel centre and a fully visible quad counts exactly 10000. Alg. 4 at 640 x 480
 // (2.77 px per texel) counts 10000 too.
 #include "articover/gpu/orientation_scorer.h"
+#include "../common/gl_suite.h"
 
 #include <gtest/gtest.h>
 
@@ -36,16 +37,7 @@ using articover::testing::Quad;
 
 constexpr double kDeg = M_PI / 180.0;
 
-class OrientationScorerTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() { ctx_ = GlContext::Create().release(); }
-  static void TearDownTestSuite() {
-    delete ctx_;
-    ctx_ = nullptr;
-  }
-  static GlContext* ctx_;
-};
-GlContext* OrientationScorerTest::ctx_ = nullptr;
+class OrientationScorerTest : public articover::testing::GlSuite {};
 
 InfoGainParams Params640() {
   InfoGainParams p;

@@ -2,6 +2,7 @@
 // rendered panorama of an analytic box room against a CPU reference that casts, for every
 // panorama pixel, the ray through the centre of the cube-map texel the GL lookup selects.
 #include "articover/gpu/panorama.h"
+#include "../common/gl_suite.h"
 
 #include <gtest/gtest.h>
 
@@ -126,16 +127,7 @@ Expected CastRoom(const Eigen::Vector3d& c, const Eigen::Vector3d& d, const Grid
   return e;
 }
 
-class PanoramaTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() { ctx_ = GlContext::Create().release(); }
-  static void TearDownTestSuite() {
-    delete ctx_;
-    ctx_ = nullptr;
-  }
-  static GlContext* ctx_;
-};
-GlContext* PanoramaTest::ctx_ = nullptr;
+class PanoramaTest : public articover::testing::GlSuite {};
 
 TEST_F(PanoramaTest, BoxRoomMatchesTheCpuReference) {
   const World w = Room();

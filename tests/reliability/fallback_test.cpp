@@ -14,10 +14,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "../common/cli_util.h"
 
 namespace {
 
@@ -27,41 +30,16 @@ using nlohmann::json;
 const std::string kCupboard = std::string(ARTICOVER_SOURCE_DIR) + "/worlds/cupboard/cupboard.yaml";
 
 fs::path TempDir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("articover_fallback_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return articover::testing::FreshDir("fallback_" + name);
 }
+using articover::testing::Slurp;
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// Runs the CLI with extra environment variables; stdout/stderr to dir/tag.{stdout,stderr}.
+// Runs the CLI with extra environment variables (KEY=VALUE); stdout/stderr to dir/TAG.out, .err.
 int RunCli(const std::vector<std::string>& args, const std::vector<std::string>& env,
            const fs::path& dir, const std::string& tag) {
-  std::vector<std::string> argv_s{ARTICOVER_CLI};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    for (const std::string& kv : env) ::putenv(const_cast<char*>(kv.c_str()));
-    const int out = ::open((dir / (tag + ".stdout")).c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int err = ::open((dir / (tag + ".stderr")).c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    ::dup2(out, 1);
-    ::dup2(err, 2);
-    std::vector<char*> argv;
-    for (auto& s : argv_s) argv.push_back(s.data());
-    argv.push_back(nullptr);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  std::map<std::string, std::string> vars;
+  for (const std::string& kv : env) vars[kv.substr(0, kv.find('='))] = kv.substr(kv.find('=') + 1);
+  return articover::testing::Cli(args, dir, tag, vars);
 }
 
 std::vector<std::string> RunArgs(const fs::path& out) {
@@ -77,7 +55,7 @@ const std::string kNoDisable = "ARTICOVER_GL_DISABLE=";
 TEST(Fallbacks, EachForcedOffFeatureIsLoggedAndTheRunIsUnchanged) {
   const fs::path dir = TempDir("features");
   ASSERT_EQ(RunCli(RunArgs(dir / "baseline"), {kNoDisable}, dir, "baseline"), 0)
-      << Slurp(dir / "baseline.stderr");
+      << Slurp(dir / "baseline.err");
   const std::string baseline = Slurp(dir / "baseline" / "steps.csv");
   const json m0 = json::parse(Slurp(dir / "baseline" / "manifest.json"));
   EXPECT_TRUE(m0.at("gl").at("forced_off").empty());
@@ -95,7 +73,7 @@ TEST(Fallbacks, EachForcedOffFeatureIsLoggedAndTheRunIsUnchanged) {
     const fs::path out = dir / c.feature;
     ASSERT_EQ(
         RunCli(RunArgs(out), {"ARTICOVER_GL_DISABLE=" + std::string(c.feature)}, dir, c.feature), 0)
-        << Slurp(dir / (std::string(c.feature) + ".stderr"));
+        << Slurp(dir / (std::string(c.feature) + ".err"));
     const json m = json::parse(Slurp(out / "manifest.json"));
     EXPECT_EQ(m.at("gl").at("forced_off"), json::array({c.feature}));
     EXPECT_EQ(m.at("gl").at("features").at(c.flag), false);
@@ -117,13 +95,13 @@ TEST(Fallbacks, EachForcedOffFeatureIsLoggedAndTheRunIsUnchanged) {
 TEST(Fallbacks, NoGeometryShadersIsAClearEnvironmentError) {
   const fs::path dir = TempDir("geometry");
   EXPECT_EQ(RunCli(RunArgs(dir / "run"), {"ARTICOVER_GL_DISABLE=geometry_shader"}, dir, "run"), 3);
-  const std::string err = Slurp(dir / "run.stderr");
+  const std::string err = Slurp(dir / "run.err");
   EXPECT_NE(err.find("geometry shaders"), std::string::npos) << err;
   EXPECT_NE(err.find("forced off by ARTICOVER_GL_DISABLE: geometry_shader"), std::string::npos)
       << err;
   // A typo in the switch is bad input, never a silently different test.
   EXPECT_EQ(RunCli(RunArgs(dir / "typo"), {"ARTICOVER_GL_DISABLE=xbf"}, dir, "typo"), 2);
-  EXPECT_NE(Slurp(dir / "typo.stderr").find("unknown feature"), std::string::npos);
+  EXPECT_NE(Slurp(dir / "typo.err").find("unknown feature"), std::string::npos);
 }
 
 // No EGL vendor at all (libglvnd finds no driver): no GL context can be created.
@@ -134,7 +112,7 @@ TEST(Fallbacks, WithoutAnyGlContextCostmapUsesTheCpuBackendsAndSaysSo) {
   ASSERT_EQ(RunCli({"costmap", kCupboard, "--out", (dir / "cpu").string()}, {kNoEgl, kNoDisable},
                    dir, "cpu"),
             0)
-      << Slurp(dir / "cpu.stderr");
+      << Slurp(dir / "cpu.err");
   const json cj = json::parse(Slurp(dir / "cpu" / "costmap.json"));
   EXPECT_EQ(cj.at("backends").at("occupancy"), "cpu-raster");
   EXPECT_EQ(cj.at("backends").at("distance"), "cpu-edt");
@@ -144,7 +122,7 @@ TEST(Fallbacks, WithoutAnyGlContextCostmapUsesTheCpuBackendsAndSaysSo) {
   ASSERT_EQ(RunCli({"costmap", kCupboard, "--backend", "gles", "--out", (dir / "gles").string()},
                    {kNoDisable}, dir, "gles"),
             0)
-      << Slurp(dir / "gles.stderr");
+      << Slurp(dir / "gles.err");
   EXPECT_EQ(json::parse(Slurp(dir / "gles" / "costmap.json")).at("backends").at("occupancy"),
             "gles-raster");
   // Integer outputs are identical; distance_m (float) is the JFA's on GLES and may differ.
@@ -152,8 +130,8 @@ TEST(Fallbacks, WithoutAnyGlContextCostmapUsesTheCpuBackendsAndSaysSo) {
     EXPECT_EQ(Slurp(dir / "cpu" / f), Slurp(dir / "gles" / f)) << f;
   }
   EXPECT_EQ(RunCli(RunArgs(dir / "run"), {kNoEgl, kNoDisable}, dir, "run"), 3);
-  EXPECT_NE(Slurp(dir / "run.stderr").find("needs an OpenGL ES 3.2 context"), std::string::npos)
-      << Slurp(dir / "run.stderr");
+  EXPECT_NE(Slurp(dir / "run.err").find("needs an OpenGL ES 3.2 context"), std::string::npos)
+      << Slurp(dir / "run.err");
 }
 
 }  // namespace

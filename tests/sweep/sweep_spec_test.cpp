@@ -10,18 +10,18 @@
 #include <algorithm>
 #include <set>
 
+#include "../common/cli_util.h"
 #include "articover/experiments/overrides.h"
 #include "articover/experiments/sweep.h"
 #include "articover/planner/planner.h"
 #include "articover/sim/error.h"
 #include "articover/sim/loader.h"
-#include "cli_util.h"
 
 namespace {
 
 using namespace articover;
 using namespace articover::experiments;
-using namespace sweep_test;
+using namespace articover::testing;
 
 const fs::path kSource = ARTICOVER_SOURCE_DIR;
 const fs::path kCupboard = kSource / "worlds/cupboard/cupboard.yaml";

@@ -19,12 +19,12 @@
 #include <set>
 #include <thread>
 
+#include "../common/cli_util.h"
 #include "articover/experiments/report.h"
-#include "cli_util.h"
 
 namespace {
 
-using namespace sweep_test;
+using namespace articover::testing;
 using articover::experiments::ReadCsvFile;
 
 const fs::path kCupboard = fs::path(ARTICOVER_SOURCE_DIR) / "worlds/cupboard/cupboard.yaml";

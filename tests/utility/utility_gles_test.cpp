@@ -9,6 +9,7 @@
 #include <random>
 #include <string>
 
+#include "../common/gl_suite.h"
 #include "articover/gpu/context.h"
 #include "articover/gpu/navigation.h"
 #include "articover/gpu/occupancy.h"
@@ -23,16 +24,7 @@ namespace {
 
 using namespace articover::testing;
 
-class UtilityGles : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() { ctx_ = GlContext::Create().release(); }
-  static void TearDownTestSuite() {
-    delete ctx_;
-    ctx_ = nullptr;
-  }
-  static GlContext* ctx_;
-};
-GlContext* UtilityGles::ctx_ = nullptr;
+class UtilityGles : public articover::testing::GlSuite {};
 
 Panorama Random(int W, int H, int cells, uint32_t seed) {
   std::mt19937 rng(seed);

@@ -1,5 +1,6 @@
 #pragma once
-// Child-process helpers of the sweep tests: the articover CLI with stdout/stderr to files.
+// Helpers of the tests that run the articover CLI as a child process (closed loop, resume,
+// fallbacks, sweeps): files in and out, fork + exec with stdout/stderr to files, wait.
 #include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -11,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace sweep_test {
+namespace articover::testing {
 
 namespace fs = std::filesystem;
 
@@ -50,6 +51,7 @@ inline pid_t Spawn(const std::string& program, const std::vector<std::string>& a
   return pid;
 }
 
+/// The child's exit code, or 128 + the signal that ended it.
 inline int Wait(pid_t pid) {
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0) {
@@ -59,13 +61,15 @@ inline int Wait(pid_t pid) {
   return -1;
 }
 
+#ifdef ARTICOVER_CLI
 /// Runs the articover CLI to completion; returns the exit code.
 inline int Cli(const std::vector<std::string>& args, const fs::path& log_dir,
-               const std::string& name) {
-  return Wait(Spawn(ARTICOVER_CLI, args, log_dir, name));
+               const std::string& name, const std::map<std::string, std::string>& env = {}) {
+  return Wait(Spawn(ARTICOVER_CLI, args, log_dir, name, env));
 }
+#endif
 
-/// A fresh directory under the system temp dir (removed first).
+/// A fresh directory temp/articover_NAME_PID (removed first).
 inline fs::path FreshDir(const std::string& name) {
   const fs::path d =
       fs::temp_directory_path() / ("articover_" + name + "_" + std::to_string(::getpid()));
@@ -74,4 +78,4 @@ inline fs::path FreshDir(const std::string& name) {
   return d;
 }
 
-}  // namespace sweep_test
+}  // namespace articover::testing
