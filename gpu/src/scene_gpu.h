@@ -174,7 +174,10 @@ bool OutsideClip(const Eigen::Matrix4f& view_proj, const AlignedBox3& box_W);
 /// signed volume; components of negative volume get their triangles reversed), if the mesh is
 /// a closed surface: after welding equal positions, every directed edge of a triangle occurs
 /// exactly once and its reverse exactly once, and no triangle is degenerate. Returns false
-/// (and leaves `indices` alone) otherwise, e.g. for single planes or open boxes.
+/// (and leaves `indices` alone) otherwise, e.g. for single planes or open boxes. A hollow
+/// shell's cavity (a component of negative volume inside another) is reversed too; culling
+/// stays exact because DrawVisualDepth culls only when the eye is outside every mesh's box, and
+/// from there the outer surface is always met first.
 bool ClosedSolid(const TriangleMesh& mesh, std::vector<uint32_t>* indices);
 
 /// Eigen float matrix of an isometry (for u_model).
