@@ -280,7 +280,7 @@ Panorama PanoramaRenderer::Render(const Eigen::Vector3d& center_W) {
     const GLint clear_value[4] = {0, -1, 0, 0};
     glClearBufferiv(GL_COLOR, 0, clear_value);
     glClear(GL_DEPTH_BUFFER_BIT);
-    // Obstacles: class 0 and their link (shaders/pano_obstacle.frag).
+    // Obstacles: class 0, and the link of movable ones (shaders/pano_obstacle.frag).
     // Chunks that cannot land on this face are skipped (identical pixels, fewer draw calls).
     std::vector<bool> keep(m.geometry_box_W.size());
     for (size_t k = 0; k < keep.size(); ++k)
@@ -290,7 +290,9 @@ Panorama PanoramaRenderer::Render(const Eigen::Vector3d& center_W) {
     SceneGpu::DepthCulling culling;
     culling.eye_W = center_W;
     culling.clearance_m = 1.01 * std::sqrt(3.0) * m.params.near_m;
-    m.scene->DrawVisualDepth(m.X_WL, clip, m.depth_program, keep, &culling);
+    // Only the movable links' fragments need their link written (Panorama::links_seen is
+    // about links that can move); the static ones keep the clear value, class 0.
+    m.scene->DrawVisualDepth(m.X_WL, clip, m.depth_program, keep, &culling, true);
     // ROI surfaces (both sides; the shader gives back faces class 0).
     m.scene_program.Use();
     m.scene_program.Set("u_kind", 1);

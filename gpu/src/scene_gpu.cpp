@@ -173,6 +173,17 @@ SceneGpu::SceneGpu(const World& world) : world_(world) {
 }
 
 void SceneGpu::BuildDepthChunks() {
+  // Per link: whether a non-fixed joint lies between it and the root.
+  std::vector<int8_t> movable(world_.links.size(), -1);
+  std::function<bool(int)> is_movable = [&](int link) -> bool {
+    int8_t& v = movable[size_t(link)];
+    if (v < 0) {
+      const int j = world_.links[size_t(link)].parent_joint;
+      v = j >= 0 && (world_.joints[size_t(j)].type != JointType::kFixed ||
+                     is_movable(world_.joints[size_t(j)].parent_link));
+    }
+    return v == 1;
+  };
   // Per mesh: its outward-oriented indices when it is a closed surface.
   std::vector<int8_t> closed(world_.meshes.size(), -1);  // -1 unknown, 0 open, 1 closed
   std::vector<std::vector<uint32_t>> solid(world_.meshes.size());
@@ -207,6 +218,7 @@ void SceneGpu::BuildDepthChunks() {
     DepthChunk chunk;
     chunk.link = group.link;
     chunk.closed = group.closed;
+    chunk.movable = is_movable(group.link);
     for (size_t k : group.geometries) {
       const int mesh = world_.geometries[k].mesh;
       const TriangleMesh& m = world_.meshes[size_t(mesh)];
@@ -248,7 +260,7 @@ std::vector<AlignedBox3> SceneGpu::DepthChunkBoxes(const std::vector<Iso3>& X_WL
 
 void SceneGpu::DrawVisualDepth(const std::vector<Iso3>& X_WL, const Eigen::Matrix4f& view_proj,
                                const gl::Program& program, const std::vector<bool>& keep,
-                               const DepthCulling* culling) const {
+                               const DepthCulling* culling, bool color_movable_only) const {
   ARTICOVER_CHECK(X_WL.size() == world_.links.size());
   ARTICOVER_CHECK(keep.empty() || keep.size() == depth_chunks_.size());
   program.Use();
@@ -257,31 +269,41 @@ void SceneGpu::DrawVisualDepth(const std::vector<Iso3>& X_WL, const Eigen::Matri
   const bool culling_before = glIsEnabled(GL_CULL_FACE) == GL_TRUE;
   if (culling_before) glDisable(GL_CULL_FACE);
   bool culling_on = false;
-  for (size_t c = 0; c < depth_chunks_.size(); ++c) {
-    if (!keep.empty() && !keep[c]) continue;
-    const DepthChunk& chunk = depth_chunks_[c];
-    const Iso3& X = X_WL[size_t(chunk.link)];
-    if (OutsideClipL(view_proj, X, chunk.box_L)) continue;
-    bool cull = culling != nullptr && chunk.closed;
-    if (cull) {
-      const Vec3 eye_L = X.inverse() * culling->eye_W;
-      const double c2 = culling->clearance_m * culling->clearance_m;
-      for (const AlignedBox3& b : chunk.mesh_boxes_L)
-        cull = cull && b.squaredExteriorDistance(eye_L) > c2;
-    }
-    if (cull != culling_on) {
+  GLboolean color_mask[4] = {GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE};
+  if (color_movable_only) {
+    glGetBooleanv(GL_COLOR_WRITEMASK, color_mask);
+    glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  }
+  // Pass 0 draws every chunk, or (color_movable_only) the static ones; pass 1 the movable ones.
+  for (int pass = 0; pass < (color_movable_only ? 2 : 1); ++pass) {
+    if (pass == 1) glColorMask(color_mask[0], color_mask[1], color_mask[2], color_mask[3]);
+    for (size_t c = 0; c < depth_chunks_.size(); ++c) {
+      if (!keep.empty() && !keep[c]) continue;
+      const DepthChunk& chunk = depth_chunks_[c];
+      if (color_movable_only && chunk.movable != (pass == 1)) continue;
+      const Iso3& X = X_WL[size_t(chunk.link)];
+      if (OutsideClipL(view_proj, X, chunk.box_L)) continue;
+      bool cull = culling != nullptr && chunk.closed;
       if (cull) {
-        glEnable(GL_CULL_FACE);
-        glCullFace(GL_BACK);
-      } else {
-        glDisable(GL_CULL_FACE);
+        const Vec3 eye_L = X.inverse() * culling->eye_W;
+        const double c2 = culling->clearance_m * culling->clearance_m;
+        for (const AlignedBox3& b : chunk.mesh_boxes_L)
+          cull = cull && b.squaredExteriorDistance(eye_L) > c2;
       }
-      culling_on = cull;
+      if (cull != culling_on) {
+        if (cull) {
+          glEnable(GL_CULL_FACE);
+          glCullFace(GL_BACK);
+        } else {
+          glDisable(GL_CULL_FACE);
+        }
+        culling_on = cull;
+      }
+      program.Set("u_model", ToMatrix4f(X));
+      if (has_link) program.Set("u_link", chunk.link);
+      glBindVertexArray(chunk.vao.id());
+      glDrawElements(GL_TRIANGLES, chunk.index_count, GL_UNSIGNED_INT, nullptr);
     }
-    program.Set("u_model", ToMatrix4f(X));
-    if (has_link) program.Set("u_link", chunk.link);
-    glBindVertexArray(chunk.vao.id());
-    glDrawElements(GL_TRIANGLES, chunk.index_count, GL_UNSIGNED_INT, nullptr);
   }
   if (culling_on != culling_before) {
     if (culling_before) {

@@ -114,8 +114,9 @@ class SceneGpu {
   static constexpr double kDepthChunkCellM = 1.0;
   struct DepthChunk {
     int link = 0;
-    bool closed = false;  // only closed meshes, each component oriented outwards (ClosedSolid)
-    AlignedBox3 box_L;    // of the chunk's vertices, link frame
+    bool closed = false;   // only closed meshes, each component oriented outwards (ClosedSolid)
+    bool movable = false;  // its link has a non-fixed joint between it and the root
+    AlignedBox3 box_L;     // of the chunk's vertices, link frame
     std::vector<AlignedBox3> mesh_boxes_L;  // of each of its meshes, link frame
     gl::VertexArray vao;
     gl::Buffer positions, indices;
@@ -142,9 +143,15 @@ class SceneGpu {
     Vec3 eye_W = Vec3::Zero();
     double clearance_m = 0.0;
   };
+  ///
+  /// With `color_movable_only`, the static chunks are drawn first with colour writes off and
+  /// the movable ones after them with the caller's colour mask: the colour buffer then shows a
+  /// movable link's fragments wherever it is strictly nearest (a panorama's link channel) at the
+  /// cost of colour writes for the few movable parts only. The depth is the same either way.
   void DrawVisualDepth(const std::vector<Iso3>& X_WL, const Eigen::Matrix4f& view_proj,
                        const gl::Program& program, const std::vector<bool>& keep = {},
-                       const DepthCulling* culling = nullptr) const;
+                       const DepthCulling* culling = nullptr,
+                       bool color_movable_only = false) const;
 
  private:
   struct Roi {

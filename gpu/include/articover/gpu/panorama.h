@@ -60,10 +60,11 @@ struct Panorama {
   /// (width x height) of the ROIs before it (RoiTexelOffsets). With it a panorama can be
   /// re-classified for another coverage without rendering again (Reclassify).
   std::vector<int32_t> texels;
-  /// Per World::links entry: 1 if some pixel shows that link's geometry or one of its ROIs
-  /// (either side). A panorama at the same centre in a state where only unseen links moved is
-  /// identical except where the moved links now cover pixels: it shows no more reachable
-  /// pixels (UtilityEstimator reuses that for enclosed anchors).
+  /// Per World::links entry: 1 if some pixel shows that link's geometry (movable links only:
+  /// the static ones never move, and are always 0 here) or one of its ROIs (either side). A
+  /// panorama at the same centre in a state where only unseen links moved is identical except where
+  /// the moved links now cover pixels: it shows no more reachable pixels (UtilityEstimator reuses
+  /// that for enclosed anchors).
   std::vector<uint8_t> links_seen;
   PanoramaClass ClassAt(int col, int row) const {
     return PanoramaClass(classes[size_t(row) * width + col]);
