@@ -397,8 +397,8 @@ class GlesIntegrator final : public PanoramaIntegrator {
     }
     ctx->MakeCurrent();
     init_ = gl::Program::Build({"util_init.comp"});
-    scan_ = gl::Program::Build({"util_scan.comp"});
-    prop_ = gl::Program::Build({"util_scan.comp"}, "#define PROPAGATION 1\n");
+    scan_ = gl::Program::Build({"util_rowscan.comp"});
+    prop_ = gl::Program::Build({"util_scan.comp"});
     lookup_ = gl::Program::Build({"util_lookup.comp"});
     for (auto* b : {&classes_, &cells_, &a_, &b_, &roi_, &gains_}) *b = gl::Buffer::Create();
   }
@@ -498,8 +498,21 @@ class GlesIntegrator final : public PanoramaIntegrator {
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
   }
 
-  // Runs init + passes; returns the buffer holding the rotated prefix.
+  // Runs the integral; returns the buffer holding the rotated prefix.
   GLuint Run(const Panorama& pano, const ScanSpec& spec, IntegralMethod method, int* passes) {
+    if (method == IntegralMethod::kScan) {
+      // One invocation per row scans it from the classes in one pass (util_rowscan.comp).
+      scan_.Use();
+      SetCommon(scan_, pano, spec);
+      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, classes_.id());
+      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, a_.id());
+      glDispatchCompute(GLuint((pano.height + 63) / 64), 1, 1);
+      glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+      gl::Check("gpu/utility/scan");
+      if (passes) *passes = 1;
+      return a_.id();
+    }
+    // The paper's propagation: the indicator in walking order, then one column per pass.
     init_.Use();
     SetCommon(init_, pano, spec);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, classes_.id());
@@ -508,33 +521,18 @@ class GlesIntegrator final : public PanoramaIntegrator {
     gl::Check("gpu/utility/init");
     GLuint src = roi_.id(), dst = a_.id(), spare = b_.id();
     int n = 0;
-    if (method == IntegralMethod::kScan) {
-      scan_.Use();
-      SetCommon(scan_, pano, spec);
-      for (int step = 1; step < pano.width; step *= 2, ++n) {
-        scan_.Set("u_step", step);
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, src);
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, dst);
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, roi_.id());
-        Dispatch(pano);
-        src = dst;
-        std::swap(dst, spare);
-        if (dst == roi_.id()) std::swap(dst, spare);
-      }
-    } else {
-      prop_.Use();
-      SetCommon(prop_, pano, spec);
-      for (int k = 1; k < pano.width; ++k, ++n) {
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, src);
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, dst);
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, roi_.id());
-        Dispatch(pano);
-        src = dst;
-        std::swap(dst, spare);
-        if (dst == roi_.id()) std::swap(dst, spare);
-      }
+    prop_.Use();
+    SetCommon(prop_, pano, spec);
+    for (int k = 1; k < pano.width; ++k, ++n) {
+      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, src);
+      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, dst);
+      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, roi_.id());
+      Dispatch(pano);
+      src = dst;
+      std::swap(dst, spare);
+      if (dst == roi_.id()) std::swap(dst, spare);
     }
-    gl::Check("gpu/utility/scan");
+    gl::Check("gpu/utility/propagation");
     if (passes) *passes = n;
     return src;
   }

@@ -36,7 +36,7 @@ TEST(UtilityOracle, IntegralWalksFromTheStartInEitherDirection) {
   auto cpu = MakePanoramaIntegrator("cpu", nullptr);
   int passes = 0;
   const auto fwd = cpu->Integral(p, {6, +1, 0}, IntegralMethod::kScan, &passes);
-  EXPECT_EQ(passes, 3);  // ceil(log2 8)
+  EXPECT_EQ(passes, 1);  // one scan pass
   // Walk 6,7,0,1,2,3,4,5.
   const std::vector<int32_t> want_fwd = {1, 2, 3, 3, 3, 3, 0, 0};
   EXPECT_EQ(std::vector<int32_t>(fwd.begin(), fwd.begin() + 8), want_fwd);

@@ -46,15 +46,13 @@ TEST_F(UtilityGles, IntegralAndGainsEqualTheCpuOracleOnRandomPanoramas) {
   auto gles = MakePanoramaIntegrator("gles", ctx_);
   EXPECT_EQ(gles->name(), "gles");
   int seed = 1;
-  for (int W : {8, 62, 256}) {
+  for (int W : {8, 62, 256, 1030}) {  // 1030: several entries per invocation, a ragged end
     const Panorama p = Random(W, W / 2, 37, uint32_t(seed++));
     for (const ScanSpec spec : {ScanSpec{0, +1, 0}, ScanSpec{W / 3, -1, 0}, ScanSpec{W - 1, +1, 0},
                                 ScanSpec{W / 2, -1, W / 8 + 1}}) {
       int passes = 0;
       const auto scan = gles->Integral(p, spec, IntegralMethod::kScan, &passes);
-      int want = 0;
-      while ((1 << want) < W) ++want;
-      EXPECT_EQ(passes, want);
+      EXPECT_EQ(passes, 1);  // one workgroup per row
       EXPECT_EQ(scan, cpu->Integral(p, spec, IntegralMethod::kScan)) << "W " << W;
       EXPECT_EQ(gles->CellGains(p, spec, 37, IntegralMethod::kScan),
                 cpu->CellGains(p, spec, 37, IntegralMethod::kScan))
@@ -71,7 +69,7 @@ TEST_F(UtilityGles, ScanEqualsThePropagationBaseline) {
   const auto a = gles->Integral(p, spec, IntegralMethod::kScan, &scan_passes);
   const auto b = gles->Integral(p, spec, IntegralMethod::kPropagation, &prop_passes);
   EXPECT_EQ(a, b);
-  EXPECT_EQ(scan_passes, 7);
+  EXPECT_EQ(scan_passes, 1);
   EXPECT_EQ(prop_passes, 127);
   EXPECT_EQ(gles->CellGains(p, spec, 50, IntegralMethod::kScan),
             gles->CellGains(p, spec, 50, IntegralMethod::kPropagation));

@@ -28,12 +28,6 @@ std::vector<int32_t> RotatedPrefix(const Panorama& pano, const ScanSpec& spec) {
 
 namespace {
 
-int Log2Ceil(int n) {
-  int k = 0;
-  while ((1 << k) < n) ++k;
-  return k;
-}
-
 void CheckSpec(const Panorama& pano, const ScanSpec& spec) {
   if (pano.width < 2 || pano.height < 1 || pano.width % 2 != 0 || pano.width > 32767 ||
       pano.classes.size() != size_t(pano.width) * pano.height ||
@@ -65,7 +59,7 @@ class CpuIntegrator final : public PanoramaIntegrator {
         out[size_t(row) * W + col] = rot[size_t(row) * W + ScanIndex(col, spec, W)];
       }
     }
-    if (passes) *passes = method == IntegralMethod::kScan ? Log2Ceil(W) : W - 1;
+    if (passes) *passes = method == IntegralMethod::kScan ? 1 : W - 1;
     return out;
   }
 
@@ -94,7 +88,7 @@ class CpuIntegrator final : public PanoramaIntegrator {
         gains[size_t(cell)] = std::max(gains[size_t(cell)], v);
       }
     }
-    if (passes) *passes = method == IntegralMethod::kScan ? Log2Ceil(W) : W - 1;
+    if (passes) *passes = method == IntegralMethod::kScan ? 1 : W - 1;
     return gains;
   }
 };

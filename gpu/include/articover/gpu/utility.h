@@ -13,7 +13,7 @@
 //     that leaves the occluder away from the ROI first, so that the ROI sector is entered from
 //     its far end and I(d) counts the ROI pixels on the far side of the ray d from the edge:
 //     exactly the part a camera at the antipode of d sees past the edge (docs/utility.md).
-//     Computed by a real prefix scan (Hillis-Steele, ceil(log2 W) passes) or, as the paper-
+//     Computed by a real prefix scan (one pass: a workgroup per row) or, as the paper-
 //     faithful baseline, by neighbour propagation (one column per pass, W - 1 passes). Both
 //     give the same integers.
 //  3. Antipodal lookup: every reachable-surface pixel p = (col, row) with cell index c reads
@@ -136,7 +136,7 @@ ScanSpec ScanSpecFor(const UtilityAnchor& anchor, int width_px);
 // ------------------------------------------------------------------------------------------
 
 enum class IntegralMethod {
-  kScan,         // Hillis-Steele prefix scan, ceil(log2 W) passes
+  kScan,         // prefix scan in one pass (GLES: one workgroup per row; passes = 1)
   kPropagation,  // the original's neighbour propagation, one column per pass (W - 1 passes)
 };
 
