@@ -7,6 +7,7 @@
 // manifest) as a real run does.
 #include <GLES3/gl32.h>
 #include <gtest/gtest.h>
+#include <malloc.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -66,6 +67,10 @@ int64_t CountGlObjects() {
 }
 
 Resources Sample() {
+  // Hand freed heap pages back first (glibc keeps them otherwise): the resident size then
+  // follows the live allocations, not the allocator's history (a CI run once read 5.6 MiB of
+  // growth without it where runs here read 0.5-2.2 MiB).
+  ::malloc_trim(0);
   Resources r;
   r.gl_objects = CountGlObjects();
   for (const auto& e : fs::directory_iterator("/proc/self/fd")) {
@@ -154,7 +159,7 @@ TEST(Soak, NoGrowthInGlObjectsFileDescriptorsOrMemory) {
   // above this bound.
   // Under ASan freed memory sits in its quarantine and RSS grows by design: the bound applies
   // to uninstrumented builds only (GL objects and descriptors are checked in every build).
-  // Measured on llvmpipe: 1.8 MiB over 180 steps (the StepRecords kept in the result).
+  // Measured on llvmpipe: 0.5 MiB over 180 steps (the StepRecords kept in the result).
   if (!kAddressSanitizer)
     EXPECT_LT(planner.last.rss_bytes - planner.warm.rss_bytes, int64_t(4) << 20)
         << "resident memory grew from " << planner.warm.rss_bytes << " to "
