@@ -498,11 +498,10 @@ void Runner::Algorithms(json* report) {
           const json t = TimeFrames(is_gl, 1.0, [&] { f = dt->Compute(s.occupancy); });
           r["iterations"] = f.passes;
           r["iterations_kind"] =
-              is_gl ? "JFA shader passes (init + jumps + final)" : "separable EDT passes";
+              is_gl ? "JFA shader passes (jumps; init and final fused in)" : "separable EDT passes";
           if (is_gl) {
-            const int jumps = std::max(0, f.passes - 2);
-            Finish(r, t, cal_.PassesMs(jumps, px, 9) + cal_.PassesMs(2, px, 1),
-                   std::to_string(jumps) + " 9-tap + 2 1-tap passes over " + grid);
+            Finish(r, t, cal_.PassesMs(f.passes, px, 9),
+                   std::to_string(f.passes) + " 9-tap passes over " + grid);
           } else {
             Finish(r, t);
           }

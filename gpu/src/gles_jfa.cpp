@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <vector>
@@ -20,23 +21,27 @@ int CeilLog2(int64_t v) {
   return k;
 }
 
-// Reads attachment `index` of the bound read framebuffer into `out` (w*h values), using the
-// single-channel format when the implementation offers it (llvmpipe does), else RGBA.
-template <typename T>
-void ReadChannel0(int index, int w, int h, GLenum red_format, GLenum rgba_format, GLenum type,
-                  std::vector<T>& out) {
-  glReadBuffer(GL_COLOR_ATTACHMENT0 + index);
+// Reads the RG32I colour attachment 0 of the bound read framebuffer into `out` (2 ints per
+// texel), in one glReadPixels: as RG_INTEGER when the implementation offers that (llvmpipe
+// does), else as RGBA_INTEGER, which every implementation must accept for integer formats.
+void ReadRg32i(int w, int h, std::vector<int32_t>& out) {
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
   GLint impl_format = 0, impl_type = 0;
   glGetIntegerv(GL_IMPLEMENTATION_COLOR_READ_FORMAT, &impl_format);
   glGetIntegerv(GL_IMPLEMENTATION_COLOR_READ_TYPE, &impl_type);
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
-  out.resize(static_cast<size_t>(w) * h);
-  if (static_cast<GLenum>(impl_format) == red_format && static_cast<GLenum>(impl_type) == type) {
-    glReadPixels(0, 0, w, h, red_format, type, out.data());
+  const size_t n = static_cast<size_t>(w) * h;
+  out.resize(2 * n);
+  if (static_cast<GLenum>(impl_format) == GL_RG_INTEGER &&
+      static_cast<GLenum>(impl_type) == GL_INT) {
+    glReadPixels(0, 0, w, h, GL_RG_INTEGER, GL_INT, out.data());
   } else {
-    std::vector<T> rgba(static_cast<size_t>(w) * h * 4);
-    glReadPixels(0, 0, w, h, rgba_format, type, rgba.data());
-    for (size_t i = 0; i < out.size(); ++i) out[i] = rgba[4 * i];
+    std::vector<int32_t> rgba(4 * n);
+    glReadPixels(0, 0, w, h, GL_RGBA_INTEGER, GL_INT, rgba.data());
+    for (size_t i = 0; i < n; ++i) {
+      out[2 * i] = rgba[4 * i];
+      out[2 * i + 1] = rgba[4 * i + 1];
+    }
   }
 }
 
@@ -44,14 +49,16 @@ void ReadChannel0(int index, int w, int h, GLenum red_format, GLenum rgba_format
 
 struct GlesJfa::Impl {
   GlContext* ctx = nullptr;
-  gl::Program init, step, final_pass;
+  // The jump pass (jfa_step.frag) and its fusions with Alg. 1's init and final steps:
+  // [from occupancy][final].
+  gl::Program step[2][2];
   gl::VertexArray empty_vao;
   int width = 0, height = 0;
   gl::Texture occupancy;  // R8
   gl::Texture seeds[2];   // R32I ping-pong
-  gl::Texture distance;   // R32F
-  gl::Texture nearest;    // R32I
-  gl::Framebuffer fbo_seeds[2], fbo_final;
+  gl::Texture result;     // RG32I: distance (float bits), nearest cell index
+  gl::Framebuffer fbo_seeds[2], fbo_result;
+  std::vector<int32_t> readback;  // reused between calls
 
   void Allocate(int w, int h) {
     if (w == width && h == height) return;
@@ -62,14 +69,10 @@ struct GlesJfa::Impl {
       fbo_seeds[i].AttachColor(seeds[i], 0);
       fbo_seeds[i].CheckComplete("gpu/costmap/jfa seeds");
     }
-    distance = gl::Texture::Create2D(GL_R32F, w, h);
-    nearest = gl::Texture::Create2D(GL_R32I, w, h);
-    fbo_final = gl::Framebuffer::Create();
-    fbo_final.AttachColor(distance, 0);
-    fbo_final.AttachColor(nearest, 1);
-    const GLenum bufs[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
-    glDrawBuffers(2, bufs);
-    fbo_final.CheckComplete("gpu/costmap/jfa final");
+    result = gl::Texture::Create2D(GL_RG32I, w, h);
+    fbo_result = gl::Framebuffer::Create();
+    fbo_result.AttachColor(result, 0);
+    fbo_result.CheckComplete("gpu/costmap/jfa result");
     width = w;
     height = h;
     gl::Check("gpu/costmap/jfa allocate");
@@ -82,9 +85,14 @@ GlesJfa::GlesJfa(GlContext* ctx, const JfaOptions& options)
   ARTICOVER_CHECK(options.refine_passes >= 0 && options.refine_passes <= 2);
   impl_->ctx = ctx;
   ctx->MakeCurrent();
-  impl_->init = gl::Program::Build({"fullscreen.vert", "jfa_init.frag"});
-  impl_->step = gl::Program::Build({"fullscreen.vert", "jfa_step.frag"});
-  impl_->final_pass = gl::Program::Build({"fullscreen.vert", "jfa_final.frag"});
+  for (int first = 0; first < 2; ++first) {
+    for (int last = 0; last < 2; ++last) {
+      gl::ProgramOptions po;
+      if (first) po.defines += "#define JFA_FROM_OCCUPANCY 1\n";
+      if (last) po.defines += "#define JFA_FINAL 1\n";
+      impl_->step[first][last] = gl::Program::Build({"fullscreen.vert", "jfa_step.frag"}, po);
+    }
+  }
   impl_->empty_vao = gl::VertexArray::Create();
   gl::Check("gpu/costmap/jfa build");
 }
@@ -146,62 +154,58 @@ DistanceField GlesJfa::Compute(const OccupancyGrid& occupancy) {
 
   if (timing_) timer.Begin();
   glViewport(0, 0, w, h);
-  int passes = 0;
-  // init
-  glBindFramebuffer(GL_FRAMEBUFFER, m.fbo_seeds[0].id());
-  m.init.Use();
-  m.init.Set("u_occupancy", 0);
-  glBindTexture(GL_TEXTURE_2D, m.occupancy.id());
-  glDrawArrays(GL_TRIANGLES, 0, 3);
-  ++passes;
-  gl::Check("gpu/costmap/jfa init");
-
-  // jump + refine
+  // Jump steps (+ refinement); the first pass reads the occupancy (init fused in), the last one
+  // writes distance and nearest cell (final fused in).
   std::vector<int> steps;
   const int k = JumpPasses(g);
   for (int i = k - 1; i >= 0; --i) steps.push_back(1 << i);
   if (options_.refine_passes == 2) steps.push_back(2);
   if (options_.refine_passes >= 1) steps.push_back(1);
-  int cur = 0;
-  m.step.Use();
-  m.step.Set("u_seeds", 0);
-  for (int s : steps) {
-    glBindFramebuffer(GL_FRAMEBUFFER, m.fbo_seeds[1 - cur].id());
-    glBindTexture(GL_TEXTURE_2D, m.seeds[cur].id());
-    m.step.Set("u_step", s);
-    glDrawArrays(GL_TRIANGLES, 0, 3);
-    cur = 1 - cur;
-    ++passes;
-  }
-  gl::Check("gpu/costmap/jfa jump");
-
-  // final
-  glBindFramebuffer(GL_FRAMEBUFFER, m.fbo_final.id());
-  m.final_pass.Use();
-  m.final_pass.Set("u_seeds", 0);
-  m.final_pass.Set("u_resolution_m", static_cast<float>(g.resolution_m));
+  if (steps.empty()) steps.push_back(1);  // a 1 x 1 grid: one pass that is init and final
   int keep_d2 = -1;
   if (options_.max_distance_m > 0.0) {
     const double keep_cells = options_.max_distance_m / g.resolution_m + 1.0;
     keep_d2 = static_cast<int>(std::min(2.0e9, std::floor(keep_cells * keep_cells + 1e-6)));
   }
-  m.final_pass.Set("u_keep_d2", keep_d2);
-  glBindTexture(GL_TEXTURE_2D, m.seeds[cur].id());
-  glDrawArrays(GL_TRIANGLES, 0, 3);
-  ++passes;
-  gl::Check("gpu/costmap/jfa final");
+  int cur = 0;  // seeds[cur] holds the previous pass's seeds
+  for (size_t i = 0; i < steps.size(); ++i) {
+    const bool first = i == 0, last = i + 1 == steps.size();
+    const gl::Program& p = m.step[first][last];
+    p.Use();
+    p.Set("u_step", steps[i]);
+    if (first) {
+      p.Set("u_occupancy", 0);
+      glBindTexture(GL_TEXTURE_2D, m.occupancy.id());
+    } else {
+      p.Set("u_seeds", 0);
+      glBindTexture(GL_TEXTURE_2D, m.seeds[cur].id());
+    }
+    if (last) {
+      p.Set("u_resolution_m", static_cast<float>(g.resolution_m));
+      p.Set("u_keep_d2", keep_d2);
+      glBindFramebuffer(GL_FRAMEBUFFER, m.fbo_result.id());
+    } else {
+      glBindFramebuffer(GL_FRAMEBUFFER, m.fbo_seeds[1 - cur].id());
+    }
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    cur = 1 - cur;
+  }
+  gl::Check("gpu/costmap/jfa passes");
   if (timing_) timings_.flood_ms = timer.EndMs();
 
-  // readback
+  // readback: one glReadPixels of the RG32I result
   if (timing_) timer.Begin();
   DistanceField field;
   field.distance_m = Grid<float>(g);
   field.nearest = Grid<int32_t>(g);
-  field.passes = passes;
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo_final.id());
-  ReadChannel0<float>(0, w, h, GL_RED, GL_RGBA, GL_FLOAT, field.distance_m.data);
-  ReadChannel0<int32_t>(1, w, h, GL_RED_INTEGER, GL_RGBA_INTEGER, GL_INT, field.nearest.data);
-  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  field.passes = static_cast<int>(steps.size());
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo_result.id());
+  ReadRg32i(w, h, m.readback);
+  const size_t n = static_cast<size_t>(w) * h;
+  for (size_t i = 0; i < n; ++i) {
+    std::memcpy(&field.distance_m.data[i], &m.readback[2 * i], sizeof(float));
+    field.nearest.data[i] = m.readback[2 * i + 1];
+  }
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glBindVertexArray(0);
   gl::Check("gpu/costmap/jfa readback");

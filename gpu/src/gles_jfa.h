@@ -2,13 +2,17 @@
 // Internal: the GLES jump flood distance transforms of Alg. 1 ("gles-jfa", "gles-jfa-bounded").
 //
 // Passes (all fragment shaders over a full-screen triangle, ping-pong between two R32I targets):
-//   init   occupancy (R8) -> seed code x | y << 16 per obstacle cell, -1 elsewhere
 //   jump   steps s = 2^(k-1), ..., 2, 1, 9 taps each (texelFetch only: integer targets are never
 //          filtered); k = ceil(log2 max(w, h)) for the full variant, k = ceil(log2 r) + 1 with
 //          r = ceil(max_distance_m / resolution) + 1 cells for the bounded one
 //   refine optional extra passes with steps 2, 1 (JFA+2) or 1 (JFA+1): lower error
-//   final  seed code -> distance (R32F, metres between cell centres) + nearest index (R32I)
-// DistanceField::passes counts all of them (init + jump + refine + final).
+// Alg. 1's init and final steps are fused into the first and the last of these passes
+// (jfa_step.frag): the first one's taps read the occupancy (R8) and take an obstacle cell as its
+// own seed (code x | y << 16); the last one writes the distance (metres between cell centres,
+// float bits) and the nearest cell index to one RG32I target, read back in one glReadPixels.
+// Results are those of separate init and final passes, bit for bit; on llvmpipe each pass
+// costs a synchronisation, so fusing saves 2 of 9 passes at the kitchen's 100 x 80 grid.
+// DistanceField::passes counts the passes (jump + refine; at least 1).
 //
 // Bounded variant contract: for every cell whose true distance d is <= max_distance_m + one
 // cell the result is exact or the JFA approximation (the same error as the full JFA); every
@@ -31,7 +35,7 @@ struct JfaOptions {
 /// when timing is on (set_timing(true)); zero otherwise.
 struct JfaTimings {
   double upload_ms = 0.0;
-  double flood_ms = 0.0;  // init + jump + refine + final
+  double flood_ms = 0.0;  // the passes (init and final fused into the first and last)
   double readback_ms = 0.0;
 };
 

@@ -133,7 +133,7 @@ TEST_P(JfaRandom, MatchesExactEdtWithinStatedError) {
     GlesJfa jfa(Ctx(), {0.0, refine});
     const DistanceField got = jfa.Compute(occ);
     const int k = static_cast<int>(std::ceil(std::log2(std::max(c.w, c.h))));
-    EXPECT_EQ(got.passes, k + refine + 2);  // init + jumps + refinement + final
+    EXPECT_EQ(got.passes, std::max(1, k + refine));  // jumps + refinement (init, final fused)
     ExpectJfaClose(CheckField(occ, exact, got),
                    jfa.name() + " " + std::to_string(c.w) + "x" + std::to_string(c.h) +
                        " p=" + std::to_string(c.density),
@@ -230,7 +230,7 @@ TEST_P(JfaBounded, CostmapMatchesExact) {
     // r = ceil(0.55 / 0.05) + 1 = 12 cells -> steps 16..1 = 5 jumps (for grids of >= 32 cells)
     EXPECT_EQ(jfa.JumpPasses(occ.geometry),
               std::min(5, static_cast<int>(std::ceil(std::log2(std::max(c.w, c.h))))));
-    EXPECT_EQ(got.passes, jfa.JumpPasses(occ.geometry) + refine + 2);
+    EXPECT_EQ(got.passes, std::max(1, jfa.JumpPasses(occ.geometry) + refine));
     const double keep_m = p.inflation_radius_m + occ.geometry.resolution_m;
     ExpectJfaClose(CheckField(occ, exact, got, keep_m),
                    jfa.name() + " " + std::to_string(c.w) + "x" + std::to_string(c.h), refine);
