@@ -654,7 +654,7 @@ void Runner::Algorithms(json* report) {
                    "gles", "gles");
       r["auto"] = true;
       r["notes"].push_back("no CPU backend (rasterisation only)");
-      const json t = TimeFrames(true, 1.0, [&] { pano = renderer.Render(at); });
+      const json t = TimeFrames(true, 1.0, [&] { renderer.Render(at, &pano); });
       if (o_.Selected("alg5")) {
         const double work = 6.0 * face * face + double(s.pano_w) * (s.pano_w / 2);
         double tris = 0.0;

@@ -34,27 +34,15 @@ int64_t PassLimit(const GridGeometry& g, int delay) { return g.size() + 2 + dela
 int32_t FlagsEncodeChanged(int32_t dist) { return ~dist; }
 int32_t FlagsDecode(int32_t v) { return v < 0 ? ~v : v; }
 
-// Reads an R32I texture through a framebuffer (GL_RED_INTEGER if the implementation offers it,
-// else the always-supported GL_RGBA_INTEGER).
+// Reads an R32I texture through a framebuffer (gl::ReadIntegerPixels).
 std::vector<int32_t> ReadR32I(GLuint texture, int width, int height) {
   gl::Framebuffer fbo = gl::Framebuffer::Create();
   glBindFramebuffer(GL_FRAMEBUFFER, fbo.id());
   glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture, 0);
   fbo.CheckComplete("gles-bf readback");
   glReadBuffer(GL_COLOR_ATTACHMENT0);
-  glPixelStorei(GL_PACK_ALIGNMENT, 4);
-  GLint format = 0, type = 0;
-  glGetIntegerv(GL_IMPLEMENTATION_COLOR_READ_FORMAT, &format);
-  glGetIntegerv(GL_IMPLEMENTATION_COLOR_READ_TYPE, &type);
-  const size_t n = static_cast<size_t>(width) * height;
-  std::vector<int32_t> out(n);
-  if (format == GL_RED_INTEGER && type == GL_INT) {
-    glReadPixels(0, 0, width, height, GL_RED_INTEGER, GL_INT, out.data());
-  } else {
-    std::vector<int32_t> rgba(4 * n);
-    glReadPixels(0, 0, width, height, GL_RGBA_INTEGER, GL_INT, rgba.data());
-    for (size_t i = 0; i < n; ++i) out[i] = rgba[4 * i];
-  }
+  std::vector<int32_t> out, scratch;
+  gl::ReadIntegerPixels(width, height, 1, GL_INT, &out, &scratch);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   gl::Check("gles-bf readback");
   return out;

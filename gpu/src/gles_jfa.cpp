@@ -21,30 +21,6 @@ int CeilLog2(int64_t v) {
   return k;
 }
 
-// Reads the RG32I colour attachment 0 of the bound read framebuffer into `out` (2 ints per
-// texel), in one glReadPixels: as RG_INTEGER when the implementation offers that (llvmpipe
-// does), else as RGBA_INTEGER, which every implementation must accept for integer formats.
-void ReadRg32i(int w, int h, std::vector<int32_t>& out) {
-  glReadBuffer(GL_COLOR_ATTACHMENT0);
-  GLint impl_format = 0, impl_type = 0;
-  glGetIntegerv(GL_IMPLEMENTATION_COLOR_READ_FORMAT, &impl_format);
-  glGetIntegerv(GL_IMPLEMENTATION_COLOR_READ_TYPE, &impl_type);
-  glPixelStorei(GL_PACK_ALIGNMENT, 4);
-  const size_t n = static_cast<size_t>(w) * h;
-  out.resize(2 * n);
-  if (static_cast<GLenum>(impl_format) == GL_RG_INTEGER &&
-      static_cast<GLenum>(impl_type) == GL_INT) {
-    glReadPixels(0, 0, w, h, GL_RG_INTEGER, GL_INT, out.data());
-  } else {
-    std::vector<int32_t> rgba(4 * n);
-    glReadPixels(0, 0, w, h, GL_RGBA_INTEGER, GL_INT, rgba.data());
-    for (size_t i = 0; i < n; ++i) {
-      out[2 * i] = rgba[4 * i];
-      out[2 * i + 1] = rgba[4 * i + 1];
-    }
-  }
-}
-
 }  // namespace
 
 struct GlesJfa::Impl {
@@ -58,7 +34,7 @@ struct GlesJfa::Impl {
   gl::Texture seeds[2];   // R32I ping-pong
   gl::Texture result;     // RG32I: distance (float bits), nearest cell index
   gl::Framebuffer fbo_seeds[2], fbo_result;
-  std::vector<int32_t> readback;  // reused between calls
+  std::vector<int32_t> readback, scratch;  // reused between calls
 
   void Allocate(int w, int h) {
     if (w == width && h == height) return;
@@ -101,7 +77,10 @@ GlesJfa::~GlesJfa() = default;
 
 std::string GlesJfa::name() const {
   std::string n = options_.max_distance_m > 0.0 ? "gles-jfa-bounded" : "gles-jfa";
-  if (options_.refine_passes > 0) n += "+" + std::to_string(options_.refine_passes);
+  if (options_.refine_passes > 0) {
+    n += '+';  // not "+" + to_string(): GCC 12 reports a false -Wrestrict there
+    n += std::to_string(options_.refine_passes);
+  }
   return n;
 }
 
@@ -200,7 +179,8 @@ DistanceField GlesJfa::Compute(const OccupancyGrid& occupancy) {
   field.nearest = Grid<int32_t>(g);
   field.passes = static_cast<int>(steps.size());
   glBindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo_result.id());
-  ReadRg32i(w, h, m.readback);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  gl::ReadIntegerPixels(w, h, 2, GL_INT, &m.readback, &m.scratch);
   const size_t n = static_cast<size_t>(w) * h;
   for (size_t i = 0; i < n; ++i) {
     std::memcpy(&field.distance_m.data[i], &m.readback[2 * i], sizeof(float));

@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
 
@@ -86,13 +87,35 @@ std::vector<int64_t> RoiTexelOffsets(const World& world) {
   return off;
 }
 
+namespace {
+
+// The ROI of a global texel id t: the last ROI whose offset is <= t (RoiTexelOffsets: n + 1
+// offsets), or SIZE_MAX below the first. Neighbouring pixels mostly show the same ROI, so the
+// previous answer's range is tried before the binary search.
+class RoiOfTexel {
+ public:
+  explicit RoiOfTexel(const std::vector<int64_t>& offsets) : off_(offsets) {}
+  size_t operator()(int64_t t) {
+    if (last_ < off_.size() - 1 && off_[last_] <= t && t < off_[last_ + 1]) return last_;
+    last_ = size_t(std::upper_bound(off_.begin(), off_.end(), t) - off_.begin()) - 1;
+    return last_;
+  }
+
+ private:
+  const std::vector<int64_t>& off_;
+  size_t last_ = SIZE_MAX;
+};
+
+}  // namespace
+
 void Reclassify(const World& world, const CoverageState& coverage, Panorama* p) {
   coverage.CheckShape(world);
   const std::vector<int64_t> off = RoiTexelOffsets(world);
+  RoiOfTexel roi_of(off);
   for (size_t k = 0; k < p->classes.size(); ++k) {
     const int32_t t = p->texels[k];
     if (t < 0) continue;
-    const size_t r = size_t(std::upper_bound(off.begin(), off.end(), int64_t(t)) - off.begin()) - 1;
+    const size_t r = roi_of(t);
     ARTICOVER_CHECK(r < world.rois.size());
     p->classes[k] =
         uint8_t(coverage.observed[r][size_t(t - off[r])] ? PanoramaClass::kRoiObserved
@@ -147,7 +170,7 @@ struct PanoramaRenderer::Impl {
   GLsizei reach_vertices = 0;
   std::vector<Iso3> X_WL;
   std::vector<int64_t> texel_offsets;
-  std::vector<int32_t> readback;  // RGBA of the equirectangular target
+  std::vector<int32_t> readback, scratch;  // RG of the equirectangular target
 
   Eigen::Matrix4f FaceClip(int face, const Eigen::Vector3d& c) const {
     return detail::CubeFaceClip(face, c, params.near_m, params.far_m);
@@ -259,6 +282,13 @@ void PanoramaRenderer::SetCoverage(const CoverageState& coverage) {
 }
 
 Panorama PanoramaRenderer::Render(const Eigen::Vector3d& center_W) {
+  Panorama p;
+  Render(center_W, &p);
+  return p;
+}
+
+void PanoramaRenderer::Render(const Eigen::Vector3d& center_W, Panorama* out) {
+  ARTICOVER_CHECK(out != nullptr);
   Impl& m = *impl_;
   const int W = m.params.width_px, H = W / 2;
   // 1. Six cube faces.
@@ -335,32 +365,34 @@ Panorama PanoramaRenderer::Render(const Eigen::Vector3d& center_W) {
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);
   glBindTexture(GL_TEXTURE_CUBE_MAP, 0);
-  std::vector<int32_t>& rgba = m.readback;  // kept: a fresh buffer costs page faults per render
-  rgba.resize(size_t(W) * H * 4);
-  glPixelStorei(GL_PACK_ALIGNMENT, 4);
-  glReadPixels(0, 0, W, H, GL_RGBA_INTEGER, GL_INT, rgba.data());
+  // Kept buffers: a fresh one costs page faults on every render.
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  gl::ReadIntegerPixels(W, H, 2, GL_INT, &m.readback, &m.scratch);
+  const std::vector<int32_t>& rg = m.readback;
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glEnable(GL_DEPTH_TEST);
   gl::Check("gpu/panorama/equirect");
-  Panorama p;
+  Panorama& p = *out;
   p.width = W;
   p.height = H;
-  p.classes.resize(size_t(W) * H);
-  p.cells.assign(size_t(W) * H, -1);
-  p.texels.assign(size_t(W) * H, -1);
+  const size_t n = size_t(W) * H;
+  p.classes.resize(n);
+  p.cells.resize(n);
+  p.texels.resize(n);
   const int links = int(m.world->links.size());
   p.links_seen.assign(size_t(links), 0);
   std::vector<uint8_t> roi_seen(m.world->rois.size(), 0);
-  for (size_t k = 0; k < p.classes.size(); ++k) {
-    const uint8_t c = uint8_t(std::clamp(rgba[4 * k], 0, 3));
-    const int32_t v = rgba[4 * k + 1];
+  RoiOfTexel roi_of(m.texel_offsets);
+  for (size_t k = 0; k < n; ++k) {
+    const uint8_t c = uint8_t(std::clamp(rg[2 * k], 0, 3));
+    const int32_t v = rg[2 * k + 1];
     p.classes[k] = c;
-    if (c == uint8_t(PanoramaClass::kReachable)) p.cells[k] = v;
-    if (c == uint8_t(PanoramaClass::kRoiUnobserved) || c == uint8_t(PanoramaClass::kRoiObserved)) {
-      p.texels[k] = v;
-      // The ROI of a global texel id: the last offset <= v.
-      const auto it = std::upper_bound(m.texel_offsets.begin(), m.texel_offsets.end(), int64_t(v));
-      const size_t roi = size_t(it - m.texel_offsets.begin()) - 1;
+    p.cells[k] = c == uint8_t(PanoramaClass::kReachable) ? v : -1;
+    const bool is_roi =
+        c == uint8_t(PanoramaClass::kRoiUnobserved) || c == uint8_t(PanoramaClass::kRoiObserved);
+    p.texels[k] = is_roi ? v : -1;
+    if (is_roi) {
+      const size_t roi = roi_of(v);
       if (roi < roi_seen.size()) roi_seen[roi] = 1;
     }
     if (c == 0 && v <= -2 && -(v + 2) < links) p.links_seen[size_t(-(v + 2))] = 1;
@@ -368,7 +400,6 @@ Panorama PanoramaRenderer::Render(const Eigen::Vector3d& center_W) {
   for (size_t r = 0; r < roi_seen.size(); ++r) {
     if (roi_seen[r]) p.links_seen[size_t(m.world->rois[r].link)] = 1;
   }
-  return p;
 }
 
 }  // namespace articover::gpu

@@ -195,6 +195,17 @@ TEST_F(PanoramaTest, BoxRoomMatchesTheCpuReference) {
   // From inside the east wall (x = 2.05), looking -X the first surface is the ROI's BACK
   // (it wins the tie with the wall face it lies on): class 0, never ROI.
   const Panorama back = renderer.Render(Eigen::Vector3d(2.05, 0.0, 1.5));
+  // Rendering into a panorama that holds another view (its buffers reused) gives every field
+  // of the fresh render.
+  Panorama reused = q;
+  renderer.Render(Eigen::Vector3d(2.05, 0.0, 1.5), &reused);
+  EXPECT_EQ(reused.width, back.width);
+  EXPECT_EQ(reused.height, back.height);
+  EXPECT_EQ(reused.classes, back.classes);
+  EXPECT_EQ(reused.cells, back.cells);
+  EXPECT_EQ(reused.texels, back.texels);
+  EXPECT_EQ(reused.links_seen, back.links_seen);
+  EXPECT_NE(reused.classes, q.classes);  // the two views differ, so the check can fail
   const Eigen::Vector2d west =
       PanoramaPixel(Eigen::Vector3d(-1.0, 0.0, 0.0), back.width, back.height);
   EXPECT_NE(back.ClassAt(int(west.x()), int(west.y())), PanoramaClass::kRoiObserved);

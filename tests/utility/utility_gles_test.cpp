@@ -134,7 +134,9 @@ TEST_F(UtilityGles, RenderedSceneGivesTheSameGainsOnBothBackendsAndAUsefulMap) {
     ASSERT_GE(best, 0);
     // Impassable cells are never scored; the best cell lies in front of the cupboard (y < 1).
     for (size_t c = 0; c < m.utility.data.size(); ++c) {
-      if (maps.costmap.nav2.data[c] > kMaxFreeCost) EXPECT_TRUE(std::isinf(m.utility.data[c]));
+      if (maps.costmap.nav2.data[c] > kMaxFreeCost) {
+        EXPECT_TRUE(std::isinf(m.utility.data[c]));
+      }
     }
     EXPECT_LT(m.geometry.CellCenter(best % m.geometry.width, best / m.geometry.width).y(), 1.0);
     EXPECT_GT(m.ig_texels.data[size_t(best)], 0.0f);

@@ -463,6 +463,34 @@ bool HasExtension(const char* name) {
   return false;
 }
 
+void ReadIntegerPixels(int w, int h, int channels, GLenum type, std::vector<int32_t>* out,
+                       std::vector<int32_t>* scratch) {
+  ARTICOVER_CHECK(channels == 1 || channels == 2 || channels == 4);
+  ARTICOVER_CHECK(type == GL_INT || type == GL_UNSIGNED_INT);
+  const GLenum exact = channels == 1   ? GL_RED_INTEGER
+                       : channels == 2 ? GL_RG_INTEGER
+                                       : GL_RGBA_INTEGER;
+  GLint impl_format = 0, impl_type = 0;
+  glGetIntegerv(GL_IMPLEMENTATION_COLOR_READ_FORMAT, &impl_format);
+  glGetIntegerv(GL_IMPLEMENTATION_COLOR_READ_TYPE, &impl_type);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  const size_t n = static_cast<size_t>(w) * static_cast<size_t>(h);
+  out->resize(n * static_cast<size_t>(channels));
+  if (exact == GL_RGBA_INTEGER ||
+      (static_cast<GLenum>(impl_format) == exact && static_cast<GLenum>(impl_type) == type)) {
+    glReadPixels(0, 0, w, h, exact, type, out->data());
+    return;
+  }
+  scratch->resize(4 * n);
+  glReadPixels(0, 0, w, h, GL_RGBA_INTEGER, type, scratch->data());
+  const int32_t* src = scratch->data();
+  int32_t* dst = out->data();
+  for (size_t i = 0; i < n; ++i) {
+    for (int c = 0; c < channels; ++c)
+      dst[i * size_t(channels) + size_t(c)] = src[4 * i + size_t(c)];
+  }
+}
+
 bool DisabledByEnv(std::string_view feature) {
   const char* env = std::getenv("ARTICOVER_GL_DISABLE");
   if (!env) return false;

@@ -284,6 +284,16 @@ class GpuTimer {
 /// True if the current context's extension list contains `name`.
 bool HasExtension(const char* name);
 
+/// Reads the w x h rectangle at (0, 0) of the bound read framebuffer's read buffer, a colour
+/// attachment of a 32-bit integer format with `channels` (1, 2 or 4) channels, into `out`
+/// (channels values per texel, rows bottom-up as glReadPixels gives them; resized), in one
+/// glReadPixels: in the format with exactly those channels (GL_RED/RG/RGBA_INTEGER) when it is
+/// the implementation's GL_IMPLEMENTATION_COLOR_READ_FORMAT (llvmpipe's for R32I and RG32I),
+/// else as GL_RGBA_INTEGER, which ES 3 accepts for every integer format, into `scratch` and
+/// compacted. `type` is GL_INT or GL_UNSIGNED_INT (the values are copied bit for bit).
+void ReadIntegerPixels(int w, int h, int channels, GLenum type, std::vector<int32_t>* out,
+                       std::vector<int32_t>* scratch);
+
 /// True if the environment variable ARTICOVER_GL_DISABLE (comma list) contains `feature`
 /// ("compute", "xfb", "geometry_image", "timer").
 bool DisabledByEnv(std::string_view feature);

@@ -119,6 +119,10 @@ class PanoramaRenderer {
   void SetCoverage(const CoverageState& coverage);
   /// The panorama seen from center_W.
   Panorama Render(const Eigen::Vector3d& center_W);
+  /// The same into *out, reusing its buffers (no allocation, no page faults when *out already
+  /// holds a panorama of this size: a fresh 1024 x 512 one is 4.5 MB of new pages, which cost
+  /// as much as rendering it on a VM).
+  void Render(const Eigen::Vector3d& center_W, Panorama* out);
 
  private:
   struct Impl;
