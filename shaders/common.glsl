@@ -15,3 +15,5 @@ precision highp iimage2D;
 #define ATTR_POSITION 0
 #define ATTR_NORMAL 1
 #define ATTR_UV 2
+// SceneGpu::DrawVisualDepth: the World::links index of the vertex (integer attribute).
+#define ATTR_LINK 3

@@ -212,37 +212,69 @@ void SceneGpu::BuildDepthChunks() {
   std::sort(order.begin(), order.end(), [](const Group& a, const Group& b) {
     return a.geometries.front() < b.geometries.front();
   });
+  std::vector<Vec3f> positions;
+  std::vector<int32_t> links;
+  std::vector<uint32_t> indices;
   for (const Group& group : order) {
-    std::vector<Vec3f> positions;
-    std::vector<uint32_t> indices;
     DepthChunk chunk;
     chunk.link = group.link;
     chunk.closed = group.closed;
     chunk.movable = is_movable(group.link);
+    chunk.first_index = GLsizei(indices.size());
     for (size_t k : group.geometries) {
       const int mesh = world_.geometries[k].mesh;
       const TriangleMesh& m = world_.meshes[size_t(mesh)];
       const uint32_t base = uint32_t(positions.size());
       positions.insert(positions.end(), m.positions.begin(), m.positions.end());
+      links.insert(links.end(), m.positions.size(), int32_t(group.link));
       chunk.mesh_boxes_L.push_back(m.bounds());
       chunk.box_L.extend(chunk.mesh_boxes_L.back());
       const std::vector<uint32_t>& src = group.closed ? solid[size_t(mesh)] : m.indices;
       const size_t n = src.size() / 3 * 3;
       for (size_t t = 0; t < n; ++t) indices.push_back(base + src[t]);
     }
-    chunk.vao = gl::VertexArray::Create();
-    glBindVertexArray(chunk.vao.id());
-    chunk.positions = gl::Buffer::Create(
-        GL_ARRAY_BUFFER, GLsizeiptr(positions.size() * sizeof(Vec3f)), positions.data());
-    Attribute(0, 3, chunk.positions);
-    chunk.indices = gl::Buffer::Create(
-        GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(indices.size() * sizeof(uint32_t)), indices.data());
-    chunk.index_count = GLsizei(indices.size());
-    glBindVertexArray(0);
-    glBindBuffer(GL_ARRAY_BUFFER, 0);
+    chunk.index_count = GLsizei(indices.size()) - chunk.first_index;
     depth_chunks_.push_back(std::move(chunk));
   }
+  if (positions.empty()) {  // buffers of size 0 cannot be created everywhere
+    positions.push_back(Vec3f::Zero());
+    links.push_back(0);
+  }
+  if (indices.empty()) indices.push_back(0);
+  chunks_vao_ = gl::VertexArray::Create();
+  glBindVertexArray(chunks_vao_.id());
+  chunk_positions_ = gl::Buffer::Create(
+      GL_ARRAY_BUFFER, GLsizeiptr(positions.size() * sizeof(Vec3f)), positions.data());
+  Attribute(0, 3, chunk_positions_);
+  chunk_links_ =
+      gl::Buffer::Create(GL_ARRAY_BUFFER, GLsizeiptr(links.size() * sizeof(int32_t)), links.data());
+  glBindBuffer(GL_ARRAY_BUFFER, chunk_links_.id());
+  glEnableVertexAttribArray(kAttrLink);
+  glVertexAttribIPointer(kAttrLink, 1, GL_INT, 0, nullptr);
+  chunk_indices_ = gl::Buffer::Create(
+      GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(indices.size() * sizeof(uint32_t)), indices.data());
+  glBindVertexArray(0);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  link_poses_ =
+      gl::Texture::Create2D(GL_RGBA32F, 4, GLsizei(std::max<size_t>(1, world_.links.size())));
+  glBindTexture(GL_TEXTURE_2D, 0);
   gl::Check("gpu/scene/depth_chunks");
+}
+
+void SceneGpu::UploadLinkPoses(const std::vector<Iso3>& X_WL) const {
+  std::vector<float> f(X_WL.size() * 16);
+  for (size_t l = 0; l < X_WL.size(); ++l) {
+    const Eigen::Matrix4f m = ToMatrix4f(X_WL[l]);
+    std::copy(m.data(), m.data() + 16, f.begin() + std::ptrdiff_t(16 * l));  // column-major
+  }
+  if (f == link_poses_floats_ || f.empty()) return;
+  glActiveTexture(GL_TEXTURE0 + kLinkPoseUnit);
+  glBindTexture(GL_TEXTURE_2D, link_poses_.id());
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, 4, GLsizei(X_WL.size()), GL_RGBA, GL_FLOAT, f.data());
+  glActiveTexture(GL_TEXTURE0);
+  link_poses_floats_ = std::move(f);
+  gl::Check("gpu/scene/link_poses");
 }
 
 std::vector<AlignedBox3> SceneGpu::DepthChunkBoxes(const std::vector<Iso3>& X_WL) const {
@@ -263,9 +295,15 @@ void SceneGpu::DrawVisualDepth(const std::vector<Iso3>& X_WL, const Eigen::Matri
                                const DepthCulling* culling, bool color_movable_only) const {
   ARTICOVER_CHECK(X_WL.size() == world_.links.size());
   ARTICOVER_CHECK(keep.empty() || keep.size() == depth_chunks_.size());
+  ARTICOVER_CHECK(program.Uniform("u_link_poses") >= 0);
+  UploadLinkPoses(X_WL);
   program.Use();
   program.Set("u_view_proj", view_proj);
-  const bool has_link = program.Uniform("u_link") >= 0;
+  program.Set("u_link_poses", kLinkPoseUnit);
+  glActiveTexture(GL_TEXTURE0 + kLinkPoseUnit);
+  glBindTexture(GL_TEXTURE_2D, link_poses_.id());
+  glActiveTexture(GL_TEXTURE0);
+  glBindVertexArray(chunks_vao_.id());
   const bool culling_before = glIsEnabled(GL_CULL_FACE) == GL_TRUE;
   if (culling_before) glDisable(GL_CULL_FACE);
   bool culling_on = false;
@@ -274,13 +312,25 @@ void SceneGpu::DrawVisualDepth(const std::vector<Iso3>& X_WL, const Eigen::Matri
     glGetBooleanv(GL_COLOR_WRITEMASK, color_mask);
     glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
   }
+  // The pending run of consecutive chunks: indices [run_first, run_first + run_count).
+  GLsizei run_first = 0, run_count = 0;
+  const auto flush = [&] {
+    if (run_count == 0) return;
+    glDrawElements(GL_TRIANGLES, run_count, GL_UNSIGNED_INT,
+                   reinterpret_cast<const void*>(uintptr_t(run_first) * sizeof(uint32_t)));
+    run_count = 0;
+  };
   // Pass 0 draws every chunk, or (color_movable_only) the static ones; pass 1 the movable ones.
   for (int pass = 0; pass < (color_movable_only ? 2 : 1); ++pass) {
-    if (pass == 1) glColorMask(color_mask[0], color_mask[1], color_mask[2], color_mask[3]);
+    if (pass == 1) {
+      flush();
+      glColorMask(color_mask[0], color_mask[1], color_mask[2], color_mask[3]);
+    }
     for (size_t c = 0; c < depth_chunks_.size(); ++c) {
       if (!keep.empty() && !keep[c]) continue;
       const DepthChunk& chunk = depth_chunks_[c];
       if (color_movable_only && chunk.movable != (pass == 1)) continue;
+      if (chunk.index_count == 0) continue;
       const Iso3& X = X_WL[size_t(chunk.link)];
       if (OutsideClipL(view_proj, X, chunk.box_L)) continue;
       bool cull = culling != nullptr && chunk.closed;
@@ -291,6 +341,7 @@ void SceneGpu::DrawVisualDepth(const std::vector<Iso3>& X_WL, const Eigen::Matri
           cull = cull && b.squaredExteriorDistance(eye_L) > c2;
       }
       if (cull != culling_on) {
+        flush();
         if (cull) {
           glEnable(GL_CULL_FACE);
           glCullFace(GL_BACK);
@@ -299,12 +350,16 @@ void SceneGpu::DrawVisualDepth(const std::vector<Iso3>& X_WL, const Eigen::Matri
         }
         culling_on = cull;
       }
-      program.Set("u_model", ToMatrix4f(X));
-      if (has_link) program.Set("u_link", chunk.link);
-      glBindVertexArray(chunk.vao.id());
-      glDrawElements(GL_TRIANGLES, chunk.index_count, GL_UNSIGNED_INT, nullptr);
+      if (run_count > 0 && run_first + run_count == chunk.first_index) {
+        run_count += chunk.index_count;
+      } else {
+        flush();
+        run_first = chunk.first_index;
+        run_count = chunk.index_count;
+      }
     }
   }
+  flush();
   if (culling_on != culling_before) {
     if (culling_before) {
       glEnable(GL_CULL_FACE);

@@ -39,6 +39,10 @@
 
 namespace articover::gpu {
 
+/// Vertex attribute of the link index in the depth chunks' vertex array (ATTR_LINK in
+/// shaders/common.glsl).
+constexpr GLuint kAttrLink = 3;
+
 /// Bit set of GeometryRole values.
 using RoleMask = uint32_t;
 constexpr RoleMask RoleBit(GeometryRole r) { return RoleMask(1) << uint32_t(r); }
@@ -109,8 +113,12 @@ class SceneGpu {
   /// Depth chunks: every visual Geometry's triangles merged per link and per cell of a
   /// kDepthChunkCellM grid (by the centre of the geometry's link-frame box), positions only.
   /// Depth-only passes draw these instead of one call per geometry: on the kitchen 458
-  /// geometries become 66 chunks; llvmpipe's cost per draw call dominated those passes
+  /// geometries become 103 chunks; llvmpipe's cost per draw call dominated those passes
   /// (docs/performance.md, optimisation log). The cell keeps per-face culling effective.
+  /// All chunks share one vertex array (positions, the link index per vertex) and one index
+  /// buffer, chunk c's indices being [first_index, first_index + index_count): a run of
+  /// consecutive chunks that are all drawn is ONE draw call, with no uniform change, because
+  /// the vertex shader takes each vertex's link pose from a texture (kLinkPoseUnit).
   static constexpr double kDepthChunkCellM = 1.0;
   struct DepthChunk {
     int link = 0;
@@ -118,18 +126,23 @@ class SceneGpu {
     bool movable = false;  // its link has a non-fixed joint between it and the root
     AlignedBox3 box_L;     // of the chunk's vertices, link frame
     std::vector<AlignedBox3> mesh_boxes_L;  // of each of its meshes, link frame
-    gl::VertexArray vao;
-    gl::Buffer positions, indices;
+    GLsizei first_index = 0;                // in the shared index buffer
     GLsizei index_count = 0;
   };
+  /// Texture unit of the link-pose texture that DrawVisualDepth binds (sampler u_link_poses):
+  /// RGBA32F, 4 x links texels, texel (c, l) = column c of X_WL[l] as floats (the same values a
+  /// u_model uniform would get). Fragment programs drawn with it must leave this unit alone.
+  static constexpr int kLinkPoseUnit = 15;
   int depth_chunk_count() const { return int(depth_chunks_.size()); }
   const DepthChunk& depth_chunk(int c) const { return depth_chunks_[size_t(c)]; }
   /// World boxes of the depth chunks at X_WL (for culling).
   std::vector<AlignedBox3> DepthChunkBoxes(const std::vector<Iso3>& X_WL) const;
   /// Draws the depth of all visual geometry (what DrawGeometry draws for kRoleAll with
-  /// require_visual, the same triangles at the same transforms) chunk by chunk: attribute
-  /// location 0 only, u_model, u_view_proj and u_link as in the layout contract. Chunk c is skipped
-  /// when `keep` is not empty and keep[c] is false.
+  /// require_visual, the same triangles at the same transforms, in chunk order) in runs of
+  /// consecutive drawn chunks, with a program whose vertex shader is shaders/ig_depth.vert
+  /// (attribute location 0 = position, ATTR_LINK = link index, u_view_proj, u_link_poses; it
+  /// passes the link index on as `flat out int v_link`). Chunk c is skipped when `keep` is not
+  /// empty and keep[c] is false.
   ///
   /// With `culling`, back faces of closed chunks are culled where that cannot change a depth:
   /// every mesh of a closed chunk is a closed surface with outward-facing fronts, so the first
@@ -163,12 +176,18 @@ class SceneGpu {
   };
   static Mesh Upload(const TriangleMesh& m);
   void BuildDepthChunks();
+  // Uploads X_WL into link_poses_ unless it holds exactly these poses already.
+  void UploadLinkPoses(const std::vector<Iso3>& X_WL) const;
 
   const World& world_;
   std::vector<Mesh> meshes_;
   std::vector<AlignedBox3> mesh_box_L_;  // per World::meshes entry
   std::vector<Roi> rois_;
   std::vector<DepthChunk> depth_chunks_;
+  gl::VertexArray chunks_vao_;
+  gl::Buffer chunk_positions_, chunk_links_, chunk_indices_;
+  gl::Texture link_poses_;                        // RGBA32F, 4 x max(1, links)
+  mutable std::vector<float> link_poses_floats_;  // what link_poses_ holds (empty: nothing yet)
 };
 
 /// True when no point of `box_W` can be inside the clip volume of view_proj: all eight

@@ -117,13 +117,15 @@ TEST(ClosedSolid, OpenInconsistentAndDegenerateMeshesAreNot) {
 class DepthChunks : public articover::testing::GlSuite {
  protected:
   // Depth bits (gl_FragCoord.z as uint) of one n x n view: either SceneGpu::DrawVisualDepth with
-  // clip-volume and back-face culling, or one draw per visual geometry, nothing culled.
+  // clip-volume and back-face culling (runs of chunks, link poses fetched from a texture), or one
+  // draw per visual geometry with a u_model uniform, nothing culled.
   struct Target {
     int n = 0;
     gl::Texture color;
     gl::Renderbuffer depth;
     gl::Framebuffer fbo;
-    gl::Program program;
+    gl::Program program;        // per geometry: u_model
+    gl::Program chunk_program;  // DrawVisualDepth's vertex shader: link poses from a texture
     explicit Target(int side) : n(side) {
       color = gl::Texture::Create2D(GL_R32UI, n, n);
       depth = gl::Renderbuffer::Create(GL_DEPTH_COMPONENT32F, n, n);
@@ -131,14 +133,18 @@ class DepthChunks : public articover::testing::GlSuite {
       fbo.AttachColor(color);
       fbo.AttachDepth(depth);
       fbo.CheckComplete("test/depth_chunks");
+      const gl::ShaderSource frag = {
+          "depth_bits.frag",
+          "#version 320 es\nprecision highp float;\nlayout(location = 0) out uint o;\n"
+          "void main() { o = floatBitsToUint(gl_FragCoord.z); }\n"};
       program = gl::Program::FromSources(
           {{"depth_bits.vert",
             "#version 320 es\nlayout(location = 0) in vec3 a_position;\nuniform mat4 u_model;\n"
             "uniform mat4 u_view_proj;\nvoid main() { gl_Position = u_view_proj * (u_model * "
             "vec4(a_position, 1.0)); }\n"},
-           {"depth_bits.frag",
-            "#version 320 es\nprecision highp float;\nlayout(location = 0) out uint o;\n"
-            "void main() { o = floatBitsToUint(gl_FragCoord.z); }\n"}});
+           frag});
+      chunk_program =
+          gl::Program::FromSources({{"ig_depth.vert", gl::AssembleShader("ig_depth.vert")}, frag});
     }
     std::vector<uint32_t> Draw(const SceneGpu& scene, const std::vector<Iso3>& X_WL,
                                const Eigen::Matrix4f& clip, GLenum front,
@@ -154,7 +160,7 @@ class DepthChunks : public articover::testing::GlSuite {
       glClearBufferfv(GL_DEPTH, 0, &far_depth);
       glFrontFace(front);
       if (culling != nullptr) {
-        scene.DrawVisualDepth(X_WL, clip, program, {}, culling);
+        scene.DrawVisualDepth(X_WL, clip, chunk_program, {}, culling);
       } else {
         DrawOptions all;
         all.require_visual = true;
