@@ -524,6 +524,15 @@ void Runner::Algorithms(json* report) {
     // ---- Alg. 2 / 3 ----
     if (o_.Selected("alg2") || o_.Selected("alg3")) {
       int64_t reached = 0;
+      // The Bellman-Ford floor of ../shared/notes/performance-anchors.md: hop depth x (one 9-tap
+      // pass over the grid + one synchronisation), the hop depth from the exact CPU field. It is
+      // the floor of both Bellman-Ford algorithms; gles-bf-xfb and gles-bf-tiles touch only the
+      // frontier / the active tiles, the anchors' "ways past it", so their tighter work floor
+      // (passes x sync + reached cells x 9 taps) is reported beside it.
+      const int hop = std::max(
+          1, gpu::HopDepth(
+                 gpu::MakeShortestPathSolver("cpu-dial", nullptr)->Solve(s.weights, s.source),
+                 s.weights));
       for (const char* b :
            {"gles-bf-xfb", "gles-bf-flags", "gles-bf-tiles", "cpu-dial", "cpu-dijkstra"}) {
         const std::string name = b;
@@ -551,18 +560,27 @@ void Runner::Algorithms(json* report) {
             r["iterations"] = f.iterations;
             r["iterations_kind"] = "Bellman-Ford passes";
             r["global_passes"] = f.global_passes;
-          }
-          if (name == "gles-bf-flags") {
-            // Flags stop 3 passes after the fixpoint (the counter is read back 3 passes late).
-            const int hop = std::max(1, f.iterations - 3);
+            r["hop_depth"] = hop;
+            if (name != "gles-bf-flags" && cal_.ok && t["wall"].is_object()) {
+              const int passes =
+                  name == "gles-bf-tiles" && f.global_passes > 0 ? f.global_passes : f.iterations;
+              const double work_ms = passes * cal_.sync_ms + cal_.WorkMs(double(reached), 9);
+              const double mean = t["wall"]["mean_ms"].get<double>();
+              r["work_floor"] = {
+                  {"ms", work_ms},
+                  {"ratio", work_ms > 0.0 ? mean / work_ms : 0.0},
+                  {"formula", std::to_string(passes) + " synchronised passes + " +
+                                  std::to_string(reached) + " reached cells x 9 taps"}};
+              char note[160];
+              std::snprintf(note, sizeof(note),
+                            "work floor (%d synchronised passes + %lld reached cells x 9 taps) "
+                            "%.3g ms: %.3gx",
+                            passes, static_cast<long long>(reached), work_ms,
+                            work_ms > 0.0 ? mean / work_ms : 0.0);
+              r["notes"].push_back(note);
+            }
             Finish(r, t, cal_.PassesMs(hop, px, 9),
-                   "hop depth ~" + std::to_string(hop) + " x 9-tap pass over " + grid);
-          } else if (is_gl) {
-            const int passes =
-                name == "gles-bf-tiles" && f.global_passes > 0 ? f.global_passes : f.iterations;
-            Finish(r, t, passes * cal_.sync_ms + cal_.WorkMs(double(reached), 9),
-                   std::to_string(passes) + " synchronised passes + " + std::to_string(reached) +
-                       " reached cells x 9 taps");
+                   "hop depth " + std::to_string(hop) + " x 9-tap pass over " + grid);
           } else {
             Finish(r, t);
           }

@@ -1,6 +1,7 @@
 // Eq. 1 edge weights in integer fixed point, the metres view of a PathField, path extraction.
 #include "articover/gpu/shortest_path.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -114,6 +115,50 @@ std::vector<int> ExtractPath(const PathField& field, const EdgeWeights& weights,
     path.push_back(c);
   }
   return {path.rbegin(), path.rend()};
+}
+
+int HopDepth(const PathField& field, const EdgeWeights& weights) {
+  const GridGeometry& g = field.dist.geometry;
+  ARTICOVER_CHECK(static_cast<int64_t>(field.dist.data.size()) == g.size());
+  ARTICOVER_CHECK(static_cast<int64_t>(weights.cell_cost.size()) == g.size());
+  const auto& dist = field.dist.data;
+  // Every edge weight is positive, so increasing distance is a topological order of the
+  // shortest-path DAG; ties (equal distances) cannot be predecessors of each other.
+  std::vector<int> order;
+  for (int c = 0; c < static_cast<int>(g.size()); ++c) {
+    if (dist[c] != kUnreachable) order.push_back(c);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return dist[a] < dist[b]; });
+  std::vector<int> hops(static_cast<size_t>(g.size()), -1);
+  int depth = 0;
+  for (int c : order) {
+    if (c == field.source) {
+      hops[c] = 0;
+      continue;
+    }
+    const int cx = c % g.width, cy = c / g.width;
+    const int64_t into = weights.cell_cost[c] < 0 ? 0 : weights.cell_cost[c];
+    int best = -1;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if ((dx == 0 && dy == 0) || !g.Contains(cx + dx, cy + dy)) continue;
+        const int q = g.Index(cx + dx, cy + dy);
+        if (hops[q] < 0) continue;  // unreachable, or not before c in the order
+        const int64_t w = ((dx != 0 && dy != 0) ? weights.diagonal : weights.straight) + into;
+        if (int64_t(dist[q]) + w == int64_t(dist[c]) && (best < 0 || hops[q] < best)) {
+          best = hops[q];
+        }
+      }
+    }
+    if (best < 0) {
+      throw InputError("", "distance field",
+                       "not exact for these weights: cell " + std::to_string(c) +
+                           " has no neighbour on a shortest path to it");
+    }
+    hops[c] = best + 1;
+    depth = std::max(depth, hops[c]);
+  }
+  return depth;
 }
 
 }  // namespace articover::gpu

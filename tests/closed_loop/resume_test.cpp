@@ -156,7 +156,9 @@ TEST(FirstSeen, MasksRecordTheStepThatFirstObservedEachTexel) {
     ASSERT_EQ(s.size(), o.size());
     for (size_t k = 0; k < s.size(); ++k) {
       ASSERT_EQ(s[k] >= 0, o[k] == 1) << "roi " << r << " texel " << k;
-      if (!world.rois[r].texel_mask[k]) ASSERT_EQ(s[k], -1);
+      if (!world.rois[r].texel_mask[k]) {
+        ASSERT_EQ(s[k], -1);
+      }
       if (s[k] >= 0) {
         ASSERT_LT(size_t(s[k]), first_seen_per_step.size());
         ++first_seen_per_step[size_t(s[k])];

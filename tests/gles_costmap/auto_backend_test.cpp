@@ -61,7 +61,9 @@ TEST(AutoBackend, ChoiceOnThisContextIsValidAndCached) {
   const BackendChoice p = ChoosePathBackend(Ctx(), 64, 64, kSolvers);
   std::printf("[ auto     ] path: %s (%s)\n", p.name.c_str(), p.reason.c_str());
   EXPECT_NO_THROW(MakeShortestPathSolver(p.name, Ctx()));
-  if (Ctx()->caps().software) EXPECT_EQ(p.name, "cpu-dial");
+  if (Ctx()->caps().software) {
+    EXPECT_EQ(p.name, "cpu-dial");
+  }
 }
 
 }  // namespace

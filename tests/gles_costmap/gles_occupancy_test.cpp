@@ -185,7 +185,9 @@ TEST(Occupancy, ThinWallMarksAConnectedChain) {
   for (int y = 5; y <= 55; ++y) {
     int in_row = 0;
     for (int x = 0; x < g.width; ++x) in_row += gpu.at(x, y) && y != 30;
-    if (y != 30) EXPECT_GE(in_row, 1) << y;
+    if (y != 30) {
+      EXPECT_GE(in_row, 1) << y;
+    }
   }
   EXPECT_LE(CountDiff(gpu, cpu), 4);  // endpoint conventions only
 }

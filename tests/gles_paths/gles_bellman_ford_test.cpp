@@ -155,6 +155,11 @@ class GlesBellmanFordTest : public ::testing::TestWithParam<Variant> {
     const GlesBfStats s = solver->last_stats();
     EXPECT_EQ(s.passes, got.iterations);
     EXPECT_GE(s.passes, s.fixpoint_pass);
+    if (GetParam().variant == GlesBfVariant::kFlags) {
+      // Jacobi passes: every distance is final after the hop depth, the next pass changes
+      // nothing (the pass count of the Bellman-Ford floor in the bench).
+      EXPECT_EQ(s.fixpoint_pass, HopDepth(want, w) + 1) << what;
+    }
     return s;
   }
 };

@@ -213,6 +213,23 @@ TEST(ShortestPathTest, OpenFieldIsOctileDistance) {
   }
 }
 
+TEST(ShortestPathTest, HopDepth) {
+  // Open field: the fewest hops to (x, y) is the Chebyshev distance to the source.
+  const OccupancyGrid open(Geometry(23, 17), 0);
+  const EdgeWeights w = WeightsFromOccupancy(open);
+  const PathField f = cpu::DialSolver().Solve(w, open.geometry.Index(4, 5));
+  EXPECT_EQ(HopDepth(f, w), 18);  // to x = 22
+  // Only the source reached: 0.
+  OccupancyGrid boxed(Geometry(5, 5), 0);
+  for (int i = 0; i < 5; ++i) boxed.at(i, 1) = boxed.at(1, i) = 1;
+  const EdgeWeights wb = WeightsFromOccupancy(boxed, 0.0, 0.0);
+  EXPECT_EQ(HopDepth(cpu::DialSolver().Solve(wb, boxed.geometry.Index(0, 0)), wb), 0);
+  // A field that is not exact for the weights is refused.
+  PathField bad = f;
+  bad.dist.at(10, 10) += 1;
+  EXPECT_THROW(HopDepth(bad, w), InputError);
+}
+
 TEST(ShortestPathTest, SourceInCornerAndOnBorder) {
   OccupancyGrid occ(Geometry(31, 19), 0);
   occ.at(15, 9) = 1;

@@ -87,7 +87,9 @@ TEST(Fallbacks, EachForcedOffFeatureIsLoggedAndTheRunIsUnchanged) {
     ASSERT_FALSE(nav.contains("error")) << nav.dump();
     EXPECT_FALSE(nav.at("path_backend").get<std::string>().empty());
     EXPECT_FALSE(nav.at("path_reason").get<std::string>().empty());
-    if (std::string(c.feature) == "xfb") EXPECT_NE(nav.at("path_backend"), "gles-bf-xfb");
+    if (std::string(c.feature) == "xfb") {
+      EXPECT_NE(nav.at("path_backend"), "gles-bf-xfb");
+    }
     EXPECT_EQ(Slurp(out / "steps.csv"), baseline) << "a fallback must not change the answer";
   }
 }
