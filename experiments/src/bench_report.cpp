@@ -132,6 +132,22 @@ std::string BenchMarkdown(const json& report) {
                : std::string())
        << "\n";
   }
+  if (report.contains("calibration_end") && report["calibration_end"]["ok"] == true &&
+      report.contains("calibration") && report["calibration"]["ok"] == true) {
+    const json& a = report["calibration"];
+    const json& b = report["calibration_end"];
+    const auto drift = [&](const char* k) {
+      const double x = a[k].get<double>(), y = b[k].get<double>();
+      return x > 0.0 ? Num(100.0 * (y - x) / x) + " %" : std::string("n/a");
+    };
+    md << "- Calibration again after the cases: sync " << Num(b["sync_ms"].get<double>()) << " ms ("
+       << drift("sync_ms") << "), " << Num(b["ns_per_fragment_9_taps"].get<double>())
+       << " ns/fragment with 9 taps (" << drift("ns_per_fragment_9_taps") << "), "
+       << Num(b["ns_per_triangle"].get<double>()) << " ns/triangle (" << drift("ns_per_triangle")
+       << "): how much this machine's speed moved during the run; the floors use the first "
+          "calibration, so a ratio to the floor is uncertain by about that much\n";
+  }
+
   md << "\n";
 
   const json& rows = report["algorithms"];

@@ -41,6 +41,24 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using nlohmann::json;
+
+json CalibrationJson(const bench::Calibration& c) {
+  return {{"ok", c.ok},
+          {"note", c.note},
+          {"size", c.size},
+          {"reps", c.reps},
+          {"sync_ms", c.sync_ms},
+          {"pass0_ms", c.pass0_ms},
+          {"pass1_ms", c.pass1_ms},
+          {"pass9_ms", c.pass9_ms},
+          {"ns_per_fragment_0_taps", c.ns_per_frag_0},
+          {"ns_per_fragment_1_tap", c.ns_per_frag_1},
+          {"ns_per_fragment_9_taps", c.ns_per_frag_9},
+          {"triangles", c.triangles},
+          {"triangles_ms", c.triangles_ms},
+          {"ns_per_triangle", c.ns_per_triangle},
+          {"us_per_draw", c.us_per_draw}};
+}
 namespace fs = std::filesystem;
 
 const std::set<std::string> kSections = {"alg1", "alg2", "alg3", "alg4",
@@ -906,25 +924,21 @@ BenchReport Runner::Run() {
           "ns/triangle, %.2f us/draw call%s",
           cal_.sync_ms, cal_.ns_per_frag_0, cal_.ns_per_frag_1, cal_.ns_per_frag_9,
           cal_.ns_per_triangle, cal_.us_per_draw, cal_.ok ? "" : (" -- " + cal_.note).c_str());
-      report["calibration"] = {{"ok", cal_.ok},
-                               {"note", cal_.note},
-                               {"size", cal_.size},
-                               {"reps", cal_.reps},
-                               {"sync_ms", cal_.sync_ms},
-                               {"pass0_ms", cal_.pass0_ms},
-                               {"pass1_ms", cal_.pass1_ms},
-                               {"pass9_ms", cal_.pass9_ms},
-                               {"ns_per_fragment_0_taps", cal_.ns_per_frag_0},
-                               {"ns_per_fragment_1_tap", cal_.ns_per_frag_1},
-                               {"ns_per_fragment_9_taps", cal_.ns_per_frag_9},
-                               {"triangles", cal_.triangles},
-                               {"triangles_ms", cal_.triangles_ms},
-                               {"ns_per_triangle", cal_.ns_per_triangle},
-                               {"us_per_draw", cal_.us_per_draw}};
+      report["calibration"] = CalibrationJson(cal_);
     } else {
       report["calibration"] = {{"ok", false}, {"note", no_gl_}};
     }
     Algorithms(&report);
+    if (ctx_ && cal_.ok) {
+      // The same passes again after every case: how much the machine's speed moved during the
+      // run (the floors use the first calibration; the ratios are off by about the drift).
+      ctx_->MakeCurrent();
+      const bench::Calibration end = bench::Calibrate(cal_.size, cal_.reps);
+      report["calibration_end"] = CalibrationJson(end);
+      Log("calibration after the cases: sync %.3f ms, %.2f ns/fragment (9 taps), %.1f "
+          "ns/triangle",
+          end.sync_ms, end.ns_per_frag_9, end.ns_per_triangle);
+    }
   }
   report["algorithms"] = rows_;
   report["memory"]["peak_rss_mib_end"] = PeakRssMiB();

@@ -58,6 +58,12 @@ TEST(BenchTest, MachineAndRendererAreRecorded) {
   EXPECT_TRUE(m["gl"]["timer_query"].is_boolean());
   EXPECT_FALSE(m["timer_query_note"].get<std::string>().empty());
   EXPECT_TRUE(Report()["calibration"]["ok"].get<bool>()) << Report()["calibration"].dump();
+  // The calibration is repeated after the cases (how much the machine's speed moved).
+  const json& end = Report()["calibration_end"];
+  ASSERT_TRUE(end.is_object());
+  EXPECT_TRUE(end["ok"].get<bool>()) << end.dump();
+  EXPECT_GT(end["sync_ms"].get<double>(), 0.0);
+  EXPECT_GT(end["ns_per_fragment_9_taps"].get<double>(), 0.0);
 }
 
 TEST(BenchTest, EveryAlgorithmHasTimedRowsWithIterationsAndFloors) {
@@ -100,6 +106,25 @@ TEST(BenchTest, EveryAlgorithmHasTimedRowsWithIterationsAndFloors) {
     if (b == "gles-jfa" || b == "gles-bf-flags" || b == "gles-bf-xfb" || b == "gles-propagation") {
       ASSERT_TRUE(r["iterations"].is_number()) << b;
       EXPECT_GT(r["iterations"].get<int>(), 1) << b;
+    }
+    if ((b == "gles-bf-flags" || b == "gles-bf-xfb" || b == "gles-bf-tiles") &&
+        r["status"] == "ok") {
+      // Judged against the anchors' Bellman-Ford floor: hop depth x (9-tap pass + sync).
+      ASSERT_TRUE(r["hop_depth"].is_number()) << b;
+      EXPECT_GE(r["hop_depth"].get<int>(), 1) << b;
+      EXPECT_NE(r["floor"]["formula"].get<std::string>().find(
+                    "hop depth " + std::to_string(r["hop_depth"].get<int>())),
+                std::string::npos)
+          << b;
+      // The frontier / tile variants also carry their tighter work floor.
+      if (b != "gles-bf-flags") {
+        ASSERT_TRUE(r["work_floor"].is_object()) << b;
+        const double w = r["work_floor"]["ms"].get<double>();
+        EXPECT_GT(w, 0.0) << b;
+        EXPECT_NEAR(r["work_floor"]["ratio"].get<double>(),
+                    r["timing"]["wall"]["mean_ms"].get<double>() / w, 1e-9)
+            << b;
+      }
     }
     if (b == "gles-propagation") {
       // The paper's propagation needs W - 1 passes over the 64-wide tiny panorama.
