@@ -60,13 +60,6 @@ find_library(EGL_LIBRARY EGL REQUIRED)
 find_library(GLESv2_LIBRARY GLESv2 REQUIRED)
 find_program(GLSLANG_VALIDATOR glslangValidator)
 
-# git revision for run manifests
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE ARTICOVER_GIT_REV OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT ARTICOVER_GIT_REV)
-  set(ARTICOVER_GIT_REV "unknown")
-endif()
-
 include(cmake/EmbedShaders.cmake)
 
 add_subdirectory(sim)

@@ -9,7 +9,15 @@ target_link_libraries(articover_experiments PUBLIC articover_planner articover_g
 # yaml-cpp: sweep specs (src/sweep_spec.cpp); the source dir locates scripts/report.py.
 target_link_libraries(articover_experiments PRIVATE yaml-cpp)
 target_compile_definitions(articover_experiments PRIVATE ARTICOVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_compile_definitions(articover_experiments PRIVATE ARTICOVER_GIT_REV="${ARTICOVER_GIT_REV}")
+# The git revision of run manifests, taken at every build (cmake/GitRevision.cmake).
+set(ARTICOVER_GIT_REV_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/articover_git_rev.h)
+add_custom_target(articover_git_rev ALL
+                  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                          -DOUT=${ARTICOVER_GIT_REV_HEADER} -P ${PROJECT_SOURCE_DIR}/cmake/GitRevision.cmake
+                  BYPRODUCTS ${ARTICOVER_GIT_REV_HEADER}
+                  COMMENT "git revision for run manifests" VERBATIM)
+add_dependencies(articover_experiments articover_git_rev)
+target_include_directories(articover_experiments PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 file(GLOB ARTICOVER_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(articover ${ARTICOVER_CLI_SOURCES})

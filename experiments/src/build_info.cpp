@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include "articover_git_rev.h"  // generated at build time (cmake/GitRevision.cmake)
+
 namespace articover {
 
 BuildInfo GetBuildInfo() {

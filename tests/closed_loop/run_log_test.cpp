@@ -5,10 +5,12 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "articover/experiments/build_info.h"
 #include "articover/sim/error.h"
 
 namespace articover::experiments {
@@ -77,6 +79,26 @@ TEST(RunLog, SimulationParamsJsonHasEveryDocumentedDefault) {
   EXPECT_DOUBLE_EQ(j.at("base_linear_speed_mps").get<double>(), 0.5);
   EXPECT_EQ(j.at("noise_seed").get<uint64_t>(), 0u);
   EXPECT_EQ(j.size(), 36u);  // one entry per SimulationParams field
+}
+
+// Run manifests name the revision the binary was built from, taken at build time (not at
+// configure time, which went stale at the next commit): the checkout's HEAD, "-dirty" when
+// tracked files differ.
+TEST(BuildInfo, GitRevisionIsTheCheckoutsHead) {
+  const std::string rev = GetBuildInfo().git_revision;
+  FILE* p = ::popen("git -C '" ARTICOVER_SOURCE_DIR "' rev-parse --short=12 HEAD 2>/dev/null", "r");
+  ASSERT_NE(p, nullptr);
+  char buf[64] = {0};
+  const bool got = std::fgets(buf, sizeof(buf), p) != nullptr;
+  const int rc = ::pclose(p);
+  if (!got || rc != 0) {
+    EXPECT_EQ(rev, "unknown");  // not a git checkout
+    return;
+  }
+  std::string head(buf);
+  while (!head.empty() && (head.back() == '\n' || head.back() == '\r')) head.pop_back();
+  ASSERT_EQ(head.size(), 12u);
+  EXPECT_TRUE(rev == head || rev == head + "-dirty") << rev << " vs HEAD " << head;
 }
 
 }  // namespace
