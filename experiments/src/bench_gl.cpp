@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -170,124 +171,175 @@ double Calibration::WorkMs(double pixels, int taps) const {
   return pixels * std::max(0.0, ns) * 1e-6;
 }
 
-Calibration Calibrate(int size, int reps) {
-  Calibration c;
-  c.size = size;
-  c.reps = reps;
+struct Calibrator::Gl {
+  GLuint p0 = 0, p1 = 0, p9 = 0, pt = 0;  // 0, 1, 9 taps; the tiny-triangle lattice
+  GLuint src = 0, dst = 0, fbo = 0, vao = 0, ibo = 0;
+  int lattice_indices = 0;
+};
+
+Calibrator::Calibrator(int size) : size_(size), gl_(std::make_unique<Gl>()) {
+  Gl& g = *gl_;
   std::string err;
-  GLuint p0 = Program(0, &err), p1 = p0 ? Program(1, &err) : 0, p9 = p1 ? Program(9, &err) : 0;
-  GLuint pt = p9 ? Program(0, &err, kTinyTrianglesVs) : 0;
-  if (!p0 || !p1 || !p9 || !pt) {
-    c.note = "calibration shader failed: " + err;
-    for (GLuint p : {p0, p1, p9})
-      if (p) glDeleteProgram(p);
+  g.p0 = Program(0, &err);
+  g.p1 = g.p0 ? Program(1, &err) : 0;
+  g.p9 = g.p1 ? Program(9, &err) : 0;
+  g.pt = g.p9 ? Program(0, &err, kTinyTrianglesVs) : 0;
+  if (!g.p0 || !g.p1 || !g.p9 || !g.pt) {
+    note_ = "calibration shader failed: " + err;
+    return;
+  }
+  g.src = IntTexture(size);
+  g.dst = IntTexture(size);
+  {
+    std::vector<int32_t> ones(size_t(size) * size, 1);
+    glBindTexture(GL_TEXTURE_2D, g.src);
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, size, size, GL_RED_INTEGER, GL_INT, ones.data());
+    glBindTexture(GL_TEXTURE_2D, 0);
+  }
+  glGenFramebuffers(1, &g.fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, g.fbo);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, g.dst, 0);
+  const bool complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  if (!complete) {
+    note_ = "calibration framebuffer incomplete";
+    return;
+  }
+  std::vector<uint32_t> lattice;
+  for (int j = 0; j < kLatticeH; ++j) {
+    for (int i = 0; i < kLatticeW; ++i) {
+      const uint32_t v = uint32_t(j * (kLatticeW + 1) + i), r = uint32_t(kLatticeW + 1);
+      for (uint32_t k : {v, v + 1, v + r + 1, v, v + r + 1, v + r}) lattice.push_back(k);
+    }
+  }
+  g.lattice_indices = int(lattice.size());
+  glGenVertexArrays(1, &g.vao);
+  glBindVertexArray(g.vao);
+  glGenBuffers(1, &g.ibo);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ibo);  // VAO state
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(lattice.size() * sizeof(uint32_t)),
+               lattice.data(), GL_STATIC_DRAW);
+  glBindVertexArray(0);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+  if (glGetError() != GL_NO_ERROR) {
+    note_ = "GL error while setting up the calibration";
+    return;
+  }
+  ok_ = true;
+}
+
+Calibrator::~Calibrator() {
+  const Gl& g = *gl_;
+  if (g.ibo) glDeleteBuffers(1, &g.ibo);
+  if (g.vao) glDeleteVertexArrays(1, &g.vao);
+  if (g.fbo) glDeleteFramebuffers(1, &g.fbo);
+  if (g.src) glDeleteTextures(1, &g.src);
+  if (g.dst) glDeleteTextures(1, &g.dst);
+  for (GLuint p : {g.p0, g.p1, g.p9, g.pt})
+    if (p) glDeleteProgram(p);
+}
+
+Calibration Calibrator::Measure(int reps) {
+  Calibration c;
+  c.size = size_;
+  c.reps = reps;
+  if (!ok_) {
+    c.note = note_;
     return c;
   }
-  GLuint src = IntTexture(size), dst = IntTexture(size);
+  const Gl& g = *gl_;
+  const int size = size_;
+  glBindFramebuffer(GL_FRAMEBUFFER, g.fbo);
+  glBindVertexArray(g.vao);
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_BLEND);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_SCISSOR_TEST);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, g.src);
+  // The fastest of `reps` synchronised passes: a floor is the best case, and the minimum is
+  // the statistic least disturbed by other processes on a shared machine.
+  auto time = [&](GLuint prog, int w, int indices = 0) {
+    glUseProgram(prog);
+    glUniform1i(glGetUniformLocation(prog, "src"), 0);
+    glUniform1i(glGetUniformLocation(prog, "n_side"), w);
+    glViewport(0, 0, w, w);
+    std::vector<double> ms;
+    for (int i = 0; i < reps + 1; ++i) {
+      glFinish();
+      const auto t0 = std::chrono::steady_clock::now();
+      if (indices > 0) {
+        glDrawElements(GL_TRIANGLES, indices, GL_UNSIGNED_INT, nullptr);
+      } else {
+        glDrawArrays(GL_TRIANGLES, 0, 3);
+      }
+      glFinish();
+      const double d =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      if (i > 0) ms.push_back(d);  // the first pass compiles / allocates
+    }
+    return *std::min_element(ms.begin(), ms.end());
+  };
+  c.sync_ms = time(g.p1, 1);
+  c.pass0_ms = time(g.p0, size);
+  c.pass1_ms = time(g.p1, size);
+  c.pass9_ms = time(g.p9, size);
+  c.triangles = g.lattice_indices / 3;
+  c.triangles_ms = time(g.pt, size, g.lattice_indices);
+  // Draw calls: kDraws draws of 2 of those triangles, a uniform changed before each (as a
+  // per-object u_model is), one glFinish for all.
   {
-    std::vector<int32_t> zeros(size_t(size) * size, 1);
-    glBindTexture(GL_TEXTURE_2D, src);
-    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, size, size, GL_RED_INTEGER, GL_INT, zeros.data());
-  }
-  GLuint fbo = 0, vao = 0;
-  glGenFramebuffers(1, &fbo);
-  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, dst, 0);
-  glGenVertexArrays(1, &vao);
-  glBindVertexArray(vao);
-  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-    c.note = "calibration framebuffer incomplete";
-  } else {
-    glDisable(GL_DEPTH_TEST);
-    glDisable(GL_BLEND);
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, src);
-    // The fastest of `reps` synchronised passes: a floor is the best case, and the minimum is
-    // the statistic least disturbed by other processes on a shared machine.
-    auto time = [&](GLuint prog, int w, int indices = 0) {
-      glUseProgram(prog);
-      glUniform1i(glGetUniformLocation(prog, "src"), 0);
-      glUniform1i(glGetUniformLocation(prog, "n_side"), w);
-      glViewport(0, 0, w, w);
-      std::vector<double> ms;
-      for (int i = 0; i < reps + 1; ++i) {
-        glFinish();
-        const auto t0 = std::chrono::steady_clock::now();
-        if (indices > 0) {
-          glDrawElements(GL_TRIANGLES, indices, GL_UNSIGNED_INT, nullptr);
-        } else {
-          glDrawArrays(GL_TRIANGLES, 0, 3);
-        }
-        glFinish();
-        const double d =
-            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
-                .count();
-        if (i > 0) ms.push_back(d);  // the first pass compiles / allocates
+    constexpr int kDraws = 2000;
+    glUseProgram(g.pt);
+    const GLint loc = glGetUniformLocation(g.pt, "n_side");
+    std::vector<double> ms;
+    for (int i = 0; i < reps + 1; ++i) {
+      glFinish();
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int d = 0; d < kDraws; ++d) {
+        glUniform1i(loc, size + (d & 1));
+        glDrawElements(GL_TRIANGLES, 6, GL_UNSIGNED_INT, nullptr);
       }
-      return *std::min_element(ms.begin(), ms.end());
-    };
-    c.sync_ms = time(p1, 1);
-    c.pass0_ms = time(p0, size);
-    c.pass1_ms = time(p1, size);
-    c.pass9_ms = time(p9, size);
-    std::vector<uint32_t> lattice;
-    for (int j = 0; j < kLatticeH; ++j) {
-      for (int i = 0; i < kLatticeW; ++i) {
-        const uint32_t v = uint32_t(j * (kLatticeW + 1) + i), r = uint32_t(kLatticeW + 1);
-        for (uint32_t k : {v, v + 1, v + r + 1, v, v + r + 1, v + r}) lattice.push_back(k);
-      }
+      glFinish();
+      const double t =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      if (i > 0) ms.push_back(t);
     }
-    GLuint ibo = 0;
-    glGenBuffers(1, &ibo);
-    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo);  // VAO state: the calibration VAO is bound
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(lattice.size() * sizeof(uint32_t)),
-                 lattice.data(), GL_STATIC_DRAW);
-    c.triangles = int(lattice.size() / 3);
-    c.triangles_ms = time(pt, size, int(lattice.size()));
-    // Draw calls: kDraws draws of 2 of those triangles, a uniform changed before each (as a
-    // per-object u_model is), one glFinish for all.
-    {
-      constexpr int kDraws = 2000;
-      glUseProgram(pt);
-      const GLint loc = glGetUniformLocation(pt, "n_side");
-      std::vector<double> ms;
-      for (int i = 0; i < reps + 1; ++i) {
-        glFinish();
-        const auto t0 = std::chrono::steady_clock::now();
-        for (int d = 0; d < kDraws; ++d) {
-          glUniform1i(loc, size + (d & 1));
-          glDrawElements(GL_TRIANGLES, 6, GL_UNSIGNED_INT, nullptr);
-        }
-        glFinish();
-        const double t =
-            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
-                .count();
-        if (i > 0) ms.push_back(t);
-      }
-      c.us_per_draw =
-          std::max(0.0, *std::min_element(ms.begin(), ms.end()) - c.sync_ms) / kDraws * 1e3;
-    }
-    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
-    glDeleteBuffers(1, &ibo);
-    c.ns_per_triangle = std::max(0.0, c.triangles_ms - c.sync_ms) / c.triangles * 1e6;
-    const double px = double(size) * size;
-    c.ns_per_frag_0 = std::max(0.0, c.pass0_ms - c.sync_ms) / px * 1e6;
-    c.ns_per_frag_1 = std::max(0.0, c.pass1_ms - c.sync_ms) / px * 1e6;
-    c.ns_per_frag_9 = std::max(0.0, c.pass9_ms - c.sync_ms) / px * 1e6;
-    c.ok = glGetError() == GL_NO_ERROR;
-    if (!c.ok) c.note = "GL error during calibration";
+    c.us_per_draw =
+        std::max(0.0, *std::min_element(ms.begin(), ms.end()) - c.sync_ms) / kDraws * 1e3;
   }
+  c.ns_per_triangle = std::max(0.0, c.triangles_ms - c.sync_ms) / c.triangles * 1e6;
+  const double px = double(size) * size;
+  c.ns_per_frag_0 = std::max(0.0, c.pass0_ms - c.sync_ms) / px * 1e6;
+  c.ns_per_frag_1 = std::max(0.0, c.pass1_ms - c.sync_ms) / px * 1e6;
+  c.ns_per_frag_9 = std::max(0.0, c.pass9_ms - c.sync_ms) / px * 1e6;
+  c.ok = glGetError() == GL_NO_ERROR;
+  if (!c.ok) c.note = "GL error during calibration";
   glBindVertexArray(0);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glBindTexture(GL_TEXTURE_2D, 0);
   glUseProgram(0);
-  glDeleteVertexArrays(1, &vao);
-  glDeleteFramebuffers(1, &fbo);
-  glDeleteTextures(1, &src);
-  glDeleteTextures(1, &dst);
-  glDeleteProgram(p0);
-  glDeleteProgram(p1);
-  glDeleteProgram(p9);
-  glDeleteProgram(pt);
+  return c;
+}
+
+Calibration Calibrate(int size, int reps) { return Calibrator(size).Measure(reps); }
+
+Calibration CheapestPrices(const Calibration& a, const Calibration& b) {
+  if (!a.ok) return b;
+  if (!b.ok) return a;
+  Calibration c = a;
+  c.reps = a.reps + b.reps;
+  c.sync_ms = std::min(a.sync_ms, b.sync_ms);
+  c.pass0_ms = std::min(a.pass0_ms, b.pass0_ms);
+  c.pass1_ms = std::min(a.pass1_ms, b.pass1_ms);
+  c.pass9_ms = std::min(a.pass9_ms, b.pass9_ms);
+  c.triangles_ms = std::min(a.triangles_ms, b.triangles_ms);
+  c.ns_per_frag_0 = std::min(a.ns_per_frag_0, b.ns_per_frag_0);
+  c.ns_per_frag_1 = std::min(a.ns_per_frag_1, b.ns_per_frag_1);
+  c.ns_per_frag_9 = std::min(a.ns_per_frag_9, b.ns_per_frag_9);
+  c.ns_per_triangle = std::min(a.ns_per_triangle, b.ns_per_triangle);
+  c.us_per_draw = std::min(a.us_per_draw, b.us_per_draw);
   return c;
 }
 

@@ -2,6 +2,7 @@
 // Internal to `articover bench` (bench_*.cpp): GL timer queries and the llvmpipe/GPU
 // calibration passes that the floors are computed from. The GL calls assume the context that
 // the caller made current.
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -57,8 +58,33 @@ struct Calibration {
   double WorkMs(double pixels, int taps) const;
 };
 
-/// Runs the calibration passes on the current context (n = size). Never throws for GL
-/// problems: returns ok = false with the reason.
+/// The calibration passes' programs and targets, made once on the current context so that the
+/// bench can price its floors next to every case (a shared machine's speed drifts by tens of
+/// percent within a run). The context must be current at construction, at every Measure and at
+/// destruction.
+class Calibrator {
+ public:
+  explicit Calibrator(int size);  // n of the n x n target
+  ~Calibrator();
+  Calibrator(const Calibrator&) = delete;
+  Calibrator& operator=(const Calibrator&) = delete;
+  /// Runs the calibration passes, each reps + 1 times (the first is dropped), keeping the
+  /// fastest. Never throws for GL problems: returns ok = false with the reason.
+  Calibration Measure(int reps);
+
+ private:
+  struct Gl;
+  int size_ = 0;
+  bool ok_ = false;
+  std::string note_;
+  std::unique_ptr<Gl> gl_;
+};
+
+/// Calibrator(size).Measure(reps).
 Calibration Calibrate(int size, int reps);
+
+/// The cheaper of each price of a and b (b alone when a is not ok, and vice versa); reps is
+/// their sum. A floor is a best case, so two calibrations around one case give the lower.
+Calibration CheapestPrices(const Calibration& a, const Calibration& b);
 
 }  // namespace articover::experiments::bench

@@ -90,6 +90,25 @@ std::string Cell(const json& r) {
   return s;
 }
 
+// The best frame over the floor (reports written before 2026-12-13 16:00 UTC lack it: "–").
+std::string BestFrameRatio(const json& r) {
+  if (!r.contains("ratio_to_floor_best_frame") || !r["ratio_to_floor_best_frame"].is_number())
+    return "–";
+  return Num(r["ratio_to_floor_best_frame"].get<double>());
+}
+
+// Whether the report's floors were priced around each case (since 2026-12-13) rather than by
+// the calibration at the start of the cases.
+bool RowsPricedAroundTheCase(const json& report) {
+  if (!report.contains("algorithms")) return false;
+  for (const auto& r : report["algorithms"]) {
+    if (r.contains("floor") && r["floor"].is_object() && r["floor"].contains("priced") &&
+        r["floor"]["priced"] == "around the case")
+      return true;
+  }
+  return false;
+}
+
 std::string BackendLabel(const json& r) {
   std::string b = r["backend"].get<std::string>();
   if (r["auto"].get<bool>()) b += " (auto)";
@@ -144,8 +163,13 @@ std::string BenchMarkdown(const json& report) {
        << drift("sync_ms") << "), " << Num(b["ns_per_fragment_9_taps"].get<double>())
        << " ns/fragment with 9 taps (" << drift("ns_per_fragment_9_taps") << "), "
        << Num(b["ns_per_triangle"].get<double>()) << " ns/triangle (" << drift("ns_per_triangle")
-       << "): how much this machine's speed moved during the run; the floors use the first "
-          "calibration, so a ratio to the floor is uncertain by about that much\n";
+       << "): how much this machine's speed moved during the run"
+       << (RowsPricedAroundTheCase(report)
+               ? "; each GLES case's floor is priced by the same passes run right before and "
+                 "right after its frames (the cheaper of each price), not by these two lines"
+               : "; the floors use the first calibration, so a ratio to the floor is uncertain "
+                 "by about that much")
+       << "\n";
   }
 
   md << "\n";
@@ -201,7 +225,8 @@ std::string BenchMarkdown(const json& report) {
     }
     md << "#### Details: wall clock, GL timer, floor\n\n";
     md << "| Algorithm | backend | sizes | size | frames | wall ms | GL timer ms | passes | floor "
-          "ms | × floor | floor = | notes |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+          "ms | × floor | best frame × floor | floor = | notes |\n"
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     // Grouped by size set (in the order run), then by algorithm.
     std::vector<const json*> sorted;
     for (const auto& s : sets) {
@@ -219,7 +244,7 @@ std::string BenchMarkdown(const json& report) {
       md << "| " << r["algorithm"].get<std::string>() << " | " << BackendLabel(r) << " | "
          << r["size_set"].get<std::string>() << " | " << r["size"].get<std::string>() << " | ";
       if (r["status"] != "ok") {
-        md << "– | " << r["status"].get<std::string>() << " | – | – | – | – | – | " << Notes(r)
+        md << "– | " << r["status"].get<std::string>() << " | – | – | – | – | – | – | " << Notes(r)
            << " |\n";
         continue;
       }
@@ -229,9 +254,10 @@ std::string BenchMarkdown(const json& report) {
          << (r["iterations"].is_null() ? "–" : std::to_string(r["iterations"].get<int>())) << " | ";
       if (r["floor"].is_object()) {
         md << Num(r["floor"]["ms"].get<double>()) << " | " << Num(r["ratio_to_floor"].get<double>())
-           << " | " << r["floor"]["formula"].get<std::string>() << " | ";
+           << " | " << BestFrameRatio(r) << " | " << r["floor"]["formula"].get<std::string>()
+           << " | ";
       } else {
-        md << "– | – | – | ";
+        md << "– | – | – | – | ";
       }
       md << Notes(r) << " |\n";
     }
@@ -345,7 +371,10 @@ std::string BenchMarkdown(const json& report) {
     const double ratio = r["ratio_to_floor"].get<double>();
     md << "| " << r["algorithm"].get<std::string>() << " " << r["backend"].get<std::string>()
        << ", " << r["size_set"].get<std::string>() << ": within 3x of its floor | " << Num(ratio)
-       << "x | " << yes(ratio <= 3.0) << " |\n";
+       << "x"
+       << (r.contains("ratio_to_floor_best_frame") ? " (best frame " + BestFrameRatio(r) + "x)"
+                                                   : "")
+       << " | " << yes(ratio <= 3.0) << " |\n";
   }
   if (report.contains("memory") && report.contains("closed_loop") &&
       report["closed_loop"].contains("peak_rss_mib_after_run")) {

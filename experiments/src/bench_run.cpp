@@ -10,6 +10,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -64,6 +65,8 @@ namespace fs = std::filesystem;
 const std::set<std::string> kSections = {"alg1", "alg2", "alg3", "alg4",
                                          "alg5", "alg6", "nbv",  "run"};
 const std::set<std::string> kSizeSets = {"paper", "default", "tiny"};
+// Passes of each kind in the calibrations before and after every GLES case (the fastest kept).
+constexpr int kLocalCalibrationReps = 5;
 
 std::vector<std::string> SplitComma(const std::string& s) {
   std::vector<std::string> out;
@@ -268,6 +271,15 @@ class Runner {
   // query.
   template <typename Fn>
   json TimeFrames(bool gl, double divide, Fn&& fn) {
+    local_cal_ = cal_;
+    local_priced_ = false;
+    // The prices before the case: before its warm-up, which re-warms what the calibration's
+    // 512^2 targets evicted (measured after the warm-up, Alg. 5's mean rose by half).
+    bench::Calibration before;
+    if (gl && calibrator_) {
+      ctx_->MakeCurrent();
+      before = calibrator_->Measure(kLocalCalibrationReps);
+    }
     const auto warm = Clock::now();
     for (int i = 0; i < o_.warmup; ++i) {
       // A case of seconds per frame is warm after one frame; more would only eat the budget.
@@ -318,6 +330,12 @@ class Runner {
           "query's reach, e.g. compute dispatches on llvmpipe)";
     }
     budget_note_ = int(wall.size()) < o_.frames;
+    if (gl && calibrator_) {
+      ctx_->MakeCurrent();
+      local_cal_ = bench::CheapestPrices(before, calibrator_->Measure(kLocalCalibrationReps));
+      local_priced_ = local_cal_.ok;
+      if (!local_priced_) local_cal_ = cal_;
+    }
     return t;
   }
 
@@ -344,16 +362,28 @@ class Runner {
     return r;
   }
 
-  void Finish(json& r, const json& timing, std::optional<double> floor_ms = std::nullopt,
+  // A floor in terms of the calibration's prices.
+  using FloorFn = std::function<double(const bench::Calibration&)>;
+
+  // Records the timing and, for a GLES case, its floor priced with local_cal_ (the prices
+  // measured around the case's frames by TimeFrames) and the ratios of the mean and of the
+  // best frame to it; the floor at the start-of-run prices is kept beside for comparison.
+  void Finish(json& r, const json& timing, const FloorFn& floor = {},
               const std::string& floor_formula = "") {
     r["timing"] = timing;
     if (budget_note_) {
       r["notes"].push_back("stopped after " + std::to_string(timing["frames"].get<int>()) +
                            " frames: the per-case budget of " + BudgetText() + " s ran out");
     }
-    if (floor_ms && cal_.ok && timing["wall"].is_object()) {
-      r["floor"] = {{"ms", *floor_ms}, {"formula", floor_formula}};
-      r["ratio_to_floor"] = timing["wall"]["mean_ms"].get<double>() / std::max(1e-9, *floor_ms);
+    if (floor && local_cal_.ok && timing["wall"].is_object()) {
+      const double floor_ms = std::max(1e-9, floor(local_cal_));
+      r["floor"] = {{"ms", floor_ms},
+                    {"formula", floor_formula},
+                    {"priced", local_priced_ ? "around the case" : "at the start of the cases"},
+                    {"ms_at_start_prices", floor(cal_)}};
+      r["ratio_to_floor"] = timing["wall"]["mean_ms"].get<double>() / floor_ms;
+      r["ratio_to_floor_best_frame"] = timing["wall"]["min_ms"].get<double>() / floor_ms;
+      r["calibration_local"] = CalibrationJson(local_cal_);
     }
     const json& w = timing["wall"];
     Log("%-28s %-8s %-10s %-18s %9.3f ms (n=%d)%s", r["algorithm"].get<std::string>().c_str(),
@@ -381,7 +411,12 @@ class Runner {
   std::string no_gl_;
   bool timer_ = false;
   std::string timer_note_;
-  bench::Calibration cal_;
+  bench::Calibration cal_;  // at the start of the cases (the run's header line)
+  // Prices the floors next to every GLES case: calibrated right before and right after the
+  // case's frames, the cheaper of each price kept (local_cal_).
+  std::unique_ptr<bench::Calibrator> calibrator_;
+  bench::Calibration local_cal_;
+  bool local_priced_ = false;  // local_cal_ was measured around the case (else it is cal_)
   std::unique_ptr<World> kitchen_;
   json rows_ = json::array();
   bool budget_note_ = false;
@@ -518,8 +553,9 @@ void Runner::Algorithms(json* report) {
           r["iterations_kind"] =
               is_gl ? "JFA shader passes (jumps; init and final fused in)" : "separable EDT passes";
           if (is_gl) {
-            Finish(r, t, cal_.PassesMs(f.passes, px, 9),
-                   std::to_string(f.passes) + " 9-tap passes over " + grid);
+            Finish(
+                r, t, [&](const bench::Calibration& c) { return c.PassesMs(f.passes, px, 9); },
+                std::to_string(f.passes) + " 9-tap passes over " + grid);
           } else {
             Finish(r, t);
           }
@@ -579,10 +615,11 @@ void Runner::Algorithms(json* report) {
             r["iterations_kind"] = "Bellman-Ford passes";
             r["global_passes"] = f.global_passes;
             r["hop_depth"] = hop;
-            if (name != "gles-bf-flags" && cal_.ok && t["wall"].is_object()) {
+            if (name != "gles-bf-flags" && local_cal_.ok && t["wall"].is_object()) {
               const int passes =
                   name == "gles-bf-tiles" && f.global_passes > 0 ? f.global_passes : f.iterations;
-              const double work_ms = passes * cal_.sync_ms + cal_.WorkMs(double(reached), 9);
+              const double work_ms =
+                  passes * local_cal_.sync_ms + local_cal_.WorkMs(double(reached), 9);
               const double mean = t["wall"]["mean_ms"].get<double>();
               r["work_floor"] = {
                   {"ms", work_ms},
@@ -597,8 +634,9 @@ void Runner::Algorithms(json* report) {
                             work_ms > 0.0 ? mean / work_ms : 0.0);
               r["notes"].push_back(note);
             }
-            Finish(r, t, cal_.PassesMs(hop, px, 9),
-                   "hop depth " + std::to_string(hop) + " x 9-tap pass over " + grid);
+            Finish(
+                r, t, [&](const bench::Calibration& c) { return c.PassesMs(hop, px, 9); },
+                "hop depth " + std::to_string(hop) + " x 9-tap pass over " + grid);
           } else {
             Finish(r, t);
           }
@@ -661,12 +699,15 @@ void Runner::Algorithms(json* report) {
               tris += TrianglesInView(world, state0, IgView(resolved, X_WC));
             tris /= double(batch.size());
             r["triangles_in_view"] = tris;
-            Finish(r, t,
-                   cal_.WorkMs(pixels, 0) + cal_.TrianglesMs(tris) +
-                       cal_.sync_ms / double(batch.size()),
-                   SizeName(s.ig_w, s.ig_h) + " pixels written once + " +
-                       std::to_string(std::llround(tris)) +
-                       " triangles in the view set up once + 1 sync per batch");
+            const double views = double(batch.size());
+            Finish(
+                r, t,
+                [&](const bench::Calibration& c) {
+                  return c.WorkMs(pixels, 0) + c.TrianglesMs(tris) + c.sync_ms / views;
+                },
+                SizeName(s.ig_w, s.ig_h) + " pixels written once + " +
+                    std::to_string(std::llround(tris)) +
+                    " triangles in the view set up once + 1 sync per batch");
           } else {
             Finish(r, t);
           }
@@ -696,10 +737,14 @@ void Runner::Algorithms(json* report) {
         double tris = 0.0;
         for (int f = 0; f < 6; ++f) tris += TrianglesInView(world, state0, FaceView(f, at, pp));
         r["triangles_in_view"] = tris;
-        Finish(r, t, cal_.WorkMs(work, 0) + cal_.TrianglesMs(tris) + cal_.sync_ms,
-               "6 x " + SizeName(face, face) + " + " + SizeName(s.pano_w, s.pano_w / 2) +
-                   " pixels written once + " + std::to_string(std::llround(tris)) +
-                   " triangles in the 6 faces set up once + 1 sync");
+        Finish(
+            r, t,
+            [&](const bench::Calibration& c) {
+              return c.WorkMs(work, 0) + c.TrianglesMs(tris) + c.sync_ms;
+            },
+            "6 x " + SizeName(face, face) + " + " + SizeName(s.pano_w, s.pano_w / 2) +
+                " pixels written once + " + std::to_string(std::llround(tris)) +
+                " triangles in the 6 faces set up once + 1 sync");
       }
     } else if (o_.Selected("alg5")) {
       Unavailable(Row(5, s.name, SizeName(s.pano_w, s.pano_w / 2), "gles", "gles"), "n/a", no_gl_);
@@ -737,9 +782,11 @@ void Runner::Algorithms(json* report) {
           r["iterations_kind"] = "integral passes";
           const double pixels = double(s.pano_w) * (s.pano_w / 2);
           if (is_gl) {
-            Finish(r, t, cal_.WorkMs(3.0 * pixels, 1) + cal_.sync_ms,
-                   "3 x " + SizeName(s.pano_w, s.pano_w / 2) +
-                       " (2-pass summed-area scan + lookup) + 1 sync");
+            Finish(
+                r, t,
+                [&](const bench::Calibration& c) { return c.WorkMs(3.0 * pixels, 1) + c.sync_ms; },
+                "3 x " + SizeName(s.pano_w, s.pano_w / 2) +
+                    " (2-pass summed-area scan + lookup) + 1 sync");
           } else {
             Finish(r, t);
           }
@@ -919,7 +966,9 @@ BenchReport Runner::Run() {
   if (any_alg) {
     if (ctx_) {
       ctx_->MakeCurrent();
-      cal_ = bench::Calibrate(o_.sizes.size() == 1 && o_.sizes[0] == "tiny" ? 64 : 512, 7);
+      calibrator_ = std::make_unique<bench::Calibrator>(
+          o_.sizes.size() == 1 && o_.sizes[0] == "tiny" ? 64 : 512);
+      cal_ = calibrator_->Measure(7);
       Log("calibration: sync %.3f ms, %.2f / %.2f / %.2f ns/fragment (0 / 1 / 9 taps), %.1f "
           "ns/triangle, %.2f us/draw call%s",
           cal_.sync_ms, cal_.ns_per_frag_0, cal_.ns_per_frag_1, cal_.ns_per_frag_9,
@@ -933,13 +982,15 @@ BenchReport Runner::Run() {
       // The same passes again after every case: how much the machine's speed moved during the
       // run (the floors use the first calibration; the ratios are off by about the drift).
       ctx_->MakeCurrent();
-      const bench::Calibration end = bench::Calibrate(cal_.size, cal_.reps);
+      const bench::Calibration end = calibrator_->Measure(cal_.reps);
       report["calibration_end"] = CalibrationJson(end);
       Log("calibration after the cases: sync %.3f ms, %.2f ns/fragment (9 taps), %.1f "
           "ns/triangle",
           end.sync_ms, end.ns_per_frag_9, end.ns_per_triangle);
     }
   }
+  if (ctx_) ctx_->MakeCurrent();
+  calibrator_.reset();
   report["algorithms"] = rows_;
   report["memory"]["peak_rss_mib_end"] = PeakRssMiB();
   report["total_wall_s"] = MsSince(t0) * 1e-3;

@@ -89,6 +89,25 @@ TEST(BenchTest, EveryAlgorithmHasTimedRowsWithIterationsAndFloors) {
       EXPECT_GT(floor_ms, 0.0);
       EXPECT_NEAR(r["ratio_to_floor"].get<double>(), t["wall"]["mean_ms"].get<double>() / floor_ms,
                   1e-9);
+      EXPECT_NEAR(r["ratio_to_floor_best_frame"].get<double>(),
+                  t["wall"]["min_ms"].get<double>() / floor_ms, 1e-9);
+      // Priced by the calibration passes run around this case, kept in the row; the floor at
+      // the start-of-run prices beside it.
+      EXPECT_EQ(r["floor"]["priced"], "around the case");
+      const json& local = r["calibration_local"];
+      ASSERT_TRUE(local.is_object());
+      EXPECT_TRUE(local["ok"].get<bool>());
+      EXPECT_GT(r["floor"]["ms_at_start_prices"].get<double>(), 0.0);
+      if (r["alg"] == 1) {
+        // passes x (sync + grid cells x 9-tap price), at the local prices.
+        const std::string size = r["size"].get<std::string>();
+        const double cells =
+            std::stod(size.substr(0, size.find('x'))) * std::stod(size.substr(size.find('x') + 1));
+        const double expect = r["iterations"].get<int>() *
+                              (local["sync_ms"].get<double>() +
+                               cells * local["ns_per_fragment_9_taps"].get<double>() * 1e-6);
+        EXPECT_NEAR(floor_ms, expect, 1e-9 * expect);
+      }
       // Timer-query frames are reported exactly when the context has the extension.
       EXPECT_EQ(t["gl_timer"].is_object(), Report()["machine"]["gl"]["timer_query"].get<bool>());
     } else {
@@ -176,7 +195,8 @@ TEST(BenchTest, MarkdownHasTableTwoLayoutAndSections) {
         "| Alg. 4: information gain |", "| Alg. 5: panorama rendering |", "| Alg. 6: utility map |",
         "575.2 ± 32.17", "not installed", "#### What `auto` picks here", "#### NBV step",
         "| plan/total |", "#### Closed-loop run", "#### Targets of issue #9 in this run",
-        "within 3x of its floor", "Peak resident memory"}) {
+        "within 3x of its floor", "Peak resident memory", "| best frame × floor |", "(best frame ",
+        "priced by the same passes run right before and right after"}) {
     EXPECT_NE(md.find(s), std::string::npos) << s << "\n" << md;
   }
   // The markdown of the JSON round trip is identical: a stored report regenerates the doc.
