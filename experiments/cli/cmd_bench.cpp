@@ -1,4 +1,5 @@
-// `articover bench [--quick] [--frames N] [--warmup N] [--sizes paper,default] [--only ALG]
+// `articover bench [--quick] [--frames N] [--warmup N] [--rounds N] [--sizes paper,default] [--only
+// ALG]
 //                  [--json FILE] [--markdown FILE] [--from-json FILE]`
 // The paper's Table II on this machine (Alg. 1-6, every GLES variant beside its CPU backend),
 // the NBV step on the kitchen and the cupboard, a closed-loop kitchen run and peak memory
@@ -23,6 +24,7 @@ struct BenchArgs {
   bool quick = false;
   int frames = -1, warmup = -1;
   double budget_s = -1.0;
+  int rounds = -1;
   int nbv_steps = -1;
   std::vector<std::string> sizes;
   std::string only;
@@ -58,6 +60,7 @@ void Run(const BenchArgs& a) {
   if (a.frames >= 0) o.frames = a.frames;
   if (a.warmup >= 0) o.warmup = a.warmup;
   if (a.budget_s >= 0.0) o.budget_s = a.budget_s;
+  if (a.rounds != -1) o.rounds = a.rounds;
   if (a.nbv_steps >= 0) o.nbv_steps = a.nbv_steps;
   if (!a.sizes.empty()) o.sizes = a.sizes;
   if (a.no_closed_loop) o.closed_loop = false;
@@ -89,6 +92,9 @@ const Registrar kReg{
       sub.add_option("--warmup", a->warmup, "untimed frames before (default 2)");
       sub.add_option("--budget-s", a->budget_s,
                      "stop timing a case after this many seconds (at least 2 frames; default 8)");
+      sub.add_option("--rounds", a->rounds,
+                     "measure every case and the NBV steps this many times, one round after "
+                     "the other; the report pools them and gives each round's range (default 1)");
       sub.add_option("--sizes", a->sizes, "size sets: paper, default (tiny: smoke tests)")
           ->delimiter(',');
       sub.add_option("--only", a->only, "comma list of alg1..alg6, nbv, run (default: all)");

@@ -90,6 +90,27 @@ std::string Cell(const json& r) {
   return s;
 }
 
+// "; k of N rounds within (a-b)": how many of rounds[i][key] are <= limit, and their range
+// ("; rounds a-b" when limit is NaN); "" without rounds (one round, or a report from before
+// --rounds).
+std::string RoundsText(const json& row, const char* key, double limit, const std::string& unit) {
+  if (!row.contains("rounds") || !row["rounds"].is_array() || row["rounds"].size() < 2) return "";
+  int within = 0, n = 0;
+  double lo = 0.0, hi = 0.0;
+  for (const auto& r : row["rounds"]) {
+    if (!r.contains(key) || !r[key].is_number()) continue;
+    const double v = r[key].get<double>();
+    lo = n == 0 ? v : std::min(lo, v);
+    hi = n == 0 ? v : std::max(hi, v);
+    within += v <= limit;
+    ++n;
+  }
+  if (n == 0) return "";
+  if (std::isnan(limit)) return "; rounds " + Num(lo) + "-" + Num(hi) + unit;
+  return "; " + std::to_string(within) + " of " + std::to_string(n) + " rounds within (" + Num(lo) +
+         "-" + Num(hi) + unit + ")";
+}
+
 // The best frame over the floor (reports written before 2026-12-13 16:00 UTC lack it: "–").
 std::string BestFrameRatio(const json& r) {
   if (!r.contains("ratio_to_floor_best_frame") || !r["ratio_to_floor_best_frame"].is_number())
@@ -132,6 +153,13 @@ std::string BenchMarkdown(const json& report) {
   md << "- Frames: " << Str(o, "frames") << " timed after " << Str(o, "warmup")
      << " warm-up, at most " << Str(o, "budget_s")
      << " s per case (at least 2 frames); every GL frame between two glFinish calls\n";
+  if (o.contains("rounds") && o["rounds"].get<int>() > 1) {
+    md << "- Rounds: " << Str(o, "rounds")
+       << ", one after the other: every case and the NBV steps were measured in each (the "
+          "closed loop once); a row pools the frames of all rounds, its floor is priced at the "
+          "cheapest of the rounds' prices, and the targets say in how many rounds a value was "
+          "within its limit, with the range of the rounds' values\n";
+  }
   if (report.contains("calibration") && report["calibration"]["ok"] == true) {
     const json& c = report["calibration"];
     md << "- Calibration (floors): a synchronised 1x1 pass " << Num(c["sync_ms"].get<double>())
@@ -282,7 +310,7 @@ std::string BenchMarkdown(const json& report) {
       worlds.push_back(name);
       md << "| " << name << " | " << w["steps_timed"].get<int>() << " ("
          << Str(w, "stop_plans", "0") << ") | " << Str(w, "runs", "1") << " | "
-         << MeanSd(w["plan_wall"]) << " |\n";
+         << MeanSd(w["plan_wall"]) << RoundsText(w, "mean_ms", std::nan(""), " ms") << " |\n";
       for (const auto& s : w["stages"]) {
         const std::string k = s["stage"].get<std::string>();
         if (std::find(order.begin(), order.end(), k) == order.end()) order.push_back(k);
@@ -330,8 +358,8 @@ std::string BenchMarkdown(const json& report) {
     for (const auto& w : report["nbv"]) {
       if (w["world"] != "kitchen" || !w["plan_wall"].is_object()) continue;
       const double ms = w["plan_wall"]["mean_ms"].get<double>();
-      md << "| NBV step on the kitchen < 1 s | " << MeanSd(w["plan_wall"]) << " ms | "
-         << yes(ms < 1000.0) << " |\n";
+      md << "| NBV step on the kitchen < 1 s | " << MeanSd(w["plan_wall"]) << " ms"
+         << RoundsText(w, "mean_ms", 1000.0, " ms") << " | " << yes(ms < 1000.0) << " |\n";
     }
   }
   if (report.contains("closed_loop") && report["closed_loop"].contains("wall_s")) {
@@ -374,7 +402,7 @@ std::string BenchMarkdown(const json& report) {
        << "x"
        << (r.contains("ratio_to_floor_best_frame") ? " (best frame " + BestFrameRatio(r) + "x)"
                                                    : "")
-       << " | " << yes(ratio <= 3.0) << " |\n";
+       << RoundsText(r, "ratio_to_floor", 3.0, "x") << " | " << yes(ratio <= 3.0) << " |\n";
   }
   if (report.contains("memory") && report.contains("closed_loop") &&
       report["closed_loop"].contains("peak_rss_mib_after_run")) {

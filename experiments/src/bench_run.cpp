@@ -97,6 +97,90 @@ json StatsJson(const std::vector<double>& v) {
           {"max_ms", *std::max_element(v.begin(), v.end())}};
 }
 
+// The notes' line for a Bellman-Ford variant's work floor ({ms, ratio, formula}).
+std::string WorkFloorNote(const json& w) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), " %.3g ms: %.3gx", w["ms"].get<double>(),
+                w["ratio"].get<double>());
+  return "work floor (" + w["formula"].get<std::string>() + ")" + buf;
+}
+
+// One row per case from the rows of several rounds of the same cases (the case list is the
+// same in every round): the frames of all rounds pooled, the floor of the round whose prices
+// were cheapest (a floor is a best case), the ratios of the pooled mean and best frame to it,
+// and each round's own numbers under "rounds". A round in which the case failed makes the
+// merged row that round's failure: a failure is never averaged away.
+json MergeRounds(const std::vector<json>& rounds) {
+  json merged = json::array();
+  const json& first = rounds.front();
+  for (size_t i = 0; i < first.size(); ++i) {
+    json r = first[i];
+    std::vector<double> wall, gl;
+    bool gl_all = true;
+    json per = json::array();
+    const json* cheapest = nullptr;
+    for (const json& round : rounds) {
+      ARTICOVER_CHECK(round.size() == first.size());
+      const json& x = round[i];
+      ARTICOVER_CHECK(x["backend"] == r["backend"] && x["size"] == r["size"] &&
+                      x["size_set"] == r["size_set"] && x["alg"] == r["alg"]);
+      if (x["status"] != "ok" || !x["timing"].is_object()) {
+        if (r["status"] == "ok") r = x;
+        continue;
+      }
+      const json& t = x["timing"];
+      for (double v : t["wall_frames_ms"]) wall.push_back(v);
+      if (t.contains("gl_timer_frames_ms")) {
+        for (double v : t["gl_timer_frames_ms"]) gl.push_back(v);
+      } else {
+        gl_all = false;
+      }
+      json one = {{"mean_ms", t["wall"]["mean_ms"]}, {"min_ms", t["wall"]["min_ms"]}};
+      if (x["floor"].is_object()) {
+        one["floor_ms"] = x["floor"]["ms"];
+        one["ratio_to_floor"] = x["ratio_to_floor"];
+        one["ratio_to_floor_best_frame"] = x["ratio_to_floor_best_frame"];
+        if (!cheapest || x["floor"]["ms"].get<double>() < (*cheapest)["floor"]["ms"].get<double>())
+          cheapest = &x;
+      }
+      per.push_back(one);
+    }
+    if (r["status"] != "ok" || wall.empty()) {
+      merged.push_back(r);
+      continue;
+    }
+    json& t = r["timing"];
+    t["frames"] = wall.size();
+    t["wall"] = StatsJson(wall);
+    t["wall_frames_ms"] = wall;
+    if (gl_all && gl.size() == wall.size()) {
+      t["gl_timer"] = StatsJson(gl);
+      t["gl_timer_frames_ms"] = gl;
+    } else {
+      t["gl_timer"] = nullptr;
+      t.erase("gl_timer_frames_ms");
+    }
+    if (cheapest) {
+      r["floor"] = (*cheapest)["floor"];
+      r["calibration_local"] = (*cheapest)["calibration_local"];
+      const double floor_ms = std::max(1e-9, r["floor"]["ms"].get<double>());
+      r["ratio_to_floor"] = t["wall"]["mean_ms"].get<double>() / floor_ms;
+      r["ratio_to_floor_best_frame"] = t["wall"]["min_ms"].get<double>() / floor_ms;
+      if (cheapest->contains("work_floor")) {
+        const std::string old_note = WorkFloorNote(r["work_floor"]);
+        r["work_floor"] = (*cheapest)["work_floor"];
+        const double w = r["work_floor"]["ms"].get<double>();
+        r["work_floor"]["ratio"] = w > 0.0 ? t["wall"]["mean_ms"].get<double>() / w : 0.0;
+        for (json& n : r["notes"])
+          if (n == old_note) n = WorkFloorNote(r["work_floor"]);
+      }
+    }
+    r["rounds"] = per;
+    merged.push_back(r);
+  }
+  return merged;
+}
+
 std::string ReadFirstLine(const std::string& path) {
   std::ifstream f(path);
   std::string line;
@@ -315,6 +399,8 @@ class Runner {
     t["warmup"] = o_.warmup;
     t["wall"] = StatsJson(wall);
     t["gl_timer"] = gl && gpu.size() == wall.size() ? StatsJson(gpu) : json(nullptr);
+    t["wall_frames_ms"] = wall;  // every timed frame, in order (rounds pool these)
+    if (gl && gpu.size() == wall.size()) t["gl_timer_frames_ms"] = gpu;
     if (!gl) {
       t["gl_timer_note"] = "CPU backend";
     } else if (!timer_) {
@@ -626,13 +712,7 @@ void Runner::Algorithms(json* report) {
                   {"ratio", work_ms > 0.0 ? mean / work_ms : 0.0},
                   {"formula", std::to_string(passes) + " synchronised passes + " +
                                   std::to_string(reached) + " reached cells x 9 taps"}};
-              char note[160];
-              std::snprintf(note, sizeof(note),
-                            "work floor (%d synchronised passes + %lld reached cells x 9 taps) "
-                            "%.3g ms: %.3gx",
-                            passes, static_cast<long long>(reached), work_ms,
-                            work_ms > 0.0 ? mean / work_ms : 0.0);
-              r["notes"].push_back(note);
+              r["notes"].push_back(WorkFloorNote(r["work_floor"]));
             }
             Finish(
                 r, t, [&](const bench::Calibration& c) { return c.PassesMs(hop, px, 9); },
@@ -832,53 +912,66 @@ void Runner::Nbv(json* report) {
     // The first nbv_steps Plan calls of closed-loop runs (seeded: every run repeats the same
     // steps). A world whose run stops earlier (the cupboard: one step, then the stop plan) is
     // run again with a fresh planner until enough calls are timed, at most 3 runs.
+    // With o_.rounds > 1 that is repeated per round (the closed loop only in the first), the
+    // calls of all rounds pooled and each round's mean kept.
     std::vector<TimedPlanner::Call> calls;
+    json round_stats = json::array();
     int runs = 0;
-    for (; runs < 3 && (runs == 0 || int(calls.size()) < o_.nbv_steps); ++runs) {
-      planner::PlannerParams pp;
-      pp.seed = o_.seed;
-      TimedPlanner planner(planner::MakePlanner("greedy-panorama", world, ctx_.get(), pp));
-      ClosedLoopOptions opt;
-      const bool this_full = full && runs == 0;
-      opt.max_steps = this_full ? o_.closed_loop_max_steps : o_.nbv_steps;
-      opt.progress = false;
-      opt.seed = o_.seed;
-      opt.sim.noise_seed = o_.seed;
-      opt.world_path = path;
-      opt.planner_name = "greedy-panorama";
-      opt.planner_params = pp;
-      Log("closed loop on %s (%s, %d steps at most)...", world.name.c_str(),
-          this_full ? "to the planner's stop" : "NBV steps", opt.max_steps);
-      const auto t0 = Clock::now();
-      const ClosedLoopResult res = RunClosedLoop(world, *ctx_, planner, opt);
-      const double wall_s = MsSince(t0) * 1e-3;
-      for (size_t i = 0; i < planner.calls.size() && int(calls.size()) < o_.nbv_steps; ++i) {
-        calls.push_back(planner.calls[i]);
+    for (int round = 0; round < o_.rounds; ++round) {
+      std::vector<TimedPlanner::Call> round_calls;
+      for (int round_runs = 0;
+           round_runs < 3 && (round_runs == 0 || int(round_calls.size()) < o_.nbv_steps);
+           ++round_runs, ++runs) {
+        planner::PlannerParams pp;
+        pp.seed = o_.seed;
+        TimedPlanner planner(planner::MakePlanner("greedy-panorama", world, ctx_.get(), pp));
+        ClosedLoopOptions opt;
+        const bool this_full = full && runs == 0;  // the first run of the first round
+        opt.max_steps = this_full ? o_.closed_loop_max_steps : o_.nbv_steps;
+        opt.progress = false;
+        opt.seed = o_.seed;
+        opt.sim.noise_seed = o_.seed;
+        opt.world_path = path;
+        opt.planner_name = "greedy-panorama";
+        opt.planner_params = pp;
+        Log("closed loop on %s (%s, %d steps at most)...", world.name.c_str(),
+            this_full ? "to the planner's stop" : "NBV steps", opt.max_steps);
+        const auto t0 = Clock::now();
+        const ClosedLoopResult res = RunClosedLoop(world, *ctx_, planner, opt);
+        const double wall_s = MsSince(t0) * 1e-3;
+        for (size_t i = 0; i < planner.calls.size() && int(round_calls.size()) < o_.nbv_steps;
+             ++i) {
+          round_calls.push_back(planner.calls[i]);
+        }
+        if (this_full) {
+          std::vector<double> all;
+          for (const auto& c : planner.calls) all.push_back(c.ms);
+          int planned = 0;
+          for (const StepRecord& step : res.steps) planned += step.initial ? 0 : 1;
+          json run;
+          run["world"] = world.name;
+          run["world_file"] = wpath;
+          run["planner"] = "greedy-panorama";
+          run["seed"] = o_.seed;
+          run["wall_s"] = wall_s;
+          run["loop_wall_s"] = res.wall_s;
+          run["planned_steps"] = planned;
+          run["plan_calls"] = planner.calls.size();
+          run["status"] = res.status;
+          run["stop_reason"] = res.stop_reason;
+          run["coverage"] = res.coverage_fraction;
+          run["sim_time_s"] = res.sim_time_s;
+          run["plan_wall_all_steps"] = StatsJson(all);
+          run["peak_rss_mib_after_run"] = PeakRssMiB();
+          (*report)["closed_loop"] = run;
+          Log("closed loop on %s: %.1f s wall, %d steps, %s, coverage %.2f", world.name.c_str(),
+              wall_s, planned, res.stop_reason.c_str(), res.coverage_fraction);
+        }
       }
-      if (this_full) {
-        std::vector<double> all;
-        for (const auto& c : planner.calls) all.push_back(c.ms);
-        int planned = 0;
-        for (const StepRecord& step : res.steps) planned += step.initial ? 0 : 1;
-        json run;
-        run["world"] = world.name;
-        run["world_file"] = wpath;
-        run["planner"] = "greedy-panorama";
-        run["seed"] = o_.seed;
-        run["wall_s"] = wall_s;
-        run["loop_wall_s"] = res.wall_s;
-        run["planned_steps"] = planned;
-        run["plan_calls"] = planner.calls.size();
-        run["status"] = res.status;
-        run["stop_reason"] = res.stop_reason;
-        run["coverage"] = res.coverage_fraction;
-        run["sim_time_s"] = res.sim_time_s;
-        run["plan_wall_all_steps"] = StatsJson(all);
-        run["peak_rss_mib_after_run"] = PeakRssMiB();
-        (*report)["closed_loop"] = run;
-        Log("closed loop on %s: %.1f s wall, %d steps, %s, coverage %.2f", world.name.c_str(),
-            wall_s, planned, res.stop_reason.c_str(), res.coverage_fraction);
-      }
+      std::vector<double> round_ms;
+      for (const auto& c : round_calls) round_ms.push_back(c.ms);
+      round_stats.push_back(StatsJson(round_ms));
+      calls.insert(calls.end(), round_calls.begin(), round_calls.end());
     }
     std::vector<double> plan_ms;
     std::vector<std::string> order;
@@ -905,6 +998,7 @@ void Runner::Nbv(json* report) {
     w["stop_plans"] = stops;
     w["runs"] = runs;
     w["plan_wall"] = StatsJson(plan_ms);
+    if (o_.rounds > 1) w["rounds"] = round_stats;
     json st = json::array();
     for (const std::string& k : order) {
       // Stages missing from some calls (a stop plan skips OMPL) average over the calls that
@@ -914,8 +1008,10 @@ void Runner::Nbv(json* report) {
     }
     w["stages"] = st;
     w["note"] = "wall time of the first Planner::Plan calls of " + std::to_string(runs) +
-                " closed-loop run(s), seed " + std::to_string(o_.seed) + "; " +
-                std::to_string(stops) + " of them the planner's stop plan";
+                " closed-loop run(s)" +
+                (o_.rounds > 1 ? " in " + std::to_string(o_.rounds) + " rounds" : std::string()) +
+                ", seed " + std::to_string(o_.seed) + "; " + std::to_string(stops) +
+                " of them the planner's stop plan";
     if (want_nbv) nbv.push_back(w);
     Log("NBV step on %s: %.0f ms mean over %zu plan calls", world.name.c_str(),
         plan_ms.empty() ? 0.0 : w["plan_wall"]["mean_ms"].get<double>(), plan_ms.size());
@@ -947,15 +1043,11 @@ BenchReport Runner::Run() {
     timer_note_ = "n/a: no GL context";
   }
   report["machine"] = Machine();
-  report["options"] = {{"frames", o_.frames},
-                       {"warmup", o_.warmup},
-                       {"budget_s", o_.budget_s},
-                       {"sizes", o_.sizes},
-                       {"only", o_.only},
-                       {"nbv_steps", o_.nbv_steps},
-                       {"closed_loop", o_.closed_loop},
-                       {"seed", o_.seed},
-                       {"gpu_device", o_.gpu_device}};
+  report["options"] = {{"frames", o_.frames},       {"rounds", o_.rounds},
+                       {"warmup", o_.warmup},       {"budget_s", o_.budget_s},
+                       {"sizes", o_.sizes},         {"only", o_.only},
+                       {"nbv_steps", o_.nbv_steps}, {"closed_loop", o_.closed_loop},
+                       {"seed", o_.seed},           {"gpu_device", o_.gpu_device}};
   const auto t0 = Clock::now();
   // The NBV steps and the run come first so that the peak RSS after them is the kitchen run's
   // (ru_maxrss only grows; the 1280x960 and 1024^2 buffers of Alg. 4-5 come later).
@@ -977,7 +1069,14 @@ BenchReport Runner::Run() {
     } else {
       report["calibration"] = {{"ok", false}, {"note", no_gl_}};
     }
-    Algorithms(&report);
+    std::vector<json> rounds;
+    for (int k = 0; k < o_.rounds; ++k) {
+      if (o_.rounds > 1) Log("algorithms, round %d of %d", k + 1, o_.rounds);
+      rows_ = json::array();
+      Algorithms(&report);
+      rounds.push_back(std::move(rows_));
+    }
+    rows_ = o_.rounds > 1 ? MergeRounds(rounds) : rounds.front();
     if (ctx_ && cal_.ok) {
       // The same passes again after every case: how much the machine's speed moved during the
       // run (the floors use the first calibration; the ratios are off by about the drift).
@@ -1012,6 +1111,7 @@ void BenchOptions::Validate() const {
   if (frames < 1) throw InputError("", "--frames", "must be >= 1");
   if (warmup < 0) throw InputError("", "--warmup", "must be >= 0");
   if (!(budget_s > 0.0)) throw InputError("", "--budget-s", "must be > 0");
+  if (rounds < 1 || rounds > 100) throw InputError("", "--rounds", "must be in [1, 100]");
   if (nbv_steps < 1) throw InputError("", "--nbv-steps", "must be >= 1");
   if (sizes.empty()) throw InputError("", "--sizes", "needs at least one of paper, default");
   for (const std::string& s : sizes) {

@@ -3,6 +3,7 @@
 // timing thresholds: only structure, counts and consistency.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -238,11 +239,65 @@ TEST(BenchTest, BadOptionsAreInputErrors) {
   o.frames = 0;
   EXPECT_THROW(o.Validate(), InputError);
   o = Tiny();
+  o.rounds = 0;
+  EXPECT_THROW(o.Validate(), InputError);
+  o = Tiny();
   o.only = "alg1,nbv";
   EXPECT_NO_THROW(o.Validate());
   EXPECT_TRUE(o.Selected("alg1"));
   EXPECT_FALSE(o.Selected("alg2"));
   EXPECT_TRUE(o.Selected("nbv"));
+}
+
+// --rounds: every case measured in each round, the frames pooled, the floor at the cheapest
+// round's prices, each round's numbers kept; the NBV steps likewise.
+TEST(BenchTest, RoundsPoolFramesAndKeepEachRound) {
+  BenchOptions o = Tiny();
+  o.only = "alg1,alg2,nbv";
+  o.rounds = 2;
+  o.nbv_steps = 1;
+  const json r = RunBench(o).json;
+  EXPECT_EQ(r["options"]["rounds"].get<int>(), 2);
+  int gles_rows = 0;
+  for (const auto& row : r["algorithms"]) {
+    SCOPED_TRACE(row.dump());
+    if (row["status"] != "ok") continue;
+    const json& t = row["timing"];
+    ASSERT_TRUE(row["rounds"].is_array());
+    ASSERT_EQ(row["rounds"].size(), 2u);
+    EXPECT_EQ(t["frames"].get<int>(), 4);  // 2 frames in each round
+    ASSERT_EQ(t["wall_frames_ms"].size(), 4u);
+    double sum = 0.0, lo = 1e300;
+    for (double v : t["wall_frames_ms"]) {
+      sum += v;
+      lo = std::min(lo, v);
+    }
+    EXPECT_NEAR(t["wall"]["mean_ms"].get<double>(), sum / 4.0, 1e-9);
+    EXPECT_NEAR(t["wall"]["min_ms"].get<double>(), lo, 1e-12);
+    if (row["kind"] != "gles") continue;
+    ++gles_rows;
+    double cheapest = 1e300;
+    for (const auto& one : row["rounds"]) {
+      cheapest = std::min(cheapest, one["floor_ms"].get<double>());
+      EXPECT_NEAR(one["ratio_to_floor"].get<double>(),
+                  one["mean_ms"].get<double>() / one["floor_ms"].get<double>(), 1e-9);
+    }
+    EXPECT_DOUBLE_EQ(row["floor"]["ms"].get<double>(), cheapest);
+    EXPECT_NEAR(row["ratio_to_floor"].get<double>(), sum / 4.0 / cheapest, 1e-9);
+    if (row.contains("work_floor")) {
+      EXPECT_NEAR(row["work_floor"]["ratio"].get<double>(),
+                  sum / 4.0 / row["work_floor"]["ms"].get<double>(), 1e-9);
+    }
+  }
+  EXPECT_GE(gles_rows, 3);  // gles-jfa, gles-jfa-bounded, gles-bf-xfb
+  ASSERT_EQ(r["nbv"].size(), 1u);
+  const json& w = r["nbv"][0];
+  EXPECT_EQ(w["steps_timed"].get<int>(), 2);  // one per round
+  ASSERT_EQ(w["rounds"].size(), 2u);
+  const std::string md = BenchMarkdown(r);
+  for (const char* s : {"- Rounds: 2, one after the other", " of 2 rounds within (", "; rounds "}) {
+    EXPECT_NE(md.find(s), std::string::npos) << s << "\n" << md;
+  }
 }
 
 }  // namespace
