@@ -156,9 +156,11 @@ std::string BenchMarkdown(const json& report) {
   if (o.contains("rounds") && o["rounds"].get<int>() > 1) {
     md << "- Rounds: " << Str(o, "rounds")
        << ", one after the other: every case and the NBV steps were measured in each (the "
-          "closed loop once); a row pools the frames of all rounds, its floor is priced at the "
-          "cheapest of the rounds' prices, and the targets say in how many rounds a value was "
-          "within its limit, with the range of the rounds' values\n";
+          "closed loop once); a row pools the frames of all rounds (mean ± sd), its floor and "
+          "ratios are "
+          "the medians of the rounds' (each round's mean over the floor priced around it), and "
+          "the targets say in how many rounds a value was within its limit, with the range of "
+          "the rounds' values\n";
   }
   if (report.contains("calibration") && report["calibration"]["ok"] == true) {
     const json& c = report["calibration"];

@@ -105,20 +105,28 @@ std::string WorkFloorNote(const json& w) {
   return "work floor (" + w["formula"].get<std::string>() + ")" + buf;
 }
 
+double Median(std::vector<double> v) {
+  ARTICOVER_CHECK(!v.empty());
+  std::sort(v.begin(), v.end());
+  const size_t h = v.size() / 2;
+  return v.size() % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]);
+}
+
 // One row per case from the rows of several rounds of the same cases (the case list is the
-// same in every round): the frames of all rounds pooled, the floor of the round whose prices
-// were cheapest (a floor is a best case), the ratios of the pooled mean and best frame to it,
-// and each round's own numbers under "rounds". A round in which the case failed makes the
-// merged row that round's failure: a failure is never averaged away.
+// same in every round): the frames of all rounds pooled (Table II's mean +- sd), each round's
+// mean, floor and ratios under "rounds", and as the row's floor and ratios the medians of the
+// rounds' (each round's ratio is its mean over the floor priced around it, a like-for-like
+// pair; a pooled mean over one round's floor would mix the machine's speeds of different
+// minutes). A round in which the case failed makes the merged row that round's failure: a
+// failure is never averaged away.
 json MergeRounds(const std::vector<json>& rounds) {
   json merged = json::array();
   const json& first = rounds.front();
   for (size_t i = 0; i < first.size(); ++i) {
     json r = first[i];
-    std::vector<double> wall, gl;
+    std::vector<double> wall, gl, floors, ratios, best_ratios, work_floors, work_ratios;
     bool gl_all = true;
     json per = json::array();
-    const json* cheapest = nullptr;
     for (const json& round : rounds) {
       ARTICOVER_CHECK(round.size() == first.size());
       const json& x = round[i];
@@ -140,8 +148,15 @@ json MergeRounds(const std::vector<json>& rounds) {
         one["floor_ms"] = x["floor"]["ms"];
         one["ratio_to_floor"] = x["ratio_to_floor"];
         one["ratio_to_floor_best_frame"] = x["ratio_to_floor_best_frame"];
-        if (!cheapest || x["floor"]["ms"].get<double>() < (*cheapest)["floor"]["ms"].get<double>())
-          cheapest = &x;
+        floors.push_back(x["floor"]["ms"].get<double>());
+        ratios.push_back(x["ratio_to_floor"].get<double>());
+        best_ratios.push_back(x["ratio_to_floor_best_frame"].get<double>());
+      }
+      if (x.contains("work_floor")) {
+        one["work_floor_ms"] = x["work_floor"]["ms"];
+        one["work_floor_ratio"] = x["work_floor"]["ratio"];
+        work_floors.push_back(x["work_floor"]["ms"].get<double>());
+        work_ratios.push_back(x["work_floor"]["ratio"].get<double>());
       }
       per.push_back(one);
     }
@@ -160,20 +175,20 @@ json MergeRounds(const std::vector<json>& rounds) {
       t["gl_timer"] = nullptr;
       t.erase("gl_timer_frames_ms");
     }
-    if (cheapest) {
-      r["floor"] = (*cheapest)["floor"];
-      r["calibration_local"] = (*cheapest)["calibration_local"];
-      const double floor_ms = std::max(1e-9, r["floor"]["ms"].get<double>());
-      r["ratio_to_floor"] = t["wall"]["mean_ms"].get<double>() / floor_ms;
-      r["ratio_to_floor_best_frame"] = t["wall"]["min_ms"].get<double>() / floor_ms;
-      if (cheapest->contains("work_floor")) {
-        const std::string old_note = WorkFloorNote(r["work_floor"]);
-        r["work_floor"] = (*cheapest)["work_floor"];
-        const double w = r["work_floor"]["ms"].get<double>();
-        r["work_floor"]["ratio"] = w > 0.0 ? t["wall"]["mean_ms"].get<double>() / w : 0.0;
-        for (json& n : r["notes"])
-          if (n == old_note) n = WorkFloorNote(r["work_floor"]);
-      }
+    if (!floors.empty() && r["floor"].is_object()) {
+      r["floor"]["ms"] = Median(floors);
+      r["floor"]["priced"] = "median of the rounds' floors, each priced around its case";
+      r["floor"].erase("ms_at_start_prices");
+      r.erase("calibration_local");  // each round's prices differ; the rounds keep their floors
+      r["ratio_to_floor"] = Median(ratios);
+      r["ratio_to_floor_best_frame"] = Median(best_ratios);
+    }
+    if (!work_floors.empty() && r.contains("work_floor")) {
+      const std::string old_note = WorkFloorNote(r["work_floor"]);
+      r["work_floor"]["ms"] = Median(work_floors);
+      r["work_floor"]["ratio"] = Median(work_ratios);
+      for (json& n : r["notes"])
+        if (n == old_note) n = WorkFloorNote(r["work_floor"]);
     }
     r["rounds"] = per;
     merged.push_back(r);

@@ -249,8 +249,8 @@ TEST(BenchTest, BadOptionsAreInputErrors) {
   EXPECT_TRUE(o.Selected("nbv"));
 }
 
-// --rounds: every case measured in each round, the frames pooled, the floor at the cheapest
-// round's prices, each round's numbers kept; the NBV steps likewise.
+// --rounds: every case measured in each round, the frames pooled, each round's numbers kept,
+// the row's floor and ratios the medians of the rounds'; the NBV steps likewise.
 TEST(BenchTest, RoundsPoolFramesAndKeepEachRound) {
   BenchOptions o = Tiny();
   o.only = "alg1,alg2,nbv";
@@ -276,17 +276,22 @@ TEST(BenchTest, RoundsPoolFramesAndKeepEachRound) {
     EXPECT_NEAR(t["wall"]["min_ms"].get<double>(), lo, 1e-12);
     if (row["kind"] != "gles") continue;
     ++gles_rows;
-    double cheapest = 1e300;
-    for (const auto& one : row["rounds"]) {
-      cheapest = std::min(cheapest, one["floor_ms"].get<double>());
-      EXPECT_NEAR(one["ratio_to_floor"].get<double>(),
-                  one["mean_ms"].get<double>() / one["floor_ms"].get<double>(), 1e-9);
+    // The row's floor and ratios: the medians of the rounds' (2 rounds: their means).
+    const json& a = row["rounds"][0];
+    const json& b = row["rounds"][1];
+    for (const json* one : {&a, &b}) {
+      EXPECT_NEAR((*one)["ratio_to_floor"].get<double>(),
+                  (*one)["mean_ms"].get<double>() / (*one)["floor_ms"].get<double>(), 1e-9);
     }
-    EXPECT_DOUBLE_EQ(row["floor"]["ms"].get<double>(), cheapest);
-    EXPECT_NEAR(row["ratio_to_floor"].get<double>(), sum / 4.0 / cheapest, 1e-9);
+    EXPECT_NEAR(row["floor"]["ms"].get<double>(),
+                0.5 * (a["floor_ms"].get<double>() + b["floor_ms"].get<double>()), 1e-12);
+    EXPECT_NEAR(row["ratio_to_floor"].get<double>(),
+                0.5 * (a["ratio_to_floor"].get<double>() + b["ratio_to_floor"].get<double>()),
+                1e-9);
     if (row.contains("work_floor")) {
       EXPECT_NEAR(row["work_floor"]["ratio"].get<double>(),
-                  sum / 4.0 / row["work_floor"]["ms"].get<double>(), 1e-9);
+                  0.5 * (a["work_floor_ratio"].get<double>() + b["work_floor_ratio"].get<double>()),
+                  1e-9);
     }
   }
   EXPECT_GE(gles_rows, 3);  // gles-jfa, gles-jfa-bounded, gles-bf-xfb
