@@ -17,3 +17,8 @@ precision highp iimage2D;
 #define ATTR_UV 2
 // SceneGpu::DrawVisualDepth: the World::links index of the vertex (integer attribute).
 #define ATTR_LINK 3
+
+// A panorama pixel (Alg. 5, gpu/src/panorama.cpp): class c in [0, 3] and value v in
+// [-2^29, 2^29) packed into one R32I texel as v * 4 + c (c = p & 3, v = p >> 2, sign-extended).
+// One int instead of an RG32I pair halves the bytes the faces clear, write and read back.
+highp int PackPanoramaPixel(highp int c, highp int v) { return v * 4 + c; }

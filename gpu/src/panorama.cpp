@@ -23,6 +23,16 @@ constexpr double kPi = 3.14159265358979323846;
 using detail::FaceBasis;
 FaceBasis Basis(int face) { return detail::CubeFaceBasis(face); }
 
+// A pixel of the cube faces and the equirectangular target: class c (PanoramaClass, 0..3) and
+// value v (texel id, grid cell, -(link + 2) or -1) in one R32I texel, v * 4 + c; decoded as
+// c = p & 3, v = p >> 2 (PackPanoramaPixel in shaders/common.glsl).
+constexpr int64_t kMaxPackedValue = (int64_t(1) << 29) - 1;
+constexpr int32_t PackPixel(int32_t c, int32_t v) { return v * 4 + c; }
+static_assert((PackPixel(0, -1) & 3) == 0 && (PackPixel(0, -1) >> 2) == -1);
+static_assert((PackPixel(3, int32_t(kMaxPackedValue)) & 3) == 3 &&
+              (PackPixel(3, int32_t(kMaxPackedValue)) >> 2) == kMaxPackedValue);
+static_assert((PackPixel(2, -(int32_t(kMaxPackedValue) + 1)) >> 2) == -(kMaxPackedValue + 1));
+
 }  // namespace
 
 void PanoramaParams::Validate() const {
@@ -158,10 +168,10 @@ struct PanoramaRenderer::Impl {
   int face_px = 0;
   std::unique_ptr<SceneGpu> scene;
   gl::Program depth_program, scene_program, equirect_program;
-  gl::Texture cube;  // RG32I cube map
+  gl::Texture cube;  // R32I cube map of packed pixels (PackPanoramaPixel, shaders/common.glsl)
   gl::Renderbuffer depth;
   gl::Framebuffer face_fbo;
-  gl::Texture equirect;  // RG32I W x H
+  gl::Texture equirect;  // R32I W x H, packed pixels
   gl::Framebuffer equirect_fbo;
   gl::VertexArray empty_vao;
   // Reachable quads (world frame).
@@ -170,7 +180,7 @@ struct PanoramaRenderer::Impl {
   GLsizei reach_vertices = 0;
   std::vector<Iso3> X_WL;
   std::vector<int64_t> texel_offsets;
-  std::vector<int32_t> readback, scratch;  // RG of the equirectangular target
+  std::vector<int32_t> readback, scratch;  // the equirectangular target's packed pixels
 
   Eigen::Matrix4f FaceClip(int face, const Eigen::Vector3d& c) const {
     return detail::CubeFaceClip(face, c, params.near_m, params.far_m);
@@ -211,6 +221,22 @@ PanoramaRenderer::PanoramaRenderer(GlContext& ctx, const World& world, const Gri
                            std::to_string(max_tex) + " on " + ctx.caps().renderer + ")");
     }
   }
+  // A pixel packs its texel id or grid cell with the class into one int (v * 4 + class).
+  const int64_t texels = RoiTexelOffsets(world).back();
+  if (texels > kMaxPackedValue) {
+    throw InputError(
+        world.source.string(), "rois",
+        std::to_string(texels) + " ROI texels in all: panorama texel ids must stay below 2^29");
+  }
+  if (grid.size() > kMaxPackedValue) {
+    throw InputError(world.source.string(), "grid",
+                     std::to_string(grid.size()) +
+                         " grid cells: panorama cell ids must stay below 2^29 (use a coarser "
+                         "resolution)");
+  }
+  if (int64_t(world.links.size()) + 2 > kMaxPackedValue) {
+    throw InputError(world.source.string(), "links", "too many links for panorama link ids");
+  }
   m.scene = std::make_unique<SceneGpu>(world);
   m.depth_program = gl::Program::Build({"ig_depth.vert", "pano_obstacle.frag"});
   m.scene_program = gl::Program::Build({"pano_scene.vert", "pano_scene.frag"});
@@ -218,7 +244,7 @@ PanoramaRenderer::PanoramaRenderer(GlContext& ctx, const World& world, const Gri
 
   m.cube = gl::Texture::Create();
   glBindTexture(GL_TEXTURE_CUBE_MAP, m.cube.id());
-  glTexStorage2D(GL_TEXTURE_CUBE_MAP, 1, GL_RG32I, m.face_px, m.face_px);
+  glTexStorage2D(GL_TEXTURE_CUBE_MAP, 1, GL_R32I, m.face_px, m.face_px);
   glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -233,7 +259,7 @@ PanoramaRenderer::PanoramaRenderer(GlContext& ctx, const World& world, const Gri
   m.face_fbo.CheckComplete("gpu/panorama/face_fbo");
 
   const int W = params.width_px, H = params.width_px / 2;
-  m.equirect = gl::Texture::Create2D(GL_RG32I, W, H);
+  m.equirect = gl::Texture::Create2D(GL_R32I, W, H);
   m.equirect_fbo = gl::Framebuffer::Create();
   m.equirect_fbo.AttachColor(m.equirect);
   m.equirect_fbo.CheckComplete("gpu/panorama/equirect_fbo");
@@ -263,10 +289,6 @@ PanoramaRenderer::PanoramaRenderer(GlContext& ctx, const World& world, const Gri
   glBindBuffer(GL_ARRAY_BUFFER, 0);
   m.SetPoses(LinkPoses(world, WorldState::Initial(world)));
   m.texel_offsets = RoiTexelOffsets(world);
-  if (m.texel_offsets.back() > int64_t(std::numeric_limits<int32_t>::max())) {
-    throw InputError(world.source.string(), "rois",
-                     "more than 2^31 ROI texels in all: panorama texel ids do not fit");
-  }
   gl::Check("gpu/panorama/init");
 }
 
@@ -307,7 +329,7 @@ void PanoramaRenderer::Render(const Eigen::Vector3d& center_W, Panorama* out) {
     glFrontFace(det < 0 ? GL_CCW : GL_CW);
     glDepthMask(GL_TRUE);
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-    const GLint clear_value[4] = {0, -1, 0, 0};
+    const GLint clear_value[4] = {PackPixel(0, -1), 0, 0, 0};  // class 0, no link
     glClearBufferiv(GL_COLOR, 0, clear_value);
     glClear(GL_DEPTH_BUFFER_BIT);
     // Obstacles: class 0, and the link of movable ones (shaders/pano_obstacle.frag).
@@ -367,8 +389,8 @@ void PanoramaRenderer::Render(const Eigen::Vector3d& center_W, Panorama* out) {
   glBindTexture(GL_TEXTURE_CUBE_MAP, 0);
   // Kept buffers: a fresh one costs page faults on every render.
   glReadBuffer(GL_COLOR_ATTACHMENT0);
-  gl::ReadIntegerPixels(W, H, 2, GL_INT, &m.readback, &m.scratch);
-  const std::vector<int32_t>& rg = m.readback;
+  gl::ReadIntegerPixels(W, H, 1, GL_INT, &m.readback, &m.scratch);
+  const std::vector<int32_t>& packed = m.readback;
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glEnable(GL_DEPTH_TEST);
   gl::Check("gpu/panorama/equirect");
@@ -384,8 +406,8 @@ void PanoramaRenderer::Render(const Eigen::Vector3d& center_W, Panorama* out) {
   std::vector<uint8_t> roi_seen(m.world->rois.size(), 0);
   RoiOfTexel roi_of(m.texel_offsets);
   for (size_t k = 0; k < n; ++k) {
-    const uint8_t c = uint8_t(std::clamp(rg[2 * k], 0, 3));
-    const int32_t v = rg[2 * k + 1];
+    const uint8_t c = uint8_t(packed[k] & 3);
+    const int32_t v = packed[k] >> 2;  // arithmetic: the value's sign comes back
     p.classes[k] = c;
     p.cells[k] = c == uint8_t(PanoramaClass::kReachable) ? v : -1;
     const bool is_roi =

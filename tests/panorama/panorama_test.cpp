@@ -249,5 +249,24 @@ TEST(PanoramaLimits, TooBigForTheContextIsRejectedWithTheLimitNamed) {
   EXPECT_NO_THROW(PanoramaRenderer(*ctx, w, g, p));
 }
 
+// A pixel packs its ROI texel or grid cell with the class into one int (value * 4 + class): a
+// grid of 2^29 cells or more is rejected up front, naming the grid, instead of wrapping ids.
+TEST(PanoramaLimits, GridTooLargeForPackedCellIdsIsAnInputError) {
+  auto ctx = GlContext::Create();
+  const World w = EmptyWorld();
+  GridGeometry g = MakeGridGeometry(w, 0.5);
+  g.width = 30000;
+  g.height = 20000;  // 6e8 cells > 2^29 - 1
+  PanoramaParams p;
+  p.width_px = 64;
+  try {
+    PanoramaRenderer r(*ctx, w, g, p);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("600000000 grid cells"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("2^29"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace articover::gpu

@@ -7,8 +7,10 @@
 // 2 (observed) from the coverage state (their back faces: class 0; ROIs are one-sided), and the
 // reachable surfaces (each kPlane World::reachable entry as a quad over its region at height
 // z_min, both sides) write class 3 plus the index of the grid cell under the fragment
-// (GridGeometry::Index; -1 outside the grid). Class and cell go to an RG32I target that is never
-// filtered (the original sampled encoded indices linearly, so they blended at edges).
+// (GridGeometry::Index; -1 outside the grid). Class and cell (or texel, or link) go packed into
+// one R32I texel (value * 4 + class, so values stay below 2^29: the constructor checks the
+// world's texels and the grid's cells) that is never filtered (the original sampled encoded
+// indices linearly, so they blended at edges).
 //
 // Equirectangular convention (W x H pixels, W = 2H; row 0 is the TOP row; pixel (c, r) has its
 // centre at (c + 0.5, r + 0.5)):
