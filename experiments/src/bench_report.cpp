@@ -124,7 +124,7 @@ bool RowsPricedAroundTheCase(const json& report) {
   if (!report.contains("algorithms")) return false;
   for (const auto& r : report["algorithms"]) {
     if (r.contains("floor") && r["floor"].is_object() && r["floor"].contains("priced") &&
-        r["floor"]["priced"] == "around the case")
+        r["floor"]["priced"].get<std::string>().find("around") != std::string::npos)
       return true;
   }
   return false;

@@ -300,7 +300,8 @@ TEST(BenchTest, RoundsPoolFramesAndKeepEachRound) {
   EXPECT_EQ(w["steps_timed"].get<int>(), 2);  // one per round
   ASSERT_EQ(w["rounds"].size(), 2u);
   const std::string md = BenchMarkdown(r);
-  for (const char* s : {"- Rounds: 2, one after the other", " of 2 rounds within (", "; rounds "}) {
+  for (const char* s : {"- Rounds: 2, one after the other", " of 2 rounds within (", "; rounds ",
+                        "priced by the same passes run right before and right after"}) {
     EXPECT_NE(md.find(s), std::string::npos) << s << "\n" << md;
   }
 }
