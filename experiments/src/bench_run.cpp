@@ -932,7 +932,9 @@ void Runner::Nbv(json* report) {
     std::vector<TimedPlanner::Call> calls;
     json round_stats = json::array();
     int runs = 0;
-    for (int round = 0; round < o_.rounds; ++round) {
+    // Without "nbv" only the closed loop is wanted: one round.
+    const int rounds = want_nbv ? o_.rounds : 1;
+    for (int round = 0; round < rounds; ++round) {
       std::vector<TimedPlanner::Call> round_calls;
       for (int round_runs = 0;
            round_runs < 3 && (round_runs == 0 || int(round_calls.size()) < o_.nbv_steps);
