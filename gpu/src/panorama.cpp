@@ -221,14 +221,16 @@ PanoramaRenderer::PanoramaRenderer(GlContext& ctx, const World& world, const Gri
                            std::to_string(max_tex) + " on " + ctx.caps().renderer + ")");
     }
   }
-  // A pixel packs its texel id or grid cell with the class into one int (v * 4 + class).
-  const int64_t texels = RoiTexelOffsets(world).back();
-  if (texels > kMaxPackedValue) {
+  // A pixel packs its texel id or grid cell with the class into one int (v * 4 + class): ids
+  // up to kMaxPackedValue fit.
+  m.texel_offsets = RoiTexelOffsets(world);
+  const int64_t texels = m.texel_offsets.back();
+  if (texels > kMaxPackedValue + 1) {
     throw InputError(
         world.source.string(), "rois",
         std::to_string(texels) + " ROI texels in all: panorama texel ids must stay below 2^29");
   }
-  if (grid.size() > kMaxPackedValue) {
+  if (grid.size() > kMaxPackedValue + 1) {
     throw InputError(world.source.string(), "grid",
                      std::to_string(grid.size()) +
                          " grid cells: panorama cell ids must stay below 2^29 (use a coarser "
@@ -288,7 +290,6 @@ PanoramaRenderer::PanoramaRenderer(GlContext& ctx, const World& world, const Gri
   glBindVertexArray(0);
   glBindBuffer(GL_ARRAY_BUFFER, 0);
   m.SetPoses(LinkPoses(world, WorldState::Initial(world)));
-  m.texel_offsets = RoiTexelOffsets(world);
   gl::Check("gpu/panorama/init");
 }
 
