@@ -59,6 +59,7 @@ find_package(ompl REQUIRED)   # OMPL_INCLUDE_DIRS / OMPL_LIBRARIES (no imported 
 find_library(EGL_LIBRARY EGL REQUIRED)
 find_library(GLESv2_LIBRARY GLESv2 REQUIRED)
 find_program(GLSLANG_VALIDATOR glslangValidator)
+include(cmake/ExternalBaselines.cmake)
 
 include(cmake/EmbedShaders.cmake)
 

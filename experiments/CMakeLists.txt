@@ -8,6 +8,16 @@ target_link_libraries(articover_experiments PUBLIC articover_planner articover_g
                       nlohmann_json::nlohmann_json)
 # yaml-cpp: sweep specs (src/sweep_spec.cpp); the source dir locates scripts/report.py.
 target_link_libraries(articover_experiments PRIVATE yaml-cpp)
+# The bench's external baselines, when found (cmake/ExternalBaselines.cmake). PUBLIC definitions:
+# the bench tests check that a baseline the build has is measured.
+if(ARTICOVER_HAVE_OPENCV)
+  target_link_libraries(articover_experiments PRIVATE articover_opencv)
+  target_compile_definitions(articover_experiments PUBLIC ARTICOVER_HAVE_OPENCV=1)
+endif()
+if(ARTICOVER_HAVE_EMBREE)
+  target_link_libraries(articover_experiments PRIVATE embree)
+  target_compile_definitions(articover_experiments PUBLIC ARTICOVER_HAVE_EMBREE=1)
+endif()
 target_compile_definitions(articover_experiments PRIVATE ARTICOVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The git revision of run manifests, taken at every build (cmake/GitRevision.cmake).
 set(ARTICOVER_GIT_REV_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/articover_git_rev.h)

@@ -36,6 +36,11 @@
 #include "articover/sim/loader.h"
 #include "bench_internal.h"
 
+#if defined(ARTICOVER_HAVE_OPENCV)
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#endif
+
 namespace articover::experiments {
 
 namespace {
@@ -364,6 +369,7 @@ class Runner {
   void Nbv(json* report);
   void Algorithms(json* report);
   SizeSet MakeSizeSet(const std::string& name);
+  void OpenCvDistanceRow(const SizeSet& s, const std::string& grid);
 
   // Times `fn` (one frame) o_.frames times after o_.warmup untimed runs; per-frame values are
   // divided by `divide` (a batch of poses -> per view). gl: bracket with glFinish and the timer
@@ -602,6 +608,56 @@ SizeSet Runner::MakeSizeSet(const std::string& name) {
   return s;
 }
 
+// OpenCV's exact distance transform beside Alg. 1 (the anchors' usual CPU baseline). Timed is
+// cv::distanceTransform alone: the grid is converted to OpenCV's layout (0 = obstacle) before the
+// frames, and the result stays in cells, both in OpenCV's favour. It computes the distance only;
+// cpu-edt also returns each cell's nearest obstacle cell. Checked against cpu-edt (both exact).
+void Runner::OpenCvDistanceRow(const SizeSet& s, const std::string& grid) {
+  json r = Row(1, s.name, grid, "opencv-distanceTransform", "external");
+  r["auto"] = false;
+#if defined(ARTICOVER_HAVE_OPENCV)
+  const gpu::GridGeometry& g = s.occupancy.geometry;
+  cv::Mat free_cells(g.height, g.width, CV_8UC1);
+  for (int y = 0; y < g.height; ++y)
+    for (int x = 0; x < g.width; ++x)
+      free_cells.at<uint8_t>(y, x) = s.occupancy.at(x, y) != 0 ? 0 : 255;
+  cv::Mat dist;
+  const json t = TimeFrames(false, 1.0, [&] {
+    cv::distanceTransform(free_cells, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  });
+  const gpu::DistanceField exact =
+      gpu::MakeDistanceTransform("cpu-edt", nullptr)->Compute(s.occupancy);
+  double max_diff_m = 0.0;
+  bool any_obstacle = false;
+  for (uint8_t o : s.occupancy.data) any_obstacle = any_obstacle || o != 0;
+  for (int y = 0; y < g.height && any_obstacle; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      const double d = double(dist.at<float>(y, x)) * g.resolution_m;
+      max_diff_m = std::max(max_diff_m, std::abs(d - double(exact.distance_m.at(x, y))));
+    }
+  }
+  r["iterations"] = 2;
+  r["iterations_kind"] = "separable EDT passes (Felzenszwalb-Huttenlocher, DIST_MASK_PRECISE)";
+  r["max_abs_diff_to_cpu_edt_m"] = max_diff_m;
+  r["threads"] = cv::getNumThreads();
+  char diff[32];
+  std::snprintf(diff, sizeof diff, "%.3g", max_diff_m);
+  r["notes"].push_back("external baseline: OpenCV " CV_VERSION
+                       " cv::distanceTransform(DIST_L2, DIST_MASK_PRECISE, CV_32F) with " +
+                       std::to_string(cv::getNumThreads()) +
+                       " thread(s); timed alone (grid converted before the frames); distance "
+                       "only, where cpu-edt also returns the nearest obstacle cell; max |d - "
+                       "cpu-edt| = " +
+                       std::string(diff) + " m");
+  Finish(r, t);
+#else
+  Unavailable(r, "not installed",
+              "OpenCV's distanceTransform(DIST_L2, DIST_MASK_PRECISE) is the usual CPU "
+              "baseline; this build has no OpenCV imgproc (scripts/setup.sh installs "
+              "libopencv-imgproc-dev; cmake/ExternalBaselines.cmake finds it)");
+#endif
+}
+
 void Runner::Algorithms(json* report) {
   const bool gl = ctx_ != nullptr;
   const World& world = Kitchen();
@@ -664,16 +720,7 @@ void Runner::Algorithms(json* report) {
           Unavailable(r, "n/a", e.what());
         }
       }
-      json ocv = Row(1, s.name, grid, "opencv-distanceTransform", "external");
-#if __has_include(<opencv2/imgproc.hpp>)
-      Unavailable(ocv, "n/a",
-                  "OpenCV is installed but articover does not link it (no CMake dependency); "
-                  "not measured");
-#else
-      Unavailable(ocv, "not installed",
-                  "OpenCV's distanceTransform(DIST_L2, DIST_MASK_PRECISE) is the usual CPU "
-                  "baseline; OpenCV is not installed on this machine (no opencv2 headers)");
-#endif
+      OpenCvDistanceRow(s, grid);
     }
 
     // ---- Alg. 2 / 3 ----

@@ -151,7 +151,16 @@ TEST(BenchTest, EveryAlgorithmHasTimedRowsWithIterationsAndFloors) {
       EXPECT_EQ(r["iterations"].get<int>(), 63);
     }
     if (b == "opencv-distanceTransform") {
-      EXPECT_NE(r["status"], "ok");  // never linked into articover
+#if defined(ARTICOVER_HAVE_OPENCV)
+      // Measured whenever the build found OpenCV (scripts/setup.sh installs it), and exact:
+      // both it and cpu-edt are exact Euclidean transforms (float rounding apart).
+      ASSERT_EQ(r["status"], "ok");
+      EXPECT_TRUE(r["timing"]["wall"].is_object());
+      EXPECT_LE(r["max_abs_diff_to_cpu_edt_m"].get<double>(), 1e-5);
+      EXPECT_FALSE(r["auto"].get<bool>());
+#else
+      EXPECT_EQ(r["status"], "not installed");
+#endif
     }
   }
 }
@@ -194,9 +203,10 @@ TEST(BenchTest, MarkdownHasTableTwoLayoutAndSections) {
         "Desktop (GTX 660 Ti) | Server (GTX 1080) | this machine, tiny sizes |",
         "| Alg. 1: costmap | cpu-edt", "| Alg. 2: Bellman-Ford XFB |", "| Alg. 3: Bellman-Ford |",
         "| Alg. 4: information gain |", "| Alg. 5: panorama rendering |", "| Alg. 6: utility map |",
-        "575.2 ± 32.17", "not installed", "#### What `auto` picks here", "#### NBV step",
-        "| plan/total |", "#### Closed-loop run", "#### Targets of issue #9 in this run",
-        "within 3x of its floor", "Peak resident memory", "| best frame × floor |", "(best frame ",
+        "575.2 ± 32.17", "opencv-distanceTransform (external)", "#### What `auto` picks here",
+        "#### NBV step", "| plan/total |", "#### Closed-loop run",
+        "#### Targets of issue #9 in this run", "within 3x of its floor", "Peak resident memory",
+        "| best frame × floor |", "(best frame ",
         "priced by the same passes run right before and right after"}) {
     EXPECT_NE(md.find(s), std::string::npos) << s << "\n" << md;
   }

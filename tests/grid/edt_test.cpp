@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <limits>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "articover/gpu/costmap.h"
@@ -162,6 +163,20 @@ TEST(EdtTest, SparseSeedsFarApart) {
   occ.at(30, 22) = 1;
   occ.at(60, 0) = 1;
   ExpectExact(occ);
+}
+
+TEST(EdtTest, SidesPastThe32BitRangeMatchBruteForce) {
+  // Up to 32767 cells a side the transform runs in int32, beyond in int64: both sides of the
+  // switch, with squared distances up to ~1.6e9 (threaded: these grids have > 128^2 cells).
+  for (const auto& [w, h] :
+       {std::pair{32767, 1}, std::pair{32768, 1}, std::pair{40000, 3}, std::pair{3, 40000}}) {
+    SCOPED_TRACE(::testing::Message() << w << "x" << h);
+    OccupancyGrid occ = MakeGrid(w, h);
+    occ.at(0, 0) = 1;
+    if (h > 1) occ.at(w - 1, h - 1) = 1;
+    ExpectExact(occ);
+    ExpectExact(occ, 2);
+  }
 }
 
 TEST(EdtTest, ThreadCountDoesNotChangeResults) {

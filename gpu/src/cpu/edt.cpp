@@ -9,9 +9,16 @@
 // with a finite g, with integer separators (floor division, as in Meijster et al.) so that the
 // result is exact: squared distances are integers in cell units.
 //
+// Speed (docs/performance.md, "cpu-edt against OpenCV"): grids up to 32767 cells a side run in
+// 32-bit integers (every squared distance and separator numerator is below w^2 + h^2 < 2^31),
+// larger ones in 64-bit; pass 1 and the square roots are branch-free loops that vectorise (this
+// file is compiled with -fno-math-errno); both passes share one set of threads with a barrier
+// between them.
+//
 // Each column range / row is independent, so threading over them gives identical results for
 // any thread count.
 #include <algorithm>
+#include <barrier>
 #include <cmath>
 #include <cstdint>
 #include <exception>
@@ -26,9 +33,11 @@ namespace articover::gpu::cpu {
 namespace {
 
 constexpr int32_t kNoRow = -1;
-// Grids below this many cells run single-threaded: thread start-up (~20-50 us each) would cost
-// more than the split saves (a 128^2 EDT takes ~0.1 ms).
+// Grids below this many cells run single-threaded: thread start-up (~20-50 us) would cost more
+// than the split saves (a 128^2 EDT takes ~0.05 ms).
 constexpr int64_t kMinCellsForThreads = 128 * 128;
+// Up to this many cells a side, squared distances and separator numerators fit in int32.
+constexpr int kMaxSide32 = 32767;
 
 int PickThreads(int requested, int64_t cells) {
   if (requested > 0) return requested;
@@ -37,42 +46,182 @@ int PickThreads(int requested, int64_t cells) {
   return static_cast<int>(std::clamp<unsigned>(hw == 0 ? 2 : hw, 1, 8));
 }
 
-/// Runs body(begin, end) over [0, n) split into `threads` contiguous chunks.
+/// Runs body(t, threads) on `threads` threads (t = 0 on the calling thread). An exception in
+/// any share is rethrown after every thread has joined (never terminate).
 template <typename Body>
-void ParallelFor(int n, int threads, const Body& body) {
-  threads = std::max(1, std::min(threads, n));
+void RunThreads(int threads, const Body& body) {
   if (threads == 1) {
-    body(0, n);
+    body(0);
     return;
   }
   std::vector<std::thread> pool;
-  pool.reserve(threads - 1);
+  std::vector<std::exception_ptr> errors(static_cast<size_t>(threads));
+  pool.reserve(static_cast<size_t>(threads - 1));
   for (int t = 1; t < threads; ++t) {
-    const int b = static_cast<int>(static_cast<int64_t>(n) * t / threads);
-    const int e = static_cast<int>(static_cast<int64_t>(n) * (t + 1) / threads);
-    pool.emplace_back([&body, b, e] { body(b, e); });
+    pool.emplace_back([&body, &errors, t] {
+      try {
+        body(t);
+      } catch (...) {
+        errors[static_cast<size_t>(t)] = std::current_exception();
+      }
+    });
   }
-  // Join before leaving even if the calling thread's share throws (bad_alloc), never terminate.
-  std::exception_ptr error;
   try {
-    body(0, static_cast<int>(static_cast<int64_t>(n) / threads));
+    body(0);
   } catch (...) {
-    error = std::current_exception();
+    errors[0] = std::current_exception();
   }
   for (auto& th : pool) th.join();
-  if (error) std::rethrow_exception(error);
+  for (const auto& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
 }
 
-/// floor(a / b) for b > 0.
-inline int64_t FloorDiv(int64_t a, int64_t b) {
-  const int64_t q = a / b;
+/// [begin, end) of share t of n items split into `threads` contiguous chunks.
+inline std::pair<int, int> Share(int n, int t, int threads) {
+  return {static_cast<int>(static_cast<int64_t>(n) * t / threads),
+          static_cast<int>(static_cast<int64_t>(n) * (t + 1) / threads)};
+}
+
+/// floor(a / b) for b > 0 (in the row's integer width: 32-bit division is the cheaper).
+template <typename I>
+inline I FloorDiv(I a, I b) {
+  const I q = a / b;
   return (a % b != 0 && a < 0) ? q - 1 : q;
 }
 
-/// The two passes. row_of is scratch (resized here, reused across calls to avoid page faults).
-/// emit_row(y, d2, nearest) is called once per row, from the pass-2 threads, with that row's
-/// results for x in [0, w): d2[x] (-1: no obstacle anywhere) and the nearest obstacle cell
-/// index nearest[x] (-1 likewise).
+/// Per-thread scratch of pass 2.
+template <typename I>
+struct RowScratch {
+  std::vector<I> g2;             // squared vertical distance per column (-1: none)
+  std::vector<int32_t> site;     // envelope: columns of the parabolas
+  std::vector<int32_t> start;    // envelope: first x where site[k] is the minimum
+  std::vector<I> d2;             // the row's squared distances (-1: no obstacle anywhere)
+  std::vector<int32_t> nearest;  // the row's nearest obstacle cells (-1 likewise)
+  explicit RowScratch(int w)
+      : g2(static_cast<size_t>(w)),
+        site(static_cast<size_t>(w)),
+        start(static_cast<size_t>(w)),
+        d2(static_cast<size_t>(w)),
+        nearest(static_cast<size_t>(w)) {}
+};
+
+/// Pass 2 for row y: fills sc.d2 and sc.nearest.
+template <typename I>
+void EnvelopeRow(const int32_t* ro, int y, int w, RowScratch<I>& sc) {
+  I* const g2 = sc.g2.data();
+  int32_t* const site = sc.site.data();
+  int32_t* const start = sc.start.data();
+  for (int x = 0; x < w; ++x) {
+    const I dy = static_cast<I>(y - ro[x]);
+    g2[x] = ro[x] == kNoRow ? I(-1) : dy * dy;
+  }
+  auto f = [g2](I x, int u) {
+    const I dx = x - static_cast<I>(u);
+    return dx * dx + g2[u];
+  };
+  // Build the envelope over the columns with a finite g.
+  int k = -1;
+  for (int u = 0; u < w; ++u) {
+    if (g2[u] < 0) continue;
+    // Drop parabolas that u beats (strictly) at the start of their interval.
+    while (k >= 0 && f(start[k], site[k]) > f(start[k], u)) --k;
+    if (k < 0) {
+      k = 0;
+      site[0] = u;
+      start[0] = 0;
+      continue;
+    }
+    // Separator: site[k] is at most u's value for x <= sep (ties keep the lower column).
+    // After the loop above, sep >= start[k] >= 0.
+    const int s = site[k];
+    const I num = static_cast<I>(u) * u - static_cast<I>(s) * s + g2[u] - g2[s];
+    const I sep = FloorDiv<I>(num, 2 * static_cast<I>(u - s));
+    if (sep + 1 < w) {
+      ++k;
+      site[k] = u;
+      start[k] = static_cast<int32_t>(sep + 1);
+    }
+  }
+  I* const d2 = sc.d2.data();
+  int32_t* const nearest = sc.nearest.data();
+  if (k < 0) {
+    // No obstacle in this row's columns at all, so none in the grid.
+    std::fill(d2, d2 + w, I(-1));
+    std::fill(nearest, nearest + w, -1);
+    return;
+  }
+  // Fill segment by segment (start[] strictly increases): one site's values per run of cells.
+  for (int j = 0; j <= k; ++j) {
+    const int u = site[j];
+    const I g = g2[u];
+    const int32_t cell = ro[u] * w + u;
+    const int x1 = j < k ? start[j + 1] : w;
+    for (int x = start[j]; x < x1; ++x) {
+      const I dx = static_cast<I>(x - u);
+      d2[x] = dx * dx + g;
+      nearest[x] = cell;
+    }
+  }
+}
+
+/// The two passes on `threads` threads. row_of is scratch (resized here, reused across calls to
+/// avoid page faults). emit_row(y, d2, nearest) is called once per row, from the pass-2
+/// threads, with that row's results for x in [0, w): d2[x] (-1: no obstacle anywhere) and the
+/// nearest obstacle cell index nearest[x] (-1 likewise).
+template <typename I, typename EmitRow>
+void RunEdtTyped(const OccupancyGrid& occupancy, int threads, std::vector<int32_t>& row_of,
+                 const EmitRow& emit_row) {
+  const int w = occupancy.width();
+  const int h = occupancy.height();
+  const uint8_t* occ = occupancy.data.data();
+  int32_t* const rows = row_of.data();
+  threads = std::max(1, std::min({threads, w, h}));
+  std::barrier<> pass_done(threads);
+  RunThreads(threads, [&](int t) {
+    // ---- Pass 1: nearest obstacle row per column (ties: the lower row). ----
+    {
+      const auto [x0, x1] = Share(w, t, threads);
+      // Forward: the nearest obstacle at or before y. The loops are branch-free, on row
+      // pointers, so that they vectorise (masks select between the candidates).
+      for (int x = x0; x < x1; ++x) rows[x] = occ[x] ? 0 : kNoRow;
+      for (int y = 1; y < h; ++y) {
+        int32_t* const cur = rows + static_cast<size_t>(y) * w;
+        const int32_t* const above = cur - w;
+        const uint8_t* const o = occ + static_cast<size_t>(y) * w;
+        for (int x = x0; x < x1; ++x) {
+          const int32_t m = -static_cast<int32_t>(o[x] != 0);  // all ones on an obstacle
+          cur[x] = (y & m) | (above[x] & ~m);
+        }
+      }
+      // Backward: take the nearest obstacle after y when strictly closer.
+      for (int y = h - 2; y >= 0; --y) {
+        int32_t* const cur = rows + static_cast<size_t>(y) * w;
+        const int32_t* const below = cur + w;
+        for (int x = x0; x < x1; ++x) {
+          const int32_t after = below[x];
+          const int32_t c = cur[x];
+          const int32_t m =
+              -static_cast<int32_t>((after != kNoRow) & ((c == kNoRow) | (after - y < y - c)));
+          cur[x] = (after & m) | (c & ~m);
+        }
+      }
+    }
+    // Every share of pass 1 must be done before any row of pass 2 reads across columns. Pass 1
+    // allocates nothing and cannot throw, so every share arrives; the scratch below (which can
+    // throw bad_alloc) is allocated after the barrier, so no thread waits for one that threw.
+    pass_done.arrive_and_wait();
+    // ---- Pass 2: FH lower envelope along each row. ----
+    const auto [y0, y1] = Share(h, t, threads);
+    RowScratch<I> sc(w);
+    for (int y = y0; y < y1; ++y) {
+      EnvelopeRow<I>(rows + static_cast<size_t>(y) * w, y, w, sc);
+      emit_row(y, sc.d2.data(), sc.nearest.data());
+    }
+  });
+}
+
+/// Dispatches on the integer width; emit_row gets (y, const I* d2, const int32_t* nearest).
 template <typename EmitRow>
 void RunEdt(const OccupancyGrid& occupancy, int num_threads, std::vector<int32_t>& row_of,
             const EmitRow& emit_row) {
@@ -83,87 +232,13 @@ void RunEdt(const OccupancyGrid& occupancy, int num_threads, std::vector<int32_t
   ARTICOVER_CHECK(static_cast<int64_t>(occupancy.data.size()) == n);
   ARTICOVER_CHECK(n <= std::numeric_limits<int32_t>::max());
   if (n == 0) return;
-  const int threads = PickThreads(num_threads, n);
-  const uint8_t* occ = occupancy.data.data();
   row_of.resize(static_cast<size_t>(n));
-
-  // ---- Pass 1: nearest obstacle row per column (ties: the lower row). ----
-  ParallelFor(w, threads, [&](int x0, int x1) {
-    // Forward: the nearest obstacle at or before y.
-    for (int x = x0; x < x1; ++x) row_of[x] = occ[x] ? 0 : kNoRow;
-    for (int y = 1; y < h; ++y) {
-      const size_t r = static_cast<size_t>(y) * w;
-      for (int x = x0; x < x1; ++x) {
-        row_of[r + x] = occ[r + x] ? y : row_of[r - w + x];
-      }
-    }
-    // Backward: take the nearest obstacle after y when strictly closer.
-    for (int y = h - 2; y >= 0; --y) {
-      const size_t r = static_cast<size_t>(y) * w;
-      for (int x = x0; x < x1; ++x) {
-        const int32_t after = row_of[r + w + x];
-        const int32_t cur = row_of[r + x];
-        if (after != kNoRow && (cur == kNoRow || after - y < y - cur)) row_of[r + x] = after;
-      }
-    }
-  });
-
-  // ---- Pass 2: FH lower envelope along each row. ----
-  ParallelFor(h, threads, [&](int y0, int y1) {
-    std::vector<int64_t> g2(w);     // squared vertical distance per column (-1: none)
-    std::vector<int32_t> site(w);   // envelope: columns of the parabolas
-    std::vector<int32_t> start(w);  // envelope: first x where site[k] is the minimum
-    std::vector<int64_t> d2(w);
-    std::vector<int32_t> nearest(w);
-    for (int y = y0; y < y1; ++y) {
-      const int32_t* ro = row_of.data() + static_cast<size_t>(y) * w;
-      for (int x = 0; x < w; ++x) {
-        const int64_t dy = static_cast<int64_t>(y) - ro[x];
-        g2[x] = ro[x] == kNoRow ? -1 : dy * dy;
-      }
-      auto f = [&](int64_t x, int u) {
-        const int64_t dx = x - u;
-        return dx * dx + g2[u];
-      };
-      // Build the envelope over the columns with a finite g.
-      int k = -1;
-      for (int u = 0; u < w; ++u) {
-        if (g2[u] < 0) continue;
-        // Drop parabolas that u beats (strictly) at the start of their interval.
-        while (k >= 0 && f(start[k], site[k]) > f(start[k], u)) --k;
-        if (k < 0) {
-          k = 0;
-          site[0] = u;
-          start[0] = 0;
-          continue;
-        }
-        // Separator: site[k] is at most u's value for x <= sep (ties keep the lower column).
-        // After the loop above, sep >= start[k] >= 0.
-        const int s = site[k];
-        const int64_t num =
-            static_cast<int64_t>(u) * u - static_cast<int64_t>(s) * s + g2[u] - g2[s];
-        const int64_t sep = FloorDiv(num, 2 * static_cast<int64_t>(u - s));
-        if (sep + 1 < w) {
-          ++k;
-          site[k] = u;
-          start[k] = static_cast<int32_t>(sep + 1);
-        }
-      }
-      if (k < 0) {
-        // No obstacle in this row's columns at all, so none in the grid.
-        std::fill(d2.begin(), d2.end(), -1);
-        std::fill(nearest.begin(), nearest.end(), -1);
-      } else {
-        for (int x = w - 1; x >= 0; --x) {
-          const int u = site[k];
-          d2[x] = f(x, u);
-          nearest[x] = ro[u] * w + u;
-          if (x == start[k]) --k;
-        }
-      }
-      emit_row(y, d2.data(), nearest.data());
-    }
-  });
+  const int threads = PickThreads(num_threads, n);
+  if (w <= kMaxSide32 && h <= kMaxSide32) {
+    RunEdtTyped<int32_t>(occupancy, threads, row_of, emit_row);
+  } else {
+    RunEdtTyped<int64_t>(occupancy, threads, row_of, emit_row);
+  }
 }
 
 }  // namespace
@@ -175,7 +250,7 @@ SquaredEdt ComputeSquaredEdt(const OccupancyGrid& occupancy, int num_threads) {
                 std::numeric_limits<int64_t>::max());
   out.nearest.assign(out.d2.size(), -1);
   std::vector<int32_t> row_of;
-  RunEdt(occupancy, num_threads, row_of, [&](int y, const int64_t* d2, const int32_t* nearest) {
+  RunEdt(occupancy, num_threads, row_of, [&](int y, const auto* d2, const int32_t* nearest) {
     const size_t r = static_cast<size_t>(y) * w;
     for (int x = 0; x < w; ++x) {
       if (d2[x] >= 0) out.d2[r + x] = d2[x];
@@ -195,21 +270,27 @@ void EdtDistanceTransform::ComputeInto(const OccupancyGrid& occupancy, DistanceF
   const int w = occupancy.width();
   const double res = occupancy.geometry.resolution_m;
   const size_t n = static_cast<size_t>(occupancy.geometry.size());
-  // Reuses field's buffers when they are large enough (assign keeps the capacity).
+  // Reuses field's buffers when they are large enough (every cell is written below).
   field.distance_m.geometry = occupancy.geometry;
-  field.distance_m.data.assign(n, std::numeric_limits<float>::infinity());
+  field.distance_m.data.resize(n);
   field.nearest.geometry = occupancy.geometry;
-  field.nearest.data.assign(n, -1);
+  field.nearest.data.resize(n);
   field.passes = 2;
-  RunEdt(occupancy, num_threads_, row_of_, [&](int y, const int64_t* d2, const int32_t* nearest) {
+  RunEdt(occupancy, num_threads_, row_of_, [&](int y, const auto* d2, const int32_t* nearest) {
     const size_t r = static_cast<size_t>(y) * w;
     float* const dist = field.distance_m.data.data() + r;
-    int32_t* const near = field.nearest.data.data() + r;
     const double res_m = res;  // a local, so the stores below cannot alias it
-    for (int x = 0; x < w; ++x) {
-      if (d2[x] >= 0) dist[x] = static_cast<float>(std::sqrt(static_cast<double>(d2[x])) * res_m);
-      near[x] = nearest[x];
+    // A row has either no obstacle anywhere (every d2 is -1: the grid has none) or a finite
+    // d2 in every cell, so the loop needs no branch and vectorises (its sqrt sets no errno:
+    // this file is compiled with -fno-math-errno).
+    if (w > 0 && d2[0] < 0) {
+      std::fill(dist, dist + w, std::numeric_limits<float>::infinity());
+    } else {
+      for (int x = 0; x < w; ++x) {
+        dist[x] = static_cast<float>(std::sqrt(static_cast<double>(d2[x])) * res_m);
+      }
     }
+    std::copy(nearest, nearest + w, field.nearest.data.data() + r);
   });
 }
 
