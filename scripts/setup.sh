@@ -9,7 +9,7 @@ PKGS=(
   libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
   libpng-dev libtinyxml2-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev glslang-tools clang-format
-  libopencv-imgproc-dev
+  libopencv-imgproc-dev libembree-dev
   python3 python3-numpy python3-matplotlib
 )
 missing=()

@@ -23,6 +23,7 @@
 #include "articover/experiments/bench.h"
 #include "articover/experiments/build_info.h"
 #include "articover/experiments/closed_loop.h"
+#include "articover/experiments/embree_info_gain.h"
 #include "articover/gpu/context.h"
 #include "articover/gpu/costmap.h"
 #include "articover/gpu/info_gain.h"
@@ -311,6 +312,7 @@ struct SizeSet {
   gpu::EdgeWeights weights;
   int source = -1;
   int ig_w = 0, ig_h = 0, ig_poses = 144, raycast_poses = 16;
+  int embree_poses = 16;  // one ray per pixel: fewer poses at 1280x960
   int pano_w = 0, pano_face = 0;
 };
 
@@ -597,11 +599,13 @@ SizeSet Runner::MakeSizeSet(const std::string& name) {
     s.ig_h = 960;
     s.pano_w = 1024;
     s.pano_face = 1024;
+    s.embree_poses = 4;
   } else {
     s.ig_w = 64;
     s.ig_h = 48;
     s.ig_poses = 8;
     s.raycast_poses = 2;
+    s.embree_poses = 2;
     s.pano_w = 64;
     s.pano_face = 32;
   }
@@ -685,6 +689,7 @@ void Runner::Algorithms(json* report) {
                     {"ig_camera", SizeName(s.ig_w, s.ig_h)},
                     {"ig_poses_per_frame", s.ig_poses},
                     {"raycast_poses_per_frame", s.raycast_poses},
+                    {"embree_poses_per_frame", s.embree_poses},
                     {"panorama", SizeName(s.pano_w, s.pano_w / 2)},
                     {"cube_face", s.pano_face > 0 ? s.pano_face : s.pano_w / 2}});
     const std::string auto_dt = auto_distance_.substr(0, auto_distance_.find(':'));
@@ -795,18 +800,28 @@ void Runner::Algorithms(json* report) {
       for (double yaw : samples.Yaws())
         for (double pitch : samples.Pitches())
           poses.push_back(gpu::CameraPoseYawPitch(at, yaw, pitch));
-      for (const char* b : {"gles", "cpu-raycast"}) {
+      for (const char* b : {"gles", "cpu-raycast", "embree-raycast"}) {
         const std::string name = b;
         const bool is_gl = name == "gles";
-        json r = Row(4, s.name, SizeName(s.ig_w, s.ig_h), name, is_gl ? "gles" : "cpu");
+        const bool is_embree = name == "embree-raycast";
+        json r = Row(4, s.name, SizeName(s.ig_w, s.ig_h), name,
+                     is_gl ? "gles" : (is_embree ? "external" : "cpu"));
         r["auto"] = name == auto_ig_.substr(0, auto_ig_.find(':'));
         if (is_gl && !gl) {
           Unavailable(r, "n/a", no_gl_);
           continue;
         }
-        // Ray casting costs per ROI texel, so it evaluates a spread subset of the poses.
+        if (is_embree && !EmbreeInfoGainAvailable()) {
+          Unavailable(r, "not installed",
+                      "Embree ray casting (one ray per pixel) is the usual ray-casting IG "
+                      "baseline; this build has no Embree (scripts/setup.sh installs "
+                      "libembree-dev; cmake/ExternalBaselines.cmake finds it)");
+          continue;
+        }
+        // Ray casting costs per ROI texel (cpu-raycast) or per pixel (Embree), so both
+        // evaluate a spread subset of the poses.
         std::vector<Iso3> batch;
-        const int want = is_gl ? s.ig_poses : s.raycast_poses;
+        const int want = is_gl ? s.ig_poses : (is_embree ? s.embree_poses : s.raycast_poses);
         for (int k = 0; k < want; ++k) {
           batch.push_back(poses[size_t(k) * poses.size() / size_t(want)]);
         }
@@ -815,15 +830,26 @@ void Runner::Algorithms(json* report) {
                              " orientations at the robot's start "
                              "position / " +
                              std::to_string(batch.size()));
-        if (!is_gl)
+        if (name == "cpu-raycast")
           r["notes"].push_back(
-              "external baseline: CPU ray casting (BVH), one ray per "
+              "CPU baseline: articover's ray casting (BVH), one ray per "
               "unobserved ROI texel");
         try {
           gpu::InfoGainParams p;
           p.width_px = s.ig_w;
           p.height_px = s.ig_h;
-          auto ig = gpu::MakeInfoGain(name, is_gl ? ctx_.get() : nullptr, world, p);
+          std::unique_ptr<gpu::InfoGainEvaluator> ig;
+          if (is_embree) {
+            auto e = std::make_unique<EmbreeInfoGain>(world, p);
+            r["threads"] = e->threads();
+            r["notes"].push_back("external baseline: Embree " + EmbreeVersion() +
+                                 " ray casting, one ray per pixel centre (rtcIntersect1, "
+                                 "rtcOccluded1 for the ROI hits) on " +
+                                 std::to_string(e->threads()) + " thread(s)");
+            ig = std::move(e);
+          } else {
+            ig = gpu::MakeInfoGain(name, is_gl ? ctx_.get() : nullptr, world, p);
+          }
           ig->SetState(state0);
           int64_t sum = 0;
           const json t = TimeFrames(is_gl, double(batch.size()), [&] {
@@ -831,6 +857,24 @@ void Runner::Algorithms(json* report) {
             for (int64_t v : ig->EvaluateBatch(batch)) sum += v;
           });
           r["gain_sum"] = sum;
+          if (is_embree && gl) {
+            // The same poses through the GLES backend: both sample the pixel centres, so the
+            // counts agree up to texels on silhouettes and coplanar ties.
+            auto gles = gpu::MakeInfoGain("gles", ctx_.get(), world, p);
+            gles->SetState(state0);
+            int64_t gles_sum = 0;
+            for (int64_t v : gles->EvaluateBatch(batch)) gles_sum += v;
+            const double rel =
+                gles_sum > 0 ? double(sum - gles_sum) / double(gles_sum) : double(sum != 0);
+            r["gles_gain_sum_same_poses"] = gles_sum;
+            r["relative_difference_to_gles"] = rel;
+            char buf[160];
+            std::snprintf(buf, sizeof buf,
+                          "gain over its %zu poses %lld vs the GLES backend's %lld (%+.2f %%)",
+                          batch.size(), static_cast<long long>(sum),
+                          static_cast<long long>(gles_sum), 100.0 * rel);
+            r["notes"].push_back(buf);
+          }
           if (is_gl) {
             const double pixels = double(s.ig_w) * s.ig_h;
             // Every camera pixel touched once (the ROI pass only adds ROI fragments), every

@@ -3,6 +3,8 @@
 // timing thresholds: only structure, counts and consistency.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -116,9 +118,10 @@ TEST(BenchTest, EveryAlgorithmHasTimedRowsWithIterationsAndFloors) {
     }
   }
   EXPECT_EQ(algs_ok, (std::set<int>{1, 2, 3, 4, 5, 6}));
-  for (const char* b : {"cpu-edt", "gles-jfa", "gles-jfa-bounded", "opencv-distanceTransform",
-                        "cpu-dial", "cpu-dijkstra", "gles-bf-xfb", "gles-bf-flags", "gles-bf-tiles",
-                        "gles", "cpu-raycast", "cpu-scan", "gles-scan", "gles-propagation"}) {
+  for (const char* b :
+       {"cpu-edt", "gles-jfa", "gles-jfa-bounded", "opencv-distanceTransform", "cpu-dial",
+        "cpu-dijkstra", "gles-bf-xfb", "gles-bf-flags", "gles-bf-tiles", "gles", "cpu-raycast",
+        "embree-raycast", "cpu-scan", "gles-scan", "gles-propagation"}) {
     EXPECT_TRUE(backends.count(b)) << b;
   }
   for (const auto& r : rows) {
@@ -149,6 +152,19 @@ TEST(BenchTest, EveryAlgorithmHasTimedRowsWithIterationsAndFloors) {
     if (b == "gles-propagation") {
       // The paper's propagation needs W - 1 passes over the 64-wide tiny panorama.
       EXPECT_EQ(r["iterations"].get<int>(), 63);
+    }
+    if (b == "embree-raycast") {
+#if defined(ARTICOVER_HAVE_EMBREE)
+      // Measured whenever the build found Embree, and checked against the GLES backend on the
+      // same poses (both sample the pixel centres).
+      ASSERT_EQ(r["status"], "ok");
+      EXPECT_EQ(r["kind"], "external");
+      EXPECT_FALSE(r["auto"].get<bool>());
+      ASSERT_TRUE(r["relative_difference_to_gles"].is_number());
+      EXPECT_LE(std::abs(r["relative_difference_to_gles"].get<double>()), 0.05);
+#else
+      EXPECT_EQ(r["status"], "not installed");
+#endif
     }
     if (b == "opencv-distanceTransform") {
 #if defined(ARTICOVER_HAVE_OPENCV)
