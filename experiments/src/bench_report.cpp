@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <string>
@@ -109,6 +110,34 @@ std::string RoundsText(const json& row, const char* key, double limit, const std
   if (std::isnan(limit)) return "; rounds " + Num(lo) + "-" + Num(hi) + unit;
   return "; " + std::to_string(within) + " of " + std::to_string(n) + " rounds within (" + Num(lo) +
          "-" + Num(hi) + unit + ")";
+}
+
+// With --rounds: in how many rounds the auto row's mean was at most every CPU baseline's mean
+// of the same round (the rounds ran one after the other, so round k of every row saw the same
+// minutes of the machine).
+std::string AutoRoundsText(const json& auto_row, const std::vector<const json*>& baselines) {
+  auto round_means = [](const json& r) {
+    std::vector<double> v;
+    if (!r.contains("rounds") || !r["rounds"].is_array()) return v;
+    for (const auto& x : r["rounds"]) {
+      if (!x.contains("mean_ms") || !x["mean_ms"].is_number()) return std::vector<double>{};
+      v.push_back(x["mean_ms"].get<double>());
+    }
+    return v;
+  };
+  const std::vector<double> a = round_means(auto_row);
+  if (a.size() < 2) return "";
+  std::vector<double> best(a.size(), std::numeric_limits<double>::infinity());
+  for (const json* b : baselines) {
+    if (b == &auto_row) continue;
+    const std::vector<double> v = round_means(*b);
+    if (v.size() != a.size()) return "";
+    for (size_t k = 0; k < v.size(); ++k) best[k] = std::min(best[k], v[k]);
+  }
+  int faster = 0;
+  for (size_t k = 0; k < a.size(); ++k) faster += a[k] <= best[k];
+  return "; at most every CPU baseline's mean in " + std::to_string(faster) + " of " +
+         std::to_string(a.size()) + " rounds";
 }
 
 // The best frame over the floor (reports written before 2026-12-13 16:00 UTC lack it: "–").
@@ -371,14 +400,16 @@ std::string BenchMarkdown(const json& report) {
   }
   // auto vs the best CPU baseline, per algorithm and size set.
   std::map<std::pair<int, std::string>, std::pair<const json*, double>> auto_row, best_cpu;
+  std::map<std::pair<int, std::string>, std::vector<const json*>> cpu_rows;
   for (const auto& r : rows) {
     if (r["status"] != "ok" || !r["timing"]["wall"].is_object()) continue;
     const auto key = std::make_pair(r["alg"].get<int>() == 2 ? 3 : r["alg"].get<int>(),
                                     r["size_set"].get<std::string>());
     const double ms = r["timing"]["wall"]["mean_ms"].get<double>();
     if (r["auto"].get<bool>()) auto_row[key] = {&r, ms};
-    if (r["kind"] != "gles" && (!best_cpu.count(key) || ms < best_cpu[key].second)) {
-      best_cpu[key] = {&r, ms};
+    if (r["kind"] != "gles") {
+      cpu_rows[key].push_back(&r);
+      if (!best_cpu.count(key) || ms < best_cpu[key].second) best_cpu[key] = {&r, ms};
     }
   }
   for (const auto& [key, a] : auto_row) {
@@ -394,6 +425,7 @@ std::string BenchMarkdown(const json& report) {
          << (*it->second.first)["backend"].get<std::string>() << " " << Num(it->second.second)
          << " ms";
     }
+    md << AutoRoundsText(*a.first, cpu_rows[key]);
     md << " | " << yes(a.second <= it->second.second * 1.0000001) << " |\n";
   }
   for (const auto& r : rows) {

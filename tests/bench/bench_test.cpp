@@ -330,6 +330,28 @@ TEST(BenchTest, RoundsPoolFramesAndKeepEachRound) {
                         "priced by the same passes run right before and right after"}) {
     EXPECT_NE(md.find(s), std::string::npos) << s << "\n" << md;
   }
+  // The auto target of Alg. 2-3 counts the rounds in which auto (cpu-dial) was at most every
+  // other CPU baseline (cpu-dijkstra) of the same round.
+  const json* dial = nullptr;
+  const json* dijkstra = nullptr;
+  for (const auto& row : r["algorithms"]) {
+    if (row["backend"] == "cpu-dial") dial = &row;
+    if (row["backend"] == "cpu-dijkstra") dijkstra = &row;
+  }
+  ASSERT_TRUE(dial && dijkstra);
+  ASSERT_TRUE((*dial)["auto"].get<bool>());
+  int faster = 0;
+  for (size_t k = 0; k < 2; ++k) {
+    faster += (*dial)["rounds"][k]["mean_ms"].get<double>() <=
+              (*dijkstra)["rounds"][k]["mean_ms"].get<double>();
+  }
+  const size_t line = md.find("| Alg. 3: Bellman-Ford, ");
+  ASSERT_NE(line, std::string::npos) << md;
+  const std::string target = md.substr(line, md.find('\n', line) - line);
+  EXPECT_NE(target.find("at most every CPU baseline's mean in " + std::to_string(faster) +
+                        " of 2 rounds"),
+            std::string::npos)
+      << target;
 }
 
 }  // namespace

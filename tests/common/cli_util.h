@@ -5,6 +5,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <gtest/gtest.h>
+
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -69,12 +72,33 @@ inline int Cli(const std::vector<std::string>& args, const fs::path& log_dir,
 }
 #endif
 
-/// A fresh directory temp/articover_NAME_PID (removed first).
+/// The directories FreshDir made in this process.
+inline std::vector<fs::path>& FreshDirs() {
+  static std::vector<fs::path> dirs;
+  return dirs;
+}
+
+/// At exit: removes FreshDirs() when every test of the process passed; a failing run keeps them
+/// for inspection (their paths are in the failure messages).
+inline void RemoveFreshDirsIfAllPassed() {
+  const ::testing::UnitTest* u = ::testing::UnitTest::GetInstance();
+  if (u == nullptr || !u->Passed()) return;
+  std::error_code ec;
+  for (const fs::path& d : FreshDirs()) fs::remove_all(d, ec);
+}
+
+/// A fresh directory temp/articover_NAME_PID (removed first), removed again at exit if all
+/// tests passed.
 inline fs::path FreshDir(const std::string& name) {
   const fs::path d =
       fs::temp_directory_path() / ("articover_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
+  // FreshDirs() is constructed before the handler is registered, so it outlives the handler.
+  std::vector<fs::path>& dirs = FreshDirs();
+  static const bool registered = std::atexit(RemoveFreshDirsIfAllPassed) == 0;
+  (void)registered;
+  dirs.push_back(d);
   return d;
 }
 
