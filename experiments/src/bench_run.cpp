@@ -710,7 +710,9 @@ void Runner::Algorithms(json* report) {
           auto dt = gpu::MakeDistanceTransform(name, is_gl ? ctx_.get() : nullptr,
                                                gpu::InflationParams{}.inflation_radius_m);
           gpu::DistanceField f;
-          const json t = TimeFrames(is_gl, 1.0, [&] { f = dt->Compute(s.occupancy); });
+          // Into one field kept across the frames (buffers reused where the backend can), as
+          // OpenCV's row reuses its output matrix: like for like.
+          const json t = TimeFrames(is_gl, 1.0, [&] { dt->ComputeInto(s.occupancy, f); });
           r["iterations"] = f.passes;
           r["iterations_kind"] =
               is_gl ? "JFA shader passes (jumps; init and final fused in)" : "separable EDT passes";

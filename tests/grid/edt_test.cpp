@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <limits>
 #include <random>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -177,6 +178,32 @@ TEST(EdtTest, SidesPastThe32BitRangeMatchBruteForce) {
     ExpectExact(occ);
     ExpectExact(occ, 2);
   }
+}
+
+TEST(EdtTest, ConcurrentCallersGetTheSameResults) {
+  // The helper threads serve one transform at a time; a caller that finds them busy starts its
+  // own threads. Four callers at once, each threaded, must all get the single-threaded result.
+  std::mt19937 rng(11);
+  OccupancyGrid occ = MakeGrid(181, 160);
+  std::bernoulli_distribution bit(0.02);
+  for (auto& c : occ.data) c = bit(rng) ? 1 : 0;
+  const cpu::SquaredEdt want = cpu::ComputeSquaredEdt(occ, 1);
+  std::vector<int> mismatches(4, 0);
+  std::vector<std::thread> callers;
+  for (int c = 0; c < 4; ++c) {
+    callers.emplace_back([&, c] {
+      cpu::EdtDistanceTransform edt(2);
+      DistanceField f;
+      for (int k = 0; k < 20; ++k) {
+        const cpu::SquaredEdt got = cpu::ComputeSquaredEdt(occ, 2 + c % 2);
+        mismatches[c] += got.d2 != want.d2 || got.nearest != want.nearest;
+        edt.ComputeInto(occ, f);
+        mismatches[c] += f.nearest.data != want.nearest;
+      }
+    });
+  }
+  for (auto& t : callers) t.join();
+  EXPECT_EQ(mismatches, std::vector<int>(4, 0));
 }
 
 TEST(EdtTest, ThreadCountDoesNotChangeResults) {

@@ -39,7 +39,7 @@ class EdtDistanceTransform : public DistanceTransform {
   DistanceField Compute(const OccupancyGrid& occupancy) override;
   /// Compute into an existing field, reusing its buffers: on this VM a fresh 1024^2 field costs
   /// ~2k page faults per call, more than the transform itself.
-  void ComputeInto(const OccupancyGrid& occupancy, DistanceField& field);
+  void ComputeInto(const OccupancyGrid& occupancy, DistanceField& field) override;
 
  private:
   int num_threads_;

@@ -12,19 +12,24 @@
 // Speed (docs/performance.md, "cpu-edt against OpenCV"): grids up to 32767 cells a side run in
 // 32-bit integers (every squared distance and separator numerator is below w^2 + h^2 < 2^31),
 // larger ones in 64-bit; pass 1 and the square roots are branch-free loops that vectorise (this
-// file is compiled with -fno-math-errno); both passes share one set of threads with a barrier
-// between them.
+// file is compiled with -fno-math-errno); both passes share one set of threads, kept for the
+// process's life (HelperPool), with a barrier between the passes.
 //
 // Each column range / row is independent, so threading over them gives identical results for
 // any thread count.
 #include <algorithm>
 #include <barrier>
 #include <cmath>
+#include <condition_variable>
 #include <cstdint>
 #include <exception>
+#include <functional>
 #include <limits>
+#include <mutex>
 #include <thread>
 #include <vector>
+
+#include <unistd.h>
 
 #include "articover/sim/error.h"
 #include "cpu/cpu_backends.h"
@@ -33,8 +38,9 @@ namespace articover::gpu::cpu {
 namespace {
 
 constexpr int32_t kNoRow = -1;
-// Grids below this many cells run single-threaded: thread start-up (~20-50 us) would cost more
-// than the split saves (a 128^2 EDT takes ~0.05 ms).
+// Grids below this many cells run single-threaded: waking a helper (~20-30 us here) costs more
+// than the split saves (measured 2026-12-13: 100^2 0.036 ms on one thread, 0.052 ms on two;
+// 128^2 0.064 vs 0.078 ms; 256^2 0.49 vs 0.33 ms).
 constexpr int64_t kMinCellsForThreads = 128 * 128;
 // Up to this many cells a side, squared distances and separator numerators fit in int32.
 constexpr int kMaxSide32 = 32767;
@@ -46,14 +52,10 @@ int PickThreads(int requested, int64_t cells) {
   return static_cast<int>(std::clamp<unsigned>(hw == 0 ? 2 : hw, 1, 8));
 }
 
-/// Runs body(t, threads) on `threads` threads (t = 0 on the calling thread). An exception in
-/// any share is rethrown after every thread has joined (never terminate).
+/// Runs body(t) for t in [0, threads) at once (t = 0 on the calling thread) on freshly started
+/// threads. An exception in any share is rethrown after every thread has joined.
 template <typename Body>
-void RunThreads(int threads, const Body& body) {
-  if (threads == 1) {
-    body(0);
-    return;
-  }
+void SpawnThreads(int threads, const Body& body) {
   std::vector<std::thread> pool;
   std::vector<std::exception_ptr> errors(static_cast<size_t>(threads));
   pool.reserve(static_cast<size_t>(threads - 1));
@@ -75,6 +77,108 @@ void RunThreads(int threads, const Body& body) {
   for (const auto& e : errors) {
     if (e) std::rethrow_exception(e);
   }
+}
+
+/// Helper threads kept for the life of the process: starting a std::thread per call cost
+/// 30-60 us of a 0.3 ms 256^2 transform on this VM, and varied with the machine's load (median
+/// 0.51 -> 0.33 ms at 256^2 with the pool, 400 interleaved calls). Helpers sleep on a condition
+/// variable between jobs (spinning 100 us before sleeping, tried, gained nothing here). One
+/// job at a time; a caller that finds the pool busy (another thread's transform) starts its own
+/// threads instead, so callers never wait for each other.
+class HelperPool {
+ public:
+  // Never destroyed: its threads wait on its condition variable until the process ends (a
+  // destructor would have to join them during static destruction, or in a forked child that
+  // does not have them).
+  static HelperPool& Get() {
+    static HelperPool* pool = new HelperPool;
+    return *pool;
+  }
+
+  template <typename Body>
+  void Run(int threads, const Body& body) {
+    // A forked child has none of the parent's helpers (and must not touch its locks).
+    if (::getpid() != owner_pid_) {
+      SpawnThreads(threads, body);
+      return;
+    }
+    std::unique_lock<std::mutex> busy(run_mutex_, std::try_to_lock);
+    if (!busy.owns_lock()) {
+      SpawnThreads(threads, body);
+      return;
+    }
+    const std::function<void(int)> job = [&body](int t) { body(t); };
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      while (static_cast<int>(workers_.size()) < threads - 1) {
+        const int index = static_cast<int>(workers_.size()) + 1;
+        workers_.emplace_back([this, index] { Loop(index); });
+      }
+      job_ = &job;
+      participants_ = threads;
+      pending_ = threads - 1;
+      error_ = nullptr;
+      ++generation_;
+    }
+    wake_.notify_all();
+    std::exception_ptr mine;
+    try {
+      body(0);
+    } catch (...) {
+      mine = std::current_exception();
+    }
+    std::unique_lock<std::mutex> lock(mutex_);
+    done_.wait(lock, [this] { return pending_ == 0; });
+    job_ = nullptr;
+    if (mine) std::rethrow_exception(mine);
+    if (error_) std::rethrow_exception(error_);
+  }
+
+ private:
+  HelperPool() = default;
+
+  void Loop(int index) {
+    uint64_t seen = 0;
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (;;) {
+      wake_.wait(lock, [&] { return generation_ != seen; });
+      seen = generation_;
+      if (index >= participants_) continue;  // a smaller job than the pool
+      const std::function<void(int)>* job = job_;
+      lock.unlock();
+      std::exception_ptr error;
+      try {
+        (*job)(index);
+      } catch (...) {
+        error = std::current_exception();
+      }
+      lock.lock();
+      if (error && !error_) error_ = error;
+      if (--pending_ == 0) done_.notify_one();
+    }
+  }
+
+  std::mutex run_mutex_;  // held by the caller of the running job
+  std::mutex mutex_;      // guards everything below
+  std::condition_variable wake_, done_;
+  std::vector<std::thread> workers_;
+  const std::function<void(int)>* job_ = nullptr;
+  int participants_ = 0;
+  int pending_ = 0;
+  uint64_t generation_ = 0;
+  std::exception_ptr error_;
+  const pid_t owner_pid_ = ::getpid();
+};
+
+/// Runs body(t) for t in [0, threads) at once (t = 0 on the calling thread); rethrows the first
+/// exception after every share has finished.
+template <typename Body>
+void RunThreads(int threads, const Body& body) {
+  if (threads == 1) {
+    body(0);
+    return;
+  }
+  HelperPool::Get().Run(threads, body);
 }
 
 /// [begin, end) of share t of n items split into `threads` contiguous chunks.

@@ -62,6 +62,11 @@ class DistanceTransform {
   virtual ~DistanceTransform() = default;
   virtual std::string name() const = 0;
   virtual DistanceField Compute(const OccupancyGrid& occupancy) = 0;
+  /// The same result into `field`, reusing its buffers where the backend can (cpu-edt does:
+  /// a fresh field costs page faults on every call); by default field = Compute(occupancy).
+  virtual void ComputeInto(const OccupancyGrid& occupancy, DistanceField& field) {
+    field = Compute(occupancy);
+  }
 };
 
 /// Names: "cpu-edt", "gles-jfa", "gles-jfa-bounded" (the latter needs max_distance_m > 0,
