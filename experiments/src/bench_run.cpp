@@ -969,6 +969,21 @@ void Runner::Algorithms(json* report) {
           r["iterations"] = passes;
           r["iterations_kind"] = "integral passes";
           const double pixels = double(s.pano_w) * (s.pano_w / 2);
+          if (v.method == gpu::IntegralMethod::kPropagation && local_cal_.ok &&
+              t["wall"].is_object()) {
+            // The formulation's own floor: its init pass, W - 1 propagation passes and the
+            // lookup, each one fetch per pixel, and one synchronisation. Against it the row shows
+            // how well the paper's formulation is implemented; against the algorithm's floor,
+            // what the formulation costs.
+            const double work_ms = local_cal_.WorkMs((passes + 2) * pixels, 1) + local_cal_.sync_ms;
+            const double mean = t["wall"]["mean_ms"].get<double>();
+            r["work_floor"] = {
+                {"ms", work_ms},
+                {"ratio", work_ms > 0.0 ? mean / work_ms : 0.0},
+                {"formula", std::to_string(passes + 2) + " x " + SizeName(s.pano_w, s.pano_w / 2) +
+                                " x 1 tap (init, W - 1 passes, lookup) + 1 sync"}};
+            r["notes"].push_back(WorkFloorNote(r["work_floor"]));
+          }
           if (is_gl) {
             Finish(
                 r, t,

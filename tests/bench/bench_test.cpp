@@ -152,6 +152,14 @@ TEST(BenchTest, EveryAlgorithmHasTimedRowsWithIterationsAndFloors) {
     if (b == "gles-propagation") {
       // The paper's propagation needs W - 1 passes over the 64-wide tiny panorama.
       EXPECT_EQ(r["iterations"].get<int>(), 63);
+      // Beside the algorithm's floor, its own: init + W - 1 passes + lookup, 1 tap per pixel.
+      ASSERT_TRUE(r["work_floor"].is_object());
+      EXPECT_NE(r["work_floor"]["formula"].get<std::string>().find("65 x 64x32"),
+                std::string::npos);
+      EXPECT_NEAR(r["work_floor"]["ratio"].get<double>(),
+                  r["timing"]["wall"]["mean_ms"].get<double>() /
+                      r["work_floor"]["ms"].get<double>(),
+                  1e-9);
     }
     if (b == "embree-raycast") {
 #if defined(ARTICOVER_HAVE_EMBREE)
