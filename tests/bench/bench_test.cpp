@@ -156,10 +156,9 @@ TEST(BenchTest, EveryAlgorithmHasTimedRowsWithIterationsAndFloors) {
       ASSERT_TRUE(r["work_floor"].is_object());
       EXPECT_NE(r["work_floor"]["formula"].get<std::string>().find("65 x 64x32"),
                 std::string::npos);
-      EXPECT_NEAR(r["work_floor"]["ratio"].get<double>(),
-                  r["timing"]["wall"]["mean_ms"].get<double>() /
-                      r["work_floor"]["ms"].get<double>(),
-                  1e-9);
+      EXPECT_NEAR(
+          r["work_floor"]["ratio"].get<double>(),
+          r["timing"]["wall"]["mean_ms"].get<double>() / r["work_floor"]["ms"].get<double>(), 1e-9);
     }
     if (b == "embree-raycast") {
 #if defined(ARTICOVER_HAVE_EMBREE)
