@@ -125,6 +125,8 @@ struct EmbreeInfoGain::Impl {
     for (size_t r = 0; r < world->rois.size(); ++r) {
       const RoiSurface& roi = world->rois[r];
       roi_W[r].mesh = &roi.mesh;
+      // An ROI without texels can count nothing (and has no texel to clamp to): not attached.
+      if (roi.texture_width <= 0 || roi.texture_height <= 0 || roi.texel_mask.empty()) continue;
       Attach(rois, roi.mesh, X_WL[size_t(roi.link)], int(r), &roi_W[r].p_W);
     }
     rtcCommitScene(obstacles);
