@@ -31,6 +31,7 @@ using articover::testing::AddSlider;
 using articover::testing::Box;
 using articover::testing::EmptyWorld;
 using articover::testing::FacingMinusX;
+using articover::testing::QuadWorld;
 
 constexpr double kDeg = M_PI / 180.0;
 
@@ -46,13 +47,6 @@ class InfoGainTest : public articover::testing::GlSuite {
 
 Iso3 At(const Vec3& p, double yaw_deg = 0.0, double pitch_deg = 0.0) {
   return CameraPoseYawPitch(p, yaw_deg * kDeg, pitch_deg * kDeg);
-}
-
-// The 1 m x 1 m ROI at x = 2 (100 x 100 texels of 1 cm), facing the origin.
-World QuadWorld() {
-  World w = EmptyWorld();
-  AddRoi(w, FacingMinusX(2.0, -0.5, 0.5, -0.5, 0.5), 100.0, "wall");
-  return w;
 }
 
 TEST_F(InfoGainTest, FullyVisibleQuadCountsEveryTexel) {

@@ -106,4 +106,12 @@ inline TriangleMesh FacingMinusX(double x_m, double y0, double y1, double z0, do
   return Quad(Vec3(x_m, y1, z0), Vec3(x_m, y0, z0), Vec3(x_m, y0, z1), Vec3(x_m, y1, z1));
 }
 
+/// The analytic scene of tests/info_gain: a 1 m x 1 m ROI at x = 2 (100 x 100 texels of 1 cm)
+/// facing a camera at the origin.
+inline World QuadWorld() {
+  World w = EmptyWorld();
+  AddRoi(w, FacingMinusX(2.0, -0.5, 0.5, -0.5, 0.5), 100.0, "wall");
+  return w;
+}
+
 }  // namespace articover::testing

@@ -34,6 +34,7 @@ using articover::testing::Box;
 using articover::testing::EmptyWorld;
 using articover::testing::FacingMinusX;
 using articover::testing::Quad;
+using articover::testing::QuadWorld;
 
 constexpr double kDeg = M_PI / 180.0;
 
@@ -60,13 +61,6 @@ OrientationSamples LevelYaws() {
   s.pitch_samples = 1;
   s.pitch_min_rad = s.pitch_max_rad = 0.0;
   return s;
-}
-
-// The 1 m x 1 m ROI at x = 2 (100 x 100 texels of 1 cm), facing the origin.
-World QuadWorld() {
-  World w = EmptyWorld();
-  AddRoi(w, FacingMinusX(2.0, -0.5, 0.5, -0.5, 0.5), 100.0, "wall");
-  return w;
 }
 
 size_t ArgMax(const std::vector<int64_t>& v) {
