@@ -25,6 +25,14 @@ OccupancyGrid MakeGrid(int w, int h, double res = 0.05) {
   return OccupancyGrid(g, 0);
 }
 
+/// A w x h grid with each cell occupied with probability p.
+OccupancyGrid RandomGrid(int w, int h, double p, std::mt19937& rng) {
+  OccupancyGrid occ = MakeGrid(w, h);
+  std::bernoulli_distribution bit(p);
+  for (auto& c : occ.data) c = bit(rng) ? 1 : 0;
+  return occ;
+}
+
 std::vector<int64_t> BruteForceD2(const OccupancyGrid& occ) {
   const int w = occ.width(), h = occ.height();
   std::vector<int> obstacles;
@@ -148,10 +156,7 @@ TEST(EdtTest, RandomFieldsMatchBruteForce) {
   for (const auto& s : sizes) {
     for (double p : densities) {
       SCOPED_TRACE(::testing::Message() << s[0] << "x" << s[1] << " density " << p);
-      OccupancyGrid occ = MakeGrid(s[0], s[1]);
-      std::bernoulli_distribution bit(p);
-      for (auto& c : occ.data) c = bit(rng) ? 1 : 0;
-      ExpectExact(occ);
+      ExpectExact(RandomGrid(s[0], s[1], p, rng));
     }
   }
 }
@@ -184,9 +189,7 @@ TEST(EdtTest, ConcurrentCallersGetTheSameResults) {
   // The helper threads serve one transform at a time; a caller that finds them busy starts its
   // own threads. Four callers at once, each threaded, must all get the single-threaded result.
   std::mt19937 rng(11);
-  OccupancyGrid occ = MakeGrid(181, 160);
-  std::bernoulli_distribution bit(0.02);
-  for (auto& c : occ.data) c = bit(rng) ? 1 : 0;
+  const OccupancyGrid occ = RandomGrid(181, 160, 0.02, rng);
   const cpu::SquaredEdt want = cpu::ComputeSquaredEdt(occ, 1);
   std::vector<int> mismatches(4, 0);
   std::vector<std::thread> callers;
@@ -208,9 +211,7 @@ TEST(EdtTest, ConcurrentCallersGetTheSameResults) {
 
 TEST(EdtTest, ThreadCountDoesNotChangeResults) {
   std::mt19937 rng(7);
-  OccupancyGrid occ = MakeGrid(203, 150);
-  std::bernoulli_distribution bit(0.01);
-  for (auto& c : occ.data) c = bit(rng) ? 1 : 0;
+  const OccupancyGrid occ = RandomGrid(203, 150, 0.01, rng);
   const cpu::SquaredEdt one = cpu::ComputeSquaredEdt(occ, 1);
   for (int threads : {2, 3, 4, 7}) {
     const cpu::SquaredEdt many = cpu::ComputeSquaredEdt(occ, threads);
