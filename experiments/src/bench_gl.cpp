@@ -323,6 +323,132 @@ Calibration Calibrator::Measure(int reps) {
   return c;
 }
 
+struct RasterBound::Gl {
+  GLuint prog = 0, vao = 0, vbo = 0, depth = 0, fbo = 0;
+};
+
+RasterBound::RasterBound(int width, int height, const std::vector<std::vector<float>>& views)
+    : width_(width), height_(height), gl_(std::make_unique<Gl>()) {
+  Gl& g = *gl_;
+  std::string err;
+  const char* vs =
+      "#version 320 es\n"
+      "layout(location = 0) in vec4 a_clip;\n"
+      "void main() { gl_Position = a_clip; }\n";
+  const char* fs = "#version 320 es\nvoid main() {}\n";
+  GLuint v = Compile(GL_VERTEX_SHADER, vs, &err);
+  GLuint f = v ? Compile(GL_FRAGMENT_SHADER, fs, &err) : 0;
+  if (!v || !f) {
+    if (v) glDeleteShader(v);
+    note_ = "rasterisation-bound shader failed: " + err;
+    return;
+  }
+  g.prog = glCreateProgram();
+  glAttachShader(g.prog, v);
+  glAttachShader(g.prog, f);
+  glLinkProgram(g.prog);
+  glDeleteShader(v);
+  glDeleteShader(f);
+  GLint linked = 0;
+  glGetProgramiv(g.prog, GL_LINK_STATUS, &linked);
+  if (!linked) {
+    note_ = "rasterisation-bound program did not link";
+    return;
+  }
+  std::vector<float> all;
+  for (const std::vector<float>& view : views) {
+    first_.push_back(int(all.size() / 4));
+    count_.push_back(int(view.size() / 4));
+    all.insert(all.end(), view.begin(), view.end());
+  }
+  if (all.empty()) all.assign(4, 0.0f);  // a buffer of size 0 cannot be bound
+  glGenVertexArrays(1, &g.vao);
+  glBindVertexArray(g.vao);
+  glGenBuffers(1, &g.vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(all.size() * sizeof(float)), all.data(), GL_STATIC_DRAW);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 4, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glBindVertexArray(0);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  glGenRenderbuffers(1, &g.depth);
+  glBindRenderbuffer(GL_RENDERBUFFER, g.depth);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, width, height);
+  glBindRenderbuffer(GL_RENDERBUFFER, 0);
+  glGenFramebuffers(1, &g.fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, g.fbo);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, g.depth);
+  const GLenum none = GL_NONE;
+  glDrawBuffers(1, &none);
+  const bool complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  if (!complete) {
+    note_ = "rasterisation-bound framebuffer incomplete";
+    return;
+  }
+  if (glGetError() != GL_NO_ERROR) {
+    note_ = "GL error while setting up the rasterisation bound";
+    return;
+  }
+  ok_ = true;
+}
+
+RasterBound::~RasterBound() {
+  const Gl& g = *gl_;
+  if (g.fbo) glDeleteFramebuffers(1, &g.fbo);
+  if (g.depth) glDeleteRenderbuffers(1, &g.depth);
+  if (g.vbo) glDeleteBuffers(1, &g.vbo);
+  if (g.vao) glDeleteVertexArrays(1, &g.vao);
+  if (g.prog) glDeleteProgram(g.prog);
+}
+
+RasterBound::Result RasterBound::Measure(int min_runs, int max_runs, double budget_ms) {
+  Result r;
+  if (!ok_) {
+    r.note = note_;
+    return r;
+  }
+  const Gl& g = *gl_;
+  glBindFramebuffer(GL_FRAMEBUFFER, g.fbo);
+  glViewport(0, 0, width_, height_);
+  glDisable(GL_BLEND);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_SCISSOR_TEST);
+  glDisable(GL_POLYGON_OFFSET_FILL);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDepthMask(GL_TRUE);
+  glClearDepthf(1.0f);
+  glUseProgram(g.prog);
+  glBindVertexArray(g.vao);
+  std::vector<double> ms;
+  double spent_ms = 0.0;
+  for (int i = 0; i < max_runs + 1; ++i) {
+    if (i > min_runs && spent_ms > budget_ms) break;
+    glFinish();
+    const auto t0 = std::chrono::steady_clock::now();
+    for (size_t k = 0; k < first_.size(); ++k) {
+      glClear(GL_DEPTH_BUFFER_BIT);
+      if (count_[k] > 0) glDrawArrays(GL_TRIANGLES, first_[k], count_[k]);
+    }
+    glFinish();
+    const double d =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (i > 0) {  // the first run allocates the scene's bins
+      ms.push_back(d);
+      spent_ms += d;
+    }
+  }
+  r.ms = *std::min_element(ms.begin(), ms.end());
+  r.runs = int(ms.size());
+  r.ok = glGetError() == GL_NO_ERROR;
+  if (!r.ok) r.note = "GL error while measuring the rasterisation bound";
+  glBindVertexArray(0);
+  glUseProgram(0);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  return r;
+}
+
 Calibration Calibrate(int size, int reps) { return Calibrator(size).Measure(reps); }
 
 Calibration CheapestPrices(const Calibration& a, const Calibration& b) {

@@ -5,6 +5,11 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
+
+#include "articover/gpu/info_gain.h"
+#include "articover/gpu/panorama.h"
+#include "articover/sim/world.h"
 
 namespace articover::experiments::bench {
 
@@ -75,6 +80,69 @@ class Calibrator {
  private:
   struct Gl;
   int size_ = 0;
+  bool ok_ = false;
+  std::string note_;
+  std::unique_ptr<Gl> gl_;
+};
+
+/// A view for counting triangles: frame rows R (world -> x forward, y, z), origin, half-FOV
+/// tangents, near and far along x.
+struct CountView {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Vec3 origin = Vec3::Zero();
+  double tan_y = 1.0, tan_z = 1.0, near_m = 0.01, far_m = 100.0;
+};
+
+/// Triangles of the visual geometry and the ROIs not entirely outside the view's frustum (all
+/// three corners beyond one of its six planes): the triangles any rasteriser has to set up.
+/// With `clip`, the corners of those of them that face the eye (counter-clockwise, the meshes'
+/// outside) are appended in clip space (x, y, z, w; x right, y up, OpenGL's depth range from
+/// near_m to far_m), as RasterBound takes them: a back face is behind a front face of a closed
+/// mesh, so the bound leaves them all out (it then lies below what even a renderer that culls
+/// them perfectly does).
+double TrianglesInView(const World& world, const WorldState& state, const CountView& v,
+                       std::vector<float>* clip = nullptr);
+
+/// Triangles in clip-space lists of TrianglesInView (12 floats each).
+double Triangles(const std::vector<std::vector<float>>& clip);
+
+/// The information-gain camera at X_WC (x forward, y left, z up: CameraPoseYawPitch).
+CountView IgView(const gpu::InfoGainParams& resolved, const Iso3& X_WC);
+
+/// Cube face f (0..5: +X, -X, +Y, -Y, +Z, -Z) around c: 90 degrees each way.
+CountView FaceView(int f, const Vec3& c, const gpu::PanoramaParams& p);
+
+/// The rasterisation bound of a rendering case (Alg. 4, Alg. 5): the case's own triangles, put
+/// in clip space on the CPU beforehand, rasterised into a 32-bit float depth buffer of the case's
+/// resolution (depth test and write, an empty fragment shader, no colour, no side effects), one
+/// depth clear and one draw per view, one glFinish after the last view. Any rasterising
+/// implementation has to find the nearest surface at every pixel of every view, so it can not
+/// run much below this on the same renderer; unlike the floors (pixels x a full-screen pass's
+/// price + triangles x a no-pixel triangle's), it prices the scene's triangles as they are:
+/// small triangles that cover pixels cost a tiled rasteriser more than either term.
+class RasterBound {
+ public:
+  /// views[k]: view k's triangles, 3 corners (x, y, z, w in clip space) of 4 floats each.
+  RasterBound(int width, int height, const std::vector<std::vector<float>>& views);
+  ~RasterBound();
+  RasterBound(const RasterBound&) = delete;
+  RasterBound& operator=(const RasterBound&) = delete;
+  struct Result {
+    bool ok = false;
+    std::string note;  // why not, when !ok
+    double ms = 0.0;   // all the views, the fastest of the runs (a bound is a best case)
+    int runs = 0;
+  };
+  /// Renders all the views once untimed, then at least min_runs times and on while the timed
+  /// runs took under budget_ms in all (at most max_runs): the minimum of a few ms-long runs on
+  /// a shared machine moves by tens of percent, more runs settle it. The context must be
+  /// current. Never throws for GL problems: returns ok = false with the reason.
+  Result Measure(int min_runs, int max_runs, double budget_ms);
+
+ private:
+  struct Gl;
+  int width_ = 0, height_ = 0;
+  std::vector<int> first_, count_;  // each view's vertex range
   bool ok_ = false;
   std::string note_;
   std::unique_ptr<Gl> gl_;

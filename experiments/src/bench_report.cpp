@@ -112,6 +112,21 @@ std::string RoundsText(const json& row, const char* key, double limit, const std
          "-" + Num(hi) + unit + ")";
 }
 
+// The rasterisation bound beside a floor target (Alg. 4, Alg. 5): how far even the case's bare
+// depth rasterisation is above the floor, and how far the case is above that.
+std::string RasterBoundText(const json& row) {
+  if (!row.contains("raster_bound") || !row["raster_bound"].contains("over_floor")) return "";
+  const json& b = row["raster_bound"];
+  std::string s =
+      "; its rasterisation bound (the view's front-facing triangles alone, depth "
+      "only) is " +
+      Num(b["over_floor"].get<double>()) + "x the floor";
+  if (row.contains("rounds") && row["rounds"].is_array() && row["rounds"].size() >= 2) {
+    s += RoundsText(row, "raster_bound_over_floor", std::nan(""), "x");
+  }
+  return s + ", the mean " + Num(b["mean_over_bound"].get<double>()) + "x the bound";
+}
+
 // With --rounds: in how many rounds the auto row's mean was at most every CPU baseline's mean
 // of the same round (the rounds ran one after the other, so round k of every row saw the same
 // minutes of the machine).
@@ -436,7 +451,8 @@ std::string BenchMarkdown(const json& report) {
        << "x"
        << (r.contains("ratio_to_floor_best_frame") ? " (best frame " + BestFrameRatio(r) + "x)"
                                                    : "")
-       << RoundsText(r, "ratio_to_floor", 3.0, "x") << " | " << yes(ratio <= 3.0) << " |\n";
+       << RoundsText(r, "ratio_to_floor", 3.0, "x") << RasterBoundText(r) << " | "
+       << yes(ratio <= 3.0) << " |\n";
   }
   if (report.contains("memory") && report.contains("closed_loop") &&
       report["closed_loop"].contains("peak_rss_mib_after_run")) {

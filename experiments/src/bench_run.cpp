@@ -73,6 +73,10 @@ const std::set<std::string> kSections = {"alg1", "alg2", "alg3", "alg4",
 const std::set<std::string> kSizeSets = {"paper", "default", "tiny"};
 // Passes of each kind in the calibrations before and after every GLES case (the fastest kept).
 constexpr int kLocalCalibrationReps = 5;
+// The rasterisation bound's runs (bench::RasterBound::Measure): at least kLocalCalibrationReps,
+// more while they took under this many ms in all.
+constexpr int kRasterBoundMaxRuns = 40;
+constexpr double kRasterBoundBudgetMs = 400.0;
 
 std::vector<std::string> SplitComma(const std::string& s) {
   std::vector<std::string> out;
@@ -111,6 +115,15 @@ std::string WorkFloorNote(const json& w) {
   return "work floor (" + w["formula"].get<std::string>() + ")" + buf;
 }
 
+// The notes' line for a rasterisation bound ({ms, over_floor, mean_over_bound, formula}).
+std::string RasterBoundNote(const json& b) {
+  char buf[160];
+  std::snprintf(buf, sizeof(buf), " %.3g ms, %.3gx the floor; the mean is %.3gx it",
+                b["ms"].get<double>(), b["over_floor"].get<double>(),
+                b["mean_over_bound"].get<double>());
+  return "rasterisation bound (" + b["formula"].get<std::string>() + ")" + buf;
+}
+
 double Median(std::vector<double> v) {
   ARTICOVER_CHECK(!v.empty());
   std::sort(v.begin(), v.end());
@@ -131,6 +144,7 @@ json MergeRounds(const std::vector<json>& rounds) {
   for (size_t i = 0; i < first.size(); ++i) {
     json r = first[i];
     std::vector<double> wall, gl, floors, ratios, best_ratios, work_floors, work_ratios;
+    std::vector<double> bounds, bounds_over_floor, means_over_bound;
     bool gl_all = true;
     json per = json::array();
     for (const json& round : rounds) {
@@ -164,6 +178,15 @@ json MergeRounds(const std::vector<json>& rounds) {
         work_floors.push_back(x["work_floor"]["ms"].get<double>());
         work_ratios.push_back(x["work_floor"]["ratio"].get<double>());
       }
+      if (x.contains("raster_bound") && x["raster_bound"].contains("over_floor")) {
+        const json& b = x["raster_bound"];
+        one["raster_bound_ms"] = b["ms"];
+        one["raster_bound_over_floor"] = b["over_floor"];
+        one["mean_over_raster_bound"] = b["mean_over_bound"];
+        bounds.push_back(b["ms"].get<double>());
+        bounds_over_floor.push_back(b["over_floor"].get<double>());
+        means_over_bound.push_back(b["mean_over_bound"].get<double>());
+      }
       per.push_back(one);
     }
     if (r["status"] != "ok" || wall.empty()) {
@@ -196,6 +219,15 @@ json MergeRounds(const std::vector<json>& rounds) {
       for (json& n : r["notes"])
         if (n == old_note) n = WorkFloorNote(r["work_floor"]);
     }
+    if (!bounds.empty() && r.contains("raster_bound")) {
+      const std::string old_note = RasterBoundNote(r["raster_bound"]);
+      json& b = r["raster_bound"];
+      b["ms"] = Median(bounds);
+      b["over_floor"] = Median(bounds_over_floor);
+      b["mean_over_bound"] = Median(means_over_bound);
+      for (json& n : r["notes"])
+        if (n == old_note) n = RasterBoundNote(b);
+    }
     r["rounds"] = per;
     merged.push_back(r);
   }
@@ -219,71 +251,6 @@ std::string UtcNow() {
 }
 
 std::string SizeName(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
-
-// A view for counting triangles: frame rows R (world -> x forward, y, z), origin, half-FOV
-// tangents, near and far along x.
-struct CountView {
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-  Vec3 origin = Vec3::Zero();
-  double tan_y = 1.0, tan_z = 1.0, near_m = 0.01, far_m = 100.0;
-};
-
-// Triangles of the visual geometry and the ROIs not entirely outside the view's frustum (all
-// three corners beyond one of its six planes): the triangles any rasteriser has to set up.
-double TrianglesInView(const World& world, const WorldState& state, const CountView& v) {
-  const std::vector<Iso3> X_WL = LinkPoses(world, state);
-  int64_t n = 0;
-  auto count = [&](const TriangleMesh& m, const Iso3& X) {
-    std::vector<Vec3> q(m.positions.size());
-    for (size_t k = 0; k < q.size(); ++k)
-      q[k] = v.R * (X * m.positions[k].cast<double>() - v.origin);
-    auto out = [&](const Vec3& p) {
-      uint32_t c = 0;
-      c |= (p.x() < v.near_m) << 0;
-      c |= (p.x() > v.far_m) << 1;
-      c |= (p.y() > p.x() * v.tan_y) << 2;
-      c |= (p.y() < -p.x() * v.tan_y) << 3;
-      c |= (p.z() > p.x() * v.tan_z) << 4;
-      c |= (p.z() < -p.x() * v.tan_z) << 5;
-      return c;
-    };
-    for (size_t t = 0; t + 2 < m.indices.size(); t += 3) {
-      n += (out(q[m.indices[t]]) & out(q[m.indices[t + 1]]) & out(q[m.indices[t + 2]])) == 0;
-    }
-  };
-  for (const Geometry& g : world.geometries) {
-    if (g.visual) count(world.meshes[size_t(g.mesh)], X_WL[size_t(g.link)]);
-  }
-  for (const RoiSurface& r : world.rois) count(r.mesh, X_WL[size_t(r.link)]);
-  return double(n);
-}
-
-// The information-gain camera at X_WC (x forward, y left, z up: CameraPoseYawPitch).
-CountView IgView(const gpu::InfoGainParams& resolved, const Iso3& X_WC) {
-  CountView v;
-  v.R = X_WC.linear().transpose();
-  v.origin = X_WC.translation();
-  v.tan_y = std::tan(0.5 * resolved.fov_h_rad);
-  v.tan_z = std::tan(0.5 * resolved.fov_v_rad);
-  v.near_m = resolved.near_m;
-  v.far_m = resolved.far_m;
-  return v;
-}
-
-// Cube face f (0..5: +X, -X, +Y, -Y, +Z, -Z) around c: 90 degrees each way.
-CountView FaceView(int f, const Vec3& c, const gpu::PanoramaParams& p) {
-  CountView v;
-  const int a = f / 2;
-  const double sign = f % 2 == 0 ? 1.0 : -1.0;
-  v.R.setZero();
-  v.R(0, a) = sign;
-  v.R(1, (a + 1) % 3) = 1.0;
-  v.R(2, (a + 2) % 3) = 1.0;
-  v.origin = c;
-  v.near_m = p.near_m;
-  v.far_m = p.far_m;
-  return v;
-}
 
 // The Table II row an entry belongs to (the paper's names).
 const char* AlgName(int alg) {
@@ -493,6 +460,12 @@ class Runner {
       r["ratio_to_floor"] = timing["wall"]["mean_ms"].get<double>() / floor_ms;
       r["ratio_to_floor_best_frame"] = timing["wall"]["min_ms"].get<double>() / floor_ms;
       r["calibration_local"] = CalibrationJson(local_cal_);
+      if (r.contains("raster_bound")) {
+        json& b = r["raster_bound"];
+        b["over_floor"] = b["ms"].get<double>() / floor_ms;
+        b["mean_over_bound"] = timing["wall"]["mean_ms"].get<double>() / b["ms"].get<double>();
+        r["notes"].push_back(RasterBoundNote(b));
+      }
     }
     const json& w = timing["wall"];
     Log("%-28s %-8s %-10s %-18s %9.3f ms (n=%d)%s", r["algorithm"].get<std::string>().c_str(),
@@ -503,6 +476,21 @@ class Runner {
             ? ""
             : (" [" + std::to_string(r["iterations"].get<int>()) + " passes]").c_str());
     rows_.push_back(r);
+  }
+
+  // Measures the rasterisation bound (bench::RasterBound) of `views` at w x h right after a
+  // case's frames, per `divide` views, into r["raster_bound"]; Finish adds its ratios.
+  void MeasureRasterBound(json& r, int w, int h, const std::vector<std::vector<float>>& views,
+                          double divide, const std::string& formula) {
+    ctx_->MakeCurrent();
+    bench::RasterBound bound(w, h, views);
+    const bench::RasterBound::Result b =
+        bound.Measure(kLocalCalibrationReps, kRasterBoundMaxRuns, kRasterBoundBudgetMs);
+    if (!b.ok) {
+      r["notes"].push_back("rasterisation bound not measured: " + b.note);
+      return;
+    }
+    r["raster_bound"] = {{"ms", b.ms / divide}, {"formula", formula}, {"runs", b.runs}};
   }
 
   void Unavailable(json r, const std::string& status, const std::string& why) {
@@ -883,11 +871,19 @@ void Runner::Algorithms(json* report) {
             // triangle that reaches the view set up once.
             double tris = 0.0;
             const gpu::InfoGainParams resolved = p.Resolve(world);
-            for (const Iso3& X_WC : batch)
-              tris += TrianglesInView(world, state0, IgView(resolved, X_WC));
+            std::vector<std::vector<float>> clip(batch.size());
+            for (size_t k = 0; k < batch.size(); ++k)
+              tris += bench::TrianglesInView(world, state0, bench::IgView(resolved, batch[k]),
+                                             &clip[k]);
             tris /= double(batch.size());
             r["triangles_in_view"] = tris;
             const double views = double(batch.size());
+            MeasureRasterBound(r, s.ig_w, s.ig_h, clip, double(batch.size()),
+                               "the " +
+                                   std::to_string(std::llround(bench::Triangles(clip) / views)) +
+                                   " front-facing triangles in the view, in clip space, one "
+                                   "draw into a " +
+                                   SizeName(s.ig_w, s.ig_h) + " depth buffer per view");
             Finish(
                 r, t,
                 [&](const bench::Calibration& c) {
@@ -923,8 +919,16 @@ void Runner::Algorithms(json* report) {
       if (o_.Selected("alg5")) {
         const double work = 6.0 * face * face + double(s.pano_w) * (s.pano_w / 2);
         double tris = 0.0;
-        for (int f = 0; f < 6; ++f) tris += TrianglesInView(world, state0, FaceView(f, at, pp));
+        std::vector<std::vector<float>> clip(6);
+        for (int f = 0; f < 6; ++f)
+          tris +=
+              bench::TrianglesInView(world, state0, bench::FaceView(f, at, pp), &clip[size_t(f)]);
         r["triangles_in_view"] = tris;
+        MeasureRasterBound(r, face, face, clip, 1.0,
+                           "the " + std::to_string(std::llround(bench::Triangles(clip))) +
+                               " front-facing triangles in the 6 faces, in clip space, one "
+                               "draw into a " +
+                               SizeName(face, face) + " depth buffer per face");
         Finish(
             r, t,
             [&](const bench::Calibration& c) {

@@ -160,6 +160,28 @@ TEST(BenchTest, EveryAlgorithmHasTimedRowsWithIterationsAndFloors) {
           r["work_floor"]["ratio"].get<double>(),
           r["timing"]["wall"]["mean_ms"].get<double>() / r["work_floor"]["ms"].get<double>(), 1e-9);
     }
+    if ((r["alg"] == 4 || r["alg"] == 5) && r["kind"] == "gles" && r["status"] == "ok") {
+      // Beside the floor, the rasterisation bound: the view's front-facing triangles alone, in
+      // one depth-only draw per view, measured right after the case.
+      ASSERT_TRUE(r["raster_bound"].is_object()) << b;
+      const json& bound = r["raster_bound"];
+      EXPECT_GT(bound["ms"].get<double>(), 0.0);
+      EXPECT_GE(bound["runs"].get<int>(), 5);
+      EXPECT_NEAR(bound["over_floor"].get<double>(),
+                  bound["ms"].get<double>() / r["floor"]["ms"].get<double>(), 1e-9);
+      EXPECT_NEAR(bound["mean_over_bound"].get<double>(),
+                  r["timing"]["wall"]["mean_ms"].get<double>() / bound["ms"].get<double>(), 1e-9);
+      // "the N front-facing triangles in the view(s)": some, and no more than reach the view.
+      const std::string f = bound["formula"].get<std::string>();
+      ASSERT_EQ(f.rfind("the ", 0), 0u) << f;
+      const double front = std::stod(f.substr(4));
+      EXPECT_GT(front, 0.0) << f;
+      EXPECT_LE(front, r["triangles_in_view"].get<double>() + 0.5) << f;
+      bool noted = false;
+      for (const auto& n : r["notes"])
+        noted = noted || n.get<std::string>().rfind("rasterisation bound (" + f + ")", 0) == 0;
+      EXPECT_TRUE(noted);
+    }
     if (b == "embree-raycast") {
 #if defined(ARTICOVER_HAVE_EMBREE)
       // Measured whenever the build found Embree, and checked against the GLES backend on the
@@ -286,7 +308,7 @@ TEST(BenchTest, BadOptionsAreInputErrors) {
 // the row's floor and ratios the medians of the rounds'; the NBV steps likewise.
 TEST(BenchTest, RoundsPoolFramesAndKeepEachRound) {
   BenchOptions o = Tiny();
-  o.only = "alg1,alg2,nbv";
+  o.only = "alg1,alg2,alg4,nbv";
   o.rounds = 2;
   o.nbv_steps = 1;
   const json r = RunBench(o).json;
@@ -326,8 +348,18 @@ TEST(BenchTest, RoundsPoolFramesAndKeepEachRound) {
                   0.5 * (a["work_floor_ratio"].get<double>() + b["work_floor_ratio"].get<double>()),
                   1e-9);
     }
+    if (row["alg"] == 4) {
+      ASSERT_TRUE(row["raster_bound"].is_object());
+      EXPECT_NEAR(row["raster_bound"]["ms"].get<double>(),
+                  0.5 * (a["raster_bound_ms"].get<double>() + b["raster_bound_ms"].get<double>()),
+                  1e-12);
+      EXPECT_NEAR(row["raster_bound"]["over_floor"].get<double>(),
+                  0.5 * (a["raster_bound_over_floor"].get<double>() +
+                         b["raster_bound_over_floor"].get<double>()),
+                  1e-9);
+    }
   }
-  EXPECT_GE(gles_rows, 3);  // gles-jfa, gles-jfa-bounded, gles-bf-xfb
+  EXPECT_GE(gles_rows, 4);  // gles-jfa, gles-jfa-bounded, gles-bf-xfb, gles (Alg. 4)
   ASSERT_EQ(r["nbv"].size(), 1u);
   const json& w = r["nbv"][0];
   EXPECT_EQ(w["steps_timed"].get<int>(), 2);  // one per round
