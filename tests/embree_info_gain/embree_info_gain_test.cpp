@@ -134,7 +134,9 @@ TEST_F(EmbreeInfoGainTest, AgreesWithTheGlesBackendOnTheCupboard) {
       EXPECT_LE(std::abs(a[k] - b[k]), 0.02 * double(a[k]) + 3.0) << a[k] << " vs " << b[k];
     }
     // Closed, the cupboard hides its ROIs; open, some views must see them.
-    if (door == 1.0) EXPECT_GT(sum_a, 1000) << "the open cupboard's ROIs must be in some view";
+    if (door == 1.0) {
+      EXPECT_GT(sum_a, 1000) << "the open cupboard's ROIs must be in some view";
+    }
     EXPECT_LE(std::abs(sum_a - sum_b), 0.005 * double(sum_a) + 3.0) << sum_a << " vs " << sum_b;
   }
 }

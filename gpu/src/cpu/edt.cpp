@@ -12,8 +12,9 @@
 // Speed (docs/performance.md, "cpu-edt against OpenCV"): grids up to 32767 cells a side run in
 // 32-bit integers (every squared distance and separator numerator is below w^2 + h^2 < 2^31),
 // larger ones in 64-bit; pass 1 and the square roots are branch-free loops that vectorise (this
-// file is compiled with -fno-math-errno); both passes share one set of threads, kept for the
-// process's life (HelperPool), with a barrier between the passes.
+// file is compiled with -fno-math-errno), and the loops have an AVX2 clone chosen at load time
+// (ARTICOVER_EDT_CLONES); both passes share one set of threads, kept for the process's life
+// (HelperPool), with a barrier between the passes.
 //
 // Each column range / row is independent, so threading over them gives identical results for
 // any thread count.
@@ -33,6 +34,15 @@
 
 #include "articover/sim/error.h"
 #include "cpu/cpu_backends.h"
+
+// The loops below also get an AVX2 clone, picked at load time by the CPU (GCC's function
+// multi-versioning through an ifunc: glibc on x86-64): twice the lanes of the SSE2 baseline.
+// Integer arithmetic and correctly rounded square roots, so both clones return the same bits.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define ARTICOVER_EDT_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define ARTICOVER_EDT_CLONES
+#endif
 
 namespace articover::gpu::cpu {
 namespace {
@@ -210,9 +220,10 @@ struct RowScratch {
         nearest(static_cast<size_t>(w)) {}
 };
 
-/// Pass 2 for row y: fills sc.d2 and sc.nearest.
+/// Pass 2 for row y: fills sc.d2 and sc.nearest (inlined into each clone of EnvelopeRow).
 template <typename I>
-void EnvelopeRow(const int32_t* ro, int y, int w, RowScratch<I>& sc) {
+__attribute__((always_inline)) inline void EnvelopeRowImpl(const int32_t* ro, int y, int w,
+                                                           RowScratch<I>& sc) {
   I* const g2 = sc.g2.data();
   int32_t* const site = sc.site.data();
   int32_t* const start = sc.start.data();
@@ -269,6 +280,58 @@ void EnvelopeRow(const int32_t* ro, int y, int w, RowScratch<I>& sc) {
   }
 }
 
+ARTICOVER_EDT_CLONES void EnvelopeRow(const int32_t* ro, int y, int w, RowScratch<int32_t>& sc) {
+  EnvelopeRowImpl<int32_t>(ro, y, w, sc);
+}
+ARTICOVER_EDT_CLONES void EnvelopeRow(const int32_t* ro, int y, int w, RowScratch<int64_t>& sc) {
+  EnvelopeRowImpl<int64_t>(ro, y, w, sc);
+}
+
+/// Pass 1 over columns [x0, x1): rows[y * w + x] = the nearest obstacle row in column x (ties:
+/// the lower row), kNoRow where the column has none.
+ARTICOVER_EDT_CLONES void Pass1(const uint8_t* occ, int32_t* rows, int w, int h, int x0, int x1) {
+  // Forward: the nearest obstacle at or before y. The loops are branch-free, on row
+  // pointers, so that they vectorise (masks select between the candidates).
+  for (int x = x0; x < x1; ++x) rows[x] = occ[x] ? 0 : kNoRow;
+  for (int y = 1; y < h; ++y) {
+    int32_t* const cur = rows + static_cast<size_t>(y) * w;
+    const int32_t* const above = cur - w;
+    const uint8_t* const o = occ + static_cast<size_t>(y) * w;
+    for (int x = x0; x < x1; ++x) {
+      const int32_t m = -static_cast<int32_t>(o[x] != 0);  // all ones on an obstacle
+      cur[x] = (y & m) | (above[x] & ~m);
+    }
+  }
+  // Backward: take the nearest obstacle after y when strictly closer.
+  for (int y = h - 2; y >= 0; --y) {
+    int32_t* const cur = rows + static_cast<size_t>(y) * w;
+    const int32_t* const below = cur + w;
+    for (int x = x0; x < x1; ++x) {
+      const int32_t after = below[x];
+      const int32_t c = cur[x];
+      const int32_t m =
+          -static_cast<int32_t>((after != kNoRow) & ((c == kNoRow) | (after - y < y - c)));
+      cur[x] = (after & m) | (c & ~m);
+    }
+  }
+}
+
+/// dist[x] = sqrt(d2[x]) * res_m for a row whose every d2 is finite. Branch-free so that it
+/// vectorises (its sqrt sets no errno: this file is compiled with -fno-math-errno).
+template <typename I>
+__attribute__((always_inline)) inline void DistanceRowImpl(const I* d2, int w, double res_m,
+                                                           float* dist) {
+  for (int x = 0; x < w; ++x) {
+    dist[x] = static_cast<float>(std::sqrt(static_cast<double>(d2[x])) * res_m);
+  }
+}
+ARTICOVER_EDT_CLONES void DistanceRow(const int32_t* d2, int w, double res_m, float* dist) {
+  DistanceRowImpl(d2, w, res_m, dist);
+}
+ARTICOVER_EDT_CLONES void DistanceRow(const int64_t* d2, int w, double res_m, float* dist) {
+  DistanceRowImpl(d2, w, res_m, dist);
+}
+
 /// The two passes on `threads` threads. row_of is scratch (resized here, reused across calls to
 /// avoid page faults). emit_row(y, d2, nearest) is called once per row, from the pass-2
 /// threads, with that row's results for x in [0, w): d2[x] (-1: no obstacle anywhere) and the
@@ -286,30 +349,7 @@ void RunEdtTyped(const OccupancyGrid& occupancy, int threads, std::vector<int32_
     // ---- Pass 1: nearest obstacle row per column (ties: the lower row). ----
     {
       const auto [x0, x1] = Share(w, t, threads);
-      // Forward: the nearest obstacle at or before y. The loops are branch-free, on row
-      // pointers, so that they vectorise (masks select between the candidates).
-      for (int x = x0; x < x1; ++x) rows[x] = occ[x] ? 0 : kNoRow;
-      for (int y = 1; y < h; ++y) {
-        int32_t* const cur = rows + static_cast<size_t>(y) * w;
-        const int32_t* const above = cur - w;
-        const uint8_t* const o = occ + static_cast<size_t>(y) * w;
-        for (int x = x0; x < x1; ++x) {
-          const int32_t m = -static_cast<int32_t>(o[x] != 0);  // all ones on an obstacle
-          cur[x] = (y & m) | (above[x] & ~m);
-        }
-      }
-      // Backward: take the nearest obstacle after y when strictly closer.
-      for (int y = h - 2; y >= 0; --y) {
-        int32_t* const cur = rows + static_cast<size_t>(y) * w;
-        const int32_t* const below = cur + w;
-        for (int x = x0; x < x1; ++x) {
-          const int32_t after = below[x];
-          const int32_t c = cur[x];
-          const int32_t m =
-              -static_cast<int32_t>((after != kNoRow) & ((c == kNoRow) | (after - y < y - c)));
-          cur[x] = (after & m) | (c & ~m);
-        }
-      }
+      Pass1(occ, rows, w, h, x0, x1);
     }
     // Every share of pass 1 must be done before any row of pass 2 reads across columns. Pass 1
     // allocates nothing and cannot throw, so every share arrives; the scratch below (which can
@@ -319,7 +359,7 @@ void RunEdtTyped(const OccupancyGrid& occupancy, int threads, std::vector<int32_
     const auto [y0, y1] = Share(h, t, threads);
     RowScratch<I> sc(w);
     for (int y = y0; y < y1; ++y) {
-      EnvelopeRow<I>(rows + static_cast<size_t>(y) * w, y, w, sc);
+      EnvelopeRow(rows + static_cast<size_t>(y) * w, y, w, sc);
       emit_row(y, sc.d2.data(), sc.nearest.data());
     }
   });
@@ -383,16 +423,12 @@ void EdtDistanceTransform::ComputeInto(const OccupancyGrid& occupancy, DistanceF
   RunEdt(occupancy, num_threads_, row_of_, [&](int y, const auto* d2, const int32_t* nearest) {
     const size_t r = static_cast<size_t>(y) * w;
     float* const dist = field.distance_m.data.data() + r;
-    const double res_m = res;  // a local, so the stores below cannot alias it
     // A row has either no obstacle anywhere (every d2 is -1: the grid has none) or a finite
-    // d2 in every cell, so the loop needs no branch and vectorises (its sqrt sets no errno:
-    // this file is compiled with -fno-math-errno).
+    // d2 in every cell.
     if (w > 0 && d2[0] < 0) {
       std::fill(dist, dist + w, std::numeric_limits<float>::infinity());
     } else {
-      for (int x = 0; x < w; ++x) {
-        dist[x] = static_cast<float>(std::sqrt(static_cast<double>(d2[x])) * res_m);
-      }
+      DistanceRow(d2, w, res, dist);
     }
     std::copy(nearest, nearest + w, field.nearest.data.data() + r);
   });
