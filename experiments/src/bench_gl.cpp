@@ -67,26 +67,8 @@ const char* kTinyTrianglesVs =
     "  gl_Position = vec4(p / float(n_side) * 2.0 - 1.0, 0.0, 1.0);\n"
     "}\n";
 
-GLuint Program(int taps, std::string* err, const char* vs = kFullScreenVs) {
-  // taps = 0: a constant (every pixel touched once); 1: the centre; 9: the 3x3 neighbourhood
-  // (a JFA or Bellman-Ford pass's fetches).
-  const std::string fs =
-      "#version 320 es\nprecision highp float;\nprecision highp int;\n"
-      "#define TAPS " +
-      std::to_string(taps) +
-      "\n"
-      "uniform highp isampler2D src;\n"
-      "layout(location = 0) out int o;\n"
-      "void main() {\n"
-      "  ivec2 p = ivec2(gl_FragCoord.xy);\n"
-      "  ivec2 hi = textureSize(src, 0) - 1;\n"
-      "  int a = 1;\n"
-      "  for (int k = 0; k < TAPS; ++k) {\n"
-      "    ivec2 d = TAPS == 1 ? ivec2(0) : ivec2(k % 3 - 1, k / 3 - 1);\n"
-      "    a += texelFetch(src, clamp(p + d, ivec2(0), hi), 0).x;\n"
-      "  }\n"
-      "  o = a;\n"
-      "}\n";
+// Compiles and links a vertex and a fragment shader; 0 with the log in *err on failure.
+GLuint Link(const std::string& vs, const std::string& fs, std::string* err) {
   GLuint v = Compile(GL_VERTEX_SHADER, vs, err);
   if (!v) return 0;
   GLuint f = Compile(GL_FRAGMENT_SHADER, fs, err);
@@ -110,6 +92,29 @@ GLuint Program(int taps, std::string* err, const char* vs = kFullScreenVs) {
     return 0;
   }
   return prog;
+}
+
+GLuint Program(int taps, std::string* err, const char* vs = kFullScreenVs) {
+  // taps = 0: a constant (every pixel touched once); 1: the centre; 9: the 3x3 neighbourhood
+  // (a JFA or Bellman-Ford pass's fetches).
+  const std::string fs =
+      "#version 320 es\nprecision highp float;\nprecision highp int;\n"
+      "#define TAPS " +
+      std::to_string(taps) +
+      "\n"
+      "uniform highp isampler2D src;\n"
+      "layout(location = 0) out int o;\n"
+      "void main() {\n"
+      "  ivec2 p = ivec2(gl_FragCoord.xy);\n"
+      "  ivec2 hi = textureSize(src, 0) - 1;\n"
+      "  int a = 1;\n"
+      "  for (int k = 0; k < TAPS; ++k) {\n"
+      "    ivec2 d = TAPS == 1 ? ivec2(0) : ivec2(k % 3 - 1, k / 3 - 1);\n"
+      "    a += texelFetch(src, clamp(p + d, ivec2(0), hi), 0).x;\n"
+      "  }\n"
+      "  o = a;\n"
+      "}\n";
+  return Link(vs, fs, err);
 }
 
 GLuint IntTexture(int n) {
@@ -331,28 +336,13 @@ RasterBound::RasterBound(int width, int height, const std::vector<std::vector<fl
     : width_(width), height_(height), gl_(std::make_unique<Gl>()) {
   Gl& g = *gl_;
   std::string err;
-  const char* vs =
+  g.prog = Link(
       "#version 320 es\n"
       "layout(location = 0) in vec4 a_clip;\n"
-      "void main() { gl_Position = a_clip; }\n";
-  const char* fs = "#version 320 es\nvoid main() {}\n";
-  GLuint v = Compile(GL_VERTEX_SHADER, vs, &err);
-  GLuint f = v ? Compile(GL_FRAGMENT_SHADER, fs, &err) : 0;
-  if (!v || !f) {
-    if (v) glDeleteShader(v);
+      "void main() { gl_Position = a_clip; }\n",
+      "#version 320 es\nvoid main() {}\n", &err);
+  if (!g.prog) {
     note_ = "rasterisation-bound shader failed: " + err;
-    return;
-  }
-  g.prog = glCreateProgram();
-  glAttachShader(g.prog, v);
-  glAttachShader(g.prog, f);
-  glLinkProgram(g.prog);
-  glDeleteShader(v);
-  glDeleteShader(f);
-  GLint linked = 0;
-  glGetProgramiv(g.prog, GL_LINK_STATUS, &linked);
-  if (!linked) {
-    note_ = "rasterisation-bound program did not link";
     return;
   }
   std::vector<float> all;
