@@ -12,6 +12,7 @@
 #include "articover/gpu/context.h"
 #include "articover/sim/error.h"
 #include "gl/gl.h"
+#include "roi_samples.h"
 #include "scene_gpu.h"
 
 namespace articover::gpu {
@@ -27,6 +28,22 @@ std::string Num(double v) {
   std::snprintf(buf, sizeof(buf), "%g", v);
   return buf;
 }
+
+// One ROI's texel samples in the samples buffer, with its bounding sphere (link frame).
+struct RoiRange {
+  uint32_t first = 0, count = 0;
+  int link = 0;
+  Vec3 centre_L = Vec3::Zero();
+  double radius = 0.0;
+};
+
+// The std430 layout of shaders/ig_texels.comp's Sample.
+struct GpuSample {
+  float p[3];
+  uint32_t index;
+  float n[3];
+  uint32_t pad;
+};
 
 }  // namespace
 
@@ -58,7 +75,25 @@ InfoGainParams InfoGainParams::Resolve(const World& world) const {
   if (!(p.far_m > p.near_m && std::isfinite(p.far_m))) {
     throw InputError("", el, "far_m must be finite and greater than near_m, got " + Num(p.far_m));
   }
+  if (!(p.max_incidence_deg > 0.0 && p.max_incidence_deg <= 90.0)) {
+    throw InputError("", el,
+                     "max_incidence_deg must be in (0, 90], got " + Num(p.max_incidence_deg));
+  }
+  if (!(p.occlusion_abs_m >= 0.0 && p.occlusion_abs_m < 1.0 && p.occlusion_rel >= 0.0 &&
+        p.occlusion_rel < 0.5)) {
+    throw InputError("", el,
+                     "occlusion tolerances must be in [0, 1) m and [0, 0.5), got " +
+                         Num(p.occlusion_abs_m) + " and " + Num(p.occlusion_rel));
+  }
   return p;
+}
+
+std::string IgModeName(IgMode mode) { return mode == IgMode::kPixels ? "pixels" : "texels"; }
+
+IgMode ParseIgMode(const std::string& name, const std::string& element) {
+  if (name == "texels") return IgMode::kTexels;
+  if (name == "pixels") return IgMode::kPixels;
+  throw InputError("", element, "must be 'texels' or 'pixels', got '" + name + "'");
 }
 
 int64_t InfoGainEvaluator::Evaluate(const Iso3& X_WC) { return EvaluateBatch({X_WC}).front(); }
@@ -144,8 +179,13 @@ struct InfoGain::Impl {
   gl::Program depth_program;  // non-ROI geometry, depth only
   gl::Program roi_program;    // ROI pre-pass and marking/counting pass
   gl::Program clear_program;  // clears the seen bits (compute); empty without compute shaders
+  gl::Program texel_program;  // texels mode: tests every texel sample of an ROI
   gl::Framebuffer fbo;
-  gl::Renderbuffer depth;
+  gl::Renderbuffer depth;     // pixels mode
+  gl::Texture depth_texture;  // texels mode: read by the texel pass
+  gl::Buffer samples;         // texels mode: GpuSample per ROI texel, ROI after ROI
+  std::vector<RoiRange> ranges;
+  double tan_half_h = 0.0, tan_half_v = 0.0;
   gl::Buffer state;     // uint per global texel (see ig_roi.frag)
   gl::Buffer counters;  // uint per batch slot
   size_t counter_capacity = 0;
@@ -154,7 +194,7 @@ struct InfoGain::Impl {
   std::vector<Iso3> X_WL;
   bool seen_dirty = false;  // some seen bits may be set
 
-  Eigen::Matrix4f ViewProj(const Iso3& X_WC) const {
+  Eigen::Matrix4d Proj() const {
     CameraIntrinsics c;
     c.fov_h_rad = params.fov_h_rad;
     c.width = params.width_px;
@@ -165,7 +205,11 @@ struct InfoGain::Impl {
     c.far_m = params.far_m * 1.01;
     Eigen::Matrix4d P = Projection(c);
     P(1, 1) = 1.0 / std::tan(0.5 * params.fov_v_rad);  // the camera's own vertical FOV
-    return (P * ViewMatrix(X_WC)).cast<float>();
+    return P;
+  }
+
+  Eigen::Matrix4f ViewProj(const Iso3& X_WC) const {
+    return (Proj() * ViewMatrix(X_WC)).cast<float>();
   }
 
   void EnsureCounters(size_t n) {
@@ -246,28 +290,45 @@ struct InfoGain::Impl {
   // Renders one evaluation: pre-pass + marking/counting into counters[slot].
   void Render(const Iso3& X_WC, uint32_t bit, uint32_t slot) {
     const Eigen::Matrix4f view_proj = ViewProj(X_WC);
+    const bool texels = params.mode == IgMode::kTexels;
+    DepthPrePass(X_WC, view_proj, /*roi_offset=*/!texels);
+    if (texels) {
+      CountTexels(X_WC, bit, slot);
+    } else {
+      CountPixels(X_WC, view_proj, bit, slot);
+    }
+    gl::Check("gpu/info_gain/render");
+  }
+
+  // Depth of everything that blocks sight (both sides of ROIs too). In pixels mode the ROIs get
+  // the counting pass's polygon offset so that both passes produce equal depths; the texels
+  // mode compares with planes and a stated tolerance instead (no offset).
+  void DepthPrePass(const Iso3& X_WC, const Eigen::Matrix4f& view_proj, bool roi_offset) {
     glBindFramebuffer(GL_FRAMEBUFFER, fbo.id());
     glViewport(0, 0, params.width_px, params.height_px);
     glEnable(GL_DEPTH_TEST);
     glDepthMask(GL_TRUE);
     glDepthFunc(GL_LESS);
     glClear(GL_DEPTH_BUFFER_BIT);
-    // 1. Depth of everything that blocks sight (both sides).
     // Back faces of closed meshes may go (SceneGpu::DepthCulling): the frustum's points in
     // front of the near plane lie within near * sqrt(1 + tan^2(h/2) + tan^2(v/2)) of the eye.
     SceneGpu::DepthCulling culling;
     culling.eye_W = X_WC.translation();
-    const double th = std::tan(0.5 * params.fov_h_rad), tv = std::tan(0.5 * params.fov_v_rad);
-    culling.clearance_m = 1.01 * params.near_m * std::sqrt(1.0 + th * th + tv * tv);
+    culling.clearance_m =
+        1.01 * params.near_m * std::sqrt(1.0 + tan_half_h * tan_half_h + tan_half_v * tan_half_v);
     glFrontFace(GL_CCW);
     scene->DrawVisualDepth(X_WL, view_proj, depth_program, {}, &culling);
     roi_program.Use();
     roi_program.Set("u_count", 0);
     DrawOptions roi_depth;
     roi_depth.cull_back_faces = false;  // an ROI's back side still hides what is behind it
-    roi_depth.polygon_offset = true;    // the same offset as the counting pass: equal depths
+    roi_depth.polygon_offset = roi_offset;
     scene->DrawRois(X_WL, view_proj, roi_program, roi_depth);
-    // 2. Front-facing visible ROI fragments mark and count.
+  }
+
+  // Pixels mode: front-facing visible ROI fragments mark and count.
+  void CountPixels(const Iso3& X_WC, const Eigen::Matrix4f& view_proj, uint32_t bit,
+                   uint32_t slot) {
     glDepthMask(GL_FALSE);
     glDepthFunc(GL_LEQUAL);
     roi_program.Use();
@@ -286,7 +347,86 @@ struct InfoGain::Impl {
     });
     glDepthMask(GL_TRUE);
     glDepthFunc(GL_LESS);
-    gl::Check("gpu/info_gain/render");
+  }
+
+  // Whether a sphere (camera frame C: +X forward) can meet the frustum and the sensing range.
+  bool SphereInView(const Vec3& c_C, double r) const {
+    if (c_C.norm() > params.far_m + r || c_C.x() < params.near_m - r) return false;
+    const double ch = 1.0 / std::sqrt(1.0 + tan_half_h * tan_half_h);
+    const double cv = 1.0 / std::sqrt(1.0 + tan_half_v * tan_half_v);
+    // Distance beyond each side plane |y| = x tan_h (|z| = x tan_v), positive outside.
+    if ((std::abs(c_C.y()) - c_C.x() * tan_half_h) * ch > r) return false;
+    if ((std::abs(c_C.z()) - c_C.x() * tan_half_v) * cv > r) return false;
+    return true;
+  }
+
+  // Texels mode: one dispatch per ROI whose bounding sphere meets the view.
+  void CountTexels(const Iso3& X_WC, uint32_t bit, uint32_t slot) {
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);  // the depth texture is read, not rendered to
+    const Iso3 X_CW = X_WC.inverse(Eigen::Isometry);
+    const Eigen::Matrix4d view = ViewMatrix(X_WC);
+    texel_program.Use();
+    texel_program.Set("u_bit", unsigned(bit));
+    texel_program.Set("u_slot", unsigned(slot));
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, depth_texture.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, samples.id());
+    for (const RoiRange& r : ranges) {
+      const Iso3& X = X_WL[size_t(r.link)];
+      if (r.count == 0 || !SphereInView(X_CW * (X * r.centre_L), r.radius)) continue;
+      texel_program.Set("u_model_view", Eigen::Matrix4f((view * X.matrix()).cast<float>()));
+      // Work groups of 64: at most 65535 per dispatch, so large ROIs take several.
+      const uint32_t per_dispatch = 65535u * 64u;
+      for (uint32_t first = 0; first < r.count; first += per_dispatch) {
+        const uint32_t n = std::min(per_dispatch, r.count - first);
+        texel_program.Set("u_first", unsigned(r.first + first));
+        texel_program.Set("u_count", unsigned(n));
+        glDispatchCompute(GLuint((n + 63) / 64), 1, 1);
+      }
+    }
+    glBindTexture(GL_TEXTURE_2D, 0);
+  }
+
+  // Texels mode set-up: the samples buffer, the ROI ranges and the pass's fixed uniforms.
+  void InitTexels() {
+    std::vector<GpuSample> all;
+    for (size_t r = 0; r < world->rois.size(); ++r) {
+      const RoiSurface& roi = world->rois[r];
+      RoiRange range;
+      range.first = uint32_t(all.size());
+      range.link = roi.link;
+      const AlignedBox3 box = roi.mesh.bounds();
+      if (!box.isEmpty()) {
+        range.centre_L = box.center();
+        range.radius = 0.5 * box.diagonal().norm() + 1e-6;
+      }
+      for (const detail::TexelSample& t : detail::SampleRoi(roi)) {
+        GpuSample g{};
+        for (int k = 0; k < 3; ++k) g.p[k] = float(t.p_L[k]), g.n[k] = float(t.n_L[k]);
+        g.index = roi_offset[r] + uint32_t(t.texel);
+        all.push_back(g);
+      }
+      range.count = uint32_t(all.size()) - range.first;
+      ranges.push_back(range);
+    }
+    if (all.empty()) all.push_back(GpuSample{});  // a buffer of size 0 cannot be bound
+    samples =
+        gl::Buffer::Create(GL_SHADER_STORAGE_BUFFER, GLsizeiptr(all.size() * sizeof(GpuSample)),
+                           all.data(), GL_STATIC_DRAW);
+    glBindBuffer(GL_SHADER_STORAGE_BUFFER, 0);
+    texel_program = gl::Program::Build({"ig_texels.comp"});
+    texel_program.Use();
+    texel_program.Set("u_depth", 0);
+    texel_program.Set("u_inv_proj", Eigen::Matrix4f(Proj().inverse().cast<float>()));
+    texel_program.Set("u_tan_half_fov", Eigen::Vector2f(float(tan_half_h), float(tan_half_v)));
+    texel_program.Set("u_size", Eigen::Vector2i(params.width_px, params.height_px));
+    texel_program.Set("u_near_m", float(params.near_m));
+    texel_program.Set("u_far_m", float(params.far_m));
+    texel_program.Set("u_cos_max_incidence",
+                      float(std::cos(params.max_incidence_deg * kPi / 180.0)));
+    texel_program.Set("u_occlusion",
+                      Eigen::Vector2f(float(params.occlusion_abs_m), float(params.occlusion_rel)));
+    gl::Check("gpu/info_gain/init_texels");
   }
 
   std::vector<int64_t> Run(const std::vector<Iso3>& poses, bool commit) {
@@ -318,6 +458,7 @@ struct InfoGain::Impl {
     const std::vector<uint32_t> counts = ReadBuffer(counters, poses.size());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, 0);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, 0);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, 0);
     for (size_t k = 0; k < poses.size(); ++k) out[k] = counts[k];
     return out;
   }
@@ -334,7 +475,13 @@ InfoGain::InfoGain(GlContext& ctx, const World& world, const InfoGainParams& par
   glGetIntegerv(GL_MAX_FRAGMENT_SHADER_STORAGE_BLOCKS, &max_fragment_blocks);
   glGetIntegerv(GL_MAX_SHADER_STORAGE_BLOCK_SIZE, &max_block_size);
   glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_rb);
-  if (max_fragment_blocks < 2) {
+  const bool texels = m.params.mode == IgMode::kTexels;
+  if (texels && !ctx.caps().compute) {
+    throw EnvironmentError(
+        "information gain (Alg. 4) in texels mode needs compute shaders, which " +
+        ctx.caps().renderer + " does not offer (ig_mode pixels does not)");
+  }
+  if (!texels && max_fragment_blocks < 2) {
     throw EnvironmentError(
         "information gain (Alg. 4) needs 2 shader storage blocks in fragment shaders, but "
         "GL_MAX_FRAGMENT_SHADER_STORAGE_BLOCKS = " +
@@ -359,12 +506,22 @@ InfoGain::InfoGain(GlContext& ctx, const World& world, const InfoGainParams& par
   m.scene = std::make_unique<SceneGpu>(world);
   m.depth_program = gl::Program::Build({"ig_depth.vert", "ig_depth.frag"});
   m.roi_program = gl::Program::Build({"ig_roi.vert", "ig_roi.frag"});
+  m.tan_half_h = std::tan(0.5 * m.params.fov_h_rad);
+  m.tan_half_v = std::tan(0.5 * m.params.fov_v_rad);
   m.fbo = gl::Framebuffer::Create();
-  m.depth = gl::Renderbuffer::Create(GL_DEPTH_COMPONENT32F, m.params.width_px, m.params.height_px);
-  m.fbo.AttachDepth(m.depth);
+  if (texels) {
+    m.depth_texture =
+        gl::Texture::Create2D(GL_DEPTH_COMPONENT32F, m.params.width_px, m.params.height_px);
+    m.fbo.AttachDepth(m.depth_texture);
+  } else {
+    m.depth =
+        gl::Renderbuffer::Create(GL_DEPTH_COMPONENT32F, m.params.width_px, m.params.height_px);
+    m.fbo.AttachDepth(m.depth);
+  }
   m.fbo.CheckComplete("gpu/info_gain/fbo");
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   if (ctx.caps().compute) m.clear_program = gl::Program::Build({"ig_clear.comp"});
+  if (texels) m.InitTexels();
   m.UploadState(CoverageState::Empty(world));
   m.X_WL = LinkPoses(world, WorldState::Initial(world));
   gl::Check("gpu/info_gain/init");

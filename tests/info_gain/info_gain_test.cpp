@@ -272,7 +272,7 @@ std::vector<uint8_t> BoundaryBand(const RoiSurface& roi, const std::vector<uint8
   return band;
 }
 
-TEST_F(InfoGainTest, MatchesRaycastOracleInAClutteredRoom) {
+TEST_F(InfoGainTest, PixelsModeMatchesRaycastOracleInAClutteredRoom) {
   // 640x480 at fov_h 70 deg: 2 cm texels get >= 2 pixels per texel side up to ~4.5 m facing
   // the camera. Rasterisation marks every texel some pixel centre lands on; the oracle casts a
   // ray to each texel centre. They can only disagree on texels straddling the boundary of the
@@ -281,8 +281,10 @@ TEST_F(InfoGainTest, MatchesRaycastOracleInAClutteredRoom) {
   // band around the oracle's visible set (the rest: grazing views where a texel gets no pixel
   // centre), and the counts differ by at most the size of that band.
   World w = ClutterWorld();
-  InfoGain ig(*ctx_, w, Params640());
-  InfoGainRaycast cpu(w, Params640());
+  InfoGainParams p = Params640();
+  p.mode = IgMode::kPixels;
+  InfoGain ig(*ctx_, w, p);
+  InfoGainRaycast cpu(w, p);
   const std::vector<Iso3> poses = ClutterPoses(24, 7);
   const std::vector<int64_t> g = ig.EvaluateBatch(poses);
   const std::vector<int64_t> c = cpu.EvaluateBatch(poses);
@@ -315,6 +317,26 @@ TEST_F(InfoGainTest, MatchesRaycastOracleInAClutteredRoom) {
   std::printf("[ info     ] oracle texels %ld, mismatching %ld (%.2f %%), outside the band %ld\n",
               long(total), long(mismatches), 100.0 * double(mismatches) / double(total),
               long(outside_band));
+}
+
+// Texels mode (the default): the same room, 160x120 and 640x480, total counts within 1 %.
+TEST_F(InfoGainTest, TexelsModeMatchesRaycastOracleInAClutteredRoom) {
+  World w = ClutterWorld();
+  const std::vector<Iso3> poses = ClutterPoses(24, 7);
+  for (auto [wp, hp] : {std::pair{160, 120}, {640, 480}}) {
+    InfoGainParams p;
+    p.width_px = wp;
+    p.height_px = hp;
+    InfoGain ig(*ctx_, w, p);
+    InfoGainRaycast cpu(w, p);
+    const std::vector<int64_t> g = ig.EvaluateBatch(poses), c = cpu.EvaluateBatch(poses);
+    int64_t sum_g = 0, sum_c = 0;
+    for (size_t k = 0; k < poses.size(); ++k) sum_g += g[k], sum_c += c[k];
+    EXPECT_GT(sum_c, 50000);
+    EXPECT_LE(std::abs(sum_g - sum_c), sum_c / 100) << wp << "x" << hp;
+    std::printf("[ info     ] texels mode %dx%d: oracle %ld, gles %ld\n", wp, hp, long(sum_c),
+                long(sum_g));
+  }
 }
 
 TEST_F(InfoGainTest, BatchEqualsIndividualEvaluations) {

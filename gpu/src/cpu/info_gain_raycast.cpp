@@ -1,5 +1,6 @@
-// The CPU oracle of Alg. 4 (see articover/gpu/info_gain.h): one ray per unobserved ROI texel
-// centre against every visual triangle of the scene (ROIs included), through a small BVH.
+// The CPU oracle of Alg. 4 (see articover/gpu/info_gain.h, docs/observation.md): one ray per
+// unobserved ROI texel centre against every visual triangle of the scene (ROIs included),
+// through a small BVH.
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
@@ -10,69 +11,15 @@
 #include "articover/gpu/info_gain.h"
 #include "articover/sim/error.h"
 #include "raycast_bvh.h"
+#include "roi_samples.h"
 
 namespace articover::gpu {
 
 namespace {
 
 using detail::Bvh;
+using detail::TexelSample;
 using detail::Triangle;
-
-double Edge2(const Vec2& a, const Vec2& b, const Vec2& p) {
-  return (b.x() - a.x()) * (p.y() - a.y()) - (b.y() - a.y()) * (p.x() - a.x());
-}
-
-// One ROI texel centre mapped back to the surface (link frame).
-struct TexelSample {
-  int32_t texel = 0;  // j * W + i
-  Vec3 p_L;
-  Vec3 n_L;  // geometric normal of its triangle (from the winding), unit
-};
-
-// Texel centres of every ROI texel, through the triangle that contains them in uv space (the
-// same inclusive rule as RasterizeRoiMask). A mask texel whose centre lies in no triangle (a
-// hand-painted mask) has no sample and is never counted by this backend.
-std::vector<TexelSample> SampleRoi(const RoiSurface& roi) {
-  const int W = roi.texture_width, H = roi.texture_height;
-  std::vector<uint8_t> done(static_cast<size_t>(W) * H, 0);
-  std::vector<TexelSample> out;
-  const TriangleMesh& m = roi.mesh;
-  if (m.uvs.size() != m.positions.size()) return out;
-  for (size_t t = 0; t + 2 < m.indices.size(); t += 3) {
-    Vec2 p[3];
-    Vec3 P[3];
-    for (int k = 0; k < 3; ++k) {
-      const uint32_t v = m.indices[t + k];
-      p[k] = Vec2(double(m.uvs[v].x()) * W, double(m.uvs[v].y()) * H);
-      P[k] = m.positions[v].cast<double>();
-    }
-    const double area = Edge2(p[0], p[1], p[2]);
-    const Vec3 n = (P[1] - P[0]).cross(P[2] - P[0]);
-    if (area == 0.0 || n.norm() == 0.0) continue;
-    const Vec3 n_L = n.normalized();
-    const double eps = 1e-9 * std::abs(area);
-    const int i0 = std::max(0, int(std::floor(std::min({p[0].x(), p[1].x(), p[2].x()}))));
-    const int i1 = std::min(W - 1, int(std::ceil(std::max({p[0].x(), p[1].x(), p[2].x()}))));
-    const int j0 = std::max(0, int(std::floor(std::min({p[0].y(), p[1].y(), p[2].y()}))));
-    const int j1 = std::min(H - 1, int(std::ceil(std::max({p[0].y(), p[1].y(), p[2].y()}))));
-    for (int j = j0; j <= j1; ++j) {
-      for (int i = i0; i <= i1; ++i) {
-        const size_t idx = size_t(j) * W + i;
-        if (done[idx] || !roi.texel_mask[idx]) continue;
-        const Vec2 c(i + 0.5, j + 0.5);
-        // Barycentrics (signed areas / total), inclusive edges.
-        const double w0 = Edge2(p[1], p[2], c) / area;
-        const double w1 = Edge2(p[2], p[0], c) / area;
-        const double w2 = Edge2(p[0], p[1], c) / area;
-        const double e = eps / std::abs(area);
-        if (w0 < -e || w1 < -e || w2 < -e) continue;
-        done[idx] = 1;
-        out.push_back({static_cast<int32_t>(idx), w0 * P[0] + w1 * P[1] + w2 * P[2], n_L});
-      }
-    }
-  }
-  return out;
-}
 
 void AppendTriangles(const TriangleMesh& mesh, const Iso3& X_WL, std::vector<Triangle>& out) {
   for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
@@ -89,7 +36,7 @@ void AppendTriangles(const TriangleMesh& mesh, const Iso3& X_WL, std::vector<Tri
 struct InfoGainRaycast::Impl {
   const World* world = nullptr;
   InfoGainParams params;
-  double eps_m = 1e-4;
+  double cos_max_incidence = 0.0;                 // texels mode; 0 (90 degrees) in pixels mode
   std::vector<std::vector<TexelSample>> samples;  // per ROI (link frame)
   std::vector<Iso3> X_WL;
   Bvh bvh;
@@ -119,13 +66,15 @@ struct InfoGainRaycast::Impl {
         if (observed[s.texel]) continue;
         const Vec3 p_W = X * s.p_L;
         const Vec3 to_cam = c_W - p_W;
-        if ((X.linear() * s.n_L).dot(to_cam) <= 0.0) continue;  // back face (or edge-on)
         const double dist = to_cam.norm();
+        // Back faces, edge-on and (texels mode) too oblique views.
+        if ((X.linear() * s.n_L).dot(to_cam) <= cos_max_incidence * dist) continue;
         if (dist > params.far_m) continue;
         const Vec3 p_C = X_CW * p_W;
         if (p_C.x() < params.near_m) continue;
         if (std::abs(p_C.y()) > p_C.x() * tan_h || std::abs(p_C.z()) > p_C.x() * tan_v) continue;
-        const double s_max = 1.0 - (eps_m + 1e-6 * dist) / dist;  // in units of the segment
+        const double s_max = 1.0 - (params.occlusion_abs_m + params.occlusion_rel * dist) /
+                                       dist;  // in units of the segment
         if (s_max > 0.0 && bvh.Occluded(c_W, p_W - c_W, s_max)) continue;
         f(r, s.texel);
       }
@@ -133,13 +82,14 @@ struct InfoGainRaycast::Impl {
   }
 };
 
-InfoGainRaycast::InfoGainRaycast(const World& world, const InfoGainParams& params,
-                                 double occlusion_epsilon_m)
+InfoGainRaycast::InfoGainRaycast(const World& world, const InfoGainParams& params)
     : impl_(std::make_unique<Impl>()) {
   impl_->world = &world;
   impl_->params = params.Resolve(world);
-  impl_->eps_m = occlusion_epsilon_m;
-  for (const RoiSurface& r : world.rois) impl_->samples.push_back(SampleRoi(r));
+  if (impl_->params.mode == IgMode::kTexels) {
+    impl_->cos_max_incidence = std::cos(impl_->params.max_incidence_deg * M_PI / 180.0);
+  }
+  for (const RoiSurface& r : world.rois) impl_->samples.push_back(detail::SampleRoi(r));
   impl_->coverage = CoverageState::Empty(world);
   SetState(WorldState::Initial(world));
 }

@@ -2,22 +2,27 @@
 // Alg. 4: the information gain IG(v) of a camera viewpoint v = the number of ROI texels that are
 // visible from v and have not been observed before (Sec. III).
 //
-// Definition shared by both backends (so that they can be compared):
-//  A texel t of ROI r counts for camera pose X_WC if
-//   1. t is an ROI texel (RoiSurface::texel_mask) and not yet observed (CoverageState);
-//   2. the ROI surface is front-facing at t (ROIs are one-sided: counter-clockwise seen from the
-//      front; back faces never count);
-//   3. t lies in the view frustum: horizontal FOV fov_h_rad, vertical FOV fov_v_rad (from the
-//      camera's own aspect ratio, never the render resolution), in front of the near plane, and
-//      within the sensing range: Euclidean distance from the camera centre <= far_m;
-//   4. nothing occludes it: obstacles, the floor, visual-only geometry AND other ROI surfaces
-//      (and the ROI itself) hide what lies behind them. (The original implementation marked ROI
-//      texels hidden behind other ROI fragments; we do not.)
-//  Sampling: the GLES backend ("gles") marks every texel that some camera pixel centre lands on
-//  (rasterisation); the CPU backend ("cpu-raycast") casts one ray to each texel centre. They
-//  agree exactly when a texel is either fully visible or fully hidden and pixels are smaller than
-//  texels; they differ by at most the texels on silhouette / occlusion boundaries otherwise (see
-//  tests/info_gain for the stated tolerance).
+// What "observed" means is the sensing model of docs/observation.md, chosen by
+// InfoGainParams::mode:
+//  - "texels" (the default): a texel t of ROI r counts for camera pose X_WC if
+//     1. t is an ROI texel (RoiSurface::texel_mask) and not yet observed (CoverageState);
+//     2. its centre (mapped through its atlas triangle onto the surface) lies in the view
+//        frustum: horizontal FOV fov_h_rad, vertical FOV fov_v_rad (the camera's own aspect,
+//        never the render resolution), in front of the near plane, and within the sensing range
+//        (Euclidean distance from the camera centre <= far_m);
+//     3. the surface faces the camera at an incidence angle (between its normal and the
+//        direction to the camera) below max_incidence_deg; back faces never count;
+//     4. nothing occludes the centre: no surface (obstacles, the floor, visual-only geometry,
+//        other ROIs, the ROI itself) crosses the segment to the camera closer than
+//        distance - (occlusion_abs_m + occlusion_rel * distance).
+//    The render resolution (width_px x height_px) is then only the resolution of the depth
+//    buffer that the GLES backend decides occlusion with: it changes which texels count only
+//    along occlusion edges, never in the open. The CPU backend casts one exact ray per texel.
+//  - "pixels" (the paper's counting): the texels that some pixel centre of a width_px x
+//    height_px render lands on (front-facing, in range, unoccluded); the count then grows with
+//    the resolution wherever pixels are larger than texels. GLES only; the CPU backend in this
+//    mode tests texel centres as in "texels" without the incidence limit, its closest
+//    resolution-free approximation.
 //
 // Camera frame: +X forward, +Y left, +Z up; X_WC is the camera pose in the world.
 // Evaluate() never changes the coverage; Commit() marks the texels it sees as observed.
@@ -36,6 +41,12 @@ namespace articover::gpu {
 
 class GlContext;
 
+/// How a texel is decided to be observed (see above and docs/observation.md).
+enum class IgMode : uint8_t { kTexels, kPixels };
+std::string IgModeName(IgMode mode);  // "texels" | "pixels"
+/// Throws InputError naming `element` for anything but "texels" or "pixels".
+IgMode ParseIgMode(const std::string& name, const std::string& element = "ig_mode");
+
 /// Parameters of the information-gain camera. Zero-valued optics mean "the world's robot
 /// camera" (World::robot.camera); see Resolve().
 struct InfoGainParams {
@@ -45,9 +56,14 @@ struct InfoGainParams {
   double fov_v_rad = 0.0;  // 0 = World::robot.camera.fov_v_rad() (the camera's own aspect)
   double near_m = 0.0;     // 0 = World::robot.camera.near_m
   double far_m = 0.0;      // 0 = World::robot.camera.far_m (maximum sensing range)
+  IgMode mode = IgMode::kTexels;
+  double max_incidence_deg = 75.0;  // texels mode: steeper views of a surface observe nothing
+  double occlusion_abs_m = 0.002;   // occlusion tolerance: a surface within abs + rel * distance
+  double occlusion_rel = 0.002;     //   in front of a texel centre does not hide it
 
   /// A copy with every zero filled in from `world`. Throws InputError naming the bad field
-  /// (width_px/height_px < 1, FOVs outside (0, pi), near_m <= 0, far_m <= near_m).
+  /// (width_px/height_px < 1, FOVs outside (0, pi), near_m <= 0, far_m <= near_m,
+  /// max_incidence_deg outside (0, 90], negative occlusion tolerances).
   InfoGainParams Resolve(const World& world) const;
 };
 
@@ -72,22 +88,24 @@ class InfoGainEvaluator {
   virtual int64_t Commit(const Iso3& X_WC) = 0;
 };
 
-/// Alg. 4 on OpenGL ES 3.2, marking and counting in one pass:
-///  1. depth pre-pass of ALL geometry (obstacles, floor, visual-only, ROI surfaces; both sides;
-///     non-ROI geometry with a small polygon offset so that an ROI laid exactly on an obstacle
-///     face wins the tie);
-///  2. ROI surfaces again, back faces culled, depth test LEQUAL, depth writes off, early
-///     fragment tests; per fragment: uv -> texel -> global texel index t (each ROI's texels at
-///     an offset in one index space); if the fragment is within far_m, atomicOr(state[t], bit)
-///     with this evaluation's bit and, if neither that bit nor the "blocked" bit 31 (not an ROI
-///     texel, or observed) was set before, atomicAdd(counter[slot], 1). Each texel counts once
-///     per evaluation however many fragments land on it, independently of the order in which
-///     the draws of a batch execute (tiled renderers run tiles of different draws concurrently;
-///     an "atomicMax of increasing evaluation ids" scheme is wrong there). A batch runs in
-///     sub-batches of 31 evaluations (bits 0..30); a compute pass clears the bits between
-///     sub-batches (without compute shaders: a re-upload). Commit sets bit 31 (observed).
-/// Needs shader storage blocks in fragment shaders (GL_MAX_FRAGMENT_SHADER_STORAGE_BLOCKS > 0);
-/// otherwise the constructor throws EnvironmentError naming that limit.
+/// Alg. 4 on OpenGL ES 3.2. Both modes start with a depth pre-pass of ALL geometry
+/// (obstacles, floor, visual-only, ROI surfaces on both sides) at width_px x height_px, then:
+///  - texels mode: a compute pass over the texel samples of every ROI whose bounding sphere
+///    meets the view (shaders/ig_texels.comp): frustum, range and incidence per texel centre,
+///    then occlusion against the depth buffer: the pixel the centre projects to is unprojected
+///    and the texel's tangent plane intersected with that pixel's ray; the texel is hidden when
+///    the buffer's surface lies in front of the plane by more than the occlusion tolerance.
+///    Comparing with the plane, not with the texel's own depth, keeps the depth slope of an
+///    obliquely seen surface across one pixel from hiding it behind itself.
+///  - pixels mode: ROI surfaces again, back faces culled, depth test LEQUAL, depth writes off;
+///    per fragment: uv -> texel -> global texel index (shaders/ig_roi.frag).
+/// Either way a texel's state word holds bit 31 "blocked" (not an ROI texel, or observed) and
+/// bits 0..30 "seen by evaluation slot k": atomicOr sets this evaluation's bit and, if neither
+/// it nor bit 31 was set before, atomicAdd counts it. Each texel counts once per evaluation,
+/// independently of the order in which the work of a batch executes. A batch runs in
+/// sub-batches of 31 evaluations; a compute pass clears the bits between them. Commit sets
+/// bit 31. Needs shader storage blocks in fragment shaders (pixels) or compute shaders
+/// (texels); otherwise the constructor throws EnvironmentError naming the missing limit.
 class InfoGain final : public InfoGainEvaluator {
  public:
   InfoGain(GlContext& ctx, const World& world, const InfoGainParams& params = {});
@@ -108,15 +126,14 @@ class InfoGain final : public InfoGainEvaluator {
   std::unique_ptr<Impl> impl_;
 };
 
-/// The CPU oracle (and CPU backend): one ray per unobserved ROI texel centre (the centre is
-/// mapped through its atlas triangle back to 3D with barycentrics), tested for front-facing,
-/// frustum, range and occlusion against every triangle of the scene (ROIs included) through a
-/// bounding-volume hierarchy. A hit closer than the texel's distance minus
-/// occlusion_epsilon_m (plus 1e-6 of the distance) occludes; coplanar overlays do not.
+/// The CPU oracle (and CPU backend) of the texels mode: one exact ray per unobserved ROI texel
+/// sample (roi_samples.h), tested for frustum, range, incidence and occlusion against every
+/// triangle of the scene (ROIs included) through a bounding-volume hierarchy. A hit closer
+/// than distance - (occlusion_abs_m + occlusion_rel * distance) occludes; coplanar overlays do
+/// not. In pixels mode it drops the incidence limit (see above).
 class InfoGainRaycast final : public InfoGainEvaluator {
  public:
-  InfoGainRaycast(const World& world, const InfoGainParams& params = {},
-                  double occlusion_epsilon_m = 1e-4);
+  explicit InfoGainRaycast(const World& world, const InfoGainParams& params = {});
   ~InfoGainRaycast() override;
 
   std::string name() const override { return "cpu-raycast"; }
