@@ -39,6 +39,7 @@ struct RunArgs {
   int gpu_device = -1;
   int obs_width = 0, obs_height = 0;
   int ig_width = 0, ig_height = 0;
+  std::string ig_mode;  // empty: PlannerParams' default
   std::vector<double> openings;
   double ompl_time_s = -1.0;
   bool consider_pairs = false;
@@ -73,6 +74,7 @@ int Run(const RunArgs& a) {
   if (a.ig_width > 0) pp.ig_width_px = a.ig_width;
   if (a.ig_height > 0) pp.ig_height_px = a.ig_height;
   if (!a.openings.empty()) pp.openings = a.openings;
+  if (!a.ig_mode.empty()) pp.ig_mode = a.ig_mode;
   if (a.ompl_time_s >= 0.0) pp.ompl_time_s = a.ompl_time_s;
   pp.consider_pairs = a.consider_pairs;
   {
@@ -266,6 +268,9 @@ const Registrar kReg{
       sub.add_option("--obs-height", a->obs_height, "see --obs-width");
       sub.add_option("--ig-width", a->ig_width, "planner's Alg. 4 resolution (PlannerParams)");
       sub.add_option("--ig-height", a->ig_height, "see --ig-width");
+      sub.add_option("--ig-mode", a->ig_mode,
+                     "observation model: texels (default; docs/observation.md) or pixels (the "
+                     "paper's pixel counting)");
       sub.add_option("--openings", a->openings, "candidate openings p per object (PlannerParams)")
           ->delimiter(',');
       sub.add_option("--ompl-time-s", a->ompl_time_s, "OMPL budget per candidate (PlannerParams)");

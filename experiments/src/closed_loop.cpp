@@ -591,6 +591,10 @@ ClosedLoopResult RunClosedLoop(const World& world, gpu::GlContext& gl, planner::
   opt.sim.validate();
 
   gpu::InfoGainParams obs = opt.observation;
+  // One sensing model for the planner's estimates and the observation (docs/observation.md).
+  const gpu::InfoGainParams model = planner::ObservationModel(opt.planner_params);
+  obs.mode = model.mode;
+  obs.max_incidence_deg = model.max_incidence_deg;
   if (obs.width_px == 0) obs.width_px = world.robot.camera.width;
   if (obs.height_px == 0) obs.height_px = world.robot.camera.height;
   obs = obs.Resolve(world);
@@ -629,10 +633,17 @@ ClosedLoopResult RunClosedLoop(const World& world, gpu::GlContext& gl, planner::
     manifest["seed"] = opt.seed;
     manifest["simulation"] = ToJson(opt.sim);
     manifest["manipulation"] = ToJson(opt.manipulation);
-    manifest["observation"] = {{"backend", "gles"},          {"width_px", obs.width_px},
-                               {"height_px", obs.height_px}, {"fov_h_rad", obs.fov_h_rad},
-                               {"fov_v_rad", obs.fov_v_rad}, {"near_m", obs.near_m},
-                               {"far_m", obs.far_m}};
+    manifest["observation"] = {{"backend", "gles"},
+                               {"width_px", obs.width_px},
+                               {"height_px", obs.height_px},
+                               {"fov_h_rad", obs.fov_h_rad},
+                               {"fov_v_rad", obs.fov_v_rad},
+                               {"near_m", obs.near_m},
+                               {"far_m", obs.far_m},
+                               {"ig_mode", gpu::IgModeName(obs.mode)},
+                               {"max_incidence_deg", obs.max_incidence_deg},
+                               {"occlusion_abs_m", obs.occlusion_abs_m},
+                               {"occlusion_rel", obs.occlusion_rel}};
     manifest["loop"] = {{"max_steps", opt.max_steps},
                         {"max_no_gain_steps", opt.max_no_gain_steps},
                         {"max_wall_s", opt.max_wall_s},

@@ -210,6 +210,15 @@ const std::vector<KeyEntry>& Entries() {
            &planner::PlannerParams::orientation_confirm, 1);
     pp_int("orientation_face_px", "id cube face side (0: default)",
            &planner::PlannerParams::orientation_face_px, 0);
+    e.push_back({{"ig_mode", "observation model: texels (default) or pixels (the paper's)"},
+                 [](const std::string& v, const std::string& el, Target& t) {
+                   gpu::ParseIgMode(v, el);
+                   t.params.ig_mode = v;
+                 }});
+    e.push_back({{"max_incidence_deg", "texels mode: steepest incidence that still observes"},
+                 [](const std::string& v, const std::string& el, Target& t) {
+                   t.params.max_incidence_deg = Positive(v, el);
+                 }});
     e.push_back({{"ig_backend", "information-gain backend: auto, gles, cpu-raycast, ..."},
                  [](const std::string& v, const std::string& el, Target& t) {
                    if (v.empty()) throw InputError("", el, "empty backend name");

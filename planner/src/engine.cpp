@@ -19,12 +19,12 @@ using Clock = std::chrono::steady_clock;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::unique_ptr<gpu::InfoGainEvaluator> MakeIg(const std::string& backend, gpu::GlContext* gl,
+std::unique_ptr<gpu::InfoGainEvaluator> MakeIg(const PlannerParams& pp, gpu::GlContext* gl,
                                                const World& world, int w, int h) {
-  gpu::InfoGainParams p;
+  gpu::InfoGainParams p = ObservationModel(pp);
   p.width_px = w;
   p.height_px = h;
-  std::string name = backend;
+  std::string name = pp.ig_backend;
   if (name == "auto") name = gl ? "gles" : "cpu-raycast";
   return gpu::MakeInfoGain(name, gl, world, p);
 }
@@ -40,6 +40,21 @@ double CellChainLength(const gpu::GridGeometry& g, const std::vector<int>& cells
 }
 
 }  // namespace
+
+}  // namespace articover::planner::detail
+
+namespace articover::planner {
+
+gpu::InfoGainParams ObservationModel(const PlannerParams& p) {
+  gpu::InfoGainParams ig;
+  ig.mode = gpu::ParseIgMode(p.ig_mode, "planner.ig_mode");
+  ig.max_incidence_deg = p.max_incidence_deg;
+  return ig;
+}
+
+}  // namespace articover::planner
+
+namespace articover::planner::detail {
 
 CostTerms PriceStep(const World& world, uint8_t nav2, double path_m, double articulation_raw) {
   const gpu::ViewpointCostTerms v = gpu::ViewpointCost(world.costs, nav2, path_m, articulation_raw);
@@ -62,8 +77,8 @@ Engine::Engine(const World& world, gpu::GlContext* gl, const PlannerParams& para
     : world_(world), gl_(gl), params_(params) {
   params_.Validate();
   nav_ = std::make_unique<gpu::Navigator>(gl, world);
-  ig_ = MakeIg(params_.ig_backend, gl, world, params_.ig_width_px, params_.ig_height_px);
-  ig_coarse_ = MakeIg(params_.ig_backend, gl, world, std::max(8, params_.ig_width_px / 2),
+  ig_ = MakeIg(params_, gl, world, params_.ig_width_px, params_.ig_height_px);
+  ig_coarse_ = MakeIg(params_, gl, world, std::max(8, params_.ig_width_px / 2),
                       std::max(6, params_.ig_height_px / 2));
   if (params_.orientation_search == "panorama" && gl && ig_->name() == "gles") {
     // The id cubes score the frustum of the same Alg. 4 camera that confirms them.

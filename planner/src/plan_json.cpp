@@ -85,6 +85,8 @@ nlohmann::json ToJson(const PlannerParams& p) {
           {"top_alternatives", p.top_alternatives},
           {"max_ompl_attempts", p.max_ompl_attempts},
           {"ig_backend", p.ig_backend},
+          {"ig_mode", p.ig_mode},
+          {"max_incidence_deg", p.max_incidence_deg},
           {"panorama_width_px", p.panorama_width_px},
           {"anchor_points_per_edge", p.anchor_points_per_edge}};
 }

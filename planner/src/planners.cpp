@@ -48,6 +48,9 @@ void PlannerParams::Validate() const {
   if (orientation_confirm < 1) bad("orientation_confirm", "must be >= 1");
   if (orientation_face_px < 0 || orientation_face_px > 4096)
     bad("orientation_face_px", "must be in [0, 4096] (0: the default)");
+  gpu::ParseIgMode(ig_mode, "planner.ig_mode");
+  if (!(max_incidence_deg > 0.0 && max_incidence_deg <= 90.0))
+    bad("max_incidence_deg", "must be in (0, 90]");
   if (!(opening_tolerance >= 0.0 && opening_tolerance < 0.5))
     bad("opening_tolerance", "must be in [0, 0.5)");
 }

@@ -407,6 +407,22 @@ TEST(ClosedLoopCli, CupboardSmokeOpensTheDoorAndCovers) {
   }
   EXPECT_TRUE(opened) << "the sliding door was never opened";
 
+  // One observation model for the planner (160x120) and the observation (640x480): with the
+  // simulation's noise off, the gain the planner confirmed is the gain the step observed,
+  // within 2 % on every step that observes at least 200 texels (docs/observation.md).
+  int compared = 0;
+  for (size_t i = 0; i < steps.rows.size(); ++i) {
+    if (steps.at(i, "ig_confirmed").empty()) continue;
+    const double confirmed = std::stod(steps.at(i, "ig_confirmed"));
+    const double achieved = std::stod(steps.at(i, "ig_achieved"));
+    if (achieved < 200) continue;
+    ++compared;
+    EXPECT_LE(std::abs(confirmed - achieved), 0.02 * achieved)
+        << "step " << steps.at(i, "step") << ": confirmed " << confirmed << ", achieved "
+        << achieved;
+  }
+  EXPECT_GE(compared, 2);
+
   const World world = LoadWorld(kCupboard);
   const int64_t total = world.TotalRoiTexels();
   const size_t last = steps.rows.size() - 1;

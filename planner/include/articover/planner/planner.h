@@ -18,6 +18,7 @@
 
 #include <Eigen/Core>
 
+#include "articover/gpu/info_gain.h"
 #include "articover/sim/world.h"
 
 namespace articover::gpu {
@@ -106,6 +107,11 @@ struct PlannerParams {
   int top_alternatives = 5;         // alternatives kept in StepPlan (best first)
   int max_ompl_attempts = 10;       // candidates tried with OMPL before giving up
   std::string ig_backend = "auto";  // "auto" (gles with a context, else cpu-raycast), or a name
+  /// The observation model of every Alg. 4 evaluation (docs/observation.md): "texels" (each
+  /// texel centre tested; the count does not depend on ig_width_px) or "pixels" (the paper's
+  /// counting of pixel centres). The closed loop's observation uses the same model.
+  std::string ig_mode = "texels";
+  double max_incidence_deg = 75.0;  // texels mode: steeper views of a surface observe nothing
   int panorama_width_px = 256;      // Alg. 5 equirectangular width (faces width/2) for Alg. 6
   int anchor_points_per_edge = 3;   // utility.h AnchorOptions::points_per_edge
   /// Besides the top_cells best cells over all configurations, the best cells_per_config cells
@@ -138,6 +144,10 @@ class Planner {
     throw std::runtime_error("planner " + name() + " cannot resume a run");
   }
 };
+
+/// The Alg. 4 parameters of the observation model the params choose (ig_mode,
+/// max_incidence_deg; optics and resolution left at their defaults).
+gpu::InfoGainParams ObservationModel(const PlannerParams& params);
 
 /// Throws InputError for an unknown name (listing the known ones). `gl` may be null for
 /// planners/backends that can run on the CPU alone.
