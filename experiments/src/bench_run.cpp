@@ -848,9 +848,11 @@ void Runner::Algorithms(json* report) {
           });
           r["gain_sum"] = sum;
           if (is_embree && gl) {
-            // The same poses through the GLES backend: both sample the pixel centres, so the
-            // counts agree up to texels on silhouettes and coplanar ties.
-            auto gles = gpu::MakeInfoGain("gles", ctx_.get(), world, p);
+            // The same poses through the GLES backend in pixels mode: both sample the pixel
+            // centres, so the counts agree up to texels on silhouettes and coplanar ties.
+            gpu::InfoGainParams pixels = p;
+            pixels.mode = gpu::IgMode::kPixels;
+            auto gles = gpu::MakeInfoGain("gles", ctx_.get(), world, pixels);
             gles->SetState(state0);
             int64_t gles_sum = 0;
             for (int64_t v : gles->EvaluateBatch(batch)) gles_sum += v;

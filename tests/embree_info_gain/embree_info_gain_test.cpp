@@ -74,6 +74,7 @@ TEST_F(EmbreeInfoGainTest, SensingRangeIsEuclideanLikeTheGlesBackend) {
   World w = QuadWorld();
   gpu::InfoGainParams p = Params640();
   p.far_m = 2.1;
+  p.mode = gpu::IgMode::kPixels;  // Embree samples pixel centres, as the paper's counting
   gpu::InfoGain gles(*ctx_, w, p);
   EmbreeInfoGain ig(w, p);
   // Same pixel centres: only texels whose pixels straddle the range circle may differ.
@@ -111,6 +112,7 @@ TEST_F(EmbreeInfoGainTest, AgreesWithTheGlesBackendOnTheCupboard) {
   gpu::InfoGainParams p;
   p.width_px = 160;
   p.height_px = 120;
+  p.mode = gpu::IgMode::kPixels;  // Embree samples pixel centres, as the paper's counting
   gpu::InfoGain gles(*ctx_, world, p);
   EmbreeInfoGain ig(world, p);
   const gpu::OrientationSamples samples = gpu::OrientationSamples::ForRobot(world.robot);
