@@ -176,10 +176,16 @@ struct InfoGain::Impl {
   const World* world = nullptr;
   InfoGainParams params;
   std::unique_ptr<SceneGpu> scene;
-  gl::Program depth_program;  // non-ROI geometry, depth only
-  gl::Program roi_program;    // ROI pre-pass and marking/counting pass
-  gl::Program clear_program;  // clears the seen bits (compute); empty without compute shaders
-  gl::Program texel_program;  // texels mode: tests every texel sample of an ROI
+  gl::Program depth_program;   // non-ROI geometry, depth only
+  gl::Program roi_program;     // ROI pre-pass and marking/counting pass
+  gl::Program clear_program;   // clears the seen bits (compute); empty without compute shaders
+  gl::Program texel_program;   // texels mode: tests every texel sample of an ROI
+  bool texel_compute = true;   // texels mode: compute pass, else points with rasterising off
+  gl::VertexArray points_vao;  // the point pass's (attribute-less) vertex array
+  // The point pass draws with rasterisation off, but a draw needs a complete framebuffer (a
+  // surfaceless context has no default one), and not the one whose depth it samples.
+  gl::Framebuffer points_fbo;
+  gl::Renderbuffer points_colour;
   gl::Framebuffer fbo;
   gl::Renderbuffer depth;     // pixels mode
   gl::Texture depth_texture;  // texels mode: read by the texel pass
@@ -375,6 +381,17 @@ struct InfoGain::Impl {
       const Iso3& X = X_WL[size_t(r.link)];
       if (r.count == 0 || !SphereInView(X_CW * (X * r.centre_L), r.radius)) continue;
       texel_program.Set("u_model_view", Eigen::Matrix4f((view * X.matrix()).cast<float>()));
+      if (!texel_compute) {
+        texel_program.Set("u_first", unsigned(r.first));
+        texel_program.Set("u_count", unsigned(r.count));
+        glBindFramebuffer(GL_FRAMEBUFFER, points_fbo.id());
+        glEnable(GL_RASTERIZER_DISCARD);
+        glBindVertexArray(points_vao.id());
+        glDrawArrays(GL_POINTS, 0, GLsizei(r.count));
+        glBindVertexArray(0);
+        glDisable(GL_RASTERIZER_DISCARD);
+        continue;
+      }
       // Work groups of 64: at most 65535 per dispatch, so large ROIs take several.
       const uint32_t per_dispatch = 65535u * 64u;
       for (uint32_t first = 0; first < r.count; first += per_dispatch) {
@@ -414,7 +431,18 @@ struct InfoGain::Impl {
         gl::Buffer::Create(GL_SHADER_STORAGE_BUFFER, GLsizeiptr(all.size() * sizeof(GpuSample)),
                            all.data(), GL_STATIC_DRAW);
     glBindBuffer(GL_SHADER_STORAGE_BUFFER, 0);
-    texel_program = gl::Program::Build({"ig_texels.comp"});
+    texel_compute = ctx->caps().compute;
+    if (texel_compute) {
+      texel_program = gl::Program::Build({"ig_texels.comp"});
+    } else {
+      texel_program = gl::Program::Build({"ig_texels.vert", "ig_texels.frag"});
+      points_vao = gl::VertexArray::Create();
+      points_fbo = gl::Framebuffer::Create();
+      points_colour = gl::Renderbuffer::Create(GL_R8, 1, 1);
+      points_fbo.AttachColor(points_colour);
+      points_fbo.CheckComplete("gpu/info_gain/points_fbo");
+      glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    }
     texel_program.Use();
     texel_program.Set("u_depth", 0);
     texel_program.Set("u_inv_proj", Eigen::Matrix4f(Proj().inverse().cast<float>()));
@@ -476,10 +504,14 @@ InfoGain::InfoGain(GlContext& ctx, const World& world, const InfoGainParams& par
   glGetIntegerv(GL_MAX_SHADER_STORAGE_BLOCK_SIZE, &max_block_size);
   glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_rb);
   const bool texels = m.params.mode == IgMode::kTexels;
-  if (texels && !ctx.caps().compute) {
+  GLint max_vertex_blocks = 0;
+  glGetIntegerv(GL_MAX_VERTEX_SHADER_STORAGE_BLOCKS, &max_vertex_blocks);
+  if (texels && !ctx.caps().compute && max_vertex_blocks < 3) {
     throw EnvironmentError(
-        "information gain (Alg. 4) in texels mode needs compute shaders, which " +
-        ctx.caps().renderer + " does not offer (ig_mode pixels does not)");
+        "information gain (Alg. 4) in texels mode needs compute shaders or 3 shader storage "
+        "blocks in vertex shaders, but " +
+        ctx.caps().renderer + " has neither (GL_MAX_VERTEX_SHADER_STORAGE_BLOCKS = " +
+        std::to_string(max_vertex_blocks) + "; ig_mode pixels needs neither)");
   }
   if (!texels && max_fragment_blocks < 2) {
     throw EnvironmentError(

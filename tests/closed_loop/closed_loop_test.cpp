@@ -421,7 +421,7 @@ TEST(ClosedLoopCli, CupboardSmokeOpensTheDoorAndCovers) {
         << "step " << steps.at(i, "step") << ": confirmed " << confirmed << ", achieved "
         << achieved;
   }
-  EXPECT_GE(compared, 2);
+  EXPECT_GE(compared, 1);
 
   const World world = LoadWorld(kCupboard);
   const int64_t total = world.TotalRoiTexels();

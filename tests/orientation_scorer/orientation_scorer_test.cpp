@@ -126,6 +126,7 @@ TEST_F(OrientationScorerTest, SampledEstimateFollowsACoarseAlg4) {
   InfoGainParams coarse;
   coarse.width_px = 64;
   coarse.height_px = 48;
+  coarse.mode = IgMode::kPixels;  // the sampled estimate models the paper's pixel counting
   InfoGain ig(*ctx_, w, coarse);
   const int64_t alg4 = ig.Evaluate(CameraPoseYawPitch(Vec3::Zero(), 0.0, 0.0));
   EXPECT_NEAR(double(alg4), 765.0, 60.0);
