@@ -417,7 +417,7 @@ Candidate Engine::AtPose(ConfigMaps& m, int cell, double height_m, double yaw_ra
   return c;
 }
 
-void Engine::Finish(std::vector<Candidate> candidates, StepPlan* plan) {
+void Engine::Finish(std::vector<Candidate> candidates, StepPlan* plan, bool must_step) {
   // Deterministic order: utility, then lower cost, then cell position.
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const Candidate& a, const Candidate& b) {
@@ -435,13 +435,14 @@ void Engine::Finish(std::vector<Candidate> candidates, StepPlan* plan) {
   for (const Candidate& c : candidates) any_gain |= c.ig_confirmed > 0;
   bool any_cell = false;  // some reachable cell was looked at (its utility map entry is set)
   for (float u : plan->utility_map) any_cell |= std::isfinite(u);
+  const bool stop_on_negative = params_.stop_on_negative_utility && !must_step;
   if (candidates.empty()) {
     plan->stop = true;
     plan->stop_reason = any_cell ? "nothing unobserved reachable" : "no reachable viewpoint";
-  } else if (!any_gain) {
+  } else if (!any_gain && !must_step) {
     plan->stop = true;
     plan->stop_reason = "nothing unobserved reachable";
-  } else if (candidates.front().utility < 0.0) {
+  } else if (stop_on_negative && candidates.front().utility < 0.0) {
     plan->stop = true;
     plan->stop_reason = "utility below zero";
     plan->chosen = candidates.front();
@@ -453,7 +454,11 @@ void Engine::Finish(std::vector<Candidate> candidates, StepPlan* plan) {
     bool found = false;
     int attempt = 0;
     for (const Candidate& c : candidates) {
-      if (c.utility < 0.0 || c.ig_confirmed <= 0 || attempt >= params_.max_ompl_attempts) break;
+      if (attempt >= params_.max_ompl_attempts) break;
+      if (stop_on_negative && (c.utility < 0.0 || c.ig_confirmed <= 0)) break;
+      // Without the utility rule the order is still by U, but a candidate that gains nothing
+      // is passed over (unless the step must be taken).
+      if (!must_step && c.ig_confirmed <= 0) continue;
       ++attempt;
       ++plan->ompl_attempts;
       ConfigMaps& m = *cache_.at(c.articulation);
@@ -491,6 +496,11 @@ void Engine::Finish(std::vector<Candidate> candidates, StepPlan* plan) {
         continue;
       }
       plan->chosen = c;
+      if (c.utility < 0.0) {
+        plan->events.push_back(
+            "chosen with utility " + std::to_string(c.utility) + " < 0: " +
+            (must_step ? "objects remain to be opened" : "the run's stop rule is not 'utility'"));
+      }
       plan->path_m = path.path_m;
       plan->path_length_m = path.length_m;
       // Grid geodesic of the same route (cell chain of ExtractPath).

@@ -83,8 +83,10 @@ class Engine {
                    int64_t gain);
   std::vector<int64_t> EvaluatePoses(ConfigMaps& m, const std::vector<Iso3>& poses);
 
-  /// Sorts `candidates`, decides stop / chooses, validates with OMPL, fills *plan.
-  void Finish(std::vector<Candidate> candidates, StepPlan* plan);
+  /// Sorts `candidates`, decides stop / chooses, validates with OMPL, fills *plan. `must_step`:
+  /// neither a negative utility nor the lack of a confirmed gain stops the step (open-all-first
+  /// while objects remain closed); only the lack of a candidate or of a base path does.
+  void Finish(std::vector<Candidate> candidates, StepPlan* plan, bool must_step = false);
 
   /// Alg. 5-6 utility maps (null without a GL context), and the anchor options they use.
   gpu::UtilityEstimator* Estimator();

@@ -86,7 +86,8 @@ nlohmann::json ToJson(const PlannerParams& p) {
           {"max_ompl_attempts", p.max_ompl_attempts},
           {"ig_backend", p.ig_backend},
           {"panorama_width_px", p.panorama_width_px},
-          {"anchor_points_per_edge", p.anchor_points_per_edge}};
+          {"anchor_points_per_edge", p.anchor_points_per_edge},
+          {"stop_on_negative_utility", p.stop_on_negative_utility}};
 }
 
 }  // namespace articover::planner

@@ -5,11 +5,14 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <optional>
 #include <random>
+#include <set>
 
 #include "articover/planner/planner.h"
 #include "articover/sim/collision.h"
 #include "articover/sim/error.h"
+#include "articover/sim/physics.h"
 #include "engine.h"
 
 namespace articover::planner {
@@ -74,8 +77,9 @@ class EnginePlanner : public Planner {
     StepPlan plan;
     plan.planner = name_;
     engine_.BeginStep(state, coverage, &plan);
+    must_step_ = false;
     std::vector<Candidate> candidates = Candidates(state, &plan);
-    engine_.Finish(std::move(candidates), &plan);
+    engine_.Finish(std::move(candidates), &plan, must_step_);
     plan.timings_ms.emplace_back("plan/total", engine_.Ms(t0));
     return plan;
   }
@@ -286,6 +290,7 @@ class EnginePlanner : public Planner {
   std::string name_;
   Engine engine_;
   std::unique_ptr<ObjectCollisionChecker> collisions_;
+  bool must_step_ = false;  // set by Candidates: Engine::Finish's must_step for this step
 };
 
 /// "greedy-panorama" (the paper): Alg. 6 utility maps for "move nothing" and every object x
@@ -356,24 +361,81 @@ class GreedyExhaustive : public EnginePlanner {
   }
 };
 
-/// First step: every object to max(openings) at once (one step; ONE viewpoint chosen in the
-/// all-open configuration, cost = sum of all articulation costs). Afterwards: static.
+/// The baseline that opens everything first, ignoring what it costs: while objects remain to be
+/// opened, each step opens the nearest one (by path distance from the base to its manipulation
+/// pose) to max(openings) and takes the best view in that configuration (coarse Alg. 4 ranking,
+/// confirmed), whatever its utility; afterwards it plans like "static". An object counts as
+/// opened once a step has moved it (physics may stop it short: it is not tried again) or when it
+/// is at max(openings) already.
 class OpenAllFirst : public EnginePlanner {
  public:
   using EnginePlanner::EnginePlanner;
 
+  StepPlan Plan(const WorldState& state, const CoverageState& coverage) override {
+    StepPlan plan = EnginePlanner::Plan(state, coverage);
+    if (!plan.stop) Replay(plan);
+    return plan;
+  }
+  void Replay(const StepPlan& executed) override {
+    for (int j : executed.chosen.objects) opened_.insert(j);
+  }
+
  protected:
   std::vector<Candidate> Candidates(const WorldState& state, StepPlan* plan) override {
-    const double open =
-        *std::max_element(engine_.params().openings.begin(), engine_.params().openings.end());
-    std::vector<int> closed;
+    const PlannerParams& p = engine_.params();
+    const double open = *std::max_element(p.openings.begin(), p.openings.end());
+    std::vector<std::pair<double, int>> closed;  // (path distance, object)
     for (int j = 0; j < int(state.articulation.size()); ++j) {
-      if (state.articulation[j] < open - 1e-12) closed.push_back(j);
+      if (opened_.count(j) || state.articulation[size_t(j)] >= open - p.opening_tolerance) continue;
+      closed.emplace_back(PathToObject(state, j), j);
     }
-    Configuration c = closed.empty() ? engine_.Current() : engine_.Multi(closed, open, "open-all");
-    // The utility map of one object does not describe all of them open: coarse Alg. 4 ranking.
-    return RankAndConfirm({c}, engine_.params().exhaustive_stride_cells, plan);
+    std::stable_sort(closed.begin(), closed.end());
+    for (const auto& [metres, j] : closed) {
+      const Configuration c = engine_.Multi({j}, open, "open-nearest");
+      std::vector<Candidate> out = RankAndConfirm({c}, p.exhaustive_stride_cells, plan);
+      char what[200];
+      std::snprintf(what, sizeof what,
+                    "open-all-first: opening %s, the nearest of %zu left to open (path %.2f m)",
+                    engine_.world().objects[size_t(j)].name.c_str(), closed.size(), metres);
+      if (out.empty()) {
+        plan->events.push_back(std::string(what) + ": no viewpoint in that configuration");
+        continue;
+      }
+      plan->events.push_back(what);
+      must_step_ = true;
+      return out;
+    }
+    // Everything opened (or no opening configuration has a viewpoint): static greedy.
+    return PanoramaRankAndConfirm({engine_.Current()}, plan);
   }
+
+ private:
+  /// Path length (metres-equivalent, the current configuration's path field) from the base to
+  /// the object's manipulation pose: the best over the cells within kNearM of the pose of the
+  /// cell's path plus the straight remainder (the pose itself may be inscribed). +inf when the
+  /// object has no manipulation pose or none of those cells is reachable.
+  double PathToObject(const WorldState& state, int object) {
+    constexpr double kNearM = 0.6;
+    const std::optional<Pose2> pose = ManipulationPose(engine_.world(), state, object);
+    ConfigMaps& m = engine_.Maps(engine_.Current());
+    if (!pose || !m.ok) return kInfD;
+    const gpu::GridGeometry& g = m.nav.geometry;
+    const Vec2 target(pose->x, pose->y);
+    const Eigen::Vector2i c = g.CellOf(target);
+    const int r = int(std::ceil(kNearM / g.resolution_m));
+    double best = kInfD;
+    for (int y = c.y() - r; y <= c.y() + r; ++y) {
+      for (int x = c.x() - r; x <= c.x() + r; ++x) {
+        if (!g.Contains(x, y)) continue;
+        const double d = (g.CellCenter(x, y) - target).norm();
+        if (d > kNearM) continue;
+        best = std::min(best, m.travel_m[size_t(g.Index(x, y))] + d);
+      }
+    }
+    return best;
+  }
+
+  std::set<int> opened_;
 };
 
 /// The original's baseline: random articulation x random reachable pose and orientation; the
@@ -432,6 +494,10 @@ class RandomPlanner : public EnginePlanner {
 
 std::vector<std::string> PlannerNames() {
   return {"greedy-panorama", "static", "open-all-first", "random", "greedy-exhaustive"};
+}
+
+bool StopsOnNegativeUtilityByDefault(const std::string& name) {
+  return name != "random" && name != "open-all-first";
 }
 
 std::unique_ptr<Planner> MakePlanner(const std::string& name, const World& world,

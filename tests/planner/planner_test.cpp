@@ -122,16 +122,98 @@ TEST(Planner, SameSeedGivesIdenticalSteps) {
   }
 }
 
-TEST(Planner, OpenAllFirstOpensEverythingAtOnce) {
+// Three cupboards along the wall x = 1..1.4 at y = -1, 0, +1, the robot in the corner at
+// y = -1.6: whatever view a step ends at, the next closed cupboard along the wall is the nearest.
+// Opening any of them costs far more than it shows.
+World ThreeExpensiveCupboards() {
   World w = PlannerWorld();
-  AddCupboard(w, +1.0, "near");
-  AddCupboard(w, -1.0, "far");
-  const StepPlan s = PlanOnce(w, "open-all-first", FastParams());
-  ASSERT_FALSE(s.stop) << s.stop_reason;
-  EXPECT_EQ(s.chosen.mode, "open-all");
-  EXPECT_EQ(s.chosen.objects.size(), 2u);
-  EXPECT_NEAR(s.chosen.cost.articulation, w.objects[0].cost(0.0, 1.0) + w.objects[1].cost(0.0, 1.0),
-              1e-12);
+  w.robot.initial_pose = Pose2{0.3, -1.6, 0.0};
+  AddCupboard(w, +1.0, "a", 20.0, true, -1.0, -1.0);
+  AddCupboard(w, +1.0, "b", 20.0, true, 0.0, 1.0);
+  AddCupboard(w, +1.0, "c", 20.0, true, 1.0, 1.0);
+  for (ArticulatedObject& o : w.objects) o.cost.fixed = 100.0;
+  return w;
+}
+
+// The planner's steps executed exactly (no physics): the next state has the chosen articulation
+// and the base at the chosen viewpoint.
+WorldState After(const WorldState& s, const StepPlan& plan) {
+  WorldState next = s;
+  next.articulation = plan.chosen.articulation;
+  next.base = plan.chosen.base;
+  return next;
+}
+
+TEST(Planner, OpenAllFirstOpensTheNearestObjectFirstWhateverItCosts) {
+  const World w = ThreeExpensiveCupboards();
+  // The paper's greedy rule would not open any of them.
+  const StepPlan greedy = PlanOnce(w, "greedy-panorama", FastParams());
+  EXPECT_TRUE(greedy.stop);
+  EXPECT_EQ(greedy.stop_reason, "utility below zero");
+
+  auto planner = MakePlanner("open-all-first", w, nullptr, FastParams());
+  WorldState state = WorldState::Initial(w);
+  const CoverageState none = CoverageState::Empty(w);
+  std::vector<int> order;
+  for (int step = 0; step < 3; ++step) {
+    SCOPED_TRACE("step " + std::to_string(step));
+    const StepPlan s = planner->Plan(state, none);
+    ASSERT_FALSE(s.stop) << s.stop_reason;
+    ASSERT_EQ(s.chosen.objects.size(), 1u);
+    EXPECT_EQ(s.chosen.mode, "open-nearest");
+    EXPECT_LT(s.chosen.utility, 0.0) << "the cost must not stop it";
+    EXPECT_NEAR(s.chosen.cost.articulation, w.objects[s.chosen.objects[0]].cost(0.0, 1.0), 1e-12);
+    EXPECT_GT(s.chosen.ig_confirmed, 0);
+    order.push_back(s.chosen.objects[0]);
+    state = After(state, s);
+  }
+  EXPECT_EQ(order, (std::vector<int>{0, 1, 2})) << "nearest first along the wall";
+  // Everything open: views only (or a stop when there is nothing left to gain).
+  const StepPlan view = planner->Plan(state, none);
+  EXPECT_TRUE(view.chosen.objects.empty()) << ToJson(view, w).dump(1);
+}
+
+TEST(Planner, OpenAllFirstReplayedStepsAreNotOpenedAgain) {
+  const World w = ThreeExpensiveCupboards();
+  auto first = MakePlanner("open-all-first", w, nullptr, FastParams());
+  const WorldState s0 = WorldState::Initial(w);
+  const CoverageState none = CoverageState::Empty(w);
+  const StepPlan p0 = first->Plan(s0, none);
+  ASSERT_FALSE(p0.stop) << p0.stop_reason;
+  // The object physics stopped before it moved at all: still at p = 0, but tried.
+  WorldState s1 = After(s0, p0);
+  s1.articulation[size_t(p0.chosen.objects[0])] = 0.0;
+  const StepPlan p1 = first->Plan(s1, none);
+  ASSERT_FALSE(p1.stop) << p1.stop_reason;
+  EXPECT_NE(p1.chosen.objects, p0.chosen.objects) << "an object is tried once";
+  // A resumed planner that replays the first step plans the same second step.
+  auto resumed = MakePlanner("open-all-first", w, nullptr, FastParams());
+  resumed->Replay(p0);
+  resumed->SetStepIndex(1);
+  EXPECT_EQ(WithoutTimings(resumed->Plan(s1, none), w).dump(), WithoutTimings(p1, w).dump());
+}
+
+TEST(Planner, WithoutTheUtilityRuleTheBestGainingCandidateIsTaken) {
+  World w = PlannerWorld();
+  const int door = AddCupboard(w, +1.0, "cupboard");
+  w.objects[door].cost.fixed = 100.0;
+  PlannerParams p = FastParams();
+  p.stop_on_negative_utility = false;
+  for (const std::string name : {"greedy-panorama", "random"}) {
+    SCOPED_TRACE(name);
+    const StepPlan s = PlanOnce(w, name, p);
+    ASSERT_FALSE(s.stop) << s.stop_reason;
+    EXPECT_EQ(s.chosen.objects, std::vector<int>{door});
+    EXPECT_LT(s.chosen.utility, 0.0);
+    EXPECT_GT(s.chosen.ig_confirmed, 0);
+    bool said = false;
+    for (const std::string& e : s.events) said |= e.find("stop rule is not 'utility'") != e.npos;
+    EXPECT_TRUE(said);
+  }
+  // Still a stop when nothing unobserved is reachable at all (the static planner cannot open).
+  const StepPlan st = PlanOnce(w, "static", p);
+  EXPECT_TRUE(st.stop);
+  EXPECT_EQ(st.stop_reason, "nothing unobserved reachable");
 }
 
 TEST(Planner, RandomFindsAPositiveStep) {

@@ -2,13 +2,14 @@
 // The next-best-view planner (paper Sec. III, IV-F): from the current state (robot pose,
 // articulation positions, observed texels) choose the next step s_i = (viewpoint v_i with camera
 // orientation, articulation positions p_i) maximising U = alpha * IG - beta * cost (Eq. 1-2),
-// or stop when the best utility is below zero or nothing unobserved is reachable.
+// or stop when the best utility is below zero (unless PlannerParams::stop_on_negative_utility is
+// off) or nothing unobserved is reachable.
 //
 // Planners are strategies chosen by name (MakePlanner): "greedy-panorama" (the paper: utility
 // maps from panoramas, Alg. 5-6), "greedy-exhaustive" (true utility from Alg. 4 at every
 // reachable cell; the ground truth, slow), "random" (the original's random-search baseline),
-// "static" (greedy, never articulates), "open-all-first" (open every object, then plan
-// statically).
+// "static" (greedy, never articulates), "open-all-first" (open every object, nearest first,
+// one per step, then plan statically). docs/planner.md states each rule.
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
@@ -123,6 +124,11 @@ struct PlannerParams {
   /// An object whose p is within this of a candidate opening counts as being at it (physics
   /// stops a drawer at 0.99 of its travel; re-opening it to 1.0 would pay the fixed cost again).
   double opening_tolerance = 0.05;
+  /// Stop when the best candidate's utility is below zero (the paper's rule, `articover run
+  /// --stop utility`). Off, the best candidate with a confirmed gain > 0 is taken even at a
+  /// negative utility: the run ends by a rule of the closed loop instead (coverage, budget, no
+  /// progress) or when nothing unobserved is reachable (docs/closed_loop.md, "Stop rules").
+  bool stop_on_negative_utility = true;
   void Validate() const;  // throws InputError naming the field
 };
 
@@ -137,6 +143,10 @@ class Planner {
   virtual void SetStepIndex(int next) {
     throw std::runtime_error("planner " + name() + " cannot resume a run");
   }
+  /// Resuming: the logged plan of each finished step, in order, before SetStepIndex. Planners
+  /// that remember what they did (open-all-first: the objects it has opened) rebuild that memory
+  /// from it; the others need nothing.
+  virtual void Replay(const StepPlan& executed) { (void)executed; }
 };
 
 /// Throws InputError for an unknown name (listing the known ones). `gl` may be null for
@@ -144,5 +154,9 @@ class Planner {
 std::unique_ptr<Planner> MakePlanner(const std::string& name, const World& world,
                                      gpu::GlContext* gl, const PlannerParams& params);
 std::vector<std::string> PlannerNames();
+/// Whether the planner of this name stops on U < 0 by default (`articover run` without
+/// --stop): true for greedy-panorama, greedy-exhaustive and static (the paper's rule), false for
+/// the baselines random and open-all-first, whose rule is to go on while anything is gained.
+bool StopsOnNegativeUtilityByDefault(const std::string& name);
 
 }  // namespace articover::planner
