@@ -1,4 +1,5 @@
 // articover run WORLD [--planner NAME] [--seed S] [--max-steps N] [--max-wall-s T] [--snapshots]
+//                     [--stop RULE] [--min-gain-fraction F] [--variation none|start|noise]
 //                     [--gpu-device N] --out DIR
 // The closed loop of Sec. V-C (experiments/closed_loop.h): plan -> execute in Bullet -> observe
 // -> log. Files and columns: docs/closed_loop.md. SIGINT/SIGTERM end the run after the current
@@ -32,6 +33,9 @@ struct RunArgs {
   uint64_t seed = 1;
   int max_steps = 20;
   int max_no_gain_steps = 2;
+  double min_gain_fraction = 0.001;
+  std::string stop;  // empty: the planner's default rule
+  std::string variation = "none";
   double max_wall_s = 0.0;
   bool snapshots = false;
   bool no_initial = false;
@@ -66,10 +70,15 @@ int Run(const RunArgs& a) {
   if (a.obs_width < 0 || a.obs_height < 0 || a.obs_width > 8192 || a.obs_height > 8192) {
     throw InputError("", "--obs-width/--obs-height", "must be between 1 and 8192 pixels");
   }
+  experiments::CheckMinGainFraction(a.min_gain_fraction);
+  experiments::CheckVariation(a.variation);
+  const experiments::StopRule stop =
+      a.stop.empty() ? experiments::DefaultStopRule(a.planner) : experiments::ParseStopRule(a.stop);
   World world = LoadWorld(a.world);
 
   planner::PlannerParams pp;
   pp.seed = a.seed;
+  pp.stop_on_negative_utility = stop.StopsOnNegativeUtility();
   if (a.ig_width > 0) pp.ig_width_px = a.ig_width;
   if (a.ig_height > 0) pp.ig_height_px = a.ig_height;
   if (!a.openings.empty()) pp.openings = a.openings;
@@ -79,6 +88,11 @@ int Run(const RunArgs& a) {
     std::vector<experiments::Override> overrides;
     for (const std::string& s : a.set) overrides.push_back(experiments::ParseOverride(s));
     experiments::ApplyOverrides(overrides, world, pp);
+  }
+  if (pp.stop_on_negative_utility != stop.StopsOnNegativeUtility()) {
+    throw InputError("", "--set stop_on_negative_utility",
+                     std::string("contradicts the stop rule '") + stop.ToString() +
+                         "' (only the rule 'utility' stops on U < 0; choose the rule with --stop)");
   }
   pp.Validate();
 
@@ -99,6 +113,9 @@ int Run(const RunArgs& a) {
   opt.max_steps = a.max_steps;
   opt.max_wall_s = a.max_wall_s;
   opt.max_no_gain_steps = a.max_no_gain_steps;
+  opt.min_gain_fraction = a.min_gain_fraction;
+  opt.stop = stop;
+  opt.variation = a.variation;
   opt.observe_initial = !a.no_initial;
   opt.snapshots = a.snapshots;
   opt.observation.width_px = a.obs_width;
@@ -110,7 +127,7 @@ int Run(const RunArgs& a) {
   opt.planner_params = pp;
   opt.command_line = OwnCommandLine();
   opt.gpu_device = a.gpu_device;
-  opt.sim.noise_seed = a.seed;  // noise is off by default; when enabled it follows the seed
+  opt.sim.noise_seed = a.seed;  // noise is off unless --variation noise; it follows the seed
   opt.resume = a.resume;
 
   experiments::InstallStopSignalHandlers();
@@ -253,6 +270,18 @@ const Registrar kReg{
           ->capture_default_str();
       sub.add_option("--max-no-gain-steps", a->max_no_gain_steps,
                      "stop after this many consecutive steps that observed nothing new (0 = off)")
+          ->capture_default_str();
+      sub.add_option("--min-gain-fraction", a->min_gain_fraction,
+                     "a step observing fewer new texels than this fraction of the coverable "
+                     "(else total ROI) texels counts as no gain for --max-no-gain-steps")
+          ->capture_default_str();
+      sub.add_option("--stop", a->stop,
+                     "stop rule: utility (U < 0; default of greedy-panorama, greedy-exhaustive, "
+                     "static), gain (only when nothing is gained; default of random, "
+                     "open-all-first), coverage:F, budget:C (docs/closed_loop.md)");
+      sub.add_option("--variation", a->variation,
+                     "what the seed varies: none, start (the start pose), noise (actuation and "
+                     "pose noise)")
           ->capture_default_str();
       sub.add_option("--max-wall-s", a->max_wall_s,
                      "stop before planning once this many wall-clock seconds passed (0 = none)")

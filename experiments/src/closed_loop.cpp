@@ -281,6 +281,8 @@ std::vector<std::string> CsvRowOf(const StepRecord& r) {
           std::to_string(r.ig_achieved),
           Num(r.coverage, 6),
           std::to_string(r.observed_texels),
+          r.coverable_texels > 0 ? std::to_string(r.coverable_texels) : "",
+          r.coverable_texels > 0 ? Num(r.coverage_of_coverable, 6) : "",
           opt(c.cost.travel, 6),
           opt(c.cost.articulation, 6),
           opt(c.cost.inflation, 6),
@@ -482,37 +484,121 @@ json JsonOf(const World& world, const StepRecord& r) {
   }
   json path = json::array();
   for (const auto& v : r.path_executed_m) path.push_back({v.x(), v.y()});
-  json j = {{"step", r.step},
-            {"initial", r.initial},
-            {"plan", r.initial ? json(nullptr) : planner::ToJson(r.plan, world)},
-            {"execution",
-             {{"moves", moves},
-              {"path_source", r.path_source},
-              {"path_executed_m", path},
-              {"path_driven_m", r.path_driven_m},
-              {"drive_reached", r.drive_reached},
-              {"drive_blocked", r.drive_blocked},
-              {"drive_blocked_by", r.drive_blocked_by},
-              {"achieved", AchievedJson(r)},
-              {"sim_time_s", r.sim_time_s},
-              {"sim_phase_s",
-               {{"approach", r.sim_approach_s},
-                {"articulate", r.sim_articulate_s},
-                {"drive", r.sim_drive_s},
-                {"camera", r.sim_camera_s}}},
-              {"blocked", r.blocked},
-              {"events", r.events}}},
-            {"observation",
-             {{"ig_achieved", r.ig_achieved},
-              {"observed_texels", r.observed_texels},
-              {"coverage", r.coverage}}},
-            {"wall_ms",
-             {{"plan", r.plan_wall_ms},
-              {"execute", r.execute_wall_ms},
-              {"observe", r.observe_wall_ms},
-              {"snapshot", r.snapshot_wall_ms},
-              {"step", r.step_wall_ms}}}};
+  json j = {
+      {"step", r.step},
+      {"initial", r.initial},
+      {"plan", r.initial ? json(nullptr) : planner::ToJson(r.plan, world)},
+      {"execution",
+       {{"moves", moves},
+        {"path_source", r.path_source},
+        {"path_executed_m", path},
+        {"path_driven_m", r.path_driven_m},
+        {"drive_reached", r.drive_reached},
+        {"drive_blocked", r.drive_blocked},
+        {"drive_blocked_by", r.drive_blocked_by},
+        {"achieved", AchievedJson(r)},
+        {"sim_time_s", r.sim_time_s},
+        {"sim_phase_s",
+         {{"approach", r.sim_approach_s},
+          {"articulate", r.sim_articulate_s},
+          {"drive", r.sim_drive_s},
+          {"camera", r.sim_camera_s}}},
+        {"blocked", r.blocked},
+        {"events", r.events}}},
+      {"observation",
+       {{"ig_achieved", r.ig_achieved},
+        {"observed_texels", r.observed_texels},
+        {"coverage", r.coverage},
+        {"coverable_texels", r.coverable_texels > 0 ? json(r.coverable_texels) : json(nullptr)},
+        {"coverage_of_coverable",
+         r.coverable_texels > 0 ? json(r.coverage_of_coverable) : json(nullptr)}}},
+      {"wall_ms",
+       {{"plan", r.plan_wall_ms},
+        {"execute", r.execute_wall_ms},
+        {"observe", r.observe_wall_ms},
+        {"snapshot", r.snapshot_wall_ms},
+        {"step", r.step_wall_ms}}}};
   return j;
+}
+
+// The texels that coverage:F and min_gain_fraction refer to: the coverable ones when known.
+int64_t CoverageBase(const ClosedLoopOptions& opt, int64_t total) {
+  return opt.coverable_texels > 0 ? opt.coverable_texels : total;
+}
+
+// The run options that decide the outcome, checked before anything runs.
+void ValidateLoopOptions(const ClosedLoopOptions& opt, const World& world) {
+  if (opt.max_steps < 0) throw InputError("", "--max-steps", "must be >= 0");
+  if (!(opt.max_wall_s >= 0.0)) throw InputError("", "--max-wall-s", "must be >= 0");
+  CheckMinGainFraction(opt.min_gain_fraction);
+  CheckVariation(opt.variation);
+  const int64_t total = world.TotalRoiTexels();
+  if (opt.coverable_texels < -1 || opt.coverable_texels > total) {
+    throw InputError("", "coverable_texels",
+                     "must be -1 (unknown) or in [0, " + std::to_string(total) +
+                         "] (the world's ROI texels), got " + std::to_string(opt.coverable_texels));
+  }
+  if (opt.stop.StopsOnNegativeUtility() != opt.planner_params.stop_on_negative_utility) {
+    throw InputError("", "--stop",
+                     "the rule '" + opt.stop.ToString() + "' needs the planner's " +
+                         "stop_on_negative_utility " +
+                         (opt.stop.StopsOnNegativeUtility() ? "on" : "off") +
+                         " (only the rule 'utility' stops on U < 0)");
+  }
+}
+
+// What the loop's rules and the variation make of the options: recorded under "loop" in the
+// manifest (and compared on --resume).
+json LoopJson(const ClosedLoopOptions& opt, const World& world, const WorldState& start) {
+  const int64_t total = world.TotalRoiTexels();
+  const bool known = opt.coverable_texels > 0;
+  return {{"max_steps", opt.max_steps},
+          {"max_no_gain_steps", opt.max_no_gain_steps},
+          {"min_gain_fraction", opt.min_gain_fraction},
+          {"min_gain_texels", opt.min_gain_fraction * double(CoverageBase(opt, total))},
+          {"stop", opt.stop.ToString()},
+          {"coverable_texels", known ? json(opt.coverable_texels) : json(nullptr)},
+          {"coverage_basis",
+           known ? "coverable texels" : "total ROI texels (the coverable count is unknown)"},
+          {"variation", opt.variation},
+          {"start_pose", ToJson(start.base)},
+          {"max_wall_s", opt.max_wall_s},
+          {"observe_initial", opt.observe_initial},
+          {"snapshots", opt.snapshots},
+          {"snapshot_width_px", opt.snapshot_width_px},
+          {"snapshot_height_px", opt.snapshot_height_px},
+          {"execution_paths",
+           "planner path when nothing is articulated; otherwise the CPU grid shortest path "
+           "(cpu-edt costmap + cpu-dial) in the current state, straight segment when the grid "
+           "has none"}};
+}
+
+// The stop of the rules coverage:F and budget:C after the last logged step ("" = go on).
+std::string RuleStopReason(const ClosedLoopOptions& opt, int64_t total, int64_t observed,
+                           double cum_cost) {
+  const StopRule& r = opt.stop;
+  if (r.kind == StopRule::Kind::kCoverage) {
+    const int64_t base = CoverageBase(opt, total);
+    if (base > 0 && double(observed) >= r.value * double(base)) {
+      return "coverage " + Num(double(observed) / double(base), 4) + " of the " +
+             (opt.coverable_texels > 0 ? "coverable" : "total") + " texels reached (" +
+             r.ToString() + ")";
+    }
+  } else if (r.kind == StopRule::Kind::kBudget && cum_cost >= r.value) {
+    return "budget reached: cumulative cost " + Num(cum_cost, 4) + " (" + r.ToString() + ")";
+  }
+  return "";
+}
+
+// The planner's step counter and memory after the replayed steps of a resumed run.
+void RestorePlanner(planner::Planner& planner, const std::vector<StepRecord>& replayed) {
+  int next_step_index = -1;
+  for (const StepRecord& rec : replayed) {
+    if (rec.initial) continue;
+    planner.Replay(rec.plan);
+    next_step_index = rec.plan.step_index + 1;
+  }
+  if (next_step_index >= 0) planner.SetStepIndex(next_step_index);
 }
 
 }  // namespace
@@ -548,6 +634,8 @@ const std::vector<std::string>& StepsCsvColumns() {
                                                     "ig_achieved",
                                                     "coverage",
                                                     "observed_texels",
+                                                    "coverable_texels",
+                                                    "coverage_of_coverable",
                                                     "cost_travel",
                                                     "cost_articulation",
                                                     "cost_inflation",
@@ -586,9 +674,12 @@ ClosedLoopResult RunClosedLoop(const World& world, gpu::GlContext& gl, planner::
                                const ClosedLoopOptions& opt) {
   const auto t_start = Clock::now();
   const std::string start_time = UtcNowIso8601();
-  if (opt.max_steps < 0) throw InputError("", "--max-steps", "must be >= 0");
-  if (!(opt.max_wall_s >= 0.0)) throw InputError("", "--max-wall-s", "must be >= 0");
-  opt.sim.validate();
+  ValidateLoopOptions(opt, world);
+  const SimulationParams sim_params =
+      opt.variation == "noise" ? WithNoise(opt.sim, opt.seed) : opt.sim;
+  sim_params.validate();
+  WorldState start_state = WorldState::Initial(world);
+  if (opt.variation == "start") start_state.base = DrawStartPose(world, opt.seed);
 
   gpu::InfoGainParams obs = opt.observation;
   if (obs.width_px == 0) obs.width_px = world.robot.camera.width;
@@ -627,23 +718,13 @@ ClosedLoopResult RunClosedLoop(const World& world, gpu::GlContext& gl, planner::
                            {"reported_name", planner.name()},
                            {"params", planner::ToJson(opt.planner_params)}};
     manifest["seed"] = opt.seed;
-    manifest["simulation"] = ToJson(opt.sim);
+    manifest["simulation"] = ToJson(sim_params);
     manifest["manipulation"] = ToJson(opt.manipulation);
     manifest["observation"] = {{"backend", "gles"},          {"width_px", obs.width_px},
                                {"height_px", obs.height_px}, {"fov_h_rad", obs.fov_h_rad},
                                {"fov_v_rad", obs.fov_v_rad}, {"near_m", obs.near_m},
                                {"far_m", obs.far_m}};
-    manifest["loop"] = {{"max_steps", opt.max_steps},
-                        {"max_no_gain_steps", opt.max_no_gain_steps},
-                        {"max_wall_s", opt.max_wall_s},
-                        {"observe_initial", opt.observe_initial},
-                        {"snapshots", opt.snapshots},
-                        {"snapshot_width_px", opt.snapshot_width_px},
-                        {"snapshot_height_px", opt.snapshot_height_px},
-                        {"execution_paths",
-                         "planner path when nothing is articulated; otherwise the CPU grid "
-                         "shortest path (cpu-edt costmap + cpu-dial) in the current state, "
-                         "straight segment when the grid has none"}};
+    manifest["loop"] = LoopJson(opt, world, start_state);
     manifest["build"] = {
         {"version", bi.version}, {"git_revision", bi.git_revision}, {"build_type", bi.build_type}};
     manifest["host"] = bi.host;
@@ -766,7 +847,7 @@ ClosedLoopResult RunClosedLoop(const World& world, gpu::GlContext& gl, planner::
   };
 
   try {
-    Simulation sim(world, WorldState::Initial(world), opt.sim);
+    Simulation sim(world, start_state, sim_params);
     gpu::InfoGain ig(gl, world, obs);
     std::unique_ptr<gpu::SceneRenderer> renderer;
     TopView top;
@@ -814,6 +895,11 @@ ClosedLoopResult RunClosedLoop(const World& world, gpu::GlContext& gl, planner::
     std::vector<Vec2> trail{Vec2(sim.State().base.x, sim.State().base.y)};
     double cum_travel = 0, cum_art = 0, cum_infl = 0, cum_driven = 0;
     const int64_t total = world.TotalRoiTexels();
+    // A step that observed fewer texels than this made no progress (max_no_gain_steps).
+    const double min_gain_texels = opt.min_gain_fraction * double(CoverageBase(opt, total));
+    auto no_gain = [&](const StepRecord& rec) {
+      return rec.ig_achieved <= 0 || double(rec.ig_achieved) < min_gain_texels;
+    };
     const bool tty = opt.progress && opt.progress_stream && isatty(fileno(opt.progress_stream));
 
     // The observation (the only coverage update) of a step whose execution is done.
@@ -833,6 +919,10 @@ ClosedLoopResult RunClosedLoop(const World& world, gpu::GlContext& gl, planner::
       }
       rec.observed_texels = result.coverage.ObservedTexels();
       rec.coverage = total > 0 ? double(rec.observed_texels) / double(total) : 0.0;
+      rec.coverable_texels = opt.coverable_texels;
+      if (opt.coverable_texels > 0) {
+        rec.coverage_of_coverable = double(rec.observed_texels) / double(opt.coverable_texels);
+      }
       rec.observe_wall_ms = MsSince(t_obs);
       rec.sim_time_s = sim.SimTime();
       rec.cum_driven_m = cum_driven;
@@ -1046,12 +1136,18 @@ ClosedLoopResult RunClosedLoop(const World& world, gpu::GlContext& gl, planner::
       for (const auto& e : rec.plan.events) rec.events.push_back("planner: " + e);
     };
 
+    if (opt.progress && opt.progress_stream && opt.stop.kind == StopRule::Kind::kCoverage &&
+        opt.coverable_texels <= 0) {
+      std::fprintf(opt.progress_stream,
+                   "stop rule %s: coverage of the total ROI texels (the coverable count is "
+                   "unknown)\n",
+                   opt.stop.ToString().c_str());
+    }
     int no_gain_steps = 0;
     int first_step = 1;
     // ---- resume: re-execute the finished steps (deterministic Bullet, same observation) ----
     if (opt.resume && !resume.jsonl.empty()) {
       const std::string jpath = (out / "steps.jsonl").string();
-      int next_step_index = -1;
       for (size_t k = 0; k < resume.jsonl.size(); ++k) {
         const json& j = resume.jsonl[k];
         StepRecord rec;
@@ -1087,13 +1183,10 @@ ClosedLoopResult RunClosedLoop(const World& world, gpu::GlContext& gl, planner::
           }
         }
         result.steps.push_back(rec);
-        if (!rec.initial) {
-          no_gain_steps = rec.ig_achieved > 0 ? 0 : no_gain_steps + 1;
-          next_step_index = rec.plan.step_index + 1;
-        }
+        if (!rec.initial) no_gain_steps = no_gain(rec) ? no_gain_steps + 1 : 0;
         first_step = rec.step + 1;
       }
-      if (next_step_index >= 0) planner.SetStepIndex(next_step_index);
+      RestorePlanner(planner, result.steps);
       if (files) {
         manifest["steps_completed"] = result.steps.size();
         WriteFileAtomic(out / "manifest.json", manifest.dump(2) + "\n");
@@ -1124,6 +1217,14 @@ ClosedLoopResult RunClosedLoop(const World& world, gpu::GlContext& gl, planner::
         result.stop_reason = "stop requested";
         break;
       }
+      const int64_t observed = result.steps.empty() ? 0 : result.steps.back().observed_texels;
+      const std::string rule_stop =
+          RuleStopReason(opt, total, observed, cum_travel + cum_art + cum_infl);
+      if (!rule_stop.empty()) {
+        result.status = "finished";
+        result.stop_reason = rule_stop;
+        break;
+      }
       if (step > opt.max_steps) {
         result.status = "finished";
         result.stop_reason = "max steps";
@@ -1131,8 +1232,11 @@ ClosedLoopResult RunClosedLoop(const World& world, gpu::GlContext& gl, planner::
       }
       if (opt.max_no_gain_steps > 0 && no_gain_steps >= opt.max_no_gain_steps) {
         result.status = "finished";
-        result.stop_reason =
-            "no progress (" + std::to_string(no_gain_steps) + " steps without a new texel)";
+        result.stop_reason = "no progress (" + std::to_string(no_gain_steps) + " steps " +
+                             (min_gain_texels > 1.0 ? "observing fewer than " +
+                                                          Num(min_gain_texels, 1) + " new texels"
+                                                    : std::string("without a new texel")) +
+                             ")";
         break;
       }
       if (opt.max_wall_s > 0.0 &&
@@ -1167,7 +1271,7 @@ ClosedLoopResult RunClosedLoop(const World& world, gpu::GlContext& gl, planner::
       // Observe (the only coverage update) and log.
       observe(rec);
       log_step(rec, t_step);
-      no_gain_steps = rec.ig_achieved > 0 ? 0 : no_gain_steps + 1;
+      no_gain_steps = no_gain(rec) ? no_gain_steps + 1 : 0;
       if (stop_requested()) {
         result.status = "interrupted";
         result.stop_reason = "stop requested";

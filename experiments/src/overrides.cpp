@@ -5,6 +5,7 @@
 #include <functional>
 #include <sstream>
 
+#include "articover/experiments/run_options.h"
 #include "articover/sim/error.h"
 
 namespace articover::experiments {
@@ -168,6 +169,9 @@ const std::vector<KeyEntry>& Entries() {
             &planner::PlannerParams::consider_pairs);
     pp_bool("include_handle_detour", "add the detour to the handle to the travel cost",
             &planner::PlannerParams::include_handle_detour);
+    pp_bool("stop_on_negative_utility",
+            "the planner stops on U < 0 (set by the stop rule; must agree with it)",
+            &planner::PlannerParams::stop_on_negative_utility);
     pp_int("top_cells", "utility-map cells confirmed with Alg. 4",
            &planner::PlannerParams::top_cells, 1);
     pp_double("yaw_step_deg", "orientation sampling: yaw step",
@@ -285,6 +289,11 @@ void CheckOverrideKey(const std::string& key, const std::string& element) {
   }
   for (const auto& e : Entries()) {
     if (e.set && e.info.key == key) return;
+  }
+  if (IsRunOptionKey(key)) {
+    throw InputError("", element,
+                     "'" + key + "' is an option of articover run: use " + RunOptionFlag(key) +
+                         " (a sweep spec sets it in params: or grid:)");
   }
   const std::string near = DidYouMean(key, KeyNames());
   throw InputError("", element,

@@ -7,9 +7,11 @@
 #include <cctype>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <set>
 #include <system_error>
 
+#include "articover/experiments/run_options.h"
 #include "articover/experiments/sweep.h"
 #include "articover/planner/planner.h"
 #include "articover/sim/error.h"
@@ -144,18 +146,64 @@ std::string OverrideValue(const Ctx& c, const YAML::Node& n, const std::string& 
   c.Fail(el, "expected a value, got " + Describe(n), n);
 }
 
+// A key of params: or grid: is a parameter key (overrides.h) or a run option (run_options.h).
+void CheckKey(const Ctx& c, const std::string& key, const std::string& el, const YAML::Node& at) {
+  if (IsRunOptionKey(key)) return;
+  try {
+    CheckOverrideKey(key, el);
+  } catch (const InputError& e) {
+    c.Fail(e.element(), e.problem(), at);
+  }
+}
+
+// A run option's value is checked where it is written (parameter values are checked per world).
+void CheckValue(const Ctx& c, const std::string& key, const std::string& value,
+                const std::string& el, const YAML::Node& at) {
+  if (!IsRunOptionKey(key)) return;
+  try {
+    CheckRunOption(key, value, el);
+  } catch (const InputError& e) {
+    c.Fail(e.element(), e.problem(), at);
+  }
+}
+
 std::vector<Override> Params(const Ctx& c, const YAML::Node& n, const std::string& path) {
   std::vector<Override> out;
   for (const auto& [key, value] : Entries(c, n, path, {})) {
     const std::string el = path + "." + key;
-    try {
-      CheckOverrideKey(key, el);
-    } catch (const InputError& e) {
-      c.Fail(e.element(), e.problem(), value);
-    }
+    CheckKey(c, key, el, value);
     out.push_back({key, OverrideValue(c, value, el)});
+    CheckValue(c, key, out.back().value, el, value);
   }
   return out;
+}
+
+// The parameters of `ov` applied to a copy of `world` for each planner, as `articover run` does:
+// the planner's stop rule (the run option `stop`, else its default) sets
+// stop_on_negative_utility, which an explicit parameter may repeat but not contradict.
+void CheckParameters(const std::vector<Override>& ov, const World& world,
+                     const std::vector<std::string>& planners) {
+  std::vector<Override> params;
+  std::optional<StopRule> stop;
+  for (const Override& o : ov) {
+    if (o.key == "stop") stop = ParseStopRule(o.value, "stop");
+    if (!IsRunOptionKey(o.key)) params.push_back(o);
+  }
+  std::vector<std::string> names = planners;
+  if (names.empty()) names.push_back("");  // kind utility: the parameters alone
+  for (const std::string& name : names) {
+    World copy = world;
+    planner::PlannerParams pp;
+    const StopRule rule = stop ? *stop : DefaultStopRule(name);
+    if (!name.empty()) pp.stop_on_negative_utility = rule.StopsOnNegativeUtility();
+    ApplyOverrides(params, copy, pp, "");
+    pp.Validate();
+    if (!name.empty() && pp.stop_on_negative_utility != rule.StopsOnNegativeUtility()) {
+      throw InputError("", "stop_on_negative_utility",
+                       "contradicts the stop rule '" + rule.ToString() + "' of planner " + name +
+                           " (only the rule 'utility' stops on U < 0)");
+    }
+  }
 }
 
 // "label" for a folder name: [A-Za-z0-9._-], the rest '_'.
@@ -381,18 +429,16 @@ SweepSpec LoadSweepSpec(const fs::path& file, const fs::path& out_dir) {
       if (entries.empty()) c.Fail("grid", "empty grid (leave grid: out for a single point)", g);
       for (const auto& [key, values] : entries) {
         const std::string el = "grid." + key;
-        try {
-          CheckOverrideKey(key, el);
-        } catch (const InputError& e) {
-          c.Fail(e.element(), e.problem(), values);
-        }
+        CheckKey(c, key, el, values);
         SweepAxis axis{key, {}, Line(values)};
         if (!values.IsSequence() || values.size() == 0) {
           c.Fail(el, "empty grid: expected a non-empty list of values, got " + Describe(values),
                  values);
         }
         for (size_t i = 0; i < values.size(); ++i) {
-          axis.values.push_back(OverrideValue(c, values[i], el + "[" + std::to_string(i) + "]"));
+          const std::string vel = el + "[" + std::to_string(i) + "]";
+          axis.values.push_back(OverrideValue(c, values[i], vel));
+          CheckValue(c, key, axis.values.back(), vel, values[i]);
         }
         for (const auto& p : spec.params) {
           if (p.key == key) c.Fail(el, "also set in params:", values);
@@ -457,11 +503,8 @@ SweepSpec LoadSweepSpec(const fs::path& file, const fs::path& out_dir) {
       c.Fail(el, "world '" + w.file.string() + "' fails to load: " + e.what(), w.line);
     }
     auto check = [&](const std::vector<Override>& ov, int line) {
-      World copy = world;
-      planner::PlannerParams pp;
       try {
-        ApplyOverrides(ov, copy, pp, "");
-        pp.Validate();
+        CheckParameters(ov, world, spec.planners);
       } catch (const InputError& e) {
         c.Fail(el, "parameters do not apply to world '" + w.label + "': " + e.what(), line);
       }
@@ -585,8 +628,13 @@ std::vector<SweepJob> ExpandSweep(const SweepSpec& spec) {
             j.args.insert(j.args.end(), {"--obs-height", std::to_string(spec.obs_height)});
           }
           if (spec.snapshots) j.args.push_back("--snapshots");
-          for (const auto& o : j.overrides)
-            j.args.insert(j.args.end(), {"--set", o.key + "=" + o.value});
+          for (const auto& o : j.overrides) {
+            if (IsRunOptionKey(o.key)) {
+              j.args.insert(j.args.end(), {RunOptionFlag(o.key), o.value});
+            } else {
+              j.args.insert(j.args.end(), {"--set", o.key + "=" + o.value});
+            }
+          }
           jobs.push_back(std::move(j));
         }
       }

@@ -1,7 +1,11 @@
-# The closed loop (experiments/closed_loop.h) and its logs. run_log_test is CPU-only;
-# closed_loop_test needs a GLES context (llvmpipe) and runs the `articover run` CLI as a child
-# process (kill / SIGTERM / determinism), so it depends on the executable.
+# The closed loop (experiments/closed_loop.h) and its logs. run_log_test and run_options_test are
+# CPU-only; closed_loop_test needs a GLES context (llvmpipe) and runs the `articover run` CLI as a
+# child process (kill / SIGTERM / determinism), so it depends on the executable.
 articover_add_test(NAME run_log_test SOURCES run_log_test.cpp LIBS articover_experiments)
+# Stop rules, variations and their validation (CPU: bad values fail before any GL context).
+articover_add_test(NAME run_options_test SOURCES run_options_test.cpp LIBS articover_experiments)
+target_compile_definitions(run_options_test PRIVATE ARTICOVER_CLI="$<TARGET_FILE:articover>")
+add_dependencies(run_options_test articover)
 articover_add_test(NAME closed_loop_test SOURCES closed_loop_test.cpp LIBS articover_experiments GL)
 target_compile_definitions(closed_loop_test PRIVATE ARTICOVER_CLI="$<TARGET_FILE:articover>")
 add_dependencies(closed_loop_test articover)

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
@@ -24,10 +25,12 @@
 #include "../common/cli_util.h"
 #include "articover/experiments/closed_loop.h"
 #include "articover/experiments/npy.h"
+#include "articover/experiments/run_log.h"
 #include "articover/gpu/context.h"
 #include "articover/gpu/costmap.h"
 #include "articover/gpu/info_gain.h"
 #include "articover/gpu/occupancy.h"
+#include "articover/sim/error.h"
 #include "articover/sim/loader.h"
 
 namespace articover::experiments {
@@ -347,6 +350,154 @@ TEST(ClosedLoop, ScriptedStepsExecuteObserveAndLog) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Stop rules, the minimum gain and the coverable texels (in process, scripted planner)
+// ---------------------------------------------------------------------------------------------
+
+// Open the door and look in, then three more views into the open cupboard from other places;
+// each step's planned travel cost is 1.
+std::vector<planner::StepPlan> FourViews() {
+  std::vector<planner::StepPlan> s;
+  s.push_back(ScriptedStep({0}, 1.0, {0.0, -1.0, kPi / 2}, 0.55, {{0.0, -1.5}, {0.0, -1.0}}));
+  s.push_back(ScriptedStep({}, 1.0, {0.45, -1.0, kPi / 2 + 0.3}, 0.3, {{0.0, -1.0}, {0.45, -1.0}}));
+  s.push_back(
+      ScriptedStep({}, 1.0, {-0.45, -1.0, kPi / 2 - 0.3}, 0.3, {{0.45, -1.0}, {-0.45, -1.0}}));
+  s.push_back(ScriptedStep({}, 1.0, {0.0, -0.95, kPi / 2}, 0.8, {{-0.45, -1.0}, {0.0, -0.95}}));
+  for (planner::StepPlan& p : s) p.chosen.cost.travel = 1.0;
+  return s;
+}
+
+ClosedLoopOptions ScriptedOptions(const fs::path& out) {
+  ClosedLoopOptions opt;
+  opt.out_dir = out;
+  opt.max_steps = 10;
+  opt.max_no_gain_steps = 0;
+  opt.min_gain_fraction = 0.0;
+  opt.observation.width_px = 160;
+  opt.observation.height_px = 120;
+  opt.progress = false;
+  opt.planner_name = "scripted-test";
+  return opt;
+}
+
+ClosedLoopResult RunScript(const World& world, gpu::GlContext& gl, ClosedLoopOptions opt) {
+  ScriptedPlanner planner;
+  planner.script = FourViews();
+  opt.planner_params.stop_on_negative_utility = opt.stop.StopsOnNegativeUtility();
+  return RunClosedLoop(world, gl, planner, opt);
+}
+
+TEST(ClosedLoopRules, CoverageBudgetAndMinimumGainStopWhereTheyShould) {
+  const World world = LoadWorld(kCupboard);
+  auto gl = gpu::GlContext::Create();
+  const fs::path dir = TempDir("rules");
+  const ClosedLoopResult ref = RunScript(world, *gl, ScriptedOptions(dir / "ref"));
+  ASSERT_EQ(ref.stop_reason, "script ended");
+  ASSERT_EQ(ref.steps.size(), 5u);
+  for (size_t i = 1; i < ref.steps.size(); ++i) {
+    ASSERT_GT(ref.steps[i].ig_achieved, 0) << "every scripted view adds texels, step " << i;
+  }
+  const int64_t total = world.TotalRoiTexels();
+
+  // coverage:F between the coverage after step 1 and after step 2: the run ends after step 2.
+  {
+    ClosedLoopOptions o = ScriptedOptions(dir / "coverage");
+    o.stop = ParseStopRule("coverage:" +
+                           std::to_string(0.5 * (ref.steps[1].coverage + ref.steps[2].coverage)));
+    const ClosedLoopResult r = RunScript(world, *gl, o);
+    EXPECT_EQ(r.steps.size(), 3u) << r.stop_reason;
+    EXPECT_EQ(r.stop_reason.rfind("coverage ", 0), 0u) << r.stop_reason;
+    EXPECT_EQ(r.status, "finished");
+  }
+  // coverage:1 of a coverable count equal to what step 3 observed: ends after step 3, where
+  // coverage of coverable is exactly 1 (of the total texels it would never be reached).
+  {
+    ClosedLoopOptions o = ScriptedOptions(dir / "coverable");
+    o.stop = ParseStopRule("coverage:1");
+    o.coverable_texels = ref.steps[3].observed_texels;
+    const ClosedLoopResult r = RunScript(world, *gl, o);
+    ASSERT_EQ(r.steps.size(), 4u) << r.stop_reason;
+    EXPECT_NE(r.stop_reason.find("of the coverable texels"), std::string::npos) << r.stop_reason;
+    EXPECT_DOUBLE_EQ(r.steps[3].coverage_of_coverable, 1.0);
+    EXPECT_LT(r.steps[3].coverage, 1.0);
+  }
+  // budget:2.5 with a cost of 1 per step: steps 1-3 (cumulative 3 >= 2.5), not step 4.
+  {
+    ClosedLoopOptions o = ScriptedOptions(dir / "budget");
+    o.stop = ParseStopRule("budget:2.5");
+    const ClosedLoopResult r = RunScript(world, *gl, o);
+    ASSERT_EQ(r.steps.size(), 4u) << r.stop_reason;
+    EXPECT_DOUBLE_EQ(r.steps[2].cum_travel_cost, 2.0);
+    EXPECT_DOUBLE_EQ(r.steps[3].cum_travel_cost, 3.0);
+    EXPECT_EQ(r.stop_reason.rfind("budget reached", 0), 0u) << r.stop_reason;
+  }
+  // The minimum gain: a threshold between step 1's and step 2's gain makes step 2 a step
+  // without progress; with one such step allowed the run ends after it. With the threshold at
+  // 0 the same run goes to the end of the script.
+  {
+    ASSERT_LT(ref.steps[2].ig_achieved, ref.steps[1].ig_achieved);
+    ClosedLoopOptions o = ScriptedOptions(dir / "min_gain");
+    o.stop = ParseStopRule("gain");
+    o.max_no_gain_steps = 1;
+    const double threshold = 0.5 * double(ref.steps[1].ig_achieved + ref.steps[2].ig_achieved);
+    o.min_gain_fraction = threshold / double(total);
+    const ClosedLoopResult r = RunScript(world, *gl, o);
+    EXPECT_EQ(r.steps.size(), 3u) << r.stop_reason;
+    EXPECT_EQ(r.stop_reason.rfind("no progress (1 steps observing fewer than", 0), 0u)
+        << r.stop_reason;
+    o.out_dir = dir / "min_gain_0";
+    o.min_gain_fraction = 0.0;
+    EXPECT_EQ(RunScript(world, *gl, o).stop_reason, "script ended");
+  }
+  // A rule other than utility with a planner that stops on U < 0 is refused.
+  {
+    ClosedLoopOptions o = ScriptedOptions(dir / "mismatch");
+    o.stop = ParseStopRule("gain");
+    ScriptedPlanner planner;
+    EXPECT_THROW(RunClosedLoop(world, *gl, planner, o), InputError);
+  }
+}
+
+TEST(ClosedLoopRules, CoverableColumnsAreEmptyWhenUnknownAndExactWhenSet) {
+  const World world = LoadWorld(kCupboard);
+  auto gl = gpu::GlContext::Create();
+  const fs::path dir = TempDir("coverable");
+  const int64_t coverable = world.TotalRoiTexels() - 1000;
+  for (const int64_t known : {int64_t(-1), int64_t(0), coverable}) {
+    SCOPED_TRACE("coverable_texels " + std::to_string(known));
+    ClosedLoopOptions o = ScriptedOptions(dir / ("c" + std::to_string(known)));
+    o.coverable_texels = known;
+    RunScript(world, *gl, o);
+    const Table t = ReadCompleteCsv(o.out_dir / "steps.csv");
+    const std::vector<json> lines = ReadJsonl(o.out_dir / "steps.jsonl");
+    ASSERT_EQ(t.rows.size(), 5u);
+    ASSERT_EQ(lines.size(), 5u);
+    for (size_t i = 0; i < t.rows.size(); ++i) {
+      const json& obs = lines[i].at("observation");
+      if (known <= 0) {
+        EXPECT_EQ(t.at(i, "coverable_texels"), "");
+        EXPECT_EQ(t.at(i, "coverage_of_coverable"), "");
+        EXPECT_TRUE(obs.at("coverable_texels").is_null());
+        EXPECT_TRUE(obs.at("coverage_of_coverable").is_null());
+        continue;
+      }
+      const int64_t observed = std::stoll(t.at(i, "observed_texels"));
+      EXPECT_EQ(t.at(i, "coverable_texels"), std::to_string(known));
+      EXPECT_NEAR(std::stod(t.at(i, "coverage_of_coverable")), double(observed) / double(known),
+                  1e-6);
+      EXPECT_EQ(obs.at("coverable_texels").get<int64_t>(), known);
+      EXPECT_DOUBLE_EQ(obs.at("coverage_of_coverable").get<double>(),
+                       double(observed) / double(known));
+    }
+    const json m = json::parse(Slurp(o.out_dir / "manifest.json"));
+    EXPECT_EQ(m.at("loop").at("coverable_texels").is_null(), known <= 0);
+  }
+  // More coverable texels than the world has is an input error.
+  ClosedLoopOptions o = ScriptedOptions(dir / "too_many");
+  o.coverable_texels = world.TotalRoiTexels() + 1;
+  EXPECT_THROW(RunScript(world, *gl, o), InputError);
+}
+
+// ---------------------------------------------------------------------------------------------
 // Through the CLI with the real planner
 // ---------------------------------------------------------------------------------------------
 
@@ -420,6 +571,85 @@ TEST(ClosedLoopCli, CupboardSmokeOpensTheDoorAndCovers) {
               steps.rows.size(), ceiling);
   EXPECT_GE(coverage, kMinFractionOfCeiling * ceiling);
   EXPECT_LE(coverage, ceiling + 0.02);  // the ceiling bounds what any run sees (sampling aside)
+  fs::remove_all(out);
+}
+
+// With the opening priced above what it shows, the paper's rule stops without opening the door;
+// the rule "gain" opens it (a step of negative utility) and sees inside.
+TEST(ClosedLoopCli, GainRuleTakesTheStepTheUtilityRuleRefuses) {
+  const fs::path out = TempDir("gain_rule");
+  std::map<std::string, Table> runs;
+  for (const char* rule : {"utility", "gain"}) {
+    std::vector<std::string> args = CupboardArgs(out / rule, 4);
+    args.insert(args.end() - 2, {"--stop", rule, "--set", "articulation_cost_scale=10"});
+    ASSERT_EQ(Wait(SpawnCli(args, out)), 0) << Slurp(out / "cli.err");
+    const json m = CheckRunDirectory(out / rule);
+    EXPECT_EQ(m.at("loop").at("stop"), rule);
+    EXPECT_EQ(m.at("planner").at("params").at("stop_on_negative_utility"),
+              std::string(rule) == "utility");
+    if (std::string(rule) == "utility") {
+      EXPECT_EQ(m.at("stop_reason"), "utility below zero");
+    }
+    runs[rule] = ReadCompleteCsv(out / rule / "steps.csv");
+  }
+  auto opened = [](const Table& t, bool* negative) {
+    bool any = false;
+    for (size_t i = 0; i < t.rows.size(); ++i) {
+      if (t.at(i, "objects") != "sliding_door") continue;
+      any = true;
+      *negative = *negative || std::stod(t.at(i, "utility")) < 0.0;
+    }
+    return any;
+  };
+  bool negative = false;
+  EXPECT_FALSE(opened(runs["utility"], &negative));
+  EXPECT_TRUE(opened(runs["gain"], &negative));
+  EXPECT_TRUE(negative) << "the door was opened at a negative utility";
+  const Table& g = runs["gain"];
+  const Table& u = runs["utility"];
+  EXPECT_GT(std::stod(g.at(g.rows.size() - 1, "coverage")),
+            std::stod(u.at(u.rows.size() - 1, "coverage")) + 0.3);
+  fs::remove_all(out);
+}
+
+// Variation "start": the seed draws the start pose (different seeds start elsewhere, the same
+// seed gives the same log); variation "noise": the same seed gives the same log, another seed
+// another one.
+TEST(ClosedLoopCli, VariationsMakeSeedsDifferAndKeepTheLogOfASeed) {
+  const fs::path out = TempDir("variation");
+  auto run = [&](const std::string& variation, int seed, const std::string& name, int steps) {
+    std::vector<std::string> args = CupboardArgs(out / name, steps);
+    args.at(5) = std::to_string(seed);  // the value of "--seed"
+    args.insert(args.end() - 2, {"--variation", variation});
+    EXPECT_EQ(Wait(SpawnCli(args, out)), 0) << Slurp(out / "cli.err");
+    return Slurp(out / name / "steps.csv");
+  };
+  const std::string s1 = run("start", 1, "start1", 1), s1b = run("start", 1, "start1b", 1);
+  const std::string s2 = run("start", 2, "start2", 1);
+  EXPECT_EQ(s1, s1b);
+  const Table a = ReadCompleteCsv(out / "start1" / "steps.csv");
+  const Table b = ReadCompleteCsv(out / "start2" / "steps.csv");
+  ASSERT_FALSE(a.rows.empty());
+  ASSERT_FALSE(b.rows.empty());
+  EXPECT_TRUE(a.at(0, "base_x_m") != b.at(0, "base_x_m") ||
+              a.at(0, "base_y_m") != b.at(0, "base_y_m"))
+      << "seeds 1 and 2 start at the same place";
+  const json m = json::parse(Slurp(out / "start1" / "manifest.json"));
+  EXPECT_EQ(m.at("loop").at("variation"), "start");
+  EXPECT_NEAR(m.at("loop").at("start_pose").at("x").get<double>(), std::stod(a.at(0, "base_x_m")),
+              1e-4);
+  const World world = LoadWorld(kCupboard);
+  EXPECT_TRUE(Num(world.robot.initial_pose.x, 4) != a.at(0, "base_x_m") ||
+              Num(world.robot.initial_pose.y, 4) != a.at(0, "base_y_m"))
+      << "not the world's start pose";
+
+  const std::string n1 = run("noise", 1, "noise1", 2), n1b = run("noise", 1, "noise1b", 2);
+  const std::string n2 = run("noise", 2, "noise2", 2);
+  EXPECT_EQ(n1, n1b);
+  EXPECT_NE(n1, n2);
+  const json mn = json::parse(Slurp(out / "noise1" / "manifest.json"));
+  EXPECT_GT(mn.at("simulation").at("base_noise_translation_fraction").get<double>(), 0.0);
+  EXPECT_EQ(mn.at("simulation").at("noise_seed"), 1);
   fs::remove_all(out);
 }
 

@@ -243,6 +243,39 @@ TEST(Resume, SigkillAtRandomStepsThenResumeGivesTheUninterruptedResult) {
   }
 }
 
+// A run with a stop rule and a minimum gain other than the defaults: killed after its first
+// planned step, it resumes to the uninterrupted run, and a resume with another rule is refused.
+TEST(Resume, ANonDefaultStopRuleResumesAndMustMatch) {
+  const fs::path dir = TempDir("stop_rule");
+  std::vector<std::string> args = Args(dir / "ref");
+  args.insert(args.end() - 2, {"--stop", "gain", "--min-gain-fraction", "0.002"});
+  ASSERT_EQ(RunCli(args, dir, "ref"), 0) << Slurp(dir / "ref.err");
+  const std::string ref = Slurp(dir / "ref" / "steps.csv");
+  ASSERT_GE(CompleteLines(ref).size(), 4u);
+  const json m = json::parse(Slurp(dir / "ref" / "manifest.json"));
+  EXPECT_EQ(m.at("loop").at("stop"), "gain");
+  EXPECT_DOUBLE_EQ(m.at("loop").at("min_gain_fraction").get<double>(), 0.002);
+
+  const fs::path out = dir / "killed";
+  args.at(args.size() - 1) = out.string();
+  const pid_t pid = Spawn(args, dir, "killed");
+  ASSERT_TRUE(KillAfterRows(pid, out, 2, 20)) << "the run ended before the kill";
+  for (const char* other : {"utility", "coverage:0.9"}) {
+    EXPECT_EQ(RunCli({"run", "--resume", "--stop", other, "--out", out.string()}, dir, "other"), 2);
+    EXPECT_NE(Slurp(dir / "other.err").find("--stop"), std::string::npos)
+        << Slurp(dir / "other.err");
+  }
+  EXPECT_EQ(RunCli({"run", "--resume", "--min-gain-fraction", "0.001", "--out", out.string()}, dir,
+                   "fraction"),
+            2);
+  EXPECT_NE(Slurp(dir / "fraction.err").find("--min-gain-fraction"), std::string::npos);
+  ASSERT_EQ(RunCli({"run", "--resume", "--stop", "gain", "--quiet", "--out", out.string()}, dir,
+                   "resume"),
+            0)
+      << Slurp(dir / "resume.err");
+  EXPECT_EQ(Slurp(out / "steps.csv"), ref);
+}
+
 TEST(Resume, RejectsWhatIsNotTheSameRun) {
   const Reference& ref = Uninterrupted();
   const fs::path dir = TempDir("reject");

@@ -120,6 +120,7 @@ TEST(BadSpecs, RejectedBeforeAnyRunWithTheLineNamed) {
       {"spec_object_kind.yaml", 7, {"'drawer' is neither an object kind nor an object name"}},
       {"spec_generator_seed.yaml", 5, {"worlds[1].seed", "'-3' is not a non-negative integer"}},
       {"spec_top_key.yaml", 5, {"unknown key 'planers'", "did you mean planners?"}},
+      {"spec_stop_rule.yaml", 7, {"grid.stop[1]", "'coverage:1.5'", "(0, 1]"}},
   };
   // Every bad spec in the data folder has a case here.
   std::set<std::string> listed, present;
@@ -188,6 +189,35 @@ TEST(Expansion, FoldersAreDeterministicAndOrdered) {
   const std::vector<SweepJob> again = ExpandSweep(LoadSweepSpec(spec, dir / "out"));
   ASSERT_EQ(again.size(), jobs.size());
   for (size_t i = 0; i < jobs.size(); ++i) EXPECT_EQ(again[i].args, jobs[i].args);
+  fs::remove_all(dir);
+}
+
+TEST(Expansion, RunOptionsBecomeOptionsOfTheRun) {
+  const fs::path dir = FreshDir("run_options");
+  const fs::path spec = dir / "s.yaml";
+  WriteText(spec, "name: t\nworlds: [" + kCupboard.string() +
+                      "]\nplanners: [greedy-panorama, random]\n"
+                      "params: {variation: start, min_gain_fraction: 0.01}\n"
+                      "grid:\n  stop: [utility, \"coverage:0.6\"]\n");
+  const std::vector<SweepJob> jobs = ExpandSweep(LoadSweepSpec(spec, dir / "out"));
+  ASSERT_EQ(jobs.size(), 4u);
+  EXPECT_EQ(jobs[0].folder, "cupboard__greedy-panorama__stop=utility__s1");
+  EXPECT_EQ(jobs[1].folder, "cupboard__greedy-panorama__stop=coverage_0.6__s1");
+  const auto& a = jobs[1].args;
+  auto after = [&](const std::string& flag) {
+    const auto it = std::find(a.begin(), a.end(), flag);
+    return it == a.end() || it + 1 == a.end() ? std::string() : *(it + 1);
+  };
+  EXPECT_EQ(after("--variation"), "start");
+  EXPECT_EQ(after("--min-gain-fraction"), "0.01");
+  EXPECT_EQ(after("--stop"), "coverage:0.6");
+  for (const auto& arg : a) EXPECT_EQ(arg.find("stop="), std::string::npos) << "not a --set";
+  // stop_on_negative_utility may repeat the rule but not contradict it, for every planner.
+  WriteText(spec, "name: t\nworlds: [" + kCupboard.string() +
+                      "]\nplanners: [greedy-panorama, random]\n"
+                      "params: {stop_on_negative_utility: true}\n");
+  const std::string e = ErrorOf([&] { LoadSweepSpec(spec, dir / "out"); });
+  EXPECT_NE(e.find("contradicts the stop rule 'gain' of planner random"), std::string::npos) << e;
   fs::remove_all(dir);
 }
 

@@ -13,9 +13,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
+#include "articover/experiments/run_options.h"
 #include "articover/gpu/info_gain.h"
 #include "articover/planner/planner.h"
 #include "articover/sim/physics.h"
@@ -34,9 +36,24 @@ struct ClosedLoopOptions {
   double max_wall_s = 0.0;        // 0 = no limit; checked before each planning call
   bool observe_initial = true;    // step 0: commit what the camera sees before moving
   /// Stop ("no progress") after this many consecutive planned steps whose observation added no
-  /// texel (0 = never): a planner whose estimate keeps promising texels that the observation
-  /// camera does not see would otherwise repeat the same step until max_steps.
+  /// texel, or fewer than min_gain_fraction of the coverable texels (0 = never): a planner whose
+  /// estimate keeps promising texels that the observation camera does not see would otherwise
+  /// repeat the same step until max_steps.
   int max_no_gain_steps = 2;
+  /// A step's observed gain below this fraction of coverable_texels (of the total ROI texels
+  /// when that is unknown) counts as no gain for max_no_gain_steps.
+  double min_gain_fraction = 0.001;
+  /// When the run ends besides the planner's own stops (docs/closed_loop.md, "Stop rules"): any
+  /// rule but "utility" needs a planner made with PlannerParams::stop_on_negative_utility off,
+  /// and planner_params must say so (InputError otherwise).
+  StopRule stop;
+  /// The ROI texels that can be observed at all (an upper bound computed elsewhere); -1 =
+  /// unknown. Logged as coverable_texels / coverage_of_coverable, and the base of coverage:F and
+  /// of min_gain_fraction; unknown (or 0), those use the total ROI texels.
+  int64_t coverable_texels = -1;
+  /// What the seed varies besides the planner's own draws: "none", "start" (the start pose,
+  /// DrawStartPose) or "noise" (sim replaced by WithNoise(sim, seed)).
+  std::string variation = "none";
   bool snapshots = false;  // PNGs per step (camera view + top view) and a final top view
   int snapshot_width_px = 640;
   int snapshot_height_px = 480;
@@ -54,7 +71,8 @@ struct ClosedLoopOptions {
   /// that decides the outcome must equal the manifest's (InputError otherwise).
   bool resume = false;
 
-  // Metadata, recorded in the manifest only.
+  // Metadata, recorded in the manifest (the seed also draws the variation; planner_params is
+  // checked against the stop rule).
   std::string world_path;
   std::string planner_name;
   uint64_t seed = 0;
@@ -104,7 +122,9 @@ struct StepRecord {
   // Observation.
   int64_t ig_achieved = 0;  // texels newly observed by this step's commit
   int64_t observed_texels = 0;
-  double coverage = 0.0;  // observed_texels / World::TotalRoiTexels()
+  double coverage = 0.0;          // observed_texels / World::TotalRoiTexels()
+  int64_t coverable_texels = -1;  // ClosedLoopOptions::coverable_texels (-1: unknown)
+  double coverage_of_coverable = std::numeric_limits<double>::quiet_NaN();  // NaN: unknown
   // Cumulative planned cost terms of the chosen candidates (utility units, Eq. 1).
   double cum_travel_cost = 0.0, cum_articulation_cost = 0.0, cum_inflation_cost = 0.0;
   double cum_driven_m = 0.0;  // every metre the base drove so far (approaches included)

@@ -1,0 +1,178 @@
+// The run options that decide when a run ends and what a seed varies
+// (experiments/run_options.h), CPU only:
+//  - stop rules parse to what they say, print back the same, and malformed ones are InputErrors
+//    naming the option, in process and through `articover run` (exit 2 before any GL context);
+//  - the planners' default rules;
+//  - variation "start": the start pose is a free, reachable cell of a reachable surface drawn
+//    from the seed: the same for the same seed, different for different seeds.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <set>
+#include <string>
+
+#include "../common/cli_util.h"
+#include "articover/experiments/run_options.h"
+#include "articover/gpu/navigation.h"
+#include "articover/sim/error.h"
+#include "articover/sim/loader.h"
+
+namespace articover::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+using articover::testing::Cli;
+using articover::testing::FreshDir;
+using articover::testing::Slurp;
+
+const std::string kCupboard = std::string(ARTICOVER_SOURCE_DIR) + "/worlds/cupboard/cupboard.yaml";
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(StopRule, ParsesEveryFormAndPrintsItBack) {
+  EXPECT_EQ(ParseStopRule("utility").kind, StopRule::Kind::kUtility);
+  EXPECT_EQ(ParseStopRule("gain").kind, StopRule::Kind::kGain);
+  const StopRule c = ParseStopRule("coverage:0.6");
+  EXPECT_EQ(c.kind, StopRule::Kind::kCoverage);
+  EXPECT_DOUBLE_EQ(c.value, 0.6);
+  const StopRule b = ParseStopRule("budget:12.5");
+  EXPECT_EQ(b.kind, StopRule::Kind::kBudget);
+  EXPECT_DOUBLE_EQ(b.value, 12.5);
+  for (const char* text : {"utility", "gain", "coverage:0.6", "coverage:1", "budget:12.5"}) {
+    EXPECT_EQ(ParseStopRule(text).ToString(), text);
+  }
+  EXPECT_TRUE(ParseStopRule("utility").StopsOnNegativeUtility());
+  for (const char* text : {"gain", "coverage:0.6", "budget:3"}) {
+    EXPECT_FALSE(ParseStopRule(text).StopsOnNegativeUtility()) << text;
+  }
+}
+
+TEST(StopRule, MalformedRulesAreInputErrorsNamingTheOption) {
+  for (const char* text :
+       {"coverage:1.5", "coverage:0", "coverage:-0.1", "budget:-1", "budget:0", "budget:inf", "foo",
+        "coverage", "coverage:", "coverage:0.5x", "budget:abc", "Utility", ""}) {
+    SCOPED_TRACE(text);
+    const std::string e = ErrorOf([&] { ParseStopRule(text); });
+    EXPECT_NE(e.find("--stop"), std::string::npos) << e;
+  }
+  EXPECT_NE(ErrorOf([] { ParseStopRule("foo"); }).find("known: utility, gain"), std::string::npos);
+  EXPECT_NE(ErrorOf([] { ParseStopRule("x", "grid.stop[1]"); }).find("grid.stop[1]"),
+            std::string::npos);
+}
+
+TEST(StopRule, PlannersHaveTheirDocumentedDefaults) {
+  for (const char* p : {"greedy-panorama", "greedy-exhaustive", "static"}) {
+    EXPECT_EQ(DefaultStopRule(p).ToString(), "utility") << p;
+  }
+  for (const char* p : {"random", "open-all-first"}) {
+    EXPECT_EQ(DefaultStopRule(p).ToString(), "gain") << p;
+  }
+}
+
+TEST(RunOptions, KeysAndValuesOfSweeps) {
+  for (const char* k : {"stop", "variation", "min_gain_fraction"}) EXPECT_TRUE(IsRunOptionKey(k));
+  EXPECT_FALSE(IsRunOptionKey("alpha"));
+  EXPECT_EQ(RunOptionFlag("min_gain_fraction"), "--min-gain-fraction");
+  EXPECT_NO_THROW(CheckRunOption("stop", "budget:2", "params.stop"));
+  EXPECT_NO_THROW(CheckRunOption("variation", "noise", "params.variation"));
+  EXPECT_NO_THROW(CheckRunOption("min_gain_fraction", "0", "params.min_gain_fraction"));
+  EXPECT_THROW(CheckRunOption("variation", "seed", "params.variation"), InputError);
+  EXPECT_THROW(CheckRunOption("min_gain_fraction", "1", "params.min_gain_fraction"), InputError);
+  EXPECT_THROW(CheckRunOption("min_gain_fraction", "-0.1", "params.min_gain_fraction"), InputError);
+  EXPECT_THROW(CheckRunOption("stop", "coverage:2", "params.stop"), InputError);
+}
+
+TEST(RunOptions, BadValuesStopTheRunBeforeItStarts) {
+  const fs::path dir = FreshDir("run_options_cli");
+  struct Case {
+    std::vector<std::string> args;
+    std::string option;
+  };
+  const std::vector<Case> cases = {
+      {{"--stop", "coverage:1.5"}, "--stop"},
+      {{"--stop", "budget:-1"}, "--stop"},
+      {{"--stop", "foo"}, "--stop"},
+      {{"--variation", "everything"}, "--variation"},
+      {{"--min-gain-fraction", "1.5"}, "--min-gain-fraction"},
+      {{"--stop", "coverage:0.5", "--set", "stop_on_negative_utility=true"},
+       "stop_on_negative_utility"},
+      {{"--planner", "random", "--set", "stop_on_negative_utility=true"},
+       "stop_on_negative_utility"},
+      {{"--set", "stop=gain"}, "use --stop"},
+  };
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const Case& c = cases[i];
+    SCOPED_TRACE(c.option + " case " + std::to_string(i));
+    std::vector<std::string> args = {"run", kCupboard};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    const fs::path out = dir / ("run" + std::to_string(i));
+    args.insert(args.end(), {"--out", out.string()});
+    const std::string tag = "case" + std::to_string(i);
+    EXPECT_EQ(Cli(args, dir, tag), 2);
+    const std::string err = Slurp(dir / (tag + ".err"));
+    EXPECT_NE(err.find(c.option), std::string::npos) << err;
+    EXPECT_FALSE(fs::exists(out / "manifest.json"));
+  }
+}
+
+// The cells variation "start" may draw from: free, reached from the initial pose, on a plane.
+std::set<int> Candidates(const World& w, gpu::GridGeometry* geometry) {
+  gpu::Navigator nav(nullptr, w);
+  const WorldState s = WorldState::Initial(w);
+  const gpu::NavigationMaps m = nav.Compute(s, Vec2(s.base.x, s.base.y), gpu::SourceMode::kSnap);
+  *geometry = m.geometry;
+  std::set<int> cells;
+  for (int i = 0; i < int(m.geometry.size()); ++i) {
+    const Vec2 c = m.geometry.CellCenter(i % m.geometry.width, i / m.geometry.width);
+    if (m.Reachable(i) && w.reachable.at(0).region.contains(c)) cells.insert(i);
+  }
+  return cells;
+}
+
+TEST(Variation, StartPoseIsAFreeReachableCellDrawnFromTheSeed) {
+  const World w = LoadWorld(kCupboard);
+  gpu::GridGeometry g;
+  const std::set<int> free = Candidates(w, &g);
+  ASSERT_GT(free.size(), 100u);
+  std::set<int> drawn;
+  for (uint64_t seed = 1; seed <= 8; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const Pose2 p = DrawStartPose(w, seed);
+    const Pose2 again = DrawStartPose(w, seed);
+    EXPECT_EQ(p.x, again.x);
+    EXPECT_EQ(p.y, again.y);
+    EXPECT_EQ(p.yaw, again.yaw);
+    const Eigen::Vector2i c = g.CellOf(Vec2(p.x, p.y));
+    ASSERT_TRUE(g.Contains(c.x(), c.y()));
+    const int cell = g.Index(c.x(), c.y());
+    EXPECT_TRUE(free.count(cell)) << p.x << " " << p.y;
+    EXPECT_NEAR((g.CellCenter(c.x(), c.y()) - Vec2(p.x, p.y)).norm(), 0.0, 1e-9);
+    EXPECT_GE(p.yaw, -M_PI);
+    EXPECT_LT(p.yaw, M_PI);
+    drawn.insert(cell);
+  }
+  EXPECT_GE(drawn.size(), 7u) << "8 seeds over hundreds of cells draw (nearly) distinct cells";
+}
+
+TEST(Variation, UnknownVariationsAndNoiseValues) {
+  EXPECT_NO_THROW(CheckVariation("none"));
+  EXPECT_NE(ErrorOf([] { CheckVariation("seed"); }).find("--variation"), std::string::npos);
+  const SimulationParams n = WithNoise(SimulationParams{}, 42);
+  EXPECT_EQ(n.noise_seed, 42u);
+  EXPECT_GT(n.base_noise_translation_fraction, 0.0);
+  EXPECT_GT(n.base_noise_rotation_fraction, 0.0);
+  EXPECT_GT(n.base_noise_yaw_rad_per_sqrt_m, 0.0);
+  EXPECT_GT(n.articulation_noise_p, 0.0);
+  EXPECT_NO_THROW(n.validate());
+}
+
+}  // namespace
+}  // namespace articover::experiments
