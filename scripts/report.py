@@ -71,6 +71,7 @@ def coverage_plots(data, out_dir, written):
         groups = {}
         for r in wr:
             groups.setdefault(r["group"], []).append(r)
+        identical = {g["folders"][0] for g in data["groups"] if g.get("identical")}
         fig, axes = plt.subplots(1, 3, figsize=(15, 4.4))
         axis_defs = [("step", "step (0 = initial view)"),
                      ("cost", "cumulative cost (Eq. 1, utility units)"),
@@ -86,17 +87,25 @@ def coverage_plots(data, out_dir, written):
                 mean = ys.mean(axis=0)
                 sd = ys.std(axis=0, ddof=1) if len(members) > 1 else np.zeros_like(mean)
                 color = "C%d" % (i % 10)
-                label = "%s, n=%d" % (group_label(members[0]), len(members))
+                label = "%s, n=%d%s" % (group_label(members[0]), len(members),
+                                        ", identical" if members[0]["folder"] in identical else "")
                 if key == "step":
                     ax.plot(grid, mean, marker="o", color=color, label=label)
                 else:
                     ax.step(grid, mean, where="post", color=color, label=label)
                 ax.fill_between(grid, np.clip(mean - sd, 0, 1), np.clip(mean + sd, 0, 1),
                                 color=color, alpha=0.18, step=None if key == "step" else "post")
+                # Coverage of the coverable texels, dashed, where every run of the group has it.
+                if all(r.get("coverage_of_coverable") for r in members):
+                    cc = np.array([step_values(r[key], r["coverage_of_coverable"], grid)
+                                   for r in members]).mean(axis=0)
+                    ax.plot(grid, cc, linestyle="--", color=color,
+                            label=label + ": of coverable",
+                            drawstyle="default" if key == "step" else "steps-post")
             ax.set_xlabel(xlabel)
             if key == "step":
                 ax.xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(integer=True))
-            ax.set_ylabel("coverage (fraction of ROI texels)")
+            ax.set_ylabel("coverage (fraction of ROI texels; dashed: of coverable)")
             ax.set_ylim(0.0, 1.02)
             ax.grid(True, alpha=0.3)
         axes[0].legend(loc="lower right", fontsize=7)
@@ -236,6 +245,14 @@ def write_html(data, out_dir, figures):
     parts.append("<p>%d finished runs in %d groups (mean ± sd across seeds)%s.</p>" % (
         len(data["runs"]), len(data["groups"]),
         (", %d heuristic-quality jobs" % len(data["utility"])) if data["utility"] else ""))
+    same = [g for g in data["groups"] if g.get("identical")]
+    if same:
+        parts.append("<p>Identical across seeds (byte-identical steps.csv, no sd shown): %s</p>"
+                     % html.escape("; ".join(
+                         "%s / %s%s, %d seeds" % (g["world"], g["planner"],
+                                                 "" if g["params"] == "default"
+                                                 else " (%s)" % g["params"], g["runs"])
+                         for g in same)))
     if data["common"]:
         parts.append("<p>Parameters common to all runs: %s</p>" % html.escape(
             ", ".join("%s=%s" % kv for kv in sorted(data["common"].items()))))

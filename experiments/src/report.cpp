@@ -17,6 +17,7 @@
 
 #include "articover/experiments/npy.h"
 #include "articover/experiments/run_log.h"
+#include "articover/experiments/run_options.h"
 #include "articover/sim/error.h"
 #include "articover/sim/loader.h"
 #include "json_file.h"
@@ -65,6 +66,7 @@ Table LoadTable(const fs::path& p) {
 
 struct Curve {
   std::vector<double> step, coverage, sim_time, cost;
+  std::vector<double> coverage_of_coverable;  // empty when the log has none (unknown, older)
 };
 
 struct RunData {
@@ -72,7 +74,8 @@ struct RunData {
   fs::path dir;
   std::string group;  // grouping key
   Curve curve;
-  json comparison;  // utility jobs
+  json comparison;        // utility jobs
+  std::string steps_csv;  // the whole log: runs of a group with equal logs are identical
   std::vector<std::string> first_seen_files;
   std::vector<std::string> roi_names;
   bool has_first_seen = false;
@@ -169,15 +172,20 @@ double NormalisedArea(const std::vector<double>& x, const std::vector<double>& y
   return area / extent;
 }
 
-// "--set k=v" pairs of a recorded command line.
+// "--set k=v" pairs of a recorded command line, and its run options (--stop, ...) under their
+// sweep keys, as a sweep records both in sweep_run.json.
 std::map<std::string, std::string> SetArgs(const json& cmd) {
   std::map<std::string, std::string> p;
   if (!cmd.is_array()) return p;
   for (size_t i = 0; i + 1 < cmd.size(); ++i) {
-    if (cmd[i].is_string() && cmd[i] == "--set" && cmd[i + 1].is_string()) {
-      const std::string kv = cmd[i + 1];
-      const size_t eq = kv.find('=');
-      if (eq != std::string::npos) p[kv.substr(0, eq)] = kv.substr(eq + 1);
+    if (!cmd[i].is_string() || !cmd[i + 1].is_string()) continue;
+    const std::string arg = cmd[i], next = cmd[i + 1];
+    if (arg == "--set") {
+      const size_t eq = next.find('=');
+      if (eq != std::string::npos) p[next.substr(0, eq)] = next.substr(eq + 1);
+    }
+    for (const std::string& key : RunOptionKeys()) {
+      if (arg == RunOptionFlag(key)) p[key] = next;
     }
   }
   return p;
@@ -231,15 +239,29 @@ bool LoadRun(RunData& r, std::string* why) {
     *why = "steps.csv lacks a column";
     return false;
   }
+  // Coverage of the coverable texels: only when every row has it (logs before the column, or
+  // of runs whose coverable count was unknown, leave it out).
+  const int c_cc = t.Col("coverage_of_coverable");
+  bool coverable = c_cc >= 0;
   for (size_t i = 0; i < t.rows.size(); ++i) {
     r.curve.step.push_back(t.Num(i, c_step));
     r.curve.coverage.push_back(t.Num(i, c_cov));
     r.curve.sim_time.push_back(t.Num(i, c_time));
     r.curve.cost.push_back(t.Num(i, c_tr) + t.Num(i, c_ar) + t.Num(i, c_in));
+    coverable = coverable && std::isfinite(t.Num(i, c_cc));
+    if (coverable) r.curve.coverage_of_coverable.push_back(t.Num(i, c_cc));
   }
+  if (!coverable) r.curve.coverage_of_coverable.clear();
   const size_t last = t.rows.size() - 1;
   auto& v = r.m.values;
   v["final_coverage"] = t.Num(last, c_cov);
+  v["final_coverage_of_coverable"] = coverable ? r.curve.coverage_of_coverable.back() : kNaN;
+  {
+    std::ifstream in(r.dir / "steps.csv", std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    r.steps_csv = ss.str();
+  }
   v["steps"] = t.Num(last, c_step);
   v["sim_time_s"] = t.Num(last, c_time);
   v["travel_cost"] = t.Num(last, c_tr);
@@ -422,10 +444,21 @@ std::vector<std::vector<std::string>> ReadCsvFile(const fs::path& path) {
 }
 
 const std::vector<std::string>& ReportMetricNames() {
-  static const std::vector<std::string> names = {
-      "final_coverage", "steps",       "sim_time_s",       "travel_cost", "articulation_cost",
-      "total_cost",     "driven_m",    "plan_ms_per_step", "auc_cost",    "auc_time",
-      "search_found",   "search_step", "search_time_s",    "search_cost"};
+  static const std::vector<std::string> names = {"final_coverage",
+                                                 "final_coverage_of_coverable",
+                                                 "steps",
+                                                 "sim_time_s",
+                                                 "travel_cost",
+                                                 "articulation_cost",
+                                                 "total_cost",
+                                                 "driven_m",
+                                                 "plan_ms_per_step",
+                                                 "auc_cost",
+                                                 "auc_time",
+                                                 "search_found",
+                                                 "search_step",
+                                                 "search_time_s",
+                                                 "search_cost"};
   return names;
 }
 
@@ -568,6 +601,7 @@ ReportResult MakeReport(const ReportOptions& o) {
   struct Group {
     std::string world, planner, params_text, key;
     std::vector<const RunData*> runs;
+    bool identical = false;  // several runs, byte-identical steps.csv: the seeds varied nothing
   };
   std::vector<Group> groups;
   for (const auto& r : runs) {
@@ -577,9 +611,13 @@ ReportResult MakeReport(const ReportOptions& o) {
     }
     groups.back().runs.push_back(&r);
   }
+  for (Group& g : groups) {
+    g.identical = g.runs.size() > 1;
+    for (const RunData* r : g.runs) g.identical &= r->steps_csv == g.runs.front()->steps_csv;
+  }
   res.groups = int(groups.size());
   const auto& names = ReportMetricNames();
-  std::vector<std::string> header = {"world", "planner", "params", "runs", "seeds"};
+  std::vector<std::string> header = {"world", "planner", "params", "runs", "seeds", "identical"};
   for (const auto& n : names) {
     header.push_back(n + "_mean");
     header.push_back(n + "_sd");
@@ -589,13 +627,11 @@ ReportResult MakeReport(const ReportOptions& o) {
   for (const auto& g : groups) {
     std::string seeds;
     for (const auto* r : g.runs) seeds += (seeds.empty() ? "" : ";") + std::to_string(r->m.seed);
-    std::vector<std::string> row = {g.world, g.planner, g.params_text,
-                                    std::to_string(g.runs.size()), seeds};
-    json jg = {{"world", g.world},
-               {"planner", g.planner},
-               {"params", g.params_text},
-               {"runs", g.runs.size()},
-               {"seeds", seeds}};
+    std::vector<std::string> row = {g.world,       g.planner,
+                                    g.params_text, std::to_string(g.runs.size()),
+                                    seeds,         g.identical ? "1" : "0"};
+    json jg = {{"world", g.world},      {"planner", g.planner}, {"params", g.params_text},
+               {"runs", g.runs.size()}, {"seeds", seeds},       {"identical", g.identical}};
     for (const auto& n : names) {
       std::vector<double> v;
       for (const auto* r : g.runs) v.push_back(r->m.values.at(n));
@@ -650,6 +686,7 @@ ReportResult MakeReport(const ReportOptions& o) {
                        {"values", vals},
                        {"step", r.curve.step},
                        {"coverage", r.curve.coverage},
+                       {"coverage_of_coverable", r.curve.coverage_of_coverable},
                        {"sim_time", r.curve.sim_time},
                        {"cost", r.curve.cost}});
     } else {
@@ -665,11 +702,19 @@ ReportResult MakeReport(const ReportOptions& o) {
   res.utility_jobs = int(jutil.size());
 
   // ---- markdown ----
+  // Identical runs (and a single run) have no spread to show: their value alone; the runs
+  // column says which.
   auto pm = [](const json& g, const std::string& n, int d) {
     const json& v = g[n];
     if (v["mean"].is_null()) return std::string("n/a");
+    if (g["identical"].get<bool>() || g["runs"].get<int>() == 1) {
+      return Num(v["mean"].get<double>(), d);
+    }
     return Num(v["mean"].get<double>(), d) + " ± " + Num(v["sd"].get<double>(), d);
   };
+  bool any_coverable = false;
+  for (const auto& g : jgroups)
+    any_coverable |= !g["final_coverage_of_coverable"]["mean"].is_null();
   std::ostringstream md;
   md << "# articover report\n\n"
      << res.runs << " finished runs in " << groups.size() << " groups (mean ± sd across seeds)";
@@ -696,11 +741,12 @@ ReportResult MakeReport(const ReportOptions& o) {
     md << ".\n\n";
   }
   std::vector<std::vector<std::string>> table;
-  const std::vector<std::string> th = {"world",         "planner",          "params",
-                                       "runs",          "final coverage",   "steps",
-                                       "sim time [s]",  "travel cost",      "articulation cost",
-                                       "plan ms/step",  "AUC cov-cost",     "AUC cov-time",
-                                       "search: found", "search: time [s]", "search: steps"};
+  std::vector<std::string> th = {"world",         "planner",          "params",
+                                 "runs",          "final coverage",   "steps",
+                                 "sim time [s]",  "travel cost",      "articulation cost",
+                                 "plan ms/step",  "AUC cov-cost",     "AUC cov-time",
+                                 "search: found", "search: time [s]", "search: steps"};
+  if (any_coverable) th.insert(th.begin() + 5, "coverage of coverable");
   if (!groups.empty()) {
     md << "| " << th[0];
     for (size_t i = 1; i < th.size(); ++i) md << " | " << th[i];
@@ -708,21 +754,41 @@ ReportResult MakeReport(const ReportOptions& o) {
     for (size_t i = 0; i < th.size(); ++i) md << (i < 3 ? "---|" : "---:|");
     md << "\n";
     for (const auto& g : jgroups) {
+      const int n = g["runs"].get<int>();
       std::vector<std::string> cells = {
-          g["world"].get<std::string>(),  g["planner"].get<std::string>(),
-          g["params"].get<std::string>(), std::to_string(g["runs"].get<int>()),
-          pm(g, "final_coverage", 3),     pm(g, "steps", 1),
-          pm(g, "sim_time_s", 1),         pm(g, "travel_cost", 3),
-          pm(g, "articulation_cost", 3),  pm(g, "plan_ms_per_step", 0),
-          pm(g, "auc_cost", 3),           pm(g, "auc_time", 3),
-          pm(g, "search_found", 2),       pm(g, "search_time_s", 1),
+          g["world"].get<std::string>(),
+          g["planner"].get<std::string>(),
+          g["params"].get<std::string>(),
+          std::to_string(n) + (g["identical"].get<bool>() ? " (identical)" : ""),
+          pm(g, "final_coverage", 3),
+          pm(g, "steps", 1),
+          pm(g, "sim_time_s", 1),
+          pm(g, "travel_cost", 3),
+          pm(g, "articulation_cost", 3),
+          pm(g, "plan_ms_per_step", 0),
+          pm(g, "auc_cost", 3),
+          pm(g, "auc_time", 3),
+          pm(g, "search_found", 2),
+          pm(g, "search_time_s", 1),
           pm(g, "search_step", 2)};
+      if (any_coverable) cells.insert(cells.begin() + 5, pm(g, "final_coverage_of_coverable", 3));
       table.push_back(cells);
       md << "|";
       for (const auto& c : cells) md << " " << c << " |";
       md << "\n";
     }
     md << "\n";
+    for (const auto& g : jgroups) {
+      if (!g["identical"].get<bool>()) continue;
+      md << "- " << g["world"].get<std::string>() << " / " << g["planner"].get<std::string>()
+         << (g["params"] == "default" ? "" : " (" + g["params"].get<std::string>() + ")")
+         << ": identical across " << g["runs"].get<int>() << " seeds (byte-identical steps.csv: "
+         << "the seeds varied nothing; a sweep's variation: start or noise makes them differ)\n";
+    }
+    if (std::any_of(jgroups.begin(), jgroups.end(),
+                    [](const json& g) { return g["identical"].get<bool>(); })) {
+      md << "\n";
+    }
   }
   std::vector<std::vector<std::string>> utable;
   if (!jutil.empty()) {
@@ -758,7 +824,8 @@ ReportResult MakeReport(const ReportOptions& o) {
     md << "\nMean over jobs: Spearman " << Fmt(Mean(sp), 3) << " ± " << Fmt(Sd(sp), 3)
        << ", Pearson " << Fmt(Mean(pe), 3) << " ± " << Fmt(Sd(pe), 3) << ".\n\n";
   }
-  md << "Definitions (docs/experiments.md): coverage = observed / total ROI texels; cost = the "
+  md << "Definitions (docs/experiments.md): coverage = observed / total ROI texels (coverage of "
+        "coverable = observed / the coverable texels, where the runs know them); cost = the "
         "chosen steps' planned Eq. 1 terms summed (travel + articulation + inflation); AUC = "
         "area under coverage vs cumulative cost (resp. simulated time) up to the largest final "
         "cost (time) among the runs of the same world, divided by it; object search: "

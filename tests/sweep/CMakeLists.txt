@@ -6,6 +6,8 @@
 articover_add_test(NAME sweep_spec_test SOURCES sweep_spec_test.cpp LIBS articover_experiments)
 target_compile_definitions(sweep_spec_test PRIVATE ARTICOVER_CLI="$<TARGET_FILE:articover>")
 add_dependencies(sweep_spec_test articover)
+# Reports of hand-made run folders (identical groups, coverage of coverable, older logs): CPU.
+articover_add_test(NAME report_test SOURCES report_test.cpp LIBS articover_experiments)
 articover_add_test(NAME sweep_test SOURCES sweep_test.cpp LIBS articover_experiments GL)
 target_compile_definitions(sweep_test PRIVATE ARTICOVER_CLI="$<TARGET_FILE:articover>")
 add_dependencies(sweep_test articover)

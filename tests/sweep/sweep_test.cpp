@@ -185,7 +185,7 @@ TEST_F(SweepTest, CompletesAndReportMatchesStepsCsv) {
   EXPECT_EQ(html.find("src='http"), std::string::npos);
   EXPECT_NE(html.find("<table>"), std::string::npos);
   const std::string md = Slurp(rep / "summary.md");
-  EXPECT_NE(md.find("| cupboard_far3 | open-all-first | far_m=3 | 2 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| cupboard_far3 | open-all-first | far_m=3 | 2"), std::string::npos) << md;
 
   // Recompute the table from steps.csv.
   struct Final {
@@ -248,6 +248,21 @@ TEST_F(SweepTest, CompletesAndReportMatchesStepsCsv) {
       v["auc_cost"].push_back(auc(f.x_cost, f.cov, max_cost[world]));
     }
     ASSERT_EQ(v["final_coverage"].size(), 2u);
+    // Identical: the group's two logs are byte-identical (then the table shows no spread).
+    std::vector<std::string> logs;
+    for (const auto& r : runs.rows) {
+      if (r[runs.Col("world")] == world && r[runs.Col("planner")] == planner) {
+        logs.push_back(Slurp(ref_ / r[runs.Col("folder")] / "steps.csv"));
+      }
+    }
+    const bool identical = logs.size() == 2 && logs[0] == logs[1];
+    EXPECT_EQ(row[sum.Col("identical")], identical ? "1" : "0");
+    const std::string cell = "| " + world + " | " + planner + " | ";
+    const size_t at = md.find(cell);
+    ASSERT_NE(at, std::string::npos) << cell;
+    const std::string line = md.substr(at, md.find('\n', at) - at);
+    EXPECT_EQ(line.find("2 (identical)") != std::string::npos, identical) << line;
+    EXPECT_EQ(line.find("±") == std::string::npos, identical) << line;
     for (const auto& [metric, values] : v) {
       EXPECT_NEAR(std::stod(row[sum.Col(metric + "_mean")]), MeanOf(values), 1e-6) << metric;
       EXPECT_NEAR(std::stod(row[sum.Col(metric + "_sd")]), SdOf(values), 1e-6) << metric;

@@ -1,0 +1,147 @@
+// `articover report` on hand-made run folders (CPU only, no plots):
+//  - runs of a group whose logs are byte-identical are reported as identical across the seeds
+//    (no "± 0"); runs that differ get their mean ± sd;
+//  - coverage of the coverable texels is shown beside coverage when the logs have it, and logs
+//    without the column (older ones) are still read;
+//  - the run options of a bare run's command line (--stop) name its group.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "../common/cli_util.h"
+#include "articover/experiments/report.h"
+
+namespace articover::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+using articover::testing::FreshDir;
+using articover::testing::Slurp;
+using articover::testing::WriteText;
+using nlohmann::json;
+
+const std::string kCupboard = std::string(ARTICOVER_SOURCE_DIR) + "/worlds/cupboard/cupboard.yaml";
+
+// A finished bare run folder: manifest, FINISHED, timings.csv and a steps.csv of (step,
+// coverage[, coverage of coverable]) rows with the cost columns the report needs.
+void WriteRun(const fs::path& dir, const std::string& planner, int seed,
+              const std::vector<std::vector<double>>& rows, bool coverable_columns,
+              const std::vector<std::string>& extra_args = {}) {
+  fs::create_directories(dir);
+  json cmd = {"articover", "run", kCupboard, "--planner", planner, "--seed", std::to_string(seed)};
+  for (const auto& a : extra_args) cmd.push_back(a);
+  const json m = {{"format", "articover-run/1"},
+                  {"status", "finished"},
+                  {"world", {{"name", "cupboard"}, {"path_absolute", kCupboard}}},
+                  {"planner", {{"name", planner}}},
+                  {"seed", seed},
+                  {"command_line", cmd}};
+  WriteText(dir / "manifest.json", m.dump(2));
+  WriteText(dir / "FINISHED", "finished\n");
+  std::string csv = "step,sim_time_s,coverage,";
+  if (coverable_columns) csv += "coverable_texels,coverage_of_coverable,";
+  csv += "cum_travel_cost,cum_articulation_cost,cum_inflation_cost,cum_driven_m\n";
+  for (const auto& r : rows) {
+    csv += std::to_string(int(r[0])) + "," + std::to_string(r[0] * 10.0) + "," +
+           std::to_string(r[1]) + ",";
+    if (coverable_columns) {
+      csv += r.size() > 2 ? "4000," + std::to_string(r[2]) + "," : ",,";
+    }
+    csv += std::to_string(r[0]) + ",0,0," + std::to_string(r[0]) + "\n";
+  }
+  WriteText(dir / "steps.csv", csv);
+  // Wall-clock times differ between runs and are not part of steps.csv.
+  WriteText(dir / "timings.csv", "step,plan_wall_ms\n0,0\n1," + std::to_string(seed * 7) + "\n");
+}
+
+ReportResult Report(const fs::path& in, const fs::path& out) {
+  ReportOptions o;
+  o.inputs = {in};
+  o.out_dir = out;
+  o.plots = false;
+  o.placements = 10;
+  return MakeReport(o);
+}
+
+// The summary.csv row of a planner (and group parameters), by column name.
+std::map<std::string, std::string> SummaryRow(const fs::path& csv, const std::string& planner,
+                                              const std::string& params = "") {
+  const auto rows = ReadCsvFile(csv);
+  for (size_t i = 1; i < rows.size(); ++i) {
+    std::map<std::string, std::string> r;
+    for (size_t k = 0; k < rows[0].size() && k < rows[i].size(); ++k) r[rows[0][k]] = rows[i][k];
+    if (r["planner"] == planner && (params.empty() || r["params"] == params)) return r;
+  }
+  ADD_FAILURE() << "no summary row for " << planner << " " << params;
+  return {};
+}
+
+TEST(Report, IdenticalRunsAreSaidToBeIdenticalAndDifferentOnesGetTheirSpread) {
+  const fs::path dir = FreshDir("report_identical");
+  const std::vector<std::vector<double>> same = {{0, 0.1}, {1, 0.4}, {2, 0.5}};
+  for (int seed : {1, 2, 3})
+    WriteRun(dir / (std::string("g") += std::to_string(seed)), "static", seed, same, true);
+  WriteRun(dir / "r1", "random", 1, {{0, 0.1}, {1, 0.3}}, true);
+  WriteRun(dir / "r2", "random", 2, {{0, 0.1}, {1, 0.5}}, true);
+  const ReportResult r = Report(dir, dir / "report");
+  EXPECT_EQ(r.runs, 5);
+  EXPECT_EQ(SummaryRow(dir / "report" / "summary.csv", "static")["identical"], "1");
+  EXPECT_EQ(SummaryRow(dir / "report" / "summary.csv", "random")["identical"], "0");
+  const std::string md = Slurp(dir / "report" / "summary.md");
+  EXPECT_NE(md.find("cupboard / static: identical across 3 seeds"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 3 (identical) | 0.500 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 2 | 0.400 ± 0.141 |"), std::string::npos) << md;
+  EXPECT_EQ(md.find("random: identical"), std::string::npos) << md;
+  const json data = json::parse(Slurp(dir / "report" / "report_data.json"));
+  for (const auto& g : data.at("groups")) {
+    EXPECT_EQ(g.at("identical").get<bool>(), g.at("planner") == "static") << g.dump();
+  }
+}
+
+TEST(Report, CoverageOfCoverableBesideCoverageAndOlderLogsRead) {
+  const fs::path dir = FreshDir("report_coverable");
+  // Known coverable count in every row, in two runs of one planner.
+  WriteRun(dir / "a1", "static", 1, {{0, 0.1, 0.2}, {1, 0.3, 0.6}}, true);
+  WriteRun(dir / "a2", "static", 2, {{0, 0.1, 0.2}, {1, 0.35, 0.7}}, true);
+  // Unknown (empty cells) and a log from before the columns existed.
+  WriteRun(dir / "b1", "random", 1, {{0, 0.1}, {1, 0.2}}, true);
+  WriteRun(dir / "c1", "open-all-first", 1, {{0, 0.1}, {1, 0.25}}, false);
+  const ReportResult r = Report(dir, dir / "report");
+  EXPECT_EQ(r.runs, 4);
+  EXPECT_TRUE(r.excluded.empty());
+  const fs::path csv = dir / "report" / "summary.csv";
+  EXPECT_NEAR(std::stod(SummaryRow(csv, "static")["final_coverage_of_coverable_mean"]), 0.65, 1e-9);
+  EXPECT_EQ(SummaryRow(csv, "random")["final_coverage_of_coverable_mean"], "");
+  EXPECT_EQ(SummaryRow(csv, "open-all-first")["final_coverage_of_coverable_mean"], "");
+  EXPECT_NEAR(std::stod(SummaryRow(csv, "open-all-first")["final_coverage_mean"]), 0.25, 1e-9);
+  const std::string md = Slurp(dir / "report" / "summary.md");
+  EXPECT_NE(md.find("| final coverage | coverage of coverable |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 0.325 ± 0.035 | 0.650 ± 0.071 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 0.250 | n/a |"), std::string::npos) << md;
+  // Without any coverable count the column is left out.
+  const fs::path old = FreshDir("report_old");
+  WriteRun(old / "c1", "open-all-first", 1, {{0, 0.1}, {1, 0.25}}, false);
+  Report(old, old / "report");
+  EXPECT_EQ(Slurp(old / "report" / "summary.md").find("coverage of coverable |"),
+            std::string::npos);
+}
+
+TEST(Report, RunOptionsOfABareRunNameItsGroup) {
+  const fs::path dir = FreshDir("report_options");
+  WriteRun(dir / "u", "static", 1, {{0, 0.1}, {1, 0.4}}, true, {"--stop", "utility"});
+  WriteRun(dir / "c", "static", 1, {{0, 0.1}, {1, 0.6}}, true, {"--stop", "coverage:0.6"});
+  const ReportResult r = Report(dir, dir / "report");
+  EXPECT_EQ(r.groups, 2);
+  EXPECT_TRUE(r.duplicates.empty()) << "two rules, two runs";
+  const fs::path csv = dir / "report" / "summary.csv";
+  EXPECT_NEAR(std::stod(SummaryRow(csv, "static", "stop=coverage:0.6")["final_coverage_mean"]), 0.6,
+              1e-9);
+  EXPECT_NEAR(std::stod(SummaryRow(csv, "static", "stop=utility")["final_coverage_mean"]), 0.4,
+              1e-9);
+}
+
+}  // namespace
+}  // namespace articover::experiments
