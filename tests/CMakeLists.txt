@@ -12,7 +12,9 @@ function(articover_add_test)
   else()
     set(_label cpu)
   endif()
+  # Coverable bounds that runs compute are cached in the build tree, never in the user's home.
   gtest_discover_tests(${ARG_NAME} PROPERTIES LABELS ${_label} DISCOVERY_TIMEOUT 60
+                       ENVIRONMENT "ARTICOVER_CACHE_DIR=${CMAKE_BINARY_DIR}/test-cache"
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endfunction()
 

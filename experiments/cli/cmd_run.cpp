@@ -1,5 +1,6 @@
 // articover run WORLD [--planner NAME] [--seed S] [--max-steps N] [--max-wall-s T] [--snapshots]
-//                     [--gpu-device N] --out DIR
+//                     [--stop RULE] [--min-gain-fraction F] [--variation none|start|noise]
+//                     [--no-bound] [--gpu-device N] --out DIR
 // The closed loop of Sec. V-C (experiments/closed_loop.h): plan -> execute in Bullet -> observe
 // -> log. Files and columns: docs/closed_loop.md. SIGINT/SIGTERM end the run after the current
 // step with status "interrupted" (exit code 128 + signal); a second signal kills at once.
@@ -15,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "articover/experiments/bound.h"
 #include "articover/experiments/closed_loop.h"
 #include "articover/experiments/overrides.h"
 #include "articover/gpu/context.h"
@@ -32,10 +34,14 @@ struct RunArgs {
   uint64_t seed = 1;
   int max_steps = 20;
   int max_no_gain_steps = 2;
+  double min_gain_fraction = 0.001;
+  std::string stop;  // empty: the planner's default rule
+  std::string variation = "none";
   double max_wall_s = 0.0;
   bool snapshots = false;
   bool no_initial = false;
   bool quiet = false;
+  bool no_bound = false;  // --no-bound: coverable texels unknown, coverage_of_coverable blank
   int gpu_device = -1;
   int obs_width = 0, obs_height = 0;
   int ig_width = 0, ig_height = 0;
@@ -57,6 +63,37 @@ std::vector<std::string> OwnCommandLine() {
   return args;
 }
 
+// The coverable bound of the run's observation model (computed once, then from the cache):
+// the denominator of coverage_of_coverable and the base of coverage:F and min_gain_fraction.
+void AttachBound(const World& world, gpu::GlContext& gl, const planner::PlannerParams& pp,
+                 bool quiet, experiments::ClosedLoopOptions& opt) {
+  experiments::BoundParams bp;
+  bp.mode = gpu::ParseIgMode(pp.ig_mode, "ig_mode");
+  bp.max_incidence_deg = pp.max_incidence_deg;
+  const std::string key = experiments::BoundKey(world, bp);
+  if (!quiet) {
+    std::fprintf(stderr, "coverable bound %s: from the cache or computed now (--no-bound skips)\n",
+                 key.c_str());
+  }
+  bool cached = false;
+  experiments::Bound b = experiments::CachedBound(world, gl, bp, &cached);
+  opt.bound = {{"key", b.key}, {"params", bp.ToJson()}};
+  if (b.coverable_texels <= 0) {
+    std::fprintf(stderr, "%s\n", experiments::UncoverableMessage(world).c_str());
+    opt.coverable_texels = 0;
+    return;
+  }
+  opt.coverable_texels = b.coverable_texels;
+  opt.coverable_mask = std::move(b.mask);
+  if (!quiet) {
+    std::fprintf(stderr, "coverable bound: %lld of %lld ROI texels (%s)\n",
+                 static_cast<long long>(b.coverable_texels),
+                 static_cast<long long>(b.total_texels),
+                 cached ? "cached" : ("computed in " + std::to_string(int(b.wall_s + 0.5)) + " s")
+                             .c_str());
+  }
+}
+
 int Run(const RunArgs& a) {
   if (a.world.empty()) throw InputError("", "world", "a world file is required (or --resume)");
   if (a.max_steps < 0) throw InputError("", "--max-steps", "must be >= 0");
@@ -67,10 +104,15 @@ int Run(const RunArgs& a) {
   if (a.obs_width < 0 || a.obs_height < 0 || a.obs_width > 8192 || a.obs_height > 8192) {
     throw InputError("", "--obs-width/--obs-height", "must be between 1 and 8192 pixels");
   }
+  experiments::CheckMinGainFraction(a.min_gain_fraction);
+  experiments::CheckVariation(a.variation);
+  const experiments::StopRule stop =
+      a.stop.empty() ? experiments::DefaultStopRule(a.planner) : experiments::ParseStopRule(a.stop);
   World world = LoadWorld(a.world);
 
   planner::PlannerParams pp;
   pp.seed = a.seed;
+  pp.stop_on_negative_utility = stop.StopsOnNegativeUtility();
   if (a.ig_width > 0) pp.ig_width_px = a.ig_width;
   if (a.ig_height > 0) pp.ig_height_px = a.ig_height;
   if (!a.openings.empty()) pp.openings = a.openings;
@@ -81,6 +123,11 @@ int Run(const RunArgs& a) {
     std::vector<experiments::Override> overrides;
     for (const std::string& s : a.set) overrides.push_back(experiments::ParseOverride(s));
     experiments::ApplyOverrides(overrides, world, pp);
+  }
+  if (pp.stop_on_negative_utility != stop.StopsOnNegativeUtility()) {
+    throw InputError("", "--set stop_on_negative_utility",
+                     std::string("contradicts the stop rule '") + stop.ToString() +
+                         "' (only the rule 'utility' stops on U < 0; choose the rule with --stop)");
   }
   pp.Validate();
 
@@ -101,6 +148,9 @@ int Run(const RunArgs& a) {
   opt.max_steps = a.max_steps;
   opt.max_wall_s = a.max_wall_s;
   opt.max_no_gain_steps = a.max_no_gain_steps;
+  opt.min_gain_fraction = a.min_gain_fraction;
+  opt.stop = stop;
+  opt.variation = a.variation;
   opt.observe_initial = !a.no_initial;
   opt.snapshots = a.snapshots;
   opt.observation.width_px = a.obs_width;
@@ -112,17 +162,24 @@ int Run(const RunArgs& a) {
   opt.planner_params = pp;
   opt.command_line = OwnCommandLine();
   opt.gpu_device = a.gpu_device;
-  opt.sim.noise_seed = a.seed;  // noise is off by default; when enabled it follows the seed
+  opt.sim.noise_seed = a.seed;  // noise is off unless --variation noise; it follows the seed
   opt.resume = a.resume;
+  if (!a.no_bound) AttachBound(world, *gl, pp, a.quiet, opt);
 
   experiments::InstallStopSignalHandlers();
   const experiments::ClosedLoopResult r = experiments::RunClosedLoop(world, *gl, *planner, opt);
   int planned = 0;
   for (const auto& s : r.steps) planned += s.initial ? 0 : 1;
-  std::printf("%scoverage %.2f after %d step%s, %.0f s simulated, results in %s (%s: %s)\n",
-              r.status == "interrupted" ? "interrupted: " : "", r.coverage_fraction, planned,
-              planned == 1 ? "" : "s", r.sim_time_s, a.out.c_str(), r.status.c_str(),
-              r.stop_reason.c_str());
+  std::string of_coverable;
+  if (!r.steps.empty() && r.steps.back().coverable_texels > 0) {
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), " (%.2f of coverable)", r.steps.back().coverage_of_coverable);
+    of_coverable = buf;
+  }
+  std::printf("%scoverage %.2f%s after %d step%s, %.0f s simulated, results in %s (%s: %s)\n",
+              r.status == "interrupted" ? "interrupted: " : "", r.coverage_fraction,
+              of_coverable.c_str(), planned, planned == 1 ? "" : "s", r.sim_time_s, a.out.c_str(),
+              r.status.c_str(), r.stop_reason.c_str());
   std::fflush(stdout);
   if (r.status == "interrupted") {
     const int sig = experiments::StopSignalNumber();
@@ -256,6 +313,18 @@ const Registrar kReg{
       sub.add_option("--max-no-gain-steps", a->max_no_gain_steps,
                      "stop after this many consecutive steps that observed nothing new (0 = off)")
           ->capture_default_str();
+      sub.add_option("--min-gain-fraction", a->min_gain_fraction,
+                     "a step observing fewer new texels than this fraction of the coverable "
+                     "(else total ROI) texels counts as no gain for --max-no-gain-steps")
+          ->capture_default_str();
+      sub.add_option("--stop", a->stop,
+                     "stop rule: utility (U < 0; default of greedy-panorama, greedy-exhaustive, "
+                     "static), gain (only when nothing is gained; default of random, "
+                     "open-all-first), coverage:F, budget:C (docs/closed_loop.md)");
+      sub.add_option("--variation", a->variation,
+                     "what the seed varies: none, start (the start pose), noise (actuation and "
+                     "pose noise)")
+          ->capture_default_str();
       sub.add_option("--max-wall-s", a->max_wall_s,
                      "stop before planning once this many wall-clock seconds passed (0 = none)")
           ->capture_default_str();
@@ -282,6 +351,8 @@ const Registrar kReg{
           ->allow_extra_args(false)
           ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
       sub.add_flag("--quiet", a->quiet, "no progress lines (the summary line is still printed)");
+      sub.add_flag("--no-bound", a->no_bound,
+                   "do not compute or load the coverable bound (coverage_of_coverable blank)");
       sub.add_option("--gpu-device", a->gpu_device, "EGL device index (default: first that works)");
       sub.add_option("--out", a->out, "output directory (created)")->required();
       sub.add_flag("--resume", a->resume,

@@ -88,7 +88,8 @@ nlohmann::json ToJson(const PlannerParams& p) {
           {"ig_mode", p.ig_mode},
           {"max_incidence_deg", p.max_incidence_deg},
           {"panorama_width_px", p.panorama_width_px},
-          {"anchor_points_per_edge", p.anchor_points_per_edge}};
+          {"anchor_points_per_edge", p.anchor_points_per_edge},
+          {"stop_on_negative_utility", p.stop_on_negative_utility}};
 }
 
 }  // namespace articover::planner

@@ -160,10 +160,11 @@ TEST(Soak, NoGrowthInGlObjectsFileDescriptorsOrMemory) {
   // Under ASan freed memory sits in its quarantine and RSS grows by design: the bound applies
   // to uninstrumented builds only (GL objects and descriptors are checked in every build).
   // Measured on llvmpipe: 0.5 MiB over 180 steps (the StepRecords kept in the result).
-  if (!kAddressSanitizer)
+  if (!kAddressSanitizer) {
     EXPECT_LT(planner.last.rss_bytes - planner.warm.rss_bytes, int64_t(4) << 20)
         << "resident memory grew from " << planner.warm.rss_bytes << " to "
         << planner.last.rss_bytes << " bytes";
+  }
   std::printf(
       "soak: %d steps, GL objects %lld -> %lld (max name %lld), fds %lld -> %lld, RSS %.1f -> "
       "%.1f -> %.1f MiB\n",
