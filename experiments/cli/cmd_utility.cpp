@@ -273,6 +273,7 @@ void Run(const Options& o) {
       return nlohmann::json({p.x(), p.y()});
     };
     nlohmann::json cj = {
+        {"object_kind", object >= 0 ? world.objects[size_t(object)].kind : std::string()},
         {"cells", c.cells},
         {"spearman", c.spearman},
         {"pearson", c.pearson},

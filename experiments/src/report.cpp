@@ -225,6 +225,34 @@ std::string FolderStatus(const fs::path& d) {
   return "unfinished";
 }
 
+// The coverage-of-coverable levels at which reports state the cost and the simulated time.
+constexpr int kReachLevels[] = {50, 80, 90};
+
+// "cost_to_80", "time_to_80", "reached_80".
+std::string ReachName(const std::string& what, int level) {
+  return what + (what == "reached" ? "_" : "_to_") + std::to_string(level);
+}
+
+// The cumulative cost and simulated time at the first step whose coverage of the coverable
+// texels reaches each level; NaN when the run never reached it (or its coverable count is
+// unknown), so that means are over the runs that reached it.
+void ReachMetrics(RunData& r) {
+  const std::vector<double>& cc = r.curve.coverage_of_coverable;
+  for (int level : kReachLevels) {
+    double cost = kNaN, time = kNaN;
+    for (size_t i = 0; i < cc.size(); ++i) {
+      if (cc[i] >= level / 100.0 - 1e-12) {
+        cost = r.curve.cost[i];
+        time = r.curve.sim_time[i];
+        break;
+      }
+    }
+    r.m.values[ReachName("cost", level)] = cost;
+    r.m.values[ReachName("time", level)] = time;
+    r.m.values[ReachName("reached", level)] = cc.empty() ? kNaN : (std::isfinite(cost) ? 1 : 0);
+  }
+}
+
 // Fills a closed-loop run's curve and metrics from steps.csv, timings.csv and first_seen.
 bool LoadRun(RunData& r, std::string* why) {
   const Table t = LoadTable(r.dir / "steps.csv");
@@ -262,6 +290,7 @@ bool LoadRun(RunData& r, std::string* why) {
     ss << in.rdbuf();
     r.steps_csv = ss.str();
   }
+  ReachMetrics(r);
   v["steps"] = t.Num(last, c_step);
   v["sim_time_s"] = t.Num(last, c_time);
   v["travel_cost"] = t.Num(last, c_tr);
@@ -455,11 +484,87 @@ const std::vector<std::string>& ReportMetricNames() {
                                                  "plan_ms_per_step",
                                                  "auc_cost",
                                                  "auc_time",
+                                                 "cost_to_50",
+                                                 "cost_to_80",
+                                                 "cost_to_90",
+                                                 "time_to_50",
+                                                 "time_to_80",
+                                                 "time_to_90",
+                                                 "reached_50",
+                                                 "reached_80",
+                                                 "reached_90",
                                                  "search_found",
                                                  "search_step",
                                                  "search_time_s",
                                                  "search_cost"};
   return names;
+}
+
+// "mean ± sd" of a group's metric, its value alone where the runs agree (identical, single).
+std::string GroupValue(const json& g, const std::string& n, int d) {
+  const json& v = g[n];
+  if (v["mean"].is_null()) return "n/a";
+  if (g["identical"].get<bool>() || g["runs"].get<int>() == 1) return Num(v["mean"].get<double>(), d);
+  return Num(v["mean"].get<double>(), d) + " ± " + Num(v["sd"].get<double>(), d);
+}
+
+// The cost and simulated time to 50 / 80 / 90 % of the coverable texels, per group: the means
+// are over the runs that reached the level, (k/n) says how many did.
+std::string ReachTableMd(const json& groups) {
+  std::ostringstream md;
+  md << "## Cost and simulated time to the coverable texels\n\n"
+     << "Cumulative Eq. 1 cost and simulated time [s] at the first step whose coverage of the "
+        "coverable texels reaches the level; mean ± sd over the runs that reached it, (k/n) "
+        "how many of the group's runs did.\n\n"
+     << "| world | planner | params |";
+  for (int level : kReachLevels) md << " cost to " << level << " % |";
+  for (int level : kReachLevels) md << " time to " << level << " % |";
+  md << "\n|---|---|---|";
+  for (size_t i = 0; i < 2 * std::size(kReachLevels); ++i) md << "---:|";
+  md << "\n";
+  for (const json& g : groups) {
+    if (g["final_coverage_of_coverable"]["mean"].is_null()) continue;
+    const int n = g["runs"].get<int>();
+    md << "| " << g["world"].get<std::string>() << " | " << g["planner"].get<std::string>()
+       << " | " << g["params"].get<std::string>() << " |";
+    for (const char* what : {"cost", "time"}) {
+      for (int level : kReachLevels) {
+        const json& reached = g[ReachName("reached", level)]["mean"];
+        const int k = reached.is_null() ? 0 : int(std::lround(reached.get<double>() * n));
+        md << " " << (k > 0 ? GroupValue(g, ReachName(what, level), what[0] == 'c' ? 2 : 0) : "—")
+           << " (" << k << "/" << n << ") |";
+      }
+    }
+    md << "\n";
+  }
+  md << "\n";
+  return md.str();
+}
+
+// The utility quality per object kind (door, drawer, ...): mean ± sd over the jobs.
+std::string KindTableMd(const std::vector<RunData>& runs) {
+  std::map<std::string, std::vector<const RunData*>> by_kind;
+  for (const RunData& r : runs) {
+    if (r.m.kind != "utility") continue;
+    std::string kind = r.comparison.value("object_kind", "");
+    by_kind[kind.empty() ? "unknown" : kind].push_back(&r);
+  }
+  if (by_kind.empty()) return "";
+  std::ostringstream md;
+  md << "Per object kind (mean ± sd over the jobs):\n\n"
+     << "| object kind | jobs | Spearman | IG Spearman | top-10 overlap | regret (rel.) |\n"
+     << "|---|---:|---:|---:|---:|---:|\n";
+  for (const auto& [kind, list] : by_kind) {
+    md << "| " << kind << " | " << list.size() << " |";
+    for (const char* k : {"spearman", "ig_spearman", "top10_overlap", "regret_relative"}) {
+      std::vector<double> v;
+      for (const RunData* r : list) v.push_back(r->m.values.at(k));
+      md << " " << Fmt(Mean(v), 3) << " ± " << Fmt(Sd(v), 3) << " |";
+    }
+    md << "\n";
+  }
+  md << "\n";
+  return md.str();
 }
 
 ReportResult MakeReport(const ReportOptions& o) {
@@ -704,14 +809,7 @@ ReportResult MakeReport(const ReportOptions& o) {
   // ---- markdown ----
   // Identical runs (and a single run) have no spread to show: their value alone; the runs
   // column says which.
-  auto pm = [](const json& g, const std::string& n, int d) {
-    const json& v = g[n];
-    if (v["mean"].is_null()) return std::string("n/a");
-    if (g["identical"].get<bool>() || g["runs"].get<int>() == 1) {
-      return Num(v["mean"].get<double>(), d);
-    }
-    return Num(v["mean"].get<double>(), d) + " ± " + Num(v["sd"].get<double>(), d);
-  };
+  const auto& pm = GroupValue;
   bool any_coverable = false;
   for (const auto& g : jgroups)
     any_coverable |= !g["final_coverage_of_coverable"]["mean"].is_null();
@@ -790,6 +888,7 @@ ReportResult MakeReport(const ReportOptions& o) {
       md << "\n";
     }
   }
+  if (any_coverable) md << ReachTableMd(jgroups);
   std::vector<std::vector<std::string>> utable;
   if (!jutil.empty()) {
     md << "## Heuristic quality (estimated Alg. 6 vs exhaustive Alg. 4 utility)\n\n"
@@ -823,6 +922,7 @@ ReportResult MakeReport(const ReportOptions& o) {
     }
     md << "\nMean over jobs: Spearman " << Fmt(Mean(sp), 3) << " ± " << Fmt(Sd(sp), 3)
        << ", Pearson " << Fmt(Mean(pe), 3) << " ± " << Fmt(Sd(pe), 3) << ".\n\n";
+    md << KindTableMd(runs);
   }
   md << "Definitions (docs/experiments.md): coverage = observed / total ROI texels (coverage of "
         "coverable = observed / the coverable texels, where the runs know them); cost = the "
