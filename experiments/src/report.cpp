@@ -531,8 +531,13 @@ std::string ReachTableMd(const json& groups) {
       for (int level : kReachLevels) {
         const json& reached = g[ReachName("reached", level)]["mean"];
         const int k = reached.is_null() ? 0 : int(std::lround(reached.get<double>() * n));
-        md << " " << (k > 0 ? GroupValue(g, ReachName(what, level), what[0] == 'c' ? 2 : 0) : "—")
-           << " (" << k << "/" << n << ") |";
+        const std::string name = ReachName(what, level);
+        const int digits = std::string(what) == "cost" ? 2 : 0;
+        // One run that reached the level has no spread to show.
+        const std::string value = k == 0   ? "—"
+                                  : k == 1 ? Num(g[name]["mean"].get<double>(), digits)
+                                           : GroupValue(g, name, digits);
+        md << " " << value << " (" << k << "/" << n << ") |";
       }
     }
     md << "\n";

@@ -3,12 +3,16 @@
 //    (no "± 0"); runs that differ get their mean ± sd;
 //  - coverage of the coverable texels is shown beside coverage when the logs have it, and logs
 //    without the column (older ones) are still read;
-//  - the run options of a bare run's command line (--stop) name its group.
+//  - the run options of a bare run's command line (--stop) name its group;
+//  - cost and simulated time to 50 / 80 / 90 % of the coverable texels count only the runs that
+//    reached each level;
+//  - heuristic-quality jobs are summarised per object kind.
 #include <gtest/gtest.h>
 
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "../common/cli_util.h"
@@ -141,6 +145,61 @@ TEST(Report, RunOptionsOfABareRunNameItsGroup) {
               1e-9);
   EXPECT_NEAR(std::stod(SummaryRow(csv, "static", "stop=utility")["final_coverage_mean"]), 0.4,
               1e-9);
+}
+
+// Cost and simulated time to 50 / 80 / 90 % of the coverable texels: at the first row that
+// reaches the level, means over the runs that reached it, (k/n) in the markdown.
+TEST(Report, CostAndTimeToTheCoverableLevelsCountTheRunsThatReachThem) {
+  const fs::path dir = FreshDir("report_reach");
+  // Row cost = step, simulated time = 10 x step (WriteRun).
+  WriteRun(dir / "s1", "static", 1, {{0, 0.1, 0.2}, {1, 0.3, 0.55}, {2, 0.4, 0.85}, {3, 0.5, 0.92}},
+           true);
+  WriteRun(dir / "s2", "static", 2, {{0, 0.1, 0.2}, {1, 0.3, 0.5}, {2, 0.4, 0.7}}, true);
+  Report(dir, dir / "report");
+  auto row = SummaryRow(dir / "report" / "summary.csv", "static");
+  EXPECT_NEAR(std::stod(row["cost_to_50_mean"]), 1.0, 1e-9);  // 0.5 itself reaches 50 %
+  EXPECT_NEAR(std::stod(row["reached_50_mean"]), 1.0, 1e-9);
+  EXPECT_NEAR(std::stod(row["cost_to_80_mean"]), 2.0, 1e-9);  // s1 only
+  EXPECT_NEAR(std::stod(row["reached_80_mean"]), 0.5, 1e-9);
+  EXPECT_NEAR(std::stod(row["time_to_90_mean"]), 30.0, 1e-9);
+  const std::string md = Slurp(dir / "report" / "summary.md");
+  EXPECT_NE(md.find("| cupboard | static | default | 1.00 ± 0.00 (2/2) | 2.00 (1/2) | 3.00 (1/2) "
+                    "| 10 ± 0 (2/2) | 20 (1/2) | 30 (1/2) |"),
+            std::string::npos)
+      << md;
+  // A run whose coverable count is unknown reaches no level: its group has no row there.
+  const fs::path unknown = FreshDir("report_reach_unknown");
+  WriteRun(unknown / "u", "random", 1, {{0, 0.1}, {1, 0.9}}, true);
+  Report(unknown, unknown / "report");
+  EXPECT_EQ(SummaryRow(unknown / "report" / "summary.csv", "random")["reached_50_mean"], "");
+  EXPECT_EQ(Slurp(unknown / "report" / "summary.md").find("Cost and simulated time"),
+            std::string::npos);
+}
+
+// Heuristic-quality jobs are summarised per object kind.
+TEST(Report, UtilityQualityIsSummarisedPerObjectKind) {
+  const fs::path dir = FreshDir("report_kinds");
+  const std::vector<std::tuple<std::string, std::string, double>> jobs = {
+      {"door_a", "door", 0.8}, {"door_b", "door", 0.6}, {"drawer_a", "drawer", 0.3}};
+  for (const auto& [object, kind, spearman] : jobs) {
+    const fs::path d = dir / object;
+    fs::create_directories(d);
+    WriteText(d / "FINISHED", "finished\n");
+    WriteText(d / "utility.json", json({{"world", "cupboard"}, {"object", object}}).dump());
+    WriteText(d / "comparison.json", json({{"object_kind", kind},
+                                           {"cells", 100},
+                                           {"spearman", spearman},
+                                           {"pearson", spearman},
+                                           {"ig_spearman", spearman},
+                                           {"top10_overlap", 0.5},
+                                           {"regret_relative", 0.1}})
+                                         .dump());
+  }
+  const ReportResult r = Report(dir, dir / "report");
+  EXPECT_EQ(r.utility_jobs, 3);
+  const std::string md = Slurp(dir / "report" / "summary.md");
+  EXPECT_NE(md.find("| door | 2 | 0.700 ± 0.141 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| drawer | 1 | 0.300 ± 0.000 |"), std::string::npos) << md;
 }
 
 }  // namespace
