@@ -714,657 +714,759 @@ void InstallStopSignalHandlers() {
 bool StopSignalReceived() { return g_stop_signal != 0; }
 int StopSignalNumber() { return int(g_stop_signal); }
 
-ClosedLoopResult RunClosedLoop(const World& world, gpu::GlContext& gl, planner::Planner& planner,
-                               const ClosedLoopOptions& opt) {
-  const auto t_start = Clock::now();
-  const std::string start_time = UtcNowIso8601();
-  ValidateLoopOptions(opt, world);
-  const SimulationParams sim_params =
-      opt.variation == "noise" ? WithNoise(opt.sim, opt.seed) : opt.sim;
-  sim_params.validate();
-  WorldState start_state = WorldState::Initial(world);
-  if (opt.variation == "start") start_state.base = DrawStartPose(world, opt.seed);
+namespace {
 
+// The observation camera: the options' optics completed from the robot camera, in the planner's
+// sensing model (one model for estimates and observation, docs/observation.md).
+gpu::InfoGainParams ObservationParams(const World& world, const ClosedLoopOptions& opt) {
   gpu::InfoGainParams obs = opt.observation;
-  // One sensing model for the planner's estimates and the observation (docs/observation.md).
   const gpu::InfoGainParams model = planner::ObservationModel(opt.planner_params);
   obs.mode = model.mode;
   obs.max_incidence_deg = model.max_incidence_deg;
   if (obs.width_px == 0) obs.width_px = world.robot.camera.width;
   if (obs.height_px == 0) obs.height_px = world.robot.camera.height;
-  obs = obs.Resolve(world);
+  return obs.Resolve(world);
+}
 
-  ClosedLoopResult result;
-  result.coverage = CoverageState::Empty(world);
-  const bool files = !opt.out_dir.empty();
-  const fs::path out = opt.out_dir;
-  if (opt.resume && !files) throw InputError("", "--resume", "needs the run's folder (--out)");
-  DurableAppender csv, jsonl, timings;
-  const gpu::Capabilities& caps = gl.caps();
-  ResumeLog resume;
-  if (opt.resume) resume = ReadResumeLog(out, opt.observe_initial);
+json ObservationJson(const gpu::InfoGainParams& obs) {
+  return {{"backend", "gles"},
+          {"width_px", obs.width_px},
+          {"height_px", obs.height_px},
+          {"fov_h_rad", obs.fov_h_rad},
+          {"fov_v_rad", obs.fov_v_rad},
+          {"near_m", obs.near_m},
+          {"far_m", obs.far_m},
+          {"ig_mode", gpu::IgModeName(obs.mode)},
+          {"max_incidence_deg", obs.max_incidence_deg},
+          {"occlusion_abs_m", obs.occlusion_abs_m},
+          {"occlusion_rel", obs.occlusion_rel}};
+}
 
-  // ---- manifest (rewritten atomically at start, after every step and at the end) ----
-  json manifest;
-  if (files) {
-    fs::create_directories(out);
-    if (opt.snapshots) fs::create_directories(out / "snapshots");
-    fs::remove(out / "FINISHED");
-    const BuildInfo bi = GetBuildInfo();
-    manifest["format"] = "articover-run/1";
-    manifest["status"] = "running";
-    manifest["start_time_utc"] = start_time;
-    manifest["end_time_utc"] = nullptr;
-    manifest["command_line"] = opt.command_line;
-    manifest["world"] = {
-        {"path", opt.world_path},
-        {"path_absolute",
-         opt.world_path.empty() ? std::string() : fs::absolute(opt.world_path).string()},
-        {"name", world.name},
-        {"effective", WorldSummaryJson(world)}};
-    manifest["planner"] = {{"name", opt.planner_name.empty() ? planner.name() : opt.planner_name},
-                           {"reported_name", planner.name()},
-                           {"params", planner::ToJson(opt.planner_params)}};
-    manifest["seed"] = opt.seed;
-    manifest["simulation"] = ToJson(sim_params);
-    manifest["manipulation"] = ToJson(opt.manipulation);
-    manifest["observation"] = {{"backend", "gles"},
-                               {"width_px", obs.width_px},
-                               {"height_px", obs.height_px},
-                               {"fov_h_rad", obs.fov_h_rad},
-                               {"fov_v_rad", obs.fov_v_rad},
-                               {"near_m", obs.near_m},
-                               {"far_m", obs.far_m},
-                               {"ig_mode", gpu::IgModeName(obs.mode)},
-                               {"max_incidence_deg", obs.max_incidence_deg},
-                               {"occlusion_abs_m", obs.occlusion_abs_m},
-                               {"occlusion_rel", obs.occlusion_rel}};
-    manifest["loop"] = LoopJson(opt, world, start_state);
-    manifest["build"] = {
-        {"version", bi.version}, {"git_revision", bi.git_revision}, {"build_type", bi.build_type}};
-    manifest["host"] = bi.host;
-    manifest["gl"] = {{"describe", caps.Describe()}, {"renderer", caps.renderer},
-                      {"vendor", caps.vendor},       {"version", caps.version},
-                      {"platform", caps.platform},   {"software", caps.software},
-                      {"gpu_device", opt.gpu_device}};
-    manifest["files"] = {{"steps_csv", "steps.csv"},
-                         {"steps_jsonl", "steps.jsonl"},
-                         {"timings_csv", "timings.csv"},
-                         {"snapshots", opt.snapshots ? "snapshots/" : ""}};
-    manifest["steps_completed"] = 0;
-    if (opt.resume) {
-      // A resumed run must be the run that was started: every parameter that decides what
-      // happens is compared with the manifest the run was started with.
-      const json& old = resume.manifest;
-      const std::string mpath = (out / "manifest.json").string();
-      auto same = [&](const json::json_pointer& ptr, const std::string& label) {
-        json want = old.contains(ptr) ? old.at(ptr) : json();
-        // Compared as written (non-finite numbers become null in the file). The world's
-        // "source" is the path as typed (relative to the first run's directory); the CLI
-        // resumes with the absolute path recorded next to it.
-        json have = json::parse(manifest.at(ptr).dump());
-        if (want.is_object() && have.is_object()) want.erase("source"), have.erase("source");
-        if (want != have) {
-          std::string detail =
-              "the run was started with " + want.dump() + ", this resume has " + have.dump();
-          if (detail.size() > 600) detail = "differs from the value the run was started with";
-          throw InputError(mpath, label, detail);
-        }
-      };
-      same("/world/effective"_json_pointer, "world");
-      same("/planner/name"_json_pointer, "planner.name");
-      same("/planner/params"_json_pointer, "planner.params");
-      same("/seed"_json_pointer, "seed");
-      same("/simulation"_json_pointer, "simulation");
-      same("/manipulation"_json_pointer, "manipulation");
-      same("/observation"_json_pointer, "observation");
-      same("/loop"_json_pointer, "loop");
-      manifest["start_time_utc"] = old.value("start_time_utc", json());
-      manifest["command_line"] = old.value("command_line", json::array());
-      json resumes = old.value("resumes", json::array());
-      json entry = {{"time_utc", start_time},
-                    {"command_line", opt.command_line},
-                    {"previous_status", old.value("status", "")},
-                    {"steps_replayed", resume.csv_rows.size()},
-                    {"git_revision", GetBuildInfo().git_revision}};
-      if (old.contains("build") && old["build"] != manifest["build"]) {
-        entry["warning"] = "the run was started by another build (" + old["build"].dump() +
-                           "); the replayed steps are verified, the new ones may differ";
-      }
-      resumes.push_back(entry);
-      manifest["resumes"] = resumes;
+// A resumed run must be the run that was started: every parameter that decides what happens is
+// compared with the manifest the run was started with; the resume is recorded in `manifest`.
+void CheckAndRecordResume(json& manifest, const json& old, const fs::path& out,
+                          const ClosedLoopOptions& opt, const std::string& start_time,
+                          size_t steps_replayed) {
+  const std::string mpath = (out / "manifest.json").string();
+  auto same = [&](const json::json_pointer& ptr, const std::string& label) {
+    json want = old.contains(ptr) ? old.at(ptr) : json();
+    // Compared as written (non-finite numbers become null in the file). The world's "source"
+    // is the path as typed (relative to the first run's directory); the CLI resumes with the
+    // absolute path recorded next to it.
+    json have = json::parse(manifest.at(ptr).dump());
+    if (want.is_object() && have.is_object()) want.erase("source"), have.erase("source");
+    if (want != have) {
+      std::string detail =
+          "the run was started with " + want.dump() + ", this resume has " + have.dump();
+      if (detail.size() > 600) detail = "differs from the value the run was started with";
+      throw InputError(mpath, label, detail);
     }
-    WriteFileAtomic(out / "manifest.json", manifest.dump(2) + "\n");
-    if (opt.resume && resume.has_header) {
-      // Drop what a killed run left after its last finished step: a half-written line, and the
-      // JSON / timing lines of a step whose steps.csv row (the commit record) is missing.
-      TruncateToLines(out / "steps.csv", 1 + resume.csv_rows.size());
-      TruncateToLines(out / "steps.jsonl", resume.csv_rows.size());
-      csv = DurableAppender::OpenExisting(out / "steps.csv");
-      jsonl = DurableAppender::OpenExisting(out / "steps.jsonl");
-      if (ReadCompleteLines(out / "timings.csv").empty()) {
-        timings = DurableAppender(out / "timings.csv");
-        timings.AppendLine(CsvRow(TimingsCsvColumns()));
-      } else {
-        TruncateToLines(out / "timings.csv", 1 + resume.timings_rows);
-        timings = DurableAppender::OpenExisting(out / "timings.csv");
+  };
+  same("/world/effective"_json_pointer, "world");
+  same("/planner/name"_json_pointer, "planner.name");
+  same("/planner/params"_json_pointer, "planner.params");
+  same("/seed"_json_pointer, "seed");
+  same("/simulation"_json_pointer, "simulation");
+  same("/manipulation"_json_pointer, "manipulation");
+  same("/observation"_json_pointer, "observation");
+  same("/loop"_json_pointer, "loop");
+  manifest["start_time_utc"] = old.value("start_time_utc", json());
+  manifest["command_line"] = old.value("command_line", json::array());
+  json resumes = old.value("resumes", json::array());
+  json entry = {{"time_utc", start_time},
+                {"command_line", opt.command_line},
+                {"previous_status", old.value("status", "")},
+                {"steps_replayed", steps_replayed},
+                {"git_revision", GetBuildInfo().git_revision}};
+  if (old.contains("build") && old["build"] != manifest["build"]) {
+    entry["warning"] = "the run was started by another build (" + old["build"].dump() +
+                       "); the replayed steps are verified, the new ones may differ";
+  }
+  resumes.push_back(entry);
+  manifest["resumes"] = resumes;
+}
+
+// Which fallbacks this context leads to: the features ARTICOVER_GL_DISABLE forced off and the
+// backends the navigation pipeline's "auto" policy (the planner's) picks here, with its
+// reasons, so that a run on a driver without compute or transform feedback says so.
+void RecordContext(json& manifest, gpu::GlContext& gl, const World& world, const WorldState& s0) {
+  const gpu::Capabilities& caps = gl.caps();
+  json nav_json;
+  try {
+    gpu::Navigator nav(&gl, world);
+    const gpu::NavigationMaps nm =
+        nav.Compute(s0, Eigen::Vector2d(s0.base.x, s0.base.y), gpu::SourceMode::kSnap);
+    nav_json = {{"occupancy_backend", nm.occupancy_backend},
+                {"distance_backend", nm.distance_backend},
+                {"distance_reason", nm.distance_reason},
+                {"path_backend", nm.path_backend},
+                {"path_reason", nm.backend_reason}};
+  } catch (const std::exception& e) {
+    nav_json = {{"error", e.what()}};
+  }
+  manifest["gl"]["forced_off"] = caps.forced_off;
+  manifest["gl"]["features"] = {{"compute", caps.compute},
+                                {"image_load_store", caps.image_load_store},
+                                {"atomic_counters", caps.atomic_counters},
+                                {"geometry_shader", caps.geometry_shader},
+                                {"transform_feedback", caps.transform_feedback},
+                                {"geometry_image_access", caps.geometry_image_access},
+                                {"max_texture_size", caps.max_texture_size}};
+  manifest["gl"]["navigation"] = nav_json;
+}
+
+// One run of the loop: the run's files and state, and the units a step is made of. The manifest
+// is rewritten atomically at the start, after every step and at the end.
+class LoopRun {
+ public:
+  LoopRun(const World& world, gpu::GlContext& gl, planner::Planner& planner,
+          const ClosedLoopOptions& opt);
+  ClosedLoopResult Run();
+
+ private:
+  void StartManifest();
+  void OpenLogs();
+  void StartSimulation();
+  void Replay();
+  void ObserveInitial();
+  bool StopBeforePlan(int step);  // sets result_'s status and reason when the run ends here
+  bool PlanAndRun(int step);      // false when the planner stopped
+  void Finish();
+  void FinishManifest(const std::string& status, const std::string& error);
+  void WriteMasks();
+
+  void Execute(StepRecord& rec);
+  void Articulate(StepRecord& rec, int obj);
+  void DriveToViewpoint(StepRecord& rec);
+  void PointCamera(StepRecord& rec);
+  void AddExecution(StepRecord& rec, const ExecutionResult& r, bool trail);
+  void Observe(StepRecord& rec);
+  void LogStep(StepRecord& rec, Clock::time_point t_step);
+  void PrintProgress(const StepRecord& rec);
+
+  WorldState SimState() const;
+  bool NoGain(const StepRecord& rec) const {
+    return rec.ig_achieved <= 0 || double(rec.ig_achieved) < min_gain_texels_;
+  }
+  bool StopRequested() const {
+    return StopSignalReceived() || (opt_.stop_requested && opt_.stop_requested());
+  }
+
+  const World& world_;
+  gpu::GlContext& gl_;
+  planner::Planner& planner_;
+  const ClosedLoopOptions& opt_;
+  const Clock::time_point t_start_ = Clock::now();
+  const std::string start_time_ = UtcNowIso8601();
+  SimulationParams sim_params_;
+  WorldState start_state_;
+  gpu::InfoGainParams obs_;
+  const bool files_;
+  const fs::path out_;
+  ResumeLog resume_;
+  json manifest_;
+  DurableAppender csv_, jsonl_, timings_;
+  ClosedLoopResult result_;
+  // The step at which each ROI texel was first observed (0 = the initial view), -1 = never (or
+  // not an ROI texel): first_seen_<i>.npy, for object-search metrics (time to find).
+  std::vector<std::vector<int32_t>> first_seen_;
+
+  std::unique_ptr<Simulation> sim_;
+  std::unique_ptr<gpu::InfoGain> ig_;
+  std::unique_ptr<gpu::SceneRenderer> renderer_;
+  TopView top_;
+  double mast_height_m_ = 0.0;
+  std::vector<Vec2> trail_;
+  double cum_travel_ = 0, cum_art_ = 0, cum_infl_ = 0, cum_driven_ = 0;
+  int64_t total_ = 0;
+  // A step that observed fewer texels than this made no progress (max_no_gain_steps).
+  double min_gain_texels_ = 0.0;
+  bool tty_ = false;
+  int no_gain_steps_ = 0;
+  int first_step_ = 1;
+};
+
+LoopRun::LoopRun(const World& world, gpu::GlContext& gl, planner::Planner& planner,
+                 const ClosedLoopOptions& opt)
+    : world_(world),
+      gl_(gl),
+      planner_(planner),
+      opt_(opt),
+      files_(!opt.out_dir.empty()),
+      out_(opt.out_dir) {
+  ValidateLoopOptions(opt, world);
+  sim_params_ = opt.variation == "noise" ? WithNoise(opt.sim, opt.seed) : opt.sim;
+  sim_params_.validate();
+  start_state_ = WorldState::Initial(world);
+  if (opt.variation == "start") start_state_.base = DrawStartPose(world, opt.seed);
+  obs_ = ObservationParams(world, opt);
+  result_.coverage = CoverageState::Empty(world);
+  if (opt.resume && !files_) throw InputError("", "--resume", "needs the run's folder (--out)");
+  if (opt.resume) resume_ = ReadResumeLog(out_, opt.observe_initial);
+  first_seen_.resize(world.rois.size());
+  for (size_t i = 0; i < world.rois.size(); ++i) {
+    first_seen_[i].assign(world.rois[i].texel_mask.size(), -1);
+  }
+  total_ = world.TotalRoiTexels();
+  min_gain_texels_ = opt.min_gain_fraction * double(CoverageBase(opt, total_));
+  tty_ = opt.progress && opt.progress_stream && isatty(fileno(opt.progress_stream));
+}
+
+void LoopRun::StartManifest() {
+  fs::create_directories(out_);
+  if (opt_.snapshots) fs::create_directories(out_ / "snapshots");
+  fs::remove(out_ / "FINISHED");
+  const BuildInfo bi = GetBuildInfo();
+  const gpu::Capabilities& caps = gl_.caps();
+  json& m = manifest_;
+  m["format"] = "articover-run/1";
+  m["status"] = "running";
+  m["start_time_utc"] = start_time_;
+  m["end_time_utc"] = nullptr;
+  m["command_line"] = opt_.command_line;
+  m["world"] = {{"path", opt_.world_path},
+                {"path_absolute",
+                 opt_.world_path.empty() ? std::string() : fs::absolute(opt_.world_path).string()},
+                {"name", world_.name},
+                {"effective", WorldSummaryJson(world_)}};
+  m["planner"] = {{"name", opt_.planner_name.empty() ? planner_.name() : opt_.planner_name},
+                  {"reported_name", planner_.name()},
+                  {"params", planner::ToJson(opt_.planner_params)}};
+  m["seed"] = opt_.seed;
+  m["simulation"] = ToJson(sim_params_);
+  m["manipulation"] = ToJson(opt_.manipulation);
+  m["observation"] = ObservationJson(obs_);
+  m["loop"] = LoopJson(opt_, world_, start_state_);
+  m["build"] = {
+      {"version", bi.version}, {"git_revision", bi.git_revision}, {"build_type", bi.build_type}};
+  m["host"] = bi.host;
+  m["gl"] = {{"describe", caps.Describe()}, {"renderer", caps.renderer},
+             {"vendor", caps.vendor},       {"version", caps.version},
+             {"platform", caps.platform},   {"software", caps.software},
+             {"gpu_device", opt_.gpu_device}};
+  m["files"] = {{"steps_csv", "steps.csv"},
+                {"steps_jsonl", "steps.jsonl"},
+                {"timings_csv", "timings.csv"},
+                {"snapshots", opt_.snapshots ? "snapshots/" : ""}};
+  m["steps_completed"] = 0;
+  if (opt_.resume) {
+    CheckAndRecordResume(m, resume_.manifest, out_, opt_, start_time_, resume_.csv_rows.size());
+  }
+  WriteFileAtomic(out_ / "manifest.json", m.dump(2) + "\n");
+}
+
+void LoopRun::OpenLogs() {
+  if (opt_.resume && resume_.has_header) {
+    // Drop what a killed run left after its last finished step: a half-written line, and the
+    // JSON / timing lines of a step whose steps.csv row (the commit record) is missing.
+    TruncateToLines(out_ / "steps.csv", 1 + resume_.csv_rows.size());
+    TruncateToLines(out_ / "steps.jsonl", resume_.csv_rows.size());
+    csv_ = DurableAppender::OpenExisting(out_ / "steps.csv");
+    jsonl_ = DurableAppender::OpenExisting(out_ / "steps.jsonl");
+    if (ReadCompleteLines(out_ / "timings.csv").empty()) {
+      timings_ = DurableAppender(out_ / "timings.csv");
+      timings_.AppendLine(CsvRow(TimingsCsvColumns()));
+    } else {
+      TruncateToLines(out_ / "timings.csv", 1 + resume_.timings_rows);
+      timings_ = DurableAppender::OpenExisting(out_ / "timings.csv");
+    }
+    return;
+  }
+  csv_ = DurableAppender(out_ / "steps.csv");
+  csv_.AppendLine(CsvRow(StepsCsvColumns()));
+  jsonl_ = DurableAppender(out_ / "steps.jsonl");
+  timings_ = DurableAppender(out_ / "timings.csv");
+  timings_.AppendLine(CsvRow(TimingsCsvColumns()));
+}
+
+void LoopRun::StartSimulation() {
+  sim_ = std::make_unique<Simulation>(world_, start_state_, sim_params_);
+  ig_ = std::make_unique<gpu::InfoGain>(gl_, world_, obs_);
+  if (opt_.snapshots) {
+    renderer_ = std::make_unique<gpu::SceneRenderer>(gl_, world_);
+    top_ = MakeTopView(world_, opt_.snapshot_width_px, opt_.snapshot_height_px);
+  }
+  if (files_) {
+    manifest_["simulation_notes"] = sim_->Notes();
+    RecordContext(manifest_, gl_, world_, sim_->State());
+  }
+  mast_height_m_ = sim_->State().camera_height_m;
+  trail_ = {Vec2(sim_->State().base.x, sim_->State().base.y)};
+}
+
+WorldState LoopRun::SimState() const {
+  WorldState s = sim_->State();
+  s.camera_height_m = mast_height_m_;
+  return s;
+}
+
+// The observation (the only coverage update) of a step whose execution is done.
+void LoopRun::Observe(StepRecord& rec) {
+  auto t_obs = Clock::now();
+  rec.achieved = SimState();
+  rec.camera_yaw_rad = WrapAngle(rec.achieved.base.yaw + rec.achieved.camera_pan_rad);
+  ig_->SetState(rec.achieved);
+  rec.ig_achieved = ig_->Commit(CameraPose(rec.achieved));
+  result_.coverage = ig_->Coverage();
+  for (size_t i = 0; i < first_seen_.size() && i < result_.coverage.observed.size(); ++i) {
+    const std::vector<uint8_t>& o = result_.coverage.observed[i];
+    const std::vector<uint8_t>& mask = world_.rois[i].texel_mask;
+    for (size_t k = 0; k < first_seen_[i].size() && k < o.size(); ++k) {
+      if (o[k] && mask[k] && first_seen_[i][k] < 0) first_seen_[i][k] = rec.step;
+    }
+  }
+  rec.observed_texels = result_.coverage.ObservedTexels();
+  rec.coverage = total_ > 0 ? double(rec.observed_texels) / double(total_) : 0.0;
+  rec.coverable_texels = opt_.coverable_texels;
+  if (opt_.coverable_texels > 0) {
+    int64_t inside = rec.observed_texels;
+    if (!opt_.coverable_mask.observed.empty()) {
+      inside = CountInside(result_.coverage, opt_.coverable_mask, world_);
+      rec.outside_bound_texels = rec.observed_texels - inside;
+    }
+    rec.coverage_of_coverable = double(inside) / double(opt_.coverable_texels);
+  }
+  rec.observe_wall_ms = MsSince(t_obs);
+  rec.sim_time_s = sim_->SimTime();
+  rec.cum_driven_m = cum_driven_;
+  rec.cum_travel_cost = cum_travel_;
+  rec.cum_articulation_cost = cum_art_;
+  rec.cum_inflation_cost = cum_infl_;
+  result_.coverage_fraction = rec.coverage;
+  result_.sim_time_s = rec.sim_time_s;
+}
+
+void LoopRun::LogStep(StepRecord& rec, Clock::time_point t_step) {
+  if (renderer_) {
+    auto t_snap = Clock::now();
+    char name[64];
+    std::snprintf(name, sizeof(name), "step_%03d_camera.png", rec.step);
+    const CameraIntrinsics& cam = world_.robot.camera;
+    gpu::WritePng(out_ / "snapshots" / name,
+                  renderer_->Render(rec.achieved, result_.coverage, CameraPose(rec.achieved),
+                                    CameraIntrinsics{cam.fov_h_rad, opt_.snapshot_width_px,
+                                                     opt_.snapshot_height_px, cam.near_m,
+                                                     cam.far_m}));
+    std::snprintf(name, sizeof(name), "step_%03d_top.png", rec.step);
+    gpu::WritePng(out_ / "snapshots" / name,
+                  RenderTop(*renderer_, world_, top_, rec.achieved, result_.coverage, trail_));
+    rec.snapshot_wall_ms = MsSince(t_snap);
+  }
+  rec.step_wall_ms = MsSince(t_step);
+  if (files_) {
+    // Order matters for a crash between the writes: steps.jsonl, then timings.csv, then
+    // steps.csv (the commit record), then the manifest. So jsonl lines >= timings rows >=
+    // steps.csv rows >= manifest steps_completed, each at most one ahead of the next.
+    jsonl_.AppendLine(JsonOf(world_, rec).dump());
+    timings_.AppendLine(CsvRow(TimingsRowOf(rec)));
+    csv_.AppendLine(CsvRow(CsvRowOf(rec)));
+  }
+  // The per-step utility map (a float per grid cell) is for plots of one plan; kept for every
+  // step it would grow the process by a grid's worth per step (soak_test).
+  rec.plan.utility_map = {};
+  rec.plan.utility_map.shrink_to_fit();
+  result_.steps.push_back(rec);
+  if (files_) {
+    manifest_["steps_completed"] = result_.steps.size();
+    manifest_["final"] = {{"coverage", rec.coverage},
+                          {"observed_texels", rec.observed_texels},
+                          {"sim_time_s", rec.sim_time_s}};
+    WriteFileAtomic(out_ / "manifest.json", manifest_.dump(2) + "\n");
+  }
+  PrintProgress(rec);
+}
+
+void LoopRun::PrintProgress(const StepRecord& rec) {
+  if (!opt_.progress || !opt_.progress_stream) return;
+  std::string what = rec.initial ? "initial view" : "view";
+  for (const auto& m : rec.moves) {
+    what = "opened " + m.name + " to " + Num(m.p_achieved, 2) + " (target " + Num(m.p_target, 2) +
+           "), view";
+  }
+  std::fprintf(opt_.progress_stream,
+               "%sstep %d/%d: %s, +%lld texels, coverage %.3f, %.1f s simulated, plan %.2f s%s",
+               tty_ ? "\r\033[K" : "", rec.step, opt_.max_steps, what.c_str(),
+               (long long)rec.ig_achieved, rec.coverage, rec.sim_time_s, rec.plan_wall_ms / 1000.0,
+               tty_ ? "" : "\n");
+  std::fflush(opt_.progress_stream);
+}
+
+// The events of a simulated motion into the step, and its poses into the driven trail.
+void LoopRun::AddExecution(StepRecord& rec, const ExecutionResult& r, bool trail) {
+  for (const auto& e : r.events) rec.events.push_back(e);
+  if (!trail) return;
+  for (const auto& p : r.waypoint_poses) trail_.push_back(Vec2(p.x, p.y));
+  trail_.push_back(Vec2(r.achieved.base.x, r.achieved.base.y));
+}
+
+// Executes rec.plan (not a stop plan) in the simulation: articulate, drive, point the camera.
+void LoopRun::Execute(StepRecord& rec) {
+  const auto t_exec = Clock::now();
+  const planner::Candidate& c = rec.plan.chosen;
+  rec.path_planned_m = rec.plan.path_length_m;
+  for (int obj : c.objects) {
+    if (obj < 0 || size_t(obj) >= world_.objects.size() ||
+        c.articulation.size() != world_.objects.size()) {
+      rec.events.push_back("planner named invalid object " + std::to_string(obj));
+      continue;
+    }
+    Articulate(rec, obj);
+  }
+  DriveToViewpoint(rec);
+  PointCamera(rec);
+  cum_travel_ += c.cost.travel;
+  cum_art_ += c.cost.articulation;
+  cum_infl_ += c.cost.inflation;
+  rec.execute_wall_ms = MsSince(t_exec);
+  for (const auto& e : rec.plan.events) rec.events.push_back("planner: " + e);
+}
+
+// Approaches the object's manipulation pose (clear of its motion) and moves it to the target.
+void LoopRun::Articulate(StepRecord& rec, int obj) {
+  const planner::Candidate& c = rec.plan.chosen;
+  ObjectMove m;
+  m.object = obj;
+  m.name = world_.objects[size_t(obj)].name;
+  m.p_before = sim_->State().articulation[size_t(obj)];
+  m.p_target = c.articulation[size_t(obj)];
+  const auto mp = ManipulationPose(world_, sim_->State(), obj, opt_.manipulation);
+  if (mp) {
+    m.has_manipulation_pose = true;
+    m.manipulation_pose = *mp;
+    const WorldState now = sim_->State();
+    const Vec2 from(now.base.x, now.base.y), to(mp->x, mp->y);
+    std::vector<Vec2> path;
+    // The object's motion from p_before to p_target, sampled: the base must stay clear.
+    std::vector<WorldState> sweep;
+    for (int k = 1; k <= 8; ++k) {
+      WorldState ws = now;
+      ws.articulation[size_t(obj)] = m.p_before + (m.p_target - m.p_before) * k / 8.0;
+      sweep.push_back(ws);
+    }
+    if (auto gp = GridPath(world_, now, from, to, sweep)) {
+      path = gp->path;
+      m.approach_path = "grid";
+      if (gp->goal_snap_m > 0.0) {
+        rec.events.push_back("manipulation pose of " + m.name +
+                             " is not clear of the object's motion: approached the nearest "
+                             "clear cell, " +
+                             Num(gp->goal_snap_m, 3) + " m away");
+        m.manipulation_pose.x = gp->goal.x();
+        m.manipulation_pose.y = gp->goal.y();
       }
     } else {
-      csv = DurableAppender(out / "steps.csv");
-      csv.AppendLine(CsvRow(StepsCsvColumns()));
-      jsonl = DurableAppender(out / "steps.jsonl");
-      timings = DurableAppender(out / "timings.csv");
-      timings.AppendLine(CsvRow(TimingsCsvColumns()));
+      path = {from, to};
+      m.approach_path = "straight";
+      rec.events.push_back("no grid path to the manipulation pose of " + m.name +
+                           ": straight segment");
     }
+    const ExecutionResult r = sim_->DriveAlong(path, mp->yaw);
+    AddExecution(rec, r, true);
+    m.approach_reached = r.reached;
+    m.approach_driven_m = r.driven_length_m;
+    m.approach_sim_s = r.sim_time_s;
+    rec.sim_approach_s += r.sim_time_s;
+    rec.approach_driven_m += r.driven_length_m;
+    cum_driven_ += r.driven_length_m;
+    if (r.blocked) {
+      rec.blocked = true;
+      rec.events.push_back("approach to " + m.name + " blocked by " + r.blocked_by);
+    }
+  } else {
+    rec.events.push_back("no manipulation pose for " + m.name +
+                         ": articulated from where the base stands");
   }
-
-  auto finish_manifest = [&](const std::string& status, const std::string& error) {
-    if (!files) return;
-    manifest["status"] = status;
-    manifest["end_time_utc"] = UtcNowIso8601();
-    manifest["wall_s"] = std::chrono::duration<double>(Clock::now() - t_start).count();
-    manifest["stop_reason"] = result.stop_reason;
-    manifest["steps_completed"] = result.steps.size();
-    manifest["final"] = {
-        {"coverage", result.coverage_fraction},
-        {"observed_texels", result.steps.empty() ? 0 : result.steps.back().observed_texels},
-        {"sim_time_s", result.sim_time_s}};
-    if (!error.empty()) manifest["error"] = error;
-    WriteFileAtomic(out / "manifest.json", manifest.dump(2) + "\n");
-  };
-
-  // The step at which each ROI texel was first observed (0 = the initial view), -1 = never
-  // (or not an ROI texel): first_seen_<i>.npy, for object-search metrics (time to find).
-  std::vector<std::vector<int32_t>> first_seen(world.rois.size());
-  for (size_t i = 0; i < world.rois.size(); ++i) {
-    first_seen[i].assign(world.rois[i].texel_mask.size(), -1);
+  const ExecutionResult r = sim_->MoveArticulation(obj, m.p_target);
+  AddExecution(rec, r, false);
+  m.p_achieved = r.achieved.articulation[size_t(obj)];
+  m.reached = r.reached;
+  m.blocked = r.blocked || r.timed_out;
+  m.blocked_by = r.timed_out ? "timeout" : r.blocked_by;
+  m.articulate_sim_s = r.sim_time_s;
+  rec.sim_articulate_s += r.sim_time_s;
+  if (m.blocked) {
+    rec.blocked = true;
+    rec.events.push_back(m.name + " stopped at p=" + Num(m.p_achieved, 3) + " (" + m.blocked_by +
+                         ")");
   }
-  // The final masks; written at every end that is not a failure (finished, interrupted).
-  auto write_masks = [&] {
-    json masks = json::array(), seen = json::array();
-    for (size_t i = 0; i < world.rois.size(); ++i) {
-      const RoiSurface& roi = world.rois[i];
-      std::vector<uint8_t> m(roi.texel_mask.size(), 0);
-      if (i < result.coverage.observed.size()) {
-        for (size_t k = 0; k < m.size(); ++k) {
-          m[k] = (result.coverage.observed[i][k] && roi.texel_mask[k]) ? 1 : 0;
-        }
-      }
-      const std::string name = "observed_" + std::to_string(i) + ".npy";
-      WriteNpy((out / name).string(), m.data(), roi.texture_height, roi.texture_width);
-      masks.push_back({{"roi", roi.name}, {"file", name}});
-      const std::string sname = "first_seen_" + std::to_string(i) + ".npy";
-      WriteNpy((out / sname).string(), first_seen[i].data(), roi.texture_height, roi.texture_width);
-      seen.push_back({{"roi", roi.name}, {"file", sname}});
-    }
-    manifest["files"]["observed_masks"] = masks;
-    manifest["files"]["first_seen_masks"] = seen;
-  };
+  rec.moves.push_back(m);
+}
 
-  try {
-    Simulation sim(world, start_state, sim_params);
-    gpu::InfoGain ig(gl, world, obs);
-    std::unique_ptr<gpu::SceneRenderer> renderer;
-    TopView top;
-    if (opt.snapshots) {
-      renderer = std::make_unique<gpu::SceneRenderer>(gl, world);
-      top = MakeTopView(world, opt.snapshot_width_px, opt.snapshot_height_px);
+// The planner's path when nothing moved (it starts at the state it was planned from, which is
+// where the base is); otherwise re-planned on the grid from where the base actually is, in the
+// new articulation state.
+void LoopRun::DriveToViewpoint(StepRecord& rec) {
+  const planner::Candidate& c = rec.plan.chosen;
+  const WorldState now = sim_->State();
+  const Vec2 from(now.base.x, now.base.y), to(c.base.x, c.base.y);
+  std::vector<Vec2> path;
+  if (rec.moves.empty() && rec.plan.path_m.size() >= 1) {
+    path = rec.plan.path_m;
+    path.front() = from;
+    if (path.size() == 1) path.push_back(to);
+    rec.path_source = "planner";
+  } else if (auto gp = GridPath(world_, now, from, to)) {
+    path = gp->path;
+    rec.path_source = "grid";
+    if (gp->goal_snap_m > 0.0) {
+      rec.events.push_back(
+          "viewpoint is not collision-free now: drove to the nearest free "
+          "cell, " +
+          Num(gp->goal_snap_m, 3) + " m away");
     }
-    if (files) {
-      json notes = sim.Notes();
-      manifest["simulation_notes"] = notes;
-      // Which fallbacks this context leads to: the features ARTICOVER_GL_DISABLE forced off and
-      // the backends the navigation pipeline's "auto" policy (the planner's) picks here, with
-      // its reasons, so that a run on a driver without compute or transform feedback says so.
-      json nav_json;
+  } else {
+    path = {from, to};
+    rec.path_source = "straight";
+    rec.events.push_back("no grid path to the viewpoint: straight segment");
+  }
+  rec.path_executed_m = path;
+  const ExecutionResult r = sim_->DriveAlong(path, c.base.yaw);
+  AddExecution(rec, r, true);
+  rec.path_driven_m = r.driven_length_m;
+  rec.drive_reached = r.reached;
+  rec.drive_blocked = r.blocked || r.timed_out;
+  rec.drive_blocked_by = r.timed_out ? "timeout" : r.blocked_by;
+  rec.sim_drive_s = r.sim_time_s;
+  cum_driven_ += r.driven_length_m;
+  if (rec.drive_blocked) {
+    rec.blocked = true;
+    rec.events.push_back("drive to the viewpoint stopped after " + Num(r.driven_length_m, 3) +
+                         " m (" + rec.drive_blocked_by + ")");
+  }
+}
+
+// The planned world yaw relative to the base yaw actually reached; the mast moves kinematically.
+void LoopRun::PointCamera(StepRecord& rec) {
+  const planner::Candidate& c = rec.plan.chosen;
+  const double yaw = sim_->State().base.yaw;
+  const ExecutionResult r = sim_->PointCamera(WrapAngle(c.camera_yaw_rad - yaw), c.camera_pitch_rad);
+  AddExecution(rec, r, false);
+  rec.sim_camera_s = r.sim_time_s;
+  if (c.camera_height_m > 0.0 && std::abs(c.camera_height_m - mast_height_m_) > 1e-9) {
+    rec.events.push_back("mast to " + Num(c.camera_height_m, 3) + " m (kinematic)");
+    mast_height_m_ = c.camera_height_m;
+  }
+}
+
+// Re-executes the finished steps of a resumed run (deterministic Bullet, same observation) and
+// verifies that they reproduce the log.
+void LoopRun::Replay() {
+  const std::string jpath = (out_ / "steps.jsonl").string();
+  for (size_t k = 0; k < resume_.jsonl.size(); ++k) {
+    const json& j = resume_.jsonl[k];
+    StepRecord rec;
+    rec.step = j.at("step").get<int>();
+    rec.initial = j.value("initial", false);
+    const std::string where = "step " + std::to_string(rec.step);
+    if (!rec.initial) {
       try {
-        gpu::Navigator nav(&gl, world);
-        const WorldState s0 = sim.State();
-        const gpu::NavigationMaps nm =
-            nav.Compute(s0, Eigen::Vector2d(s0.base.x, s0.base.y), gpu::SourceMode::kSnap);
-        nav_json = {{"occupancy_backend", nm.occupancy_backend},
-                    {"distance_backend", nm.distance_backend},
-                    {"distance_reason", nm.distance_reason},
-                    {"path_backend", nm.path_backend},
-                    {"path_reason", nm.backend_reason}};
-      } catch (const std::exception& e) {
-        nav_json = {{"error", e.what()}};
+        rec.plan = PlanFromJson(j.at("plan"), world_);
+      } catch (const json::exception& e) {
+        throw InputError(jpath, where + ": plan", std::string("unreadable: ") + e.what());
       }
-      manifest["gl"]["forced_off"] = caps.forced_off;
-      manifest["gl"]["features"] = {{"compute", caps.compute},
-                                    {"image_load_store", caps.image_load_store},
-                                    {"atomic_counters", caps.atomic_counters},
-                                    {"geometry_shader", caps.geometry_shader},
-                                    {"transform_feedback", caps.transform_feedback},
-                                    {"geometry_image_access", caps.geometry_image_access},
-                                    {"max_texture_size", caps.max_texture_size}};
-      manifest["gl"]["navigation"] = nav_json;
+      Execute(rec);
     }
+    Observe(rec);
+    // The replay must reproduce the log exactly, or the continuation would not be the run
+    // that was started (another binary, world file or renderer).
+    const json logged = j.contains("execution") ? j["execution"].value("achieved", json()) : json();
+    if (AchievedJson(rec) != logged) {
+      throw InputError(jpath, where,
+                       "re-executing the logged plan reached " + AchievedJson(rec).dump() +
+                           " but the run logged " + logged.dump() +
+                           " (the binary, world files or renderer differ from the run's)");
+    }
+    const std::vector<std::string> got = CsvRowOf(rec);
+    const std::vector<std::string> want = SplitCsvRow(resume_.csv_rows[k]);
+    for (size_t f = 0; f < got.size() && f < want.size(); ++f) {
+      if (got[f] != want[f]) {
+        throw InputError((out_ / "steps.csv").string(), where + ": " + StepsCsvColumns()[f],
+                         "re-executing the step gave '" + got[f] + "', the run logged '" +
+                             want[f] + "' (the binary, world files or renderer differ)");
+      }
+    }
+    result_.steps.push_back(rec);
+    if (!rec.initial) no_gain_steps_ = NoGain(rec) ? no_gain_steps_ + 1 : 0;
+    first_step_ = rec.step + 1;
+  }
+  RestorePlanner(planner_, result_.steps);
+  if (files_) {
+    manifest_["steps_completed"] = result_.steps.size();
+    WriteFileAtomic(out_ / "manifest.json", manifest_.dump(2) + "\n");
+  }
+  if (opt_.progress && opt_.progress_stream) {
+    std::fprintf(opt_.progress_stream,
+                 "resumed: re-executed and verified %zu finished step%s, coverage %.3f\n",
+                 resume_.jsonl.size(), resume_.jsonl.size() == 1 ? "" : "s",
+                 result_.coverage_fraction);
+    std::fflush(opt_.progress_stream);
+  }
+}
 
-    double mast_height_m = sim.State().camera_height_m;
-    auto sim_state = [&] {
-      WorldState s = sim.State();
-      s.camera_height_m = mast_height_m;
-      return s;
-    };
-    std::vector<Vec2> trail{Vec2(sim.State().base.x, sim.State().base.y)};
-    double cum_travel = 0, cum_art = 0, cum_infl = 0, cum_driven = 0;
-    const int64_t total = world.TotalRoiTexels();
-    // A step that observed fewer texels than this made no progress (max_no_gain_steps).
-    const double min_gain_texels = opt.min_gain_fraction * double(CoverageBase(opt, total));
-    auto no_gain = [&](const StepRecord& rec) {
-      return rec.ig_achieved <= 0 || double(rec.ig_achieved) < min_gain_texels;
-    };
-    const bool tty = opt.progress && opt.progress_stream && isatty(fileno(opt.progress_stream));
+void LoopRun::ObserveInitial() {
+  StepRecord rec;
+  rec.step = 0;
+  rec.initial = true;
+  const auto t0 = Clock::now();
+  Observe(rec);
+  LogStep(rec, t0);
+}
 
-    // The observation (the only coverage update) of a step whose execution is done.
-    auto observe = [&](StepRecord& rec) {
-      auto t_obs = Clock::now();
-      rec.achieved = sim_state();
-      rec.camera_yaw_rad = WrapAngle(rec.achieved.base.yaw + rec.achieved.camera_pan_rad);
-      ig.SetState(rec.achieved);
-      rec.ig_achieved = ig.Commit(CameraPose(rec.achieved));
-      result.coverage = ig.Coverage();
-      for (size_t i = 0; i < first_seen.size() && i < result.coverage.observed.size(); ++i) {
-        const std::vector<uint8_t>& o = result.coverage.observed[i];
-        const std::vector<uint8_t>& mask = world.rois[i].texel_mask;
-        for (size_t k = 0; k < first_seen[i].size() && k < o.size(); ++k) {
-          if (o[k] && mask[k] && first_seen[i][k] < 0) first_seen[i][k] = rec.step;
-        }
-      }
-      rec.observed_texels = result.coverage.ObservedTexels();
-      rec.coverage = total > 0 ? double(rec.observed_texels) / double(total) : 0.0;
-      rec.coverable_texels = opt.coverable_texels;
-      if (opt.coverable_texels > 0) {
-        int64_t inside = rec.observed_texels;
-        if (!opt.coverable_mask.observed.empty()) {
-          inside = CountInside(result.coverage, opt.coverable_mask, world);
-          rec.outside_bound_texels = rec.observed_texels - inside;
-        }
-        rec.coverage_of_coverable = double(inside) / double(opt.coverable_texels);
-      }
-      rec.observe_wall_ms = MsSince(t_obs);
-      rec.sim_time_s = sim.SimTime();
-      rec.cum_driven_m = cum_driven;
-      rec.cum_travel_cost = cum_travel;
-      rec.cum_articulation_cost = cum_art;
-      rec.cum_inflation_cost = cum_infl;
-      result.coverage_fraction = rec.coverage;
-      result.sim_time_s = rec.sim_time_s;
-    };
+bool LoopRun::StopBeforePlan(int step) {
+  auto end = [&](const std::string& status, const std::string& reason) {
+    result_.status = status;
+    result_.stop_reason = reason;
+    return true;
+  };
+  if (StopRequested()) return end("interrupted", "stop requested");
+  // coverage:F counts what coverage_of_coverable counts (inside the mask when there is one).
+  int64_t observed = 0;
+  if (!result_.steps.empty()) {
+    const StepRecord& last = result_.steps.back();
+    observed = last.observed_texels - std::max<int64_t>(0, last.outside_bound_texels);
+  }
+  const std::string rule_stop =
+      RuleStopReason(opt_, total_, observed, cum_travel_ + cum_art_ + cum_infl_);
+  if (!rule_stop.empty()) return end("finished", rule_stop);
+  if (step > opt_.max_steps) return end("finished", "max steps");
+  if (opt_.max_no_gain_steps > 0 && no_gain_steps_ >= opt_.max_no_gain_steps) {
+    return end("finished", "no progress (" + std::to_string(no_gain_steps_) + " steps " +
+                               (min_gain_texels_ > 1.0 ? "observing fewer than " +
+                                                             Num(min_gain_texels_, 1) + " new texels"
+                                                       : std::string("without a new texel")) +
+                               ")");
+  }
+  if (opt_.max_wall_s > 0.0 &&
+      std::chrono::duration<double>(Clock::now() - t_start_).count() >= opt_.max_wall_s) {
+    return end("finished", "wall-time limit");
+  }
+  return false;
+}
 
-    auto log_step = [&](StepRecord& rec, Clock::time_point t_step) {
-      if (renderer) {
-        auto t_snap = Clock::now();
-        char name[64];
-        std::snprintf(name, sizeof(name), "step_%03d_camera.png", rec.step);
-        gpu::WritePng(
-            out / "snapshots" / name,
-            renderer->Render(rec.achieved, result.coverage, CameraPose(rec.achieved),
-                             CameraIntrinsics{world.robot.camera.fov_h_rad, opt.snapshot_width_px,
-                                              opt.snapshot_height_px, world.robot.camera.near_m,
-                                              world.robot.camera.far_m}));
-        std::snprintf(name, sizeof(name), "step_%03d_top.png", rec.step);
-        gpu::WritePng(out / "snapshots" / name,
-                      RenderTop(*renderer, world, top, rec.achieved, result.coverage, trail));
-        rec.snapshot_wall_ms = MsSince(t_snap);
-      }
-      rec.step_wall_ms = MsSince(t_step);
-      if (files) {
-        // Order matters for a crash between the writes: steps.jsonl, then timings.csv, then
-        // steps.csv (the commit record), then the manifest. So jsonl lines >= timings rows >=
-        // steps.csv rows >= manifest steps_completed, each at most one ahead of the next.
-        jsonl.AppendLine(JsonOf(world, rec).dump());
-        timings.AppendLine(CsvRow(TimingsRowOf(rec)));
-        csv.AppendLine(CsvRow(CsvRowOf(rec)));
-      }
-      // The per-step utility map (a float per grid cell) is for plots of one plan; kept for
-      // every step it would grow the process by a grid's worth per step (soak_test).
-      rec.plan.utility_map = {};
-      rec.plan.utility_map.shrink_to_fit();
-      result.steps.push_back(rec);
-      if (files) {
-        manifest["steps_completed"] = result.steps.size();
-        manifest["final"] = {{"coverage", rec.coverage},
-                             {"observed_texels", rec.observed_texels},
-                             {"sim_time_s", rec.sim_time_s}};
-        WriteFileAtomic(out / "manifest.json", manifest.dump(2) + "\n");
-      }
-      if (opt.progress && opt.progress_stream) {
-        std::string what = rec.initial ? "initial view" : "view";
-        for (const auto& m : rec.moves) {
-          what = "opened " + m.name + " to " + Num(m.p_achieved, 2) + " (target " +
-                 Num(m.p_target, 2) + "), view";
-        }
-        std::fprintf(opt.progress_stream,
-                     "%sstep %d/%d: %s, +%lld texels, coverage %.3f, %.1f s simulated, "
-                     "plan %.2f s%s",
-                     tty ? "\r\033[K" : "", rec.step, opt.max_steps, what.c_str(),
-                     (long long)rec.ig_achieved, rec.coverage, rec.sim_time_s,
-                     rec.plan_wall_ms / 1000.0, tty ? "" : "\n");
-        std::fflush(opt.progress_stream);
-      }
-    };
+bool LoopRun::PlanAndRun(int step) {
+  const auto t_step = Clock::now();
+  StepRecord rec;
+  rec.step = step;
+  const WorldState before = SimState();
+  auto t_plan = Clock::now();
+  rec.plan = planner_.Plan(before, result_.coverage);
+  rec.plan_wall_ms = MsSince(t_plan);
+  if (rec.plan.stop) {
+    result_.status = "finished";
+    result_.stop_reason = rec.plan.stop_reason.empty() ? "planner stopped" : rec.plan.stop_reason;
+    // A stop request that arrived while planning still makes the run "interrupted": the status
+    // says whether anybody asked the run to end before it ended by itself.
+    if (StopRequested()) {
+      result_.status = "interrupted";
+      result_.stop_reason =
+          "stop requested (the planner had also stopped: " + result_.stop_reason + ")";
+    }
+    if (files_) manifest_["final_plan"] = planner::ToJson(rec.plan, world_);
+    return false;
+  }
+  Execute(rec);
+  Observe(rec);  // the only coverage update
+  LogStep(rec, t_step);
+  no_gain_steps_ = NoGain(rec) ? no_gain_steps_ + 1 : 0;
+  if (StopRequested()) {
+    result_.status = "interrupted";
+    result_.stop_reason = "stop requested";
+    return false;
+  }
+  return true;
+}
 
-    // Executes rec.plan (not a stop plan) in the simulation: articulate, drive, point the camera.
-    auto execute = [&](StepRecord& rec) {
-      const auto t_exec = Clock::now();
-      const planner::Candidate& c = rec.plan.chosen;
-      rec.path_planned_m = rec.plan.path_length_m;
-      auto add_events = [&](const ExecutionResult& r) {
-        for (const auto& e : r.events) rec.events.push_back(e);
-      };
-      auto record_trail = [&](const ExecutionResult& r) {
-        for (const auto& p : r.waypoint_poses) trail.push_back(Vec2(p.x, p.y));
-        trail.push_back(Vec2(r.achieved.base.x, r.achieved.base.y));
-      };
-      // 1. Articulate each moved object from its manipulation pose.
-      for (int obj : c.objects) {
-        if (obj < 0 || size_t(obj) >= world.objects.size() ||
-            c.articulation.size() != world.objects.size()) {
-          rec.events.push_back("planner named invalid object " + std::to_string(obj));
-          continue;
-        }
-        ObjectMove m;
-        m.object = obj;
-        m.name = world.objects[size_t(obj)].name;
-        m.p_before = sim.State().articulation[size_t(obj)];
-        m.p_target = c.articulation[size_t(obj)];
-        const auto mp = ManipulationPose(world, sim.State(), obj, opt.manipulation);
-        if (mp) {
-          m.has_manipulation_pose = true;
-          m.manipulation_pose = *mp;
-          const WorldState now = sim.State();
-          const Vec2 from(now.base.x, now.base.y), to(mp->x, mp->y);
-          std::vector<Vec2> path;
-          // The object's motion from p_before to p_target, sampled: the base must stay clear.
-          std::vector<WorldState> sweep;
-          for (int k = 1; k <= 8; ++k) {
-            WorldState ws = now;
-            ws.articulation[size_t(obj)] = m.p_before + (m.p_target - m.p_before) * k / 8.0;
-            sweep.push_back(ws);
-          }
-          if (auto gp = GridPath(world, now, from, to, sweep)) {
-            path = gp->path;
-            m.approach_path = "grid";
-            if (gp->goal_snap_m > 0.0) {
-              rec.events.push_back("manipulation pose of " + m.name +
-                                   " is not clear of the object's motion: approached the nearest "
-                                   "clear cell, " +
-                                   Num(gp->goal_snap_m, 3) + " m away");
-              m.manipulation_pose.x = gp->goal.x();
-              m.manipulation_pose.y = gp->goal.y();
-            }
-          } else {
-            path = {from, to};
-            m.approach_path = "straight";
-            rec.events.push_back("no grid path to the manipulation pose of " + m.name +
-                                 ": straight segment");
-          }
-          const ExecutionResult r = sim.DriveAlong(path, mp->yaw);
-          add_events(r);
-          record_trail(r);
-          m.approach_reached = r.reached;
-          m.approach_driven_m = r.driven_length_m;
-          m.approach_sim_s = r.sim_time_s;
-          rec.sim_approach_s += r.sim_time_s;
-          rec.approach_driven_m += r.driven_length_m;
-          cum_driven += r.driven_length_m;
-          if (r.blocked) {
-            rec.blocked = true;
-            rec.events.push_back("approach to " + m.name + " blocked by " + r.blocked_by);
-          }
-        } else {
-          rec.events.push_back("no manipulation pose for " + m.name +
-                               ": articulated from where the base stands");
-        }
-        const ExecutionResult r = sim.MoveArticulation(obj, m.p_target);
-        add_events(r);
-        m.p_achieved = r.achieved.articulation[size_t(obj)];
-        m.reached = r.reached;
-        m.blocked = r.blocked || r.timed_out;
-        m.blocked_by = r.timed_out ? "timeout" : r.blocked_by;
-        m.articulate_sim_s = r.sim_time_s;
-        rec.sim_articulate_s += r.sim_time_s;
-        if (m.blocked) {
-          rec.blocked = true;
-          rec.events.push_back(m.name + " stopped at p=" + Num(m.p_achieved, 3) + " (" +
-                               m.blocked_by + ")");
-        }
-        rec.moves.push_back(m);
+// The final masks; written at every end that is not a failure (finished, interrupted).
+void LoopRun::WriteMasks() {
+  json masks = json::array(), seen = json::array();
+  for (size_t i = 0; i < world_.rois.size(); ++i) {
+    const RoiSurface& roi = world_.rois[i];
+    std::vector<uint8_t> m(roi.texel_mask.size(), 0);
+    if (i < result_.coverage.observed.size()) {
+      for (size_t k = 0; k < m.size(); ++k) {
+        m[k] = (result_.coverage.observed[i][k] && roi.texel_mask[k]) ? 1 : 0;
       }
+    }
+    const std::string name = "observed_" + std::to_string(i) + ".npy";
+    WriteNpy((out_ / name).string(), m.data(), roi.texture_height, roi.texture_width);
+    masks.push_back({{"roi", roi.name}, {"file", name}});
+    const std::string sname = "first_seen_" + std::to_string(i) + ".npy";
+    WriteNpy((out_ / sname).string(), first_seen_[i].data(), roi.texture_height,
+             roi.texture_width);
+    seen.push_back({{"roi", roi.name}, {"file", sname}});
+  }
+  manifest_["files"]["observed_masks"] = masks;
+  manifest_["files"]["first_seen_masks"] = seen;
+}
 
-      // 2. Drive to the viewpoint: the planner's path when nothing moved (it starts at the
-      // state it was planned from, which is where the base is); otherwise re-planned on the grid
-      // from where the base actually is, in the new articulation state.
-      {
-        const WorldState now = sim.State();
-        const Vec2 from(now.base.x, now.base.y), to(c.base.x, c.base.y);
-        std::vector<Vec2> path;
-        if (rec.moves.empty() && rec.plan.path_m.size() >= 1) {
-          path = rec.plan.path_m;
-          path.front() = from;
-          if (path.size() == 1) path.push_back(to);
-          rec.path_source = "planner";
-        } else if (auto gp = GridPath(world, now, from, to)) {
-          path = gp->path;
-          rec.path_source = "grid";
-          if (gp->goal_snap_m > 0.0) {
-            rec.events.push_back(
-                "viewpoint is not collision-free now: drove to the nearest free "
-                "cell, " +
-                Num(gp->goal_snap_m, 3) + " m away");
-          }
-        } else {
-          path = {from, to};
-          rec.path_source = "straight";
-          rec.events.push_back("no grid path to the viewpoint: straight segment");
-        }
-        rec.path_executed_m = path;
-        const ExecutionResult r = sim.DriveAlong(path, c.base.yaw);
-        add_events(r);
-        record_trail(r);
-        rec.path_driven_m = r.driven_length_m;
-        rec.drive_reached = r.reached;
-        rec.drive_blocked = r.blocked || r.timed_out;
-        rec.drive_blocked_by = r.timed_out ? "timeout" : r.blocked_by;
-        rec.sim_drive_s = r.sim_time_s;
-        cum_driven += r.driven_length_m;
-        if (rec.drive_blocked) {
-          rec.blocked = true;
-          rec.events.push_back("drive to the viewpoint stopped after " + Num(r.driven_length_m, 3) +
-                               " m (" + rec.drive_blocked_by + ")");
-        }
-      }
+void LoopRun::FinishManifest(const std::string& status, const std::string& error) {
+  if (!files_) return;
+  manifest_["status"] = status;
+  manifest_["end_time_utc"] = UtcNowIso8601();
+  manifest_["wall_s"] = std::chrono::duration<double>(Clock::now() - t_start_).count();
+  manifest_["stop_reason"] = result_.stop_reason;
+  manifest_["steps_completed"] = result_.steps.size();
+  manifest_["final"] = {
+      {"coverage", result_.coverage_fraction},
+      {"observed_texels", result_.steps.empty() ? 0 : result_.steps.back().observed_texels},
+      {"sim_time_s", result_.sim_time_s}};
+  if (!error.empty()) manifest_["error"] = error;
+  WriteFileAtomic(out_ / "manifest.json", manifest_.dump(2) + "\n");
+}
 
-      // 3. Camera: the planned world yaw relative to the base yaw actually reached.
-      {
-        const double yaw = sim.State().base.yaw;
-        const ExecutionResult r =
-            sim.PointCamera(WrapAngle(c.camera_yaw_rad - yaw), c.camera_pitch_rad);
-        add_events(r);
-        rec.sim_camera_s = r.sim_time_s;
-        if (c.camera_height_m > 0.0 && std::abs(c.camera_height_m - mast_height_m) > 1e-9) {
-          rec.events.push_back("mast to " + Num(c.camera_height_m, 3) + " m (kinematic)");
-          mast_height_m = c.camera_height_m;
-        }
-      }
-      cum_travel += c.cost.travel;
-      cum_art += c.cost.articulation;
-      cum_infl += c.cost.inflation;
-      rec.execute_wall_ms = MsSince(t_exec);
-      for (const auto& e : rec.plan.events) rec.events.push_back("planner: " + e);
-    };
+void LoopRun::Finish() {
+  if (opt_.progress && opt_.progress_stream && tty_) std::fputc('\n', opt_.progress_stream);
+  if (files_) {
+    WriteMasks();
+    if (renderer_) {
+      gpu::WritePng(out_ / "snapshots" / "final_top.png",
+                    RenderTop(*renderer_, world_, top_, SimState(), result_.coverage, trail_));
+    }
+  }
+  result_.wall_s = std::chrono::duration<double>(Clock::now() - t_start_).count();
+  FinishManifest(result_.status, "");
+  if (files_ && result_.status == "finished") {
+    WriteFileAtomic(out_ / "FINISHED", "finished " + UtcNowIso8601() + "\n");
+  }
+}
 
-    if (opt.progress && opt.progress_stream && opt.stop.kind == StopRule::Kind::kCoverage &&
-        opt.coverable_texels <= 0) {
-      std::fprintf(opt.progress_stream,
+ClosedLoopResult LoopRun::Run() {
+  if (files_) {
+    StartManifest();
+    OpenLogs();
+  }
+  try {
+    StartSimulation();
+    if (opt_.progress && opt_.progress_stream && opt_.stop.kind == StopRule::Kind::kCoverage &&
+        opt_.coverable_texels <= 0) {
+      std::fprintf(opt_.progress_stream,
                    "stop rule %s: coverage of the total ROI texels (the coverable count is "
                    "unknown)\n",
-                   opt.stop.ToString().c_str());
+                   opt_.stop.ToString().c_str());
     }
-    int no_gain_steps = 0;
-    int first_step = 1;
-    // ---- resume: re-execute the finished steps (deterministic Bullet, same observation) ----
-    if (opt.resume && !resume.jsonl.empty()) {
-      const std::string jpath = (out / "steps.jsonl").string();
-      for (size_t k = 0; k < resume.jsonl.size(); ++k) {
-        const json& j = resume.jsonl[k];
-        StepRecord rec;
-        rec.step = j.at("step").get<int>();
-        rec.initial = j.value("initial", false);
-        const std::string where = "step " + std::to_string(rec.step);
-        if (!rec.initial) {
-          try {
-            rec.plan = PlanFromJson(j.at("plan"), world);
-          } catch (const json::exception& e) {
-            throw InputError(jpath, where + ": plan", std::string("unreadable: ") + e.what());
-          }
-          execute(rec);
-        }
-        observe(rec);
-        // The replay must reproduce the log exactly, or the continuation would not be the
-        // run that was started (another binary, world file or renderer).
-        const json logged =
-            j.contains("execution") ? j["execution"].value("achieved", json()) : json();
-        if (AchievedJson(rec) != logged) {
-          throw InputError(jpath, where,
-                           "re-executing the logged plan reached " + AchievedJson(rec).dump() +
-                               " but the run logged " + logged.dump() +
-                               " (the binary, world files or renderer differ from the run's)");
-        }
-        const std::vector<std::string> got = CsvRowOf(rec);
-        const std::vector<std::string> want = SplitCsvRow(resume.csv_rows[k]);
-        for (size_t f = 0; f < got.size() && f < want.size(); ++f) {
-          if (got[f] != want[f]) {
-            throw InputError((out / "steps.csv").string(), where + ": " + StepsCsvColumns()[f],
-                             "re-executing the step gave '" + got[f] + "', the run logged '" +
-                                 want[f] + "' (the binary, world files or renderer differ)");
-          }
-        }
-        result.steps.push_back(rec);
-        if (!rec.initial) no_gain_steps = no_gain(rec) ? no_gain_steps + 1 : 0;
-        first_step = rec.step + 1;
-      }
-      RestorePlanner(planner, result.steps);
-      if (files) {
-        manifest["steps_completed"] = result.steps.size();
-        WriteFileAtomic(out / "manifest.json", manifest.dump(2) + "\n");
-      }
-      if (opt.progress && opt.progress_stream) {
-        std::fprintf(opt.progress_stream,
-                     "resumed: re-executed and verified %zu finished step%s, coverage %.3f\n",
-                     resume.jsonl.size(), resume.jsonl.size() == 1 ? "" : "s",
-                     result.coverage_fraction);
-        std::fflush(opt.progress_stream);
-      }
-    } else if (opt.observe_initial) {
-      StepRecord rec;
-      rec.step = 0;
-      rec.initial = true;
-      const auto t0 = Clock::now();
-      observe(rec);
-      log_step(rec, t0);
+    if (opt_.resume && !resume_.jsonl.empty()) {
+      Replay();
+    } else if (opt_.observe_initial) {
+      ObserveInitial();
     }
-
-    auto stop_requested = [&] {
-      return StopSignalReceived() || (opt.stop_requested && opt.stop_requested());
-    };
-
-    for (int step = first_step;; ++step) {
-      if (stop_requested()) {
-        result.status = "interrupted";
-        result.stop_reason = "stop requested";
-        break;
-      }
-      // coverage:F counts what coverage_of_coverable counts (inside the mask when there is one).
-      int64_t observed = 0;
-      if (!result.steps.empty()) {
-        const StepRecord& last = result.steps.back();
-        observed = last.observed_texels - std::max<int64_t>(0, last.outside_bound_texels);
-      }
-      const std::string rule_stop =
-          RuleStopReason(opt, total, observed, cum_travel + cum_art + cum_infl);
-      if (!rule_stop.empty()) {
-        result.status = "finished";
-        result.stop_reason = rule_stop;
-        break;
-      }
-      if (step > opt.max_steps) {
-        result.status = "finished";
-        result.stop_reason = "max steps";
-        break;
-      }
-      if (opt.max_no_gain_steps > 0 && no_gain_steps >= opt.max_no_gain_steps) {
-        result.status = "finished";
-        result.stop_reason = "no progress (" + std::to_string(no_gain_steps) + " steps " +
-                             (min_gain_texels > 1.0 ? "observing fewer than " +
-                                                          Num(min_gain_texels, 1) + " new texels"
-                                                    : std::string("without a new texel")) +
-                             ")";
-        break;
-      }
-      if (opt.max_wall_s > 0.0 &&
-          std::chrono::duration<double>(Clock::now() - t_start).count() >= opt.max_wall_s) {
-        result.status = "finished";
-        result.stop_reason = "wall-time limit";
-        break;
-      }
-      const auto t_step = Clock::now();
-      StepRecord rec;
-      rec.step = step;
-      const WorldState before = sim_state();
-      auto t_plan = Clock::now();
-      rec.plan = planner.Plan(before, result.coverage);
-      rec.plan_wall_ms = MsSince(t_plan);
-      if (rec.plan.stop) {
-        result.status = "finished";
-        result.stop_reason =
-            rec.plan.stop_reason.empty() ? "planner stopped" : rec.plan.stop_reason;
-        // A stop request that arrived while planning still makes the run "interrupted": the
-        // status says whether anybody asked the run to end before it ended by itself.
-        if (stop_requested()) {
-          result.status = "interrupted";
-          result.stop_reason =
-              "stop requested (the planner had also stopped: " + result.stop_reason + ")";
-        }
-        if (files) manifest["final_plan"] = planner::ToJson(rec.plan, world);
-        break;
-      }
-      execute(rec);
-
-      // Observe (the only coverage update) and log.
-      observe(rec);
-      log_step(rec, t_step);
-      no_gain_steps = no_gain(rec) ? no_gain_steps + 1 : 0;
-      if (stop_requested()) {
-        result.status = "interrupted";
-        result.stop_reason = "stop requested";
-        break;
-      }
+    for (int step = first_step_; !StopBeforePlan(step) && PlanAndRun(step); ++step) {
     }
-    if (opt.progress && opt.progress_stream && tty) std::fputc('\n', opt.progress_stream);
-
-    if (files) {
-      write_masks();
-      if (renderer) {
-        gpu::WritePng(out / "snapshots" / "final_top.png",
-                      RenderTop(*renderer, world, top, sim_state(), result.coverage, trail));
-      }
-    }
-    result.wall_s = std::chrono::duration<double>(Clock::now() - t_start).count();
-    finish_manifest(result.status, "");
-    if (files && result.status == "finished") {
-      WriteFileAtomic(out / "FINISHED", "finished " + UtcNowIso8601() + "\n");
-    }
+    Finish();
   } catch (const std::exception& e) {
     try {
-      finish_manifest("failed", e.what());
+      FinishManifest("failed", e.what());
     } catch (...) {
     }
     throw;
   }
-  return result;
+  return result_;
+}
+
+}  // namespace
+
+ClosedLoopResult RunClosedLoop(const World& world, gpu::GlContext& gl, planner::Planner& planner,
+                               const ClosedLoopOptions& opt) {
+  return LoopRun(world, gl, planner, opt).Run();
 }
 
 }  // namespace articover::experiments

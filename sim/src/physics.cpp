@@ -733,7 +733,14 @@ void Simulation::Impl::ExcludeTouchingPairs(const World& w, const WorldState& in
         collect.out = &near;
         probe.contactTest(&query, collect);
       }
-      for (btCollisionObject* other : near) {
+      // By name, not by address: the manifest's notes are the same in every run.
+      std::vector<btCollisionObject*> by_name(near.begin(), near.end());
+      std::sort(by_name.begin(), by_name.end(),
+                [this](const btCollisionObject* a, const btCollisionObject* b) {
+                  return std::pair(NameOf(a), a->getUserIndex()) <
+                         std::pair(NameOf(b), b->getUserIndex());
+                });
+      for (btCollisionObject* other : by_name) {
         if (IgnoresEachOther(ob.collider, other)) continue;
         // Static objects and link colliders honour their own ignore lists; set both sides.
         other->setIgnoreCollisionCheck(ob.collider, true);
