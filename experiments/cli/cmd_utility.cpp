@@ -272,8 +272,21 @@ void Run(const Options& o) {
           maps.geometry.CellCenter(cell % maps.geometry.width, cell / maps.geometry.width);
       return nlohmann::json({p.x(), p.y()});
     };
+    // The ROIs the object can hide: on the link its joint moves or on the link it is mounted
+    // on (a drawer's bottom, a cupboard's shelves). With none, opening it reveals nothing and
+    // the exhaustive truth only measures what the configuration lets other cells see.
+    nlohmann::json object_rois = nlohmann::json::array();
+    if (object >= 0) {
+      const Joint& joint = world.joints[size_t(world.objects[size_t(object)].joint)];
+      for (const RoiSurface& roi : world.rois) {
+        if (roi.link == joint.parent_link || roi.link == joint.child_link) {
+          object_rois.push_back(roi.name);
+        }
+      }
+    }
     nlohmann::json cj = {
         {"object_kind", object >= 0 ? world.objects[size_t(object)].kind : std::string()},
+        {"object_rois", object_rois},
         {"cells", c.cells},
         {"spearman", c.spearman},
         {"pearson", c.pearson},

@@ -549,14 +549,27 @@ std::string ReachTableMd(const json& groups) {
 // The utility quality per object kind (door, drawer, ...): mean ± sd over the jobs.
 std::string KindTableMd(const std::vector<RunData>& runs) {
   std::map<std::string, std::vector<const RunData*>> by_kind;
+  int hide_nothing = 0;
   for (const RunData& r : runs) {
     if (r.m.kind != "utility") continue;
+    // An object with no ROI of its own reveals nothing when opened: its estimate is 0 by
+    // design and the comparison says nothing about the estimator (older jobs lack the field).
+    const json& rois = r.comparison.contains("object_rois") ? r.comparison["object_rois"] : json();
+    if (rois.is_array() && rois.empty()) {
+      ++hide_nothing;
+      continue;
+    }
     std::string kind = r.comparison.value("object_kind", "");
     by_kind[kind.empty() ? "unknown" : kind].push_back(&r);
   }
-  if (by_kind.empty()) return "";
+  if (by_kind.empty() && hide_nothing == 0) return "";
   std::ostringstream md;
-  md << "Per object kind (mean ± sd over the jobs):\n\n"
+  md << "Per object kind (mean ± sd over the jobs of objects that hold an ROI";
+  if (hide_nothing > 0) {
+    md << "; " << hide_nothing << " job" << (hide_nothing == 1 ? "" : "s")
+       << " of objects with no ROI on their own links left out";
+  }
+  md << "):\n\n"
      << "| object kind | jobs | Spearman | IG Spearman | top-10 overlap | regret (rel.) |\n"
      << "|---|---:|---:|---:|---:|---:|\n";
   for (const auto& [kind, list] : by_kind) {

@@ -179,8 +179,11 @@ TEST(Report, CostAndTimeToTheCoverableLevelsCountTheRunsThatReachThem) {
 // Heuristic-quality jobs are summarised per object kind.
 TEST(Report, UtilityQualityIsSummarisedPerObjectKind) {
   const fs::path dir = FreshDir("report_kinds");
-  const std::vector<std::tuple<std::string, std::string, double>> jobs = {
-      {"door_a", "door", 0.8}, {"door_b", "door", 0.6}, {"drawer_a", "drawer", 0.3}};
+  // door_c holds no ROI of its own (object_rois empty): left out of the per-kind means.
+  const std::vector<std::tuple<std::string, std::string, double>> jobs = {{"door_a", "door", 0.8},
+                                                                          {"door_b", "door", 0.6},
+                                                                          {"door_c", "door", -0.9},
+                                                                          {"drawer_a", "drawer", 0.3}};
   for (const auto& [object, kind, spearman] : jobs) {
     const fs::path d = dir / object;
     fs::create_directories(d);
@@ -194,10 +197,17 @@ TEST(Report, UtilityQualityIsSummarisedPerObjectKind) {
                                            {"top10_overlap", 0.5},
                                            {"regret_relative", 0.1}})
                                          .dump());
+    if (object == "door_c") {
+      json c = json::parse(Slurp(d / "comparison.json"));
+      c["object_rois"] = json::array();
+      WriteText(d / "comparison.json", c.dump());
+    }
   }
   const ReportResult r = Report(dir, dir / "report");
-  EXPECT_EQ(r.utility_jobs, 3);
+  EXPECT_EQ(r.utility_jobs, 4);
   const std::string md = Slurp(dir / "report" / "summary.md");
+  EXPECT_NE(md.find("1 job of objects with no ROI on their own links left out"), std::string::npos)
+      << md;
   EXPECT_NE(md.find("| door | 2 | 0.700 ± 0.141 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| drawer | 1 | 0.300 ± 0.000 |"), std::string::npos) << md;
 }
