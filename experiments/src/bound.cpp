@@ -116,33 +116,43 @@ std::vector<Config> Configurations(const World& w, const BoundParams& p) {
   return out;
 }
 
-// Lattice positions (x, y) of a configuration: reachable free cells in a reachable region, on
-// the lattice of the spacing; `coarse` marks every other lattice point in x and y.
+// Lattice positions (x, y) of a configuration: its free cells in a reachable region, on the
+// lattice of the spacing, that the robot can reach with every object closed (`reach`, per cell;
+// empty: every free cell). Not "reachable in the configuration": an open door can cut the room
+// in two, and the robot then stands on the far side by going there first and opening the door
+// from there. `coarse` marks every other lattice point in x and y.
 struct Position {
   Vec2 xy;
   double z_min = 0.0, z_max = 0.0;
   bool coarse = false;
 };
 
-std::vector<Position> Lattice(const World& w, gpu::Navigator& nav, const WorldState& s,
-                              double spacing_m) {
-  const gpu::GridGeometry& g = nav.geometry();
+// Per cell: reachable from the robot's start in state s (empty when the start is not passable,
+// then every free cell counts).
+std::vector<bool> Reach(const World& w, gpu::Navigator& nav, const WorldState& s) {
   gpu::NavigationMaps m;
-  bool paths = true;
   try {
     m = nav.Compute(s, Vec2(w.robot.initial_pose.x, w.robot.initial_pose.y),
                     gpu::SourceMode::kSnap);
   } catch (const InputError&) {
-    m = nav.ComputeCostmap(s);  // the start is not passable: every free cell counts
-    paths = false;
+    return {};
   }
+  std::vector<bool> reach(size_t(nav.geometry().width) * size_t(nav.geometry().height));
+  for (size_t c = 0; c < reach.size(); ++c) reach[c] = m.Reachable(int(c));
+  return reach;
+}
+
+std::vector<Position> Lattice(const World& w, gpu::Navigator& nav, const WorldState& s,
+                              const std::vector<bool>& reach, double spacing_m) {
+  const gpu::GridGeometry& g = nav.geometry();
+  const gpu::NavigationMaps m = nav.ComputeCostmap(s);
   const int k = std::max(1, int(std::lround(spacing_m / g.resolution_m)));
   std::vector<Position> out;
   for (int y = 0; y < g.height; y += k) {
     for (int x = 0; x < g.width; x += k) {
       const int cell = g.Index(x, y);
       if (m.costmap.nav2.data[size_t(cell)] > 252) continue;
-      if (paths && !m.Reachable(cell)) continue;
+      if (!reach.empty() && !reach[size_t(cell)]) continue;
       const Vec2 c = g.CellCenter(x, y);
       for (const ReachableSurface& r : w.reachable) {
         if (r.kind != ReachableSurface::Kind::kPlane || !r.region.contains(c)) continue;
@@ -290,10 +300,15 @@ Bound ComputeBound(const World& world, gpu::GlContext& gl, const BoundParams& pa
   gpu::InfoGain ig(gl, world, o.camera);
   gpu::Navigator nav(&gl, world);
   std::vector<std::vector<Position>> lattice;
+  const std::vector<bool> reach = [&] {
+    WorldState s = WorldState::Initial(world);
+    s.articulation = configs.front().out.articulation;  // all closed
+    return Reach(world, nav, s);
+  }();
   for (const Config& c : configs) {
     WorldState s = WorldState::Initial(world);
     s.articulation = c.out.articulation;
-    lattice.push_back(Lattice(world, nav, s, params.spacing_m));
+    lattice.push_back(Lattice(world, nav, s, reach, params.spacing_m));
   }
   // Coarse lattice points of every configuration first: their union is the bound at twice
   // the spacing; then the remaining points complete the bound at the spacing.
@@ -346,7 +361,7 @@ struct Fnv {
   }
 };
 
-constexpr const char* kFormat = "articover-bound/1";
+constexpr const char* kFormat = "articover-bound/2";
 
 }  // namespace
 

@@ -99,5 +99,26 @@ TEST_F(BoundTest, UncoverableWorldHasZeroAndAMessage) {
   EXPECT_THROW(ComputeBound(w, *ctx_, bad), InputError);
 }
 
+// An open door can cut the room in two (the kitchen's fridge door does): the robot still reaches
+// the far side by going there with everything closed and opening the door from there, so the
+// lattice of the open configuration keeps the cells it cuts off.
+TEST_F(BoundTest, AnOpenDoorThatCutsTheRoomKeepsTheCellsBehindIt) {
+  const World w = LoadWorld(std::string(ARTICOVER_SOURCE_DIR) + "/worlds/kitchen/kitchen.yaml");
+  BoundParams p;
+  p.spacing_m = 0.5;
+  p.height_samples = 1;
+  p.face_px = 32;
+  const Bound b = ComputeBound(w, *ctx_, p);
+  int closed = -1, fridge = -1;
+  for (const BoundConfiguration& c : b.configurations) {
+    if (c.label == "closed") closed = c.positions;
+    if (c.label == "fridge_door=1") fridge = c.positions;
+  }
+  ASSERT_GT(closed, 0);
+  // Reachable from the start with the door open, only the left half of the kitchen: 58 % of
+  // the closed configuration's positions at 0.25 m.
+  EXPECT_GE(fridge, 0.8 * closed) << "fridge_door=1 used " << fridge << " of " << closed;
+}
+
 }  // namespace
 }  // namespace articover::experiments
