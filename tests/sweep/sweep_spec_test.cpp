@@ -228,6 +228,7 @@ TEST(Expansion, ShippedSpecsValidate) {
     const char* kind;
   };
   for (const Shipped& sh : {Shipped{"smoke.yaml", "run"}, Shipped{"kitchen_coverage.yaml", "run"},
+                            Shipped{"kitchen_coverage_exhaustive.yaml", "run"},
                             Shipped{"articulation_cost_ablation.yaml", "run"},
                             Shipped{"heuristic_quality.yaml", "utility"}}) {
     SCOPED_TRACE(sh.file);
@@ -237,13 +238,21 @@ TEST(Expansion, ShippedSpecsValidate) {
     EXPECT_FALSE(jobs.empty());
     for (const auto& j : jobs) EXPECT_TRUE(fs::exists(j.world_file)) << j.world_file;
   }
-  // The paper's baselines are all in kitchen_coverage.
+  // The paper's five planners are in kitchen_coverage and its exhaustive companion, on the
+  // kitchen and five generated kitchens.
   const SweepSpec kc = LoadSweepSpec(kSource / "experiments/kitchen_coverage.yaml", dir / "kc");
+  const SweepSpec ke =
+      LoadSweepSpec(kSource / "experiments/kitchen_coverage_exhaustive.yaml", dir / "ke");
+  std::vector<std::string> planners = kc.planners;
+  planners.insert(planners.end(), ke.planners.begin(), ke.planners.end());
   for (const char* p :
        {"greedy-panorama", "random", "static", "open-all-first", "greedy-exhaustive"}) {
-    EXPECT_NE(std::find(kc.planners.begin(), kc.planners.end(), p), kc.planners.end()) << p;
+    EXPECT_NE(std::find(planners.begin(), planners.end(), p), planners.end()) << p;
   }
-  EXPECT_GE(kc.seeds.size(), 3u);
+  EXPECT_GE(kc.seeds.size(), 5u);
+  std::set<std::string> worlds;
+  for (const auto& j : ExpandSweep(kc)) worlds.insert(j.world_label);
+  EXPECT_EQ(worlds.size(), 6u);
   fs::remove_all(dir);
 }
 
