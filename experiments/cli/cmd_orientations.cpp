@@ -18,6 +18,7 @@
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
@@ -36,7 +37,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-constexpr double kPi = 3.14159265358979323846;
 
 struct Options {
   std::string world;
@@ -176,7 +176,7 @@ void Run(const Options& o) {
   const std::vector<double> heights = Heights(world, o.height_samples, state.camera_height_m);
   gpu::OrientationSamples s = gpu::OrientationSamples::ForRobot(world.robot);
   s.yaw_samples = std::max(1, int(std::lround(360.0 / o.yaw_step_deg)));
-  const double range_deg = (s.pitch_max_rad - s.pitch_min_rad) * 180.0 / kPi;
+  const double range_deg = (s.pitch_max_rad - s.pitch_min_rad) * 180.0 / std::numbers::pi;
   s.pitch_samples = std::max(1, int(std::lround(range_deg / o.pitch_step_deg)));
 
   gpu::InfoGainParams igp;
@@ -258,8 +258,8 @@ void Run(const Options& o) {
           {"cell", cell},
           {"position_m", {p.x(), p.y(), p.z()}},
           {"brute_best", brute.gain},
-          {"brute_best_yaw_deg", brute.yaw_rad * 180.0 / kPi},
-          {"brute_best_pitch_deg", brute.pitch_rad * 180.0 / kPi},
+          {"brute_best_yaw_deg", brute.yaw_rad * 180.0 / std::numbers::pi},
+          {"brute_best_pitch_deg", brute.pitch_rad * 180.0 / std::numbers::pi},
           {"valid_pixels", cube.Valid()},
           {"spearman", std::isnan(r) ? nlohmann::json(nullptr) : nlohmann::json(r)},
           {"estimate_max", *std::max_element(est.begin(), est.end())}};
@@ -328,8 +328,8 @@ void Run(const Options& o) {
   j["positions"] = n_pos;
   j["orientations"] = {{"yaw_samples", s.yaw_samples},
                        {"pitch_samples", s.pitch_samples},
-                       {"pitch_min_deg", s.pitch_min_rad * 180.0 / kPi},
-                       {"pitch_max_deg", s.pitch_max_rad * 180.0 / kPi}};
+                       {"pitch_min_deg", s.pitch_min_rad * 180.0 / std::numbers::pi},
+                       {"pitch_max_deg", s.pitch_max_rad * 180.0 / std::numbers::pi}};
   j["alg4"] = {{"backend", "gles"}, {"width_px", o.ig_width}, {"height_px", o.ig_height}};
   j["scorer"] = {{"face_px", scorer.face_px()},
                  {"tile_px", o.tile_px},

@@ -13,6 +13,7 @@
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,7 +35,6 @@ namespace articover::cli {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kPi = 3.14159265358979323846;
 
 struct PlanOptions {
   std::string world, state, planner = "greedy-panorama", out;
@@ -94,7 +94,7 @@ void LoadState(const World& world, const fs::path& path, WorldState* state,
     state->base.y = Number(b["y_m"], file, "base.y_m");
     if (b.contains("yaw_rad")) state->base.yaw = Number(b["yaw_rad"], file, "base.yaw_rad");
     if (b.contains("yaw_deg"))
-      state->base.yaw = Number(b["yaw_deg"], file, "base.yaw_deg") * kPi / 180.0;
+      state->base.yaw = Number(b["yaw_deg"], file, "base.yaw_deg") * std::numbers::pi / 180.0;
   }
   if (j.contains("camera_height_m")) {
     state->camera_height_m = Number(j["camera_height_m"], file, "camera_height_m");
@@ -159,7 +159,7 @@ gpu::Image PlanImage(gpu::GlContext& ctx, const World& world, const WorldState& 
   top.far_m = H + 10.0;
   // Looking straight down, image up = world +Y (yaw 90 deg, pitch 90 deg).
   const Iso3 X_WC = gpu::CameraPoseYawPitch(Vec3(centre.x(), centre.y(), world.floor_z + H),
-                                            0.5 * kPi, 0.5 * kPi);
+                                            0.5 * std::numbers::pi, 0.5 * std::numbers::pi);
   gpu::SceneRenderer renderer(ctx, world);
   WorldState shown = state;
   shown.articulation =

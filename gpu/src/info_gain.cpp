@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <numbers>
 #include <string>
 
 #include "articover/gpu/camera.h"
@@ -19,7 +20,6 @@ namespace articover::gpu {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr uint32_t kBlocked = 0x80000000u;  // texel state bit 31: not an ROI texel, or observed
 constexpr int kSlotsPerSubBatch = 31;       // bits 0..30: seen by slot k of the sub-batch
 
@@ -63,10 +63,10 @@ InfoGainParams InfoGainParams::Resolve(const World& world) const {
   if (p.height_px < 1 || p.height_px > 16384) {
     throw InputError("", el, "height_px must be in [1, 16384], got " + std::to_string(p.height_px));
   }
-  if (!(p.fov_h_rad > 0.0 && p.fov_h_rad < kPi)) {
+  if (!(p.fov_h_rad > 0.0 && p.fov_h_rad < std::numbers::pi)) {
     throw InputError("", el, "fov_h_rad must be in (0, pi), got " + Num(p.fov_h_rad));
   }
-  if (!(p.fov_v_rad > 0.0 && p.fov_v_rad < kPi)) {
+  if (!(p.fov_v_rad > 0.0 && p.fov_v_rad < std::numbers::pi)) {
     throw InputError("", el, "fov_v_rad must be in (0, pi), got " + Num(p.fov_v_rad));
   }
   if (!(p.near_m > 0.0 && std::isfinite(p.near_m))) {
@@ -120,7 +120,7 @@ Iso3 CameraPoseYawPitch(const Vec3& position_W, double yaw_rad, double pitch_rad
 
 OrientationSamples OrientationSamples::ForRobot(const Robot& robot) {
   OrientationSamples s;
-  const double limit = 80.0 * kPi / 180.0;
+  const double limit = 80.0 * std::numbers::pi / 180.0;
   s.pitch_min_rad = std::max(-limit, robot.tilt_min_rad);
   s.pitch_max_rad = std::min(limit, robot.tilt_max_rad);
   if (s.pitch_max_rad < s.pitch_min_rad) s.pitch_max_rad = s.pitch_min_rad;
@@ -130,7 +130,7 @@ OrientationSamples OrientationSamples::ForRobot(const Robot& robot) {
 
 std::vector<double> OrientationSamples::Yaws() const {
   std::vector<double> y;
-  for (int k = 0; k < yaw_samples; ++k) y.push_back(2.0 * kPi * k / yaw_samples);
+  for (int k = 0; k < yaw_samples; ++k) y.push_back(2.0 * std::numbers::pi * k / yaw_samples);
   return y;
 }
 
@@ -451,7 +451,7 @@ struct InfoGain::Impl {
     texel_program.Set("u_near_m", float(params.near_m));
     texel_program.Set("u_far_m", float(params.far_m));
     texel_program.Set("u_cos_max_incidence",
-                      float(std::cos(params.max_incidence_deg * kPi / 180.0)));
+                      float(std::cos(params.max_incidence_deg * std::numbers::pi / 180.0)));
     texel_program.Set("u_occlusion",
                       Eigen::Vector2f(float(params.occlusion_abs_m), float(params.occlusion_rel)));
     gl::Check("gpu/info_gain/init_texels");

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numbers>
 #include <string>
 
 #include "articover/gpu/context.h"
@@ -17,8 +18,6 @@
 namespace articover::gpu {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 using detail::FaceBasis;
 FaceBasis Basis(int face) { return detail::CubeFaceBasis(face); }
@@ -50,8 +49,8 @@ void PanoramaParams::Validate() const {
 }
 
 Eigen::Vector3d PanoramaDirection(double col, double row, int width, int height) {
-  const double lon = kPi - 2.0 * kPi * col / width;
-  const double lat = 0.5 * kPi - kPi * row / height;
+  const double lon = std::numbers::pi - 2.0 * std::numbers::pi * col / width;
+  const double lat = 0.5 * std::numbers::pi - std::numbers::pi * row / height;
   return {std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat)};
 }
 
@@ -59,9 +58,9 @@ Eigen::Vector2d PanoramaPixel(const Eigen::Vector3d& dir, int width, int height)
   const Eigen::Vector3d d = dir.normalized();
   const double lon = std::atan2(d.y(), d.x());
   const double lat = std::asin(std::clamp(d.z(), -1.0, 1.0));
-  double col = (kPi - lon) / (2.0 * kPi) * width;
+  double col = (std::numbers::pi - lon) / (2.0 * std::numbers::pi) * width;
   if (col >= width) col -= width;
-  return {col, (0.5 * kPi - lat) / kPi * height};
+  return {col, (0.5 * std::numbers::pi - lat) / std::numbers::pi * height};
 }
 
 CubeTexel CubeFaceLookup(const Eigen::Vector3d& r) {

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <numeric>
 #include <tuple>
 
@@ -20,7 +21,6 @@
 namespace articover::gpu {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 using Clock = std::chrono::steady_clock;
@@ -374,7 +374,7 @@ ScanSpec ScanSpecFor(const UtilityAnchor& anchor, int width_px) {
   s.direction = anchor.direction >= 0 ? 1 : -1;
   if (anchor.window_px < 0) {
     // Half of the default robot camera's horizontal FOV (58 deg).
-    s.window_px = std::max(1, int(std::lround(0.5 * 1.0122 / (2.0 * kPi / width_px))));
+    s.window_px = std::max(1, int(std::lround(0.5 * 1.0122 / (2.0 * std::numbers::pi / width_px))));
   } else {
     s.window_px = anchor.window_px;
   }
@@ -815,8 +815,8 @@ UtilityMap UtilityEstimator::EstimateWithAnchors(const WorldState& tested,
       for (int col = 0; col < W; ++col)
         n += pano.ClassAt(col, row) == PanoramaClass::kRoiUnobserved;
       if (n == 0) continue;
-      const double lat = kPi / 2 - kPi * (row + 0.5) / H;
-      const double omega = (2.0 * kPi / W) * (kPi / H) * std::cos(lat);
+      const double lat = std::numbers::pi / 2 - std::numbers::pi * (row + 0.5) / H;
+      const double omega = (2.0 * std::numbers::pi / W) * (std::numbers::pi / H) * std::cos(lat);
       tpp += n * (impl_->params.texels_per_pixel > 0.0 ? impl_->params.texels_per_pixel
                                                        : omega * r * r * tpm * tpm);
     }

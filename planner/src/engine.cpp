@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <numeric>
 
 #include "articover/gpu/shortest_path.h"
@@ -16,7 +17,6 @@ namespace articover::planner::detail {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 std::unique_ptr<gpu::InfoGainEvaluator> MakeIg(const PlannerParams& pp, gpu::GlContext* gl,
@@ -270,7 +270,7 @@ std::vector<double> Engine::Heights() const {
 gpu::OrientationSamples Engine::Orientations() const {
   gpu::OrientationSamples s = gpu::OrientationSamples::ForRobot(world_.robot);
   s.yaw_samples = std::max(1, int(std::lround(360.0 / params_.yaw_step_deg)));
-  const double range_deg = (s.pitch_max_rad - s.pitch_min_rad) * 180.0 / kPi;
+  const double range_deg = (s.pitch_max_rad - s.pitch_min_rad) * 180.0 / std::numbers::pi;
   s.pitch_samples = std::max(1, int(std::lround(range_deg / params_.pitch_step_deg)));
   return s;
 }

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <numbers>
 #include <optional>
 #include <random>
 #include <set>
@@ -19,7 +20,6 @@
 namespace articover {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double T = 0.018;    // panel thickness
 constexpr double TB = 0.008;   // back panel thickness
 constexpr double GAP = 0.002;  // gap around doors and drawer fronts
@@ -331,7 +331,7 @@ struct Section {
 void Cabinet(Model& m, const std::string& name, V3 xyz, double yaw_deg, double W, double D,
              double H, double z0, const std::vector<Section>& sections, double Tc = T,
              bool plinth = true, const std::string& c = "carcass") {
-  const double yaw = yaw_deg * kPi / 180.0;
+  const double yaw = yaw_deg * std::numbers::pi / 180.0;
   m.AddLink(name, "world", xyz, {0.0, 0.0, yaw});
   m.Box(name, "side_l", {-W / 2, 0.0, z0}, {-W / 2 + Tc, D, z0 + H}, c);
   m.Box(name, "side_r", {W / 2 - Tc, 0.0, z0}, {W / 2, D, z0 + H}, c);
@@ -437,7 +437,7 @@ void Cabinet(Model& m, const std::string& name, V3 xyz, double yaw_deg, double W
 void SlidingCabinet(Model& m, const std::string& name, V3 xyz, double yaw_deg, double W, double D,
                     double H, double z0, const std::vector<double>& shelves,
                     const std::string& oname, double mass, bool roi) {
-  const double yaw = yaw_deg * kPi / 180.0;
+  const double yaw = yaw_deg * std::numbers::pi / 180.0;
   m.AddLink(name, "world", xyz, {0.0, 0.0, yaw});
   const std::string c = "carcass";
   const double Td = T;
@@ -548,7 +548,7 @@ void Table(Model& m, const std::string& name, double cx, double cy, double sx, d
 
 void Chair(Model& m, const std::string& name, double cx, double cy, double yaw_deg,
            double seat = 0.42, double seat_h = 0.45, double back_h = 0.9) {
-  m.AddLink(name, "world", {cx, cy, 0.0}, {0.0, 0.0, yaw_deg * kPi / 180.0});
+  m.AddLink(name, "world", {cx, cy, 0.0}, {0.0, 0.0, yaw_deg * std::numbers::pi / 180.0});
   const double s = seat / 2;
   m.Box(name, "seat", {-s, -s, seat_h - 0.03}, {s, s, seat_h}, "chair");
   m.Box(name, "back", {-s, s - 0.03, seat_h}, {s, s, back_h}, "chair");
@@ -566,7 +566,7 @@ void Chair(Model& m, const std::string& name, double cx, double cy, double yaw_d
 double Volume(const Shape& s) {
   if (s.box) return s.size[0] * s.size[1] * s.size[2];
   const double r = s.size[0] / 2;
-  return kPi * r * r * s.size[2];
+  return std::numbers::pi * r * r * s.size[2];
 }
 
 // Mass, centre of mass and inertia tensor (all shapes axis-aligned in their link: rpy = 0).
@@ -1294,7 +1294,7 @@ Scene BuildKitchen(uint64_t seed, int attempt) {
   // robot start: a free spot (>= 0.35 m from every obstacle in the height band)
   {
     const std::vector<Obb> closed = WorldBoxes(m, {});
-    sc.start = {RX / 2, RY / 2, kPi / 2};
+    sc.start = {RX / 2, RY / 2, std::numbers::pi / 2};
     for (int tries = 0; tries < 400; ++tries) {
       const double x = rng.Grid(0.4, RX - 0.4, 0.05), y = rng.Grid(0.4, RY - 0.4, 0.05);
       if (FootprintClearance(closed, x, y) >= 0.35) {
@@ -1305,7 +1305,7 @@ Scene BuildKitchen(uint64_t seed, int attempt) {
     }
     const double yaws[4] = {0.0, 90.0, 180.0, -90.0};
     sc.start_yaw_deg = yaws[rng.Index(4)];
-    sc.start.yaw = sc.start_yaw_deg * kPi / 180.0;
+    sc.start.yaw = sc.start_yaw_deg * std::numbers::pi / 180.0;
   }
   return sc;
 }

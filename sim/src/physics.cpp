@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <numbers>
 #include <random>
 #include <set>
 
@@ -27,8 +28,6 @@ using physics_detail::ToBt;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 // Collision filter groups (custom bits above Bullet's defaults).
 constexpr int kGroupStatic = 1 << 6;
 constexpr int kGroupFloor = 1 << 7;
@@ -36,9 +35,9 @@ constexpr int kGroupMoving = 1 << 8;
 constexpr int kGroupRobot = 1 << 9;
 
 double WrapAngle(double a) {
-  a = std::fmod(a + kPi, 2.0 * kPi);
-  if (a < 0) a += 2.0 * kPi;
-  return a - kPi;
+  a = std::fmod(a + std::numbers::pi, 2.0 * std::numbers::pi);
+  if (a < 0) a += 2.0 * std::numbers::pi;
+  return a - std::numbers::pi;
 }
 
 std::string Fmt(const char* fmt, double a) {

@@ -40,7 +40,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 const std::string kCupboard = std::string(ARTICOVER_SOURCE_DIR) + "/worlds/cupboard/cupboard.yaml";
-constexpr double kPi = std::numbers::pi;
 
 // ---------------------------------------------------------------------------------------------
 // Helpers
@@ -247,10 +246,10 @@ TEST(ClosedLoop, ScriptedStepsExecuteObserveAndLog) {
   ScriptedPlanner planner;
   // 1: open the sliding door and look into the cupboard from the front.
   planner.script.push_back(
-      ScriptedStep({0}, 1.0, {0.0, -1.0, kPi / 2}, 0.55, {{0.0, -1.5}, {0.0, -1.0}}));
+      ScriptedStep({0}, 1.0, {0.0, -1.0, std::numbers::pi / 2}, 0.55, {{0.0, -1.5}, {0.0, -1.0}}));
   // 2: a "planned" straight path through the cupboard: the simulation stops the base.
   planner.script.push_back(
-      ScriptedStep({}, 1.0, {0.0, 1.3, kPi / 2}, 0.3, {{0.0, -1.0}, {0.0, 1.3}}));
+      ScriptedStep({}, 1.0, {0.0, 1.3, std::numbers::pi / 2}, 0.3, {{0.0, -1.0}, {0.0, 1.3}}));
 
   const fs::path out = TempDir("scripted");
   ClosedLoopOptions opt;
@@ -358,10 +357,14 @@ TEST(ClosedLoop, ScriptedStepsExecuteObserveAndLog) {
 // planned travel cost is 1.
 std::vector<planner::StepPlan> FourViews() {
   std::vector<planner::StepPlan> s;
-  s.push_back(ScriptedStep({0}, 1.0, {0.0, -1.0, kPi / 2 - 0.75}, 0.6, {{0.0, -1.5}, {0.0, -1.0}}));
-  s.push_back(ScriptedStep({}, 1.0, {0.0, -1.0, kPi / 2 + 0.75}, 0.6, {{0.0, -1.0}, {0.0, -1.0}}));
-  s.push_back(ScriptedStep({}, 1.0, {0.0, -1.1, kPi / 2}, 0.2, {{0.0, -1.0}, {0.0, -1.1}}));
-  s.push_back(ScriptedStep({}, 1.0, {0.0, -1.1, kPi / 2}, 0.7, {{0.0, -1.1}, {0.0, -1.1}}));
+  s.push_back(ScriptedStep({0}, 1.0, {0.0, -1.0, std::numbers::pi / 2 - 0.75}, 0.6,
+                           {{0.0, -1.5}, {0.0, -1.0}}));
+  s.push_back(ScriptedStep({}, 1.0, {0.0, -1.0, std::numbers::pi / 2 + 0.75}, 0.6,
+                           {{0.0, -1.0}, {0.0, -1.0}}));
+  s.push_back(
+      ScriptedStep({}, 1.0, {0.0, -1.1, std::numbers::pi / 2}, 0.2, {{0.0, -1.0}, {0.0, -1.1}}));
+  s.push_back(
+      ScriptedStep({}, 1.0, {0.0, -1.1, std::numbers::pi / 2}, 0.7, {{0.0, -1.1}, {0.0, -1.1}}));
   for (planner::StepPlan& p : s) p.chosen.cost.travel = 1.0;
   return s;
 }
@@ -564,8 +567,8 @@ double CupboardCoverageCeiling(const World& world) {
         if (d.distance_m.at(c.x(), c.y()) <= world.robot.footprint_radius_m) continue;
         for (int k = 0; k < 12; ++k) {
           for (double pitch_deg : {-10.0, 10.0, 30.0, 50.0, 70.0}) {
-            ig.Commit(gpu::CameraPoseYawPitch(Vec3(x, y, plane.z_min), k * kPi / 6.0,
-                                              pitch_deg * kPi / 180.0));
+            ig.Commit(gpu::CameraPoseYawPitch(Vec3(x, y, plane.z_min), k * std::numbers::pi / 6.0,
+                                              pitch_deg * std::numbers::pi / 180.0));
           }
         }
       }

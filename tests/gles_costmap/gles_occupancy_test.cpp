@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <numbers>
 #include <random>
 #include <string>
 
@@ -17,8 +18,6 @@
 
 namespace articover::gpu {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 GlContext* Ctx() {
   static std::unique_ptr<GlContext> ctx = GlContext::Create();  // throws -> the test fails
@@ -142,8 +141,8 @@ TEST(Occupancy, AxisAlignedBoxesExactlyAsCpu) {
 TEST(Occupancy, RotatedGeometryAgreesUpToTies) {
   World world = BaseWorld();
   std::mt19937 rng(3);
-  std::uniform_real_distribution<double> ux(0.3, 3.7), uy(0.3, 2.7), us(0.05, 0.6), yaw(0, kPi),
-      z(-0.5, 2.0);
+  std::uniform_real_distribution<double> ux(0.3, 3.7), uy(0.3, 2.7), us(0.05, 0.6),
+      yaw(0, std::numbers::pi), z(-0.5, 2.0);
   for (int i = 0; i < 25; ++i) {
     const Vec3 c(ux(rng), uy(rng), 0.0);
     const Vec3 half(us(rng), 0.5 * us(rng), 0.0);
@@ -208,7 +207,7 @@ World DoorWorld() {
   hinge.X_PJ = Iso3::Identity();
   hinge.X_PJ.translation() = Vec3(1.5, 2.0, 0.0);
   hinge.axis = Vec3::UnitZ();
-  hinge.lower = -kPi / 2;
+  hinge.lower = -std::numbers::pi / 2;
   hinge.upper = 0.0;
   world.joints.push_back(hinge);
   world.links[1].parent_joint = 0;
@@ -218,7 +217,7 @@ World DoorWorld() {
   door.name = "door";
   door.joint = 0;
   door.q_closed = 0.0;
-  door.q_open = -kPi / 2;
+  door.q_open = -std::numbers::pi / 2;
   door.kind = "door";
   world.objects.push_back(door);
   return world;

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 #include "articover/sim/error.h"
 #include "articover/sim/physics.h"
@@ -11,8 +12,6 @@
 
 namespace articover {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // An axis-aligned box mesh [lo, hi] with outward-wound triangles (8 vertices, 12 triangles).
 TriangleMesh BoxMesh(const std::string& name, const Vec3& lo, const Vec3& hi) {
@@ -206,9 +205,9 @@ TEST(PhysicsTest, DoorBlockedByBoxStopsAtTheContactAngle) {
   // Tolerance 1.5 deg: the solver lets the 20 N*m motor press the corner in by a few mm
   // (0.7 m lever: 5 mm = 0.4 deg), contacts form within the 2 mm box margin, and the stall
   // detector stops within 0.3 s at < 2% of the speed limit. Larger errors mean wrong geometry.
-  EXPECT_NEAR(r.achieved_q, theta_contact, 1.5 * kPi / 180.0)
-      << "contact expected at " << theta_contact * 180 / kPi << " deg, got "
-      << r.achieved_q * 180 / kPi;
+  EXPECT_NEAR(r.achieved_q, theta_contact, 1.5 * std::numbers::pi / 180.0)
+      << "contact expected at " << theta_contact * 180 / std::numbers::pi << " deg, got "
+      << r.achieved_q * 180 / std::numbers::pi;
 }
 
 TEST(PhysicsTest, BaseFollowsLShapedPath) {
@@ -219,7 +218,7 @@ TEST(PhysicsTest, BaseFollowsLShapedPath) {
   w.robot.initial_pose = Pose2{0.0, 0.0, 0.0};
   Simulation sim(w, WorldState::Initial(w));
   const std::vector<Vec2> path = {Vec2(0, 0), Vec2(2, 0), Vec2(2, 1.5)};
-  const ExecutionResult r = sim.DriveAlong(path, kPi / 2);
+  const ExecutionResult r = sim.DriveAlong(path, std::numbers::pi / 2);
   EXPECT_TRUE(r.reached);
   EXPECT_FALSE(r.blocked) << r.blocked_by;
   ASSERT_EQ(r.waypoint_poses.size(), 2u);
@@ -227,11 +226,11 @@ TEST(PhysicsTest, BaseFollowsLShapedPath) {
   EXPECT_NEAR(r.waypoint_poses[0].y, 0.0, 0.05);
   EXPECT_NEAR(r.waypoint_poses[1].x, 2.0, 0.05);
   EXPECT_NEAR(r.waypoint_poses[1].y, 1.5, 0.05);
-  EXPECT_NEAR(r.achieved.base.yaw, kPi / 2, 1e-6);
+  EXPECT_NEAR(r.achieved.base.yaw, std::numbers::pi / 2, 1e-6);
   EXPECT_NEAR(r.driven_length_m, 3.5, 1e-6);
   // Speed limits: 3.5 m at <= 0.5 m/s plus a quarter turn at <= 1 rad/s.
-  EXPECT_GE(r.sim_time_s, 3.5 / 0.5 + (kPi / 2) / 1.0);
-  EXPECT_LT(r.sim_time_s, 3.5 / 0.5 + (kPi / 2) / 1.0 + 4.0);
+  EXPECT_GE(r.sim_time_s, 3.5 / 0.5 + (std::numbers::pi / 2) / 1.0);
+  EXPECT_LT(r.sim_time_s, 3.5 / 0.5 + (std::numbers::pi / 2) / 1.0 + 4.0);
 }
 
 TEST(PhysicsTest, PathIntoWallStopsAtContact) {
@@ -288,11 +287,11 @@ TEST(PhysicsTest, DoorInItsFrameOpensAndTheDoorwayIsPassableOnlyWhenOpen) {
   // of the panel's front corner: without the touching-pair exclusion the door jams, see below).
   AddBox(w, 0, "wall_left", Vec3(-2.0, 0.0, 0.0), Vec3(0.0, kDoorThickness, 2.5));
   AddBox(w, 0, "wall_right", Vec3(kDoorWidth, 0.0, 0.0), Vec3(3.0, kDoorThickness, 2.5));
-  w.robot.initial_pose = Pose2{0.45, -1.0, kPi / 2};
+  w.robot.initial_pose = Pose2{0.45, -1.0, std::numbers::pi / 2};
   {
     Simulation closed(w, WorldState::Initial(w));
     EXPECT_EQ(closed.Notes().size(), 2u);
-    const ExecutionResult r = closed.DriveAlong({Vec2(0.45, 1.5)}, kPi / 2);
+    const ExecutionResult r = closed.DriveAlong({Vec2(0.45, 1.5)}, std::numbers::pi / 2);
     EXPECT_TRUE(r.blocked);
     EXPECT_EQ(r.blocked_by, "object door");
     EXPECT_NEAR(r.achieved.base.y, -w.robot.footprint_radius_m, 0.003);
@@ -301,7 +300,7 @@ TEST(PhysicsTest, DoorInItsFrameOpensAndTheDoorwayIsPassableOnlyWhenOpen) {
   const ExecutionResult open = sim.MoveArticulation(door, 1.0);
   EXPECT_TRUE(open.reached) << open.blocked_by;
   // Open at 1.5 rad the panel leaves x in [0.07, 0.8] clear; the base (r = 0.3) at x = 0.45 fits.
-  const ExecutionResult r = sim.DriveAlong({Vec2(0.45, 1.5)}, kPi / 2);
+  const ExecutionResult r = sim.DriveAlong({Vec2(0.45, 1.5)}, std::numbers::pi / 2);
   EXPECT_TRUE(r.reached) << r.blocked_by;
   EXPECT_NEAR(r.achieved.base.y, 1.5, 1e-6);
 }
@@ -423,7 +422,7 @@ TEST(PhysicsTest, ManipulationPoseClearsTheDoorSwing) {
   ASSERT_TRUE(dp.has_value());
   EXPECT_NEAR(dp->x, 0.75 + 0.6, 1e-9);
   EXPECT_NEAR(dp->y, 0.0, 1e-9);
-  EXPECT_NEAR(std::abs(dp->yaw), kPi, 1e-9);
+  EXPECT_NEAR(std::abs(dp->yaw), std::numbers::pi, 1e-9);
   EXPECT_FALSE(ManipulationPose(w2, WorldState::Initial(w2), 7).has_value());
 }
 

@@ -17,8 +17,6 @@ using test::Collada;
 using test::ColladaGeometry;
 using test::TempDir;
 
-constexpr double kPi = std::numbers::pi;
-
 // 4x4 RGBA PNG whose top two rows (as stored) are red, the rest black.
 void WriteTargetPng(const std::filesystem::path& p) {
   std::vector<uint8_t> px(4 * 4 * 4, 0);
@@ -88,8 +86,8 @@ std::string SceneDae() {
       "name=\"TIME\" type=\"float\"/>"
       "</accessor></technique_common></source>"
       "<source id=\"door-out\"><float_array id=\"door-out-a\" count=\"48\">" +
-      Matrix(0, Vec3(2, 0, 0)) + " " + Matrix(kPi / 4, Vec3(2, 0, 0)) + " " +
-      Matrix(kPi / 2, Vec3(2, 0, 0)) +
+      Matrix(0, Vec3(2, 0, 0)) + " " + Matrix(std::numbers::pi / 4, Vec3(2, 0, 0)) + " " +
+      Matrix(std::numbers::pi / 2, Vec3(2, 0, 0)) +
       "</float_array><technique_common><accessor source=\"#door-out-a\" count=\"3\" stride=\"16\">"
       "<param name=\"TRANSFORM\" type=\"float4x4\"/></accessor></technique_common></source>"
       "<source id=\"door-interp\"><Name_array id=\"door-interp-a\" count=\"3\">LINEAR LINEAR "
@@ -150,7 +148,7 @@ TEST(ColladaCompatTest, NodeRolesAnimationRoiAndCamera) {
   EXPECT_EQ(visual_only, 1);
 
   // Camera: xfov is the horizontal FOV; the aspect sets the image height.
-  EXPECT_NEAR(w.robot.camera.fov_h_rad, 58 * kPi / 180, 1e-4);
+  EXPECT_NEAR(w.robot.camera.fov_h_rad, 58 * std::numbers::pi / 180, 1e-4);
   EXPECT_EQ(w.robot.camera.height, 360);
 
   // ROI: red texels of the texture; uv v = 0 is the image's bottom row.
@@ -189,7 +187,8 @@ TEST(ColladaCompatTest, NodeRolesAnimationRoiAndCamera) {
     WorldState s = WorldState::Initial(w);
     s.articulation[0] = p;
     const Vec3 pos = LinkPoses(w, s)[a1->link] * a1->position_in_link;
-    const double yaw = p * kPi / 2;  // keys at 0, 45, 90 degrees: slerp is exact in between
+    const double yaw =
+        p * std::numbers::pi / 2;  // keys at 0, 45, 90 degrees: slerp is exact in between
     EXPECT_LT((pos - Vec3(2 + std::cos(yaw), std::sin(yaw), 0.5)).norm(), 1e-5) << p;
   }
 }

@@ -14,8 +14,6 @@ using test::ExpectInputError;
 using test::TempDir;
 using test::Urdf;
 
-constexpr double kPi = std::numbers::pi;
-
 const char* kDoorUrdf = R"(
   <link name="base"><visual><geometry><box size="0.1 0.1 0.1"/></geometry></visual></link>
   <link name="door"><visual><origin xyz="0.5 0 0"/><geometry><box size="1 0.02 2"/></geometry></visual></link>
@@ -42,12 +40,12 @@ TEST(UrdfTest, RevoluteJointPosesInClosedForm) {
   ASSERT_GE(door, 0);
   ASSERT_GE(obj, 0);
   EXPECT_DOUBLE_EQ(w.objects[obj].q_closed, 0.0);
-  EXPECT_DOUBLE_EQ(w.objects[obj].q_open, kPi / 2);
+  EXPECT_DOUBLE_EQ(w.objects[obj].q_open, std::numbers::pi / 2);
   for (double p : {0.0, 0.5, 1.0}) {
     WorldState s = WorldState::Initial(w);
     s.articulation[obj] = p;
     const Iso3 X_WD = LinkPoses(w, s)[door];
-    const double theta = p * kPi / 2;
+    const double theta = p * std::numbers::pi / 2;
     EXPECT_NEAR((X_WD.translation() - Vec3(1, 0, 0)).norm(), 0.0, 1e-12) << p;
     const Vec3 tip = X_WD * Vec3(1, 0, 0);  // the door's free edge
     EXPECT_NEAR((tip - Vec3(1 + std::cos(theta), std::sin(theta), 0)).norm(), 0.0, 1e-12) << p;
@@ -92,8 +90,8 @@ TEST(UrdfTest, PrimitiveMeshCountsBoundsAndOrigins) {
   EXPECT_NEAR(cyl.bounds().max().z(), 1.0, 1e-6);
   EXPECT_NEAR(cyl.bounds().max().x(), 0.5, 1e-6);
   // Polygon area approaches the true area: 24-gon caps 2 * 24/2 * r^2 sin(2pi/24).
-  const double cap = 12 * 0.25 * std::sin(2 * kPi / 24);
-  const double side = 24 * 2 * 0.5 * std::sin(kPi / 24) * 2.0;
+  const double cap = 12 * 0.25 * std::sin(2 * std::numbers::pi / 24);
+  const double side = 24 * 2 * 0.5 * std::sin(std::numbers::pi / 24) * 2.0;
   EXPECT_NEAR(cyl.area_m2(), 2 * cap + side, 1e-4);
   const TriangleMesh& sph = w.meshes[2];
   EXPECT_NEAR(sph.bounds().center().z(), 5.0, 1e-6);
