@@ -32,7 +32,7 @@ struct OccupancyRenderer::Impl {
   std::vector<std::vector<int>> group_links;
   // Per (group, poses of its links): the occupied cells of that group alone. A planner step
   // asks for one grid per articulation configuration, which differ in one or two objects:
-  // only their links are drawn again (docs/performance.md, optimisation log).
+  // only their links are drawn again (docs/performance-log.md, optimisation log).
   struct Key {
     int group = 0;
     std::vector<double> poses;  // 16 per link of the group (column-major X_WL); empty: static

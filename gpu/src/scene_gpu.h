@@ -114,7 +114,7 @@ class SceneGpu {
   /// kDepthChunkCellM grid (by the centre of the geometry's link-frame box), positions only.
   /// Depth-only passes draw these instead of one call per geometry: on the kitchen 458
   /// geometries become 103 chunks; llvmpipe's cost per draw call dominated those passes
-  /// (docs/performance.md, optimisation log). The cell keeps per-face culling effective.
+  /// (docs/performance-log.md, optimisation log). The cell keeps per-face culling effective.
   /// All chunks share one vertex array (positions, the link index per vertex) and one index
   /// buffer, chunk c's indices being [first_index, first_index + index_count): a run of
   /// consecutive chunks that are all drawn is ONE draw call, with no uniform change, because
