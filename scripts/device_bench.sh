@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# The GPU-machine check of issue #9, as one script: build (Release), the GL test label, and
-# `articover bench` on the NVIDIA EGL device. Everything it produces goes to $OUT (the device
-# tool copies that folder back): nvidia-smi.txt, egl.txt, configure.log, build.log, ctest_gl.log,
-# bench.json, bench.md, bench.stderr, summary.txt.
+# The GPU-machine check of the performance targets (docs/performance.md, "On a real GPU"), as
+# one script: build (Release), the GL test label, and `articover bench` on the NVIDIA EGL
+# device. Everything it produces goes to $OUT (the folder copied back from the GPU machine):
+# nvidia-smi.txt, egl.txt, configure.log, build.log, ctest_gl.log, bench.json, bench.md,
+# bench.stderr, summary.txt.
 #
 # Usage (repository root; OUT must be set):  OUT=/some/dir scripts/device_bench.sh
 # Options through the environment:

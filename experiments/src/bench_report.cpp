@@ -155,15 +155,15 @@ std::string AutoRoundsText(const json& auto_row, const std::vector<const json*>&
          std::to_string(a.size()) + " rounds";
 }
 
-// The best frame over the floor (reports written before 2026-12-13 16:00 UTC lack it: "–").
+// The best frame over the floor (reports of bench versions that did not record it lack it: "–").
 std::string BestFrameRatio(const json& r) {
   if (!r.contains("ratio_to_floor_best_frame") || !r["ratio_to_floor_best_frame"].is_number())
     return "–";
   return Num(r["ratio_to_floor_best_frame"].get<double>());
 }
 
-// Whether the report's floors were priced around each case (since 2026-12-13) rather than by
-// the calibration at the start of the cases.
+// Whether the report's floors were priced around each case rather than by the calibration at
+// the start of the cases (reports of older bench versions used the start's prices only).
 bool RowsPricedAroundTheCase(const json& report) {
   if (!report.contains("algorithms")) return false;
   for (const auto& r : report["algorithms"]) {
@@ -397,8 +397,9 @@ std::string BenchMarkdown(const json& report) {
       md << buf;
     }
   }
-  // The issue's targets, judged from this report alone (so a rerun re-judges them).
-  md << "\n#### Targets of issue #9 in this run\n\n| target | this run | met |\n|---|---|---|\n";
+  // The performance targets (docs/performance.md), judged from this report alone (so a rerun
+  // re-judges them).
+  md << "\n#### Targets in this run\n\n| target | this run | met |\n|---|---|---|\n";
   auto yes = [](bool b) { return b ? "yes" : "**no**"; };
   if (report.contains("nbv")) {
     for (const auto& w : report["nbv"]) {

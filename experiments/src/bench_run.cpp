@@ -600,7 +600,8 @@ SizeSet Runner::MakeSizeSet(const std::string& name) {
   return s;
 }
 
-// OpenCV's exact distance transform beside Alg. 1 (the anchors' usual CPU baseline). Timed is
+// OpenCV's exact distance transform beside Alg. 1 (the usual CPU baseline of a distance
+// transform). Timed is
 // cv::distanceTransform alone: the grid is converted to OpenCV's layout (0 = obstacle) before the
 // frames, and the result stays in cells, both in OpenCV's favour. It computes the distance only;
 // cpu-edt also returns each cell's nearest obstacle cell. Checked against cpu-edt (both exact).
@@ -721,11 +722,11 @@ void Runner::Algorithms(json* report) {
     // ---- Alg. 2 / 3 ----
     if (o_.Selected("alg2") || o_.Selected("alg3")) {
       int64_t reached = 0;
-      // The Bellman-Ford floor of ../shared/notes/performance-anchors.md: hop depth x (one 9-tap
-      // pass over the grid + one synchronisation), the hop depth from the exact CPU field. It is
-      // the floor of both Bellman-Ford algorithms; gles-bf-xfb and gles-bf-tiles touch only the
-      // frontier / the active tiles, the anchors' "ways past it", so their tighter work floor
-      // (passes x sync + reached cells x 9 taps) is reported beside it.
+      // The Bellman-Ford floor (docs/performance.md, "Floors"): hop depth x (one 9-tap pass over
+      // the grid + one synchronisation), the hop depth from the exact CPU field. It is the floor
+      // of both Bellman-Ford algorithms; gles-bf-xfb and gles-bf-tiles touch only the frontier /
+      // the active tiles, ways past this floor, so their tighter work floor (passes x sync +
+      // reached cells x 9 taps) is reported beside it.
       const int hop = std::max(
           1, gpu::HopDepth(
                  gpu::MakeShortestPathSolver("cpu-dial", nullptr)->Solve(s.weights, s.source),

@@ -8,7 +8,7 @@
 //  2. A software renderer (llvmpipe, softpipe, swrast: Capabilities::software) -> the CPU
 //     backend without measuring: on llvmpipe a 9-tap JFA pass alone costs 2-4 ms at 256^2, the
 //     whole flood 40-70x an exact CPU EDT; Bellman-Ford needs hundreds of such passes where
-//     Dial's algorithm takes a few ms (docs: shared/notes/performance-anchors.md).
+//     Dial's algorithm takes a few ms (docs/performance.md, "What `auto` picks").
 //  3. A hardware GPU                   -> measure once per process: time each candidate on a
 //     representative grid of the requested size (random 2 % obstacles for the EDT; a room-and-
 //     door map for shortest paths), one warm-up then the minimum of 3 runs, each synchronised

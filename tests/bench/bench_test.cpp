@@ -132,7 +132,7 @@ TEST(BenchTest, EveryAlgorithmHasTimedRowsWithIterationsAndFloors) {
     }
     if ((b == "gles-bf-flags" || b == "gles-bf-xfb" || b == "gles-bf-tiles") &&
         r["status"] == "ok") {
-      // Judged against the anchors' Bellman-Ford floor: hop depth x (9-tap pass + sync).
+      // Judged against the Bellman-Ford floor: hop depth x (9-tap pass + sync).
       ASSERT_TRUE(r["hop_depth"].is_number()) << b;
       EXPECT_GE(r["hop_depth"].get<int>(), 1) << b;
       EXPECT_NE(r["floor"]["formula"].get<std::string>().find(
@@ -249,9 +249,8 @@ TEST(BenchTest, MarkdownHasTableTwoLayoutAndSections) {
         "| Alg. 1: costmap | cpu-edt", "| Alg. 2: Bellman-Ford XFB |", "| Alg. 3: Bellman-Ford |",
         "| Alg. 4: information gain |", "| Alg. 5: panorama rendering |", "| Alg. 6: utility map |",
         "575.2 ± 32.17", "opencv-distanceTransform (external)", "#### What `auto` picks here",
-        "#### NBV step", "| plan/total |", "#### Closed-loop run",
-        "#### Targets of issue #9 in this run", "within 3x of its floor", "Peak resident memory",
-        "| best frame × floor |", "(best frame ",
+        "#### NBV step", "| plan/total |", "#### Closed-loop run", "#### Targets in this run",
+        "within 3x of its floor", "Peak resident memory", "| best frame × floor |", "(best frame ",
         "priced by the same passes run right before and right after"}) {
     EXPECT_NE(md.find(s), std::string::npos) << s << "\n" << md;
   }

@@ -7,6 +7,7 @@ target_compile_definitions(fallback_test PRIVATE ARTICOVER_CLI="$<TARGET_FILE:ar
 add_dependencies(fallback_test articover)
 articover_add_test(NAME soak_test SOURCES soak_test.cpp LIBS articover_experiments GL)
 target_link_libraries(soak_test PRIVATE ${GLESv2_LIBRARY})
-# 200 steps per the issue; override (e.g. -DARTICOVER_SOAK_STEPS=60) on a slow machine.
+# 200 steps, the soak docs/reliability.md promises; override (e.g. -DARTICOVER_SOAK_STEPS=60) on a
+# slow machine.
 set(ARTICOVER_SOAK_STEPS 200 CACHE STRING "steps of the soak test (tests/reliability)")
 target_compile_definitions(soak_test PRIVATE ARTICOVER_SOAK_STEPS=${ARTICOVER_SOAK_STEPS})

@@ -9,12 +9,12 @@
 // with a finite g, with integer separators (floor division, as in Meijster et al.) so that the
 // result is exact: squared distances are integers in cell units.
 //
-// Speed (docs/performance.md, "cpu-edt against OpenCV"): grids up to 32767 cells a side run in
-// 32-bit integers (every squared distance and separator numerator is below w^2 + h^2 < 2^31),
-// larger ones in 64-bit; pass 1 and the square roots are branch-free loops that vectorise (this
-// file is compiled with -fno-math-errno), and the loops have an AVX2 clone chosen at load time
-// (ARTICOVER_EDT_CLONES); both passes share one set of threads, kept for the process's life
-// (HelperPool), with a barrier between the passes.
+// Speed (docs/performance-log.md, the cpu-edt rows of the optimisation log): grids up to 32767
+// cells a side run in 32-bit integers (every squared distance and separator numerator is below
+// w^2 + h^2 < 2^31), larger ones in 64-bit; pass 1 and the square roots are branch-free loops
+// that vectorise (this file is compiled with -fno-math-errno), and the loops have an AVX2 clone
+// chosen at load time (ARTICOVER_EDT_CLONES); both passes share one set of threads, kept for the
+// process's life (HelperPool), with a barrier between the passes.
 //
 // Each column range / row is independent, so threading over them gives identical results for
 // any thread count.
@@ -48,9 +48,9 @@ namespace articover::gpu::cpu {
 namespace {
 
 constexpr int32_t kNoRow = -1;
-// Grids below this many cells run single-threaded: waking a helper (~20-30 us here) costs more
-// than the split saves (measured 2026-12-13: 100^2 0.036 ms on one thread, 0.052 ms on two;
-// 128^2 0.064 vs 0.078 ms; 256^2 0.49 vs 0.33 ms).
+// Grids below this many cells run single-threaded: on small grids, waking a helper (~20-30 us on
+// the 2-core VM) costs more than the split saves; 100^2 and 128^2 ran faster on one thread,
+// 256^2 on two (docs/performance-log.md, "cpu-edt: one thread or two").
 constexpr int64_t kMinCellsForThreads = 128 * 128;
 // Up to this many cells a side, squared distances and separator numerators fit in int32.
 constexpr int kMaxSide32 = 32767;
@@ -89,10 +89,10 @@ void SpawnThreads(int threads, const Body& body) {
   }
 }
 
-/// Helper threads kept for the life of the process: starting a std::thread per call cost
-/// 30-60 us of a 0.3 ms 256^2 transform on this VM, and varied with the machine's load (median
-/// 0.51 -> 0.33 ms at 256^2 with the pool, 400 interleaved calls). Helpers sleep on a condition
-/// variable between jobs (spinning 100 us before sleeping, tried, gained nothing here). One
+/// Helper threads kept for the life of the process: starting a std::thread per call costs
+/// 30-60 us of a 0.3 ms 256^2 transform on the 2-core VM, and varies with the machine's load
+/// (docs/performance-log.md, "cpu-edt: one thread or two"). Helpers sleep on a condition
+/// variable between jobs (spinning 100 us before sleeping gains nothing there). One
 /// job at a time; a caller that finds the pool busy (another thread's transform) starts its own
 /// threads instead, so callers never wait for each other.
 class HelperPool {

@@ -1,6 +1,6 @@
 #pragma once
 // `articover bench`: the paper's Table II on the machine it runs on, plus the next-best-view
-// step time, a closed-loop kitchen run and peak memory (docs/performance.md, issue #9).
+// step time, a closed-loop kitchen run and peak memory (docs/performance.md).
 //
 // What is timed (one "frame" each; mean +- sd over the timed frames after warm-up):
 //   Alg. 1  DistanceTransform::Compute (upload, passes, readback) of an occupancy grid

@@ -1,8 +1,8 @@
 #pragma once
 // An external baseline of Alg. 4 for `articover bench`: information gain by ray casting through
 // Intel Embree 3, one primary ray per camera pixel centre, the ray-casting IG of the NBV
-// literature (and of ../shared/notes/performance-anchors.md: "Embree about 6.5 M rays/s per
-// core"). It is a baseline, not a planner backend: the planner never uses it.
+// literature (Embree is usually quoted at about 6.5 M rays/s per core). It is a baseline, not a
+// planner backend: the planner never uses it.
 //
 // It follows the definition of gpu/info_gain.h as the GLES backend samples it (the same pixel
 // centres, so the two count the same texels up to edge cases):

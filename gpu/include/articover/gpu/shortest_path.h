@@ -72,7 +72,7 @@ std::vector<int> ExtractPath(const PathField& field, const EdgeWeights& weights,
 /// The hop depth of an exact distance field: the largest, over the reached cells, of the fewest
 /// edges on any shortest path from the source to the cell (0 when only the source is reached).
 /// Jacobi Bellman-Ford (Alg. 3) has every distance final after exactly that many passes, so it
-/// is the pass count of the Bellman-Ford floor (docs/performance.md, ../shared notes). Throws
+/// is the pass count of the Bellman-Ford floor (docs/performance.md, "Floors"). Throws
 /// InputError if `field` is not exact for `weights` (a reached cell other than the source
 /// without a neighbour q such that dist(q) + w(q -> c) == dist(c)).
 int HopDepth(const PathField& field, const EdgeWeights& weights);

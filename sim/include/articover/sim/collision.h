@@ -1,8 +1,8 @@
 #pragma once
 // Pairwise collision check between articulated objects: may objects a and b be opened together
 // (one planner action moving both) without their moving parts interpenetrating? Used by the
-// planner to consider pairs of articulations (issue #5). Bullet-free header (pimpl); Bullet is a
-// private dependency of articover_sim.
+// planner to consider pairs of articulations (docs/pairs.md). Bullet-free header (pimpl); Bullet is
+// a private dependency of articover_sim.
 //
 // Model (built once per World):
 //  - The moving geometry of object o is every Geometry with collision=true and role !=
