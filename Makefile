@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS  ?= $(shell nproc)
 OUT   ?= results/kitchen
 
-.PHONY: setup configure build run test test-asan fuzz format-check clean
+.PHONY: setup configure build build-cli run test test-asan fuzz format-check clean
 
 setup:
 	@bash scripts/setup.sh
@@ -11,10 +11,15 @@ setup:
 configure: setup
 	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release >/dev/null
 
+# Everything: libraries, the CLI, the test executables and the benchmark target.
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
-run: build
+# Only the `articover` command line and the libraries it links: what `make run` needs.
+build-cli: configure
+	@cmake --build $(BUILD) -j $(JOBS) --target articover
+
+run: build-cli
 	@bash scripts/run_default.sh $(BUILD) $(OUT)
 
 test: build
