@@ -23,7 +23,6 @@ using nlohmann::json;
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 
 // One configuration to render, and the world box its moved parts occupy (in it and closed):
 // only views that look into that box can see anything the closed configuration hides.
@@ -184,25 +183,25 @@ Orientations MakeOrientations(const World& w, const BoundParams& p) {
   o.camera.max_incidence_deg = p.max_incidence_deg;
   const CameraIntrinsics& c = w.robot.camera;
   const double half_v = 0.5 * c.fov_v_rad();
-  if (w.robot.tilt_max_rad + half_v >= 0.5 * kPi - 1e-9 &&
-      w.robot.tilt_min_rad - half_v <= -0.5 * kPi + 1e-9) {
+  if (w.robot.tilt_max_rad + half_v >= 0.5 * std::numbers::pi - 1e-9 &&
+      w.robot.tilt_min_rad - half_v <= -0.5 * std::numbers::pi + 1e-9) {
     o.camera.width_px = o.camera.height_px = p.face_px;
-    o.camera.fov_h_rad = o.camera.fov_v_rad = 0.5 * kPi;
-    for (int k = 0; k < 4; ++k) o.yaw_pitch.emplace_back(0.5 * kPi * k, 0.0);
-    o.yaw_pitch.emplace_back(0.0, 0.5 * kPi);
-    o.yaw_pitch.emplace_back(0.0, -0.5 * kPi);
+    o.camera.fov_h_rad = o.camera.fov_v_rad = 0.5 * std::numbers::pi;
+    for (int k = 0; k < 4; ++k) o.yaw_pitch.emplace_back(0.5 * std::numbers::pi * k, 0.0);
+    o.yaw_pitch.emplace_back(0.0, 0.5 * std::numbers::pi);
+    o.yaw_pitch.emplace_back(0.0, -0.5 * std::numbers::pi);
     return o;
   }
   o.camera.width_px = p.face_px;
   o.camera.height_px = std::max(2, int(std::lround(p.face_px * c.height / double(c.width))));
-  const int ny = std::max(1, int(std::ceil(2.0 * kPi / (0.5 * c.fov_h_rad))));
+  const int ny = std::max(1, int(std::ceil(2.0 * std::numbers::pi / (0.5 * c.fov_h_rad))));
   const double span = w.robot.tilt_max_rad - w.robot.tilt_min_rad;
   const int np = std::max(1, int(std::ceil(span / half_v)) + 1);
   for (int i = 0; i < ny; ++i) {
     for (int j = 0; j < np; ++j) {
       const double pitch =
           np == 1 ? w.robot.tilt_min_rad : w.robot.tilt_min_rad + span * j / (np - 1);
-      o.yaw_pitch.emplace_back(2.0 * kPi * i / ny, pitch);
+      o.yaw_pitch.emplace_back(2.0 * std::numbers::pi * i / ny, pitch);
     }
   }
   return o;
