@@ -23,19 +23,11 @@ namespace {
 
 namespace fs = std::filesystem;
 using articover::testing::Cli;
+using articover::testing::ErrorOf;
 using articover::testing::FreshDir;
 using articover::testing::Slurp;
 
 const std::string kCupboard = std::string(ARTICOVER_SOURCE_DIR) + "/worlds/cupboard/cupboard.yaml";
-
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 TEST(StopRule, ParsesEveryFormAndPrintsItBack) {
   EXPECT_EQ(ParseStopRule("utility").kind, StopRule::Kind::kUtility);

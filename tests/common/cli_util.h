@@ -10,10 +10,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "articover/sim/error.h"
 
 namespace articover::testing {
 
@@ -100,6 +103,16 @@ inline fs::path FreshDir(const std::string& name) {
   (void)registered;
   dirs.push_back(d);
   return d;
+}
+
+/// The message of the InputError that f throws; "" when it throws none.
+inline std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
 }
 
 }  // namespace articover::testing

@@ -26,15 +26,6 @@ using namespace articover::testing;
 const fs::path kSource = ARTICOVER_SOURCE_DIR;
 const fs::path kCupboard = kSource / "worlds/cupboard/cupboard.yaml";
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
 TEST(Overrides, ApplyToWorldAndPlannerParams) {
   World w = LoadWorld(kCupboard);
   planner::PlannerParams pp;
