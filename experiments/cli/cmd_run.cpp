@@ -86,11 +86,10 @@ void AttachBound(const World& world, gpu::GlContext& gl, const planner::PlannerP
   opt.coverable_texels = b.coverable_texels;
   opt.coverable_mask = std::move(b.mask);
   if (!quiet) {
-    std::fprintf(stderr, "coverable bound: %lld of %lld ROI texels (%s)\n",
-                 static_cast<long long>(b.coverable_texels),
-                 static_cast<long long>(b.total_texels),
-                 cached ? "cached" : ("computed in " + std::to_string(int(b.wall_s + 0.5)) + " s")
-                             .c_str());
+    std::fprintf(
+        stderr, "coverable bound: %lld of %lld ROI texels (%s)\n",
+        static_cast<long long>(b.coverable_texels), static_cast<long long>(b.total_texels),
+        cached ? "cached" : ("computed in " + std::to_string(int(b.wall_s + 0.5)) + " s").c_str());
   }
 }
 

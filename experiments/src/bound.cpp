@@ -23,7 +23,6 @@ using nlohmann::json;
 
 namespace {
 
-
 // One configuration to render, and the world box its moved parts occupy (in it and closed):
 // only views that look into that box can see anything the closed configuration hides.
 struct Config {

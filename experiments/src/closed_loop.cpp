@@ -940,9 +940,9 @@ void LoopRun::StartManifest() {
   m["build"] = {
       {"version", bi.version}, {"git_revision", bi.git_revision}, {"build_type", bi.build_type}};
   m["host"] = bi.host;
-  m["gl"] = {{"describe", caps.Describe()}, {"renderer", caps.renderer},
-             {"vendor", caps.vendor},       {"version", caps.version},
-             {"platform", caps.platform},   {"software", caps.software},
+  m["gl"] = {{"describe", caps.Describe()},  {"renderer", caps.renderer},
+             {"vendor", caps.vendor},        {"version", caps.version},
+             {"platform", caps.platform},    {"software", caps.software},
              {"gpu_device", opt_.gpu_device}};
   m["files"] = {{"steps_csv", "steps.csv"},
                 {"steps_jsonl", "steps.jsonl"},
@@ -1042,11 +1042,11 @@ void LoopRun::LogStep(StepRecord& rec, Clock::time_point t_step) {
     char name[64];
     std::snprintf(name, sizeof(name), "step_%03d_camera.png", rec.step);
     const CameraIntrinsics& cam = world_.robot.camera;
-    gpu::WritePng(out_ / "snapshots" / name,
-                  renderer_->Render(rec.achieved, result_.coverage, CameraPose(rec.achieved),
-                                    CameraIntrinsics{cam.fov_h_rad, opt_.snapshot_width_px,
-                                                     opt_.snapshot_height_px, cam.near_m,
-                                                     cam.far_m}));
+    gpu::WritePng(
+        out_ / "snapshots" / name,
+        renderer_->Render(rec.achieved, result_.coverage, CameraPose(rec.achieved),
+                          CameraIntrinsics{cam.fov_h_rad, opt_.snapshot_width_px,
+                                           opt_.snapshot_height_px, cam.near_m, cam.far_m}));
     std::snprintf(name, sizeof(name), "step_%03d_top.png", rec.step);
     gpu::WritePng(out_ / "snapshots" / name,
                   RenderTop(*renderer_, world_, top_, rec.achieved, result_.coverage, trail_));
@@ -1239,7 +1239,8 @@ void LoopRun::DriveToViewpoint(StepRecord& rec) {
 void LoopRun::PointCamera(StepRecord& rec) {
   const planner::Candidate& c = rec.plan.chosen;
   const double yaw = sim_->State().base.yaw;
-  const ExecutionResult r = sim_->PointCamera(WrapAngle(c.camera_yaw_rad - yaw), c.camera_pitch_rad);
+  const ExecutionResult r =
+      sim_->PointCamera(WrapAngle(c.camera_yaw_rad - yaw), c.camera_pitch_rad);
   AddExecution(rec, r, false);
   rec.sim_camera_s = r.sim_time_s;
   if (c.camera_height_m > 0.0 && std::abs(c.camera_height_m - mast_height_m_) > 1e-9) {
@@ -1281,8 +1282,8 @@ void LoopRun::Replay() {
     for (size_t f = 0; f < got.size() && f < want.size(); ++f) {
       if (got[f] != want[f]) {
         throw InputError((out_ / "steps.csv").string(), where + ": " + StepsCsvColumns()[f],
-                         "re-executing the step gave '" + got[f] + "', the run logged '" +
-                             want[f] + "' (the binary, world files or renderer differ)");
+                         "re-executing the step gave '" + got[f] + "', the run logged '" + want[f] +
+                             "' (the binary, world files or renderer differ)");
       }
     }
     result_.steps.push_back(rec);
@@ -1330,11 +1331,12 @@ bool LoopRun::StopBeforePlan(int step) {
   if (!rule_stop.empty()) return end("finished", rule_stop);
   if (step > opt_.max_steps) return end("finished", "max steps");
   if (opt_.max_no_gain_steps > 0 && no_gain_steps_ >= opt_.max_no_gain_steps) {
-    return end("finished", "no progress (" + std::to_string(no_gain_steps_) + " steps " +
-                               (min_gain_texels_ > 1.0 ? "observing fewer than " +
-                                                             Num(min_gain_texels_, 1) + " new texels"
-                                                       : std::string("without a new texel")) +
-                               ")");
+    return end("finished",
+               "no progress (" + std::to_string(no_gain_steps_) + " steps " +
+                   (min_gain_texels_ > 1.0
+                        ? "observing fewer than " + Num(min_gain_texels_, 1) + " new texels"
+                        : std::string("without a new texel")) +
+                   ")");
   }
   if (opt_.max_wall_s > 0.0 &&
       std::chrono::duration<double>(Clock::now() - t_start_).count() >= opt_.max_wall_s) {
@@ -1391,8 +1393,7 @@ void LoopRun::WriteMasks() {
     WriteNpy((out_ / name).string(), m.data(), roi.texture_height, roi.texture_width);
     masks.push_back({{"roi", roi.name}, {"file", name}});
     const std::string sname = "first_seen_" + std::to_string(i) + ".npy";
-    WriteNpy((out_ / sname).string(), first_seen_[i].data(), roi.texture_height,
-             roi.texture_width);
+    WriteNpy((out_ / sname).string(), first_seen_[i].data(), roi.texture_height, roi.texture_width);
     seen.push_back({{"roi", roi.name}, {"file", sname}});
   }
   manifest_["files"]["observed_masks"] = masks;

@@ -504,7 +504,8 @@ const std::vector<std::string>& ReportMetricNames() {
 std::string GroupValue(const json& g, const std::string& n, int d) {
   const json& v = g[n];
   if (v["mean"].is_null()) return "n/a";
-  if (g["identical"].get<bool>() || g["runs"].get<int>() == 1) return Num(v["mean"].get<double>(), d);
+  if (g["identical"].get<bool>() || g["runs"].get<int>() == 1)
+    return Num(v["mean"].get<double>(), d);
   return Num(v["mean"].get<double>(), d) + " ± " + Num(v["sd"].get<double>(), d);
 }
 
@@ -525,8 +526,8 @@ std::string ReachTableMd(const json& groups) {
   for (const json& g : groups) {
     if (g["final_coverage_of_coverable"]["mean"].is_null()) continue;
     const int n = g["runs"].get<int>();
-    md << "| " << g["world"].get<std::string>() << " | " << g["planner"].get<std::string>()
-       << " | " << g["params"].get<std::string>() << " |";
+    md << "| " << g["world"].get<std::string>() << " | " << g["planner"].get<std::string>() << " | "
+       << g["params"].get<std::string>() << " |";
     for (const char* what : {"cost", "time"}) {
       for (int level : kReachLevels) {
         const json& reached = g[ReachName("reached", level)]["mean"];

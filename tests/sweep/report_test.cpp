@@ -180,10 +180,11 @@ TEST(Report, CostAndTimeToTheCoverableLevelsCountTheRunsThatReachThem) {
 TEST(Report, UtilityQualityIsSummarisedPerObjectKind) {
   const fs::path dir = FreshDir("report_kinds");
   // door_c holds no ROI of its own (object_rois empty): left out of the per-kind means.
-  const std::vector<std::tuple<std::string, std::string, double>> jobs = {{"door_a", "door", 0.8},
-                                                                          {"door_b", "door", 0.6},
-                                                                          {"door_c", "door", -0.9},
-                                                                          {"drawer_a", "drawer", 0.3}};
+  const std::vector<std::tuple<std::string, std::string, double>> jobs = {
+      {"door_a", "door", 0.8},
+      {"door_b", "door", 0.6},
+      {"door_c", "door", -0.9},
+      {"drawer_a", "drawer", 0.3}};
   for (const auto& [object, kind, spearman] : jobs) {
     const fs::path d = dir / object;
     fs::create_directories(d);
