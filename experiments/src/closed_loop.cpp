@@ -336,6 +336,7 @@ planner::StepPlan PlanFromJson(const json& j, const World& world) {
   p.grid_path_length_m = JNum(j.at("grid_path_length_m"));
   p.ompl_status = j.at("ompl_status").get<std::string>();
   p.events = j.at("events").get<std::vector<std::string>>();
+  p.counts_for_no_progress = j.value("counts_for_no_progress", true);
   const json& c = j.at("chosen");
   planner::Candidate& k = p.chosen;
   k.mode = c.at("mode").get<std::string>();
@@ -848,6 +849,15 @@ class LoopRun {
   bool NoGain(const StepRecord& rec) const {
     return rec.ig_achieved <= 0 || double(rec.ig_achieved) < min_gain_texels_;
   }
+  // A step that gained resets the no-progress count; one without gain adds to it unless the
+  // planner marked it as part of a schedule that ends by itself.
+  void CountProgress(const StepRecord& rec) {
+    if (!NoGain(rec)) {
+      no_gain_steps_ = 0;
+    } else if (rec.plan.counts_for_no_progress) {
+      ++no_gain_steps_;
+    }
+  }
   bool StopRequested() const {
     return StopSignalReceived() || (opt_.stop_requested && opt_.stop_requested());
   }
@@ -1287,7 +1297,7 @@ void LoopRun::Replay() {
       }
     }
     result_.steps.push_back(rec);
-    if (!rec.initial) no_gain_steps_ = NoGain(rec) ? no_gain_steps_ + 1 : 0;
+    if (!rec.initial) CountProgress(rec);
     first_step_ = rec.step + 1;
   }
   RestorePlanner(planner_, result_.steps);
@@ -1369,7 +1379,7 @@ bool LoopRun::PlanAndRun(int step) {
   Execute(rec);
   Observe(rec);  // the only coverage update
   LogStep(rec, t_step);
-  no_gain_steps_ = NoGain(rec) ? no_gain_steps_ + 1 : 0;
+  CountProgress(rec);
   if (StopRequested()) {
     result_.status = "interrupted";
     result_.stop_reason = "stop requested";

@@ -54,6 +54,7 @@ nlohmann::json ToJson(const StepPlan& plan, const World& world) {
           {"ompl_status", plan.ompl_status},
           {"ompl_attempts", plan.ompl_attempts},
           {"start_snapped", plan.start_snapped},
+          {"counts_for_no_progress", plan.counts_for_no_progress},
           {"candidates_evaluated", plan.candidates_evaluated},
           {"ig_renders", plan.ig_renders},
           {"id_cubes", plan.id_cubes},

@@ -405,6 +405,7 @@ class OpenAllFirst : public EnginePlanner {
         continue;
       }
       plan->events.push_back(what);
+      plan->counts_for_no_progress = false;
       must_step_ = true;
       return out;
     }

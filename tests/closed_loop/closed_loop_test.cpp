@@ -382,9 +382,11 @@ ClosedLoopOptions ScriptedOptions(const fs::path& out) {
   return opt;
 }
 
-ClosedLoopResult RunScript(const World& world, gpu::GlContext& gl, ClosedLoopOptions opt) {
+ClosedLoopResult RunScript(const World& world, gpu::GlContext& gl, ClosedLoopOptions opt,
+                           bool counts_for_no_progress = true) {
   ScriptedPlanner planner;
   planner.script = FourViews();
+  for (planner::StepPlan& p : planner.script) p.counts_for_no_progress = counts_for_no_progress;
   opt.planner_params.stop_on_negative_utility = opt.stop.StopsOnNegativeUtility();
   return RunClosedLoop(world, gl, planner, opt);
 }
@@ -447,6 +449,12 @@ TEST(ClosedLoopRules, CoverageBudgetAndMinimumGainStopWhereTheyShould) {
     EXPECT_EQ(r.steps.size(), 3u) << r.stop_reason;
     EXPECT_EQ(r.stop_reason.rfind("no progress (1 steps observing fewer than", 0), 0u)
         << r.stop_reason;
+    // Steps the planner marks as a schedule that ends by itself (open-all-first opening its
+    // objects) do not count as steps without progress: the script runs to its end.
+    o.out_dir = dir / "min_gain_schedule";
+    const ClosedLoopResult scheduled = RunScript(world, *gl, o, false);
+    EXPECT_EQ(scheduled.stop_reason, "script ended");
+    EXPECT_EQ(scheduled.steps.size(), 5u);
     o.out_dir = dir / "min_gain_0";
     o.min_gain_fraction = 0.0;
     EXPECT_EQ(RunScript(world, *gl, o).stop_reason, "script ended");

@@ -164,6 +164,7 @@ TEST(Planner, OpenAllFirstOpensTheNearestObjectFirstWhateverItCosts) {
     EXPECT_LT(s.chosen.utility, 0.0) << "the cost must not stop it";
     EXPECT_NEAR(s.chosen.cost.articulation, w.objects[s.chosen.objects[0]].cost(0.0, 1.0), 1e-12);
     EXPECT_GT(s.chosen.ig_confirmed, 0);
+    EXPECT_FALSE(s.counts_for_no_progress) << "an opening step is not a step without progress";
     order.push_back(s.chosen.objects[0]);
     state = After(state, s);
   }
@@ -171,6 +172,7 @@ TEST(Planner, OpenAllFirstOpensTheNearestObjectFirstWhateverItCosts) {
   // Everything open: views only (or a stop when there is nothing left to gain).
   const StepPlan view = planner->Plan(state, none);
   EXPECT_TRUE(view.chosen.objects.empty()) << ToJson(view, w).dump(1);
+  EXPECT_TRUE(view.counts_for_no_progress);
 }
 
 TEST(Planner, OpenAllFirstReplayedStepsAreNotOpenedAgain) {

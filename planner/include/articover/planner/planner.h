@@ -77,6 +77,10 @@ struct StepPlan {
   int id_cubes = 0;              // id cubes rendered by the orientation scorer this step
   int ompl_attempts = 0;         // candidates handed to OMPL (dropped ones included)
   bool start_snapped = false;    // the start cell was impassable and was escaped from
+  /// False for a step of a fixed schedule that ends by itself (open-all-first opening its
+  /// objects, each once): the closed loop's no-progress rule does not count it, since opening
+  /// an object that holds no ROI observes little by design and cannot repeat.
+  bool counts_for_no_progress = true;
   /// The combined utility map of the step (max over the configurations considered, per cell,
   /// row-major on the navigation grid; -inf where nothing was estimated). Empty when the
   /// planner does not estimate one (random). For plots (Fig. 5a); not serialised.
