@@ -10,7 +10,7 @@ PKGS=(
   libpng-dev libtinyxml2-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev glslang-tools clang-format
   libopencv-imgproc-dev libembree-dev
-  python3 python3-numpy python3-matplotlib
+  python3 python3-dev python3-numpy python3-matplotlib pybind11-dev
 )
 missing=()
 for p in "${PKGS[@]}"; do

@@ -820,9 +820,24 @@ void RecordContext(json& manifest, gpu::GlContext& gl, const World& world, const
 // is rewritten atomically at the start, after every step and at the end.
 class LoopRun {
  public:
-  LoopRun(const World& world, gpu::GlContext& gl, planner::Planner& planner,
+  /// `planner` may be null for a stepwise run (ClosedLoopSession): Run() needs it.
+  LoopRun(const World& world, gpu::GlContext& gl, planner::Planner* planner,
           const ClosedLoopOptions& opt);
   ClosedLoopResult Run();
+
+  // The stepwise run: Begin, then (StopBeforePlan, RunPlan)*, then End. Run() is exactly that
+  // with the planner's plans.
+  void Begin();
+  bool StopBeforePlan(int step);  // sets result_'s status and reason when the run ends here
+  /// Executes, observes and logs a plan that does not stop (StepPlan::stop false).
+  const StepRecord& RunPlan(StepRecord rec, Clock::time_point t_step);
+  /// Writes the masks and the final manifest with this status and reason.
+  void End(const std::string& status, const std::string& reason);
+  /// The manifest says "failed" with this error (the logs keep every finished step).
+  void Fail(const std::string& error);
+  const ClosedLoopResult& result() const { return result_; }
+  int next_step() const { return next_step_; }
+  WorldState SimState() const;
 
  private:
   void StartManifest();
@@ -830,8 +845,7 @@ class LoopRun {
   void StartSimulation();
   void Replay();
   void ObserveInitial();
-  bool StopBeforePlan(int step);  // sets result_'s status and reason when the run ends here
-  bool PlanAndRun(int step);      // false when the planner stopped
+  bool PlanAndRun(int step);  // false when the planner stopped
   void Finish();
   void FinishManifest(const std::string& status, const std::string& error);
   void WriteMasks();
@@ -845,7 +859,6 @@ class LoopRun {
   void LogStep(StepRecord& rec, Clock::time_point t_step);
   void PrintProgress(const StepRecord& rec);
 
-  WorldState SimState() const;
   bool NoGain(const StepRecord& rec) const {
     return rec.ig_achieved <= 0 || double(rec.ig_achieved) < min_gain_texels_;
   }
@@ -864,7 +877,7 @@ class LoopRun {
 
   const World& world_;
   gpu::GlContext& gl_;
-  planner::Planner& planner_;
+  planner::Planner* planner_;
   const ClosedLoopOptions& opt_;
   const Clock::time_point t_start_ = Clock::now();
   const std::string start_time_ = UtcNowIso8601();
@@ -894,9 +907,10 @@ class LoopRun {
   bool tty_ = false;
   int no_gain_steps_ = 0;
   int first_step_ = 1;
+  int next_step_ = 1;
 };
 
-LoopRun::LoopRun(const World& world, gpu::GlContext& gl, planner::Planner& planner,
+LoopRun::LoopRun(const World& world, gpu::GlContext& gl, planner::Planner* planner,
                  const ClosedLoopOptions& opt)
     : world_(world),
       gl_(gl),
@@ -939,8 +953,9 @@ void LoopRun::StartManifest() {
                  opt_.world_path.empty() ? std::string() : fs::absolute(opt_.world_path).string()},
                 {"name", world_.name},
                 {"effective", WorldSummaryJson(world_)}};
-  m["planner"] = {{"name", opt_.planner_name.empty() ? planner_.name() : opt_.planner_name},
-                  {"reported_name", planner_.name()},
+  const std::string reported = planner_ ? planner_->name() : opt_.planner_name;
+  m["planner"] = {{"name", opt_.planner_name.empty() ? reported : opt_.planner_name},
+                  {"reported_name", reported},
                   {"params", planner::ToJson(opt_.planner_params)}};
   m["seed"] = opt_.seed;
   m["simulation"] = ToJson(sim_params_);
@@ -1300,7 +1315,8 @@ void LoopRun::Replay() {
     if (!rec.initial) CountProgress(rec);
     first_step_ = rec.step + 1;
   }
-  RestorePlanner(planner_, result_.steps);
+  if (!planner_) throw InputError("", "--resume", "a stepwise run cannot be resumed");
+  RestorePlanner(*planner_, result_.steps);
   if (files_) {
     manifest_["steps_completed"] = result_.steps.size();
     WriteFileAtomic(out_ / "manifest.json", manifest_.dump(2) + "\n");
@@ -1361,7 +1377,7 @@ bool LoopRun::PlanAndRun(int step) {
   rec.step = step;
   const WorldState before = SimState();
   auto t_plan = Clock::now();
-  rec.plan = planner_.Plan(before, result_.coverage);
+  rec.plan = planner_->Plan(before, result_.coverage);
   rec.plan_wall_ms = MsSince(t_plan);
   if (rec.plan.stop) {
     result_.status = "finished";
@@ -1376,16 +1392,23 @@ bool LoopRun::PlanAndRun(int step) {
     if (files_) manifest_["final_plan"] = planner::ToJson(rec.plan, world_);
     return false;
   }
-  Execute(rec);
-  Observe(rec);  // the only coverage update
-  LogStep(rec, t_step);
-  CountProgress(rec);
+  RunPlan(std::move(rec), t_step);
   if (StopRequested()) {
     result_.status = "interrupted";
     result_.stop_reason = "stop requested";
     return false;
   }
   return true;
+}
+
+const StepRecord& LoopRun::RunPlan(StepRecord rec, Clock::time_point t_step) {
+  rec.step = next_step_;
+  Execute(rec);
+  Observe(rec);  // the only coverage update
+  LogStep(rec, t_step);
+  CountProgress(rec);
+  next_step_ = rec.step + 1;
+  return result_.steps.back();
 }
 
 // The final masks; written at every end that is not a failure (finished, interrupted).
@@ -1441,7 +1464,7 @@ void LoopRun::Finish() {
   }
 }
 
-ClosedLoopResult LoopRun::Run() {
+void LoopRun::Begin() {
   if (files_) {
     StartManifest();
     OpenLogs();
@@ -1460,14 +1483,34 @@ ClosedLoopResult LoopRun::Run() {
     } else if (opt_.observe_initial) {
       ObserveInitial();
     }
-    for (int step = first_step_; !StopBeforePlan(step) && PlanAndRun(step); ++step) {
+    next_step_ = first_step_;
+  } catch (const std::exception& e) {
+    Fail(e.what());
+    throw;
+  }
+}
+
+void LoopRun::End(const std::string& status, const std::string& reason) {
+  result_.status = status;
+  result_.stop_reason = reason;
+  Finish();
+}
+
+void LoopRun::Fail(const std::string& error) {
+  try {
+    FinishManifest("failed", error);
+  } catch (...) {
+  }
+}
+
+ClosedLoopResult LoopRun::Run() {
+  Begin();
+  try {
+    for (int step = next_step_; !StopBeforePlan(step) && PlanAndRun(step); step = next_step_) {
     }
     Finish();
   } catch (const std::exception& e) {
-    try {
-      FinishManifest("failed", e.what());
-    } catch (...) {
-    }
+    Fail(e.what());
     throw;
   }
   return result_;
@@ -1477,7 +1520,79 @@ ClosedLoopResult LoopRun::Run() {
 
 ClosedLoopResult RunClosedLoop(const World& world, gpu::GlContext& gl, planner::Planner& planner,
                                const ClosedLoopOptions& opt) {
-  return LoopRun(world, gl, planner, opt).Run();
+  return LoopRun(world, gl, &planner, opt).Run();
+}
+
+struct ClosedLoopSession::Impl {
+  Impl(const World& w, gpu::GlContext& gl, const ClosedLoopOptions& o)
+      : opt(o), run(w, gl, nullptr, opt) {}
+  ClosedLoopOptions opt;  // LoopRun keeps a reference
+  LoopRun run;
+  bool closed = false;
+  bool failed = false;
+  std::string rule_reason;
+
+  void Usable(const char* what) const {
+    if (closed) throw InputError("", what, "the run is closed");
+    if (failed) throw InputError("", what, "the run failed; its manifest says why");
+  }
+};
+
+ClosedLoopSession::ClosedLoopSession(const World& world, gpu::GlContext& gl,
+                                     const ClosedLoopOptions& options) {
+  if (options.resume) throw InputError("", "resume", "a stepwise run cannot be resumed");
+  impl_ = std::make_unique<Impl>(world, gl, options);
+  impl_->run.Begin();
+}
+
+ClosedLoopSession::~ClosedLoopSession() {
+  if (!impl_ || impl_->closed || impl_->failed) return;
+  try {
+    impl_->run.End("interrupted", "the session was not closed");
+  } catch (...) {  // a destructor must not throw; the manifest keeps "running"
+  }
+}
+
+WorldState ClosedLoopSession::State() const { return impl_->run.SimState(); }
+const ClosedLoopResult& ClosedLoopSession::Result() const { return impl_->run.result(); }
+int ClosedLoopSession::NextStep() const { return impl_->run.next_step(); }
+bool ClosedLoopSession::closed() const { return impl_->closed; }
+
+std::string ClosedLoopSession::StopReason() {
+  impl_->Usable("stop_reason");
+  impl_->rule_reason.clear();
+  if (impl_->run.StopBeforePlan(impl_->run.next_step())) {
+    impl_->rule_reason = impl_->run.result().stop_reason;
+  }
+  return impl_->rule_reason;
+}
+
+const StepRecord& ClosedLoopSession::Step(planner::StepPlan plan) {
+  impl_->Usable("step");
+  if (plan.stop) throw InputError("", "step", "a stop plan is not a step (close the run instead)");
+  const auto t_step = Clock::now();
+  StepRecord rec;
+  rec.plan = std::move(plan);
+  try {
+    return impl_->run.RunPlan(std::move(rec), t_step);
+  } catch (const std::exception& e) {
+    impl_->failed = true;
+    impl_->run.Fail(e.what());
+    throw;
+  }
+}
+
+const ClosedLoopResult& ClosedLoopSession::Close(const std::string& reason) {
+  if (impl_->closed) return impl_->run.result();
+  impl_->Usable("close");
+  std::string why = reason;
+  if (why.empty()) why = StopReason();
+  if (why.empty()) why = "closed by the caller";
+  const bool interrupted =
+      impl_->run.result().status == "interrupted" && !impl_->rule_reason.empty();
+  impl_->closed = true;
+  impl_->run.End(interrupted ? "interrupted" : "finished", why);
+  return impl_->run.result();
 }
 
 }  // namespace articover::experiments

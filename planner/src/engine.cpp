@@ -100,6 +100,24 @@ gpu::UtilityEstimator* Engine::Estimator() {
   return utility_.get();
 }
 
+gpu::UtilityMap Engine::UtilityMapOf(const ConfigMaps& m) {
+  gpu::UtilityEstimator* est = Estimator();
+  if (!est) throw std::runtime_error("utility maps need a GL context (Alg. 5 renders panoramas)");
+  const Configuration& c = m.config;
+  gpu::AnchorSet anchors;
+  bool any_opener = false;
+  for (int object : c.moved) {
+    // A closing object leaves no opening to place anchors at.
+    if (c.articulation[size_t(object)] <= params_.opening_tolerance) continue;
+    any_opener = true;
+    gpu::AnchorSet a = gpu::MakeUtilityAnchors(world_, m.state, object, AnchorOptions());
+    anchors.anchors.insert(anchors.anchors.end(), a.anchors.begin(), a.anchors.end());
+    anchors.notes.insert(anchors.notes.end(), a.notes.begin(), a.notes.end());
+  }
+  if (!any_opener) anchors = gpu::MakeUtilityAnchors(world_, m.state, -1, AnchorOptions());
+  return est->EstimateWithAnchors(m.state, state_->articulation, *coverage_, m.nav, anchors);
+}
+
 gpu::AnchorOptions Engine::AnchorOptions() const {
   gpu::AnchorOptions a;
   a.points_per_edge = params_.anchor_points_per_edge;

@@ -50,6 +50,7 @@ class Engine {
 
   const World& world() const { return world_; }
   const PlannerParams& params() const { return params_; }
+  const gpu::GridGeometry& grid() const { return nav_->geometry(); }
 
   /// Starts a step: coverage uploaded, caches cleared, timers reset.
   void BeginStep(const WorldState& state, const CoverageState& coverage, StepPlan* plan);
@@ -90,6 +91,9 @@ class Engine {
 
   /// Alg. 5-6 utility maps (null without a GL context), and the anchor options they use.
   gpu::UtilityEstimator* Estimator();
+  /// The Alg. 6 utility map of a configuration: anchors at the openings of the objects it
+  /// opens (or the scene's when it opens none). Needs Estimator(); InputError from the anchors.
+  gpu::UtilityMap UtilityMapOf(const ConfigMaps& m);
   gpu::AnchorOptions AnchorOptions() const;
   const WorldState& state() const { return *state_; }
   const CoverageState& coverage() const { return *coverage_; }

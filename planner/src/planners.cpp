@@ -169,22 +169,7 @@ class EnginePlanner : public Planner {
       const auto t0 = Clock::now();
       gpu::UtilityMap um;
       try {
-        gpu::AnchorSet anchors;
-        bool any_opener = false;
-        for (int object : c.moved) {
-          // A closing object leaves no opening to place anchors at.
-          if (c.articulation[size_t(object)] <= engine_.params().opening_tolerance) continue;
-          any_opener = true;
-          gpu::AnchorSet a =
-              gpu::MakeUtilityAnchors(engine_.world(), m.state, object, engine_.AnchorOptions());
-          anchors.anchors.insert(anchors.anchors.end(), a.anchors.begin(), a.anchors.end());
-          anchors.notes.insert(anchors.notes.end(), a.notes.begin(), a.notes.end());
-        }
-        if (!any_opener) {
-          anchors = gpu::MakeUtilityAnchors(engine_.world(), m.state, -1, engine_.AnchorOptions());
-        }
-        um = est->EstimateWithAnchors(m.state, engine_.state().articulation, engine_.coverage(),
-                                      m.nav, anchors);
+        um = engine_.UtilityMapOf(m);
       } catch (const InputError& e) {
         plan->events.push_back("utility map of " + c.label + " skipped: " + e.what());
         engine_.AddTiming("plan/utility/" + c.label, engine_.Ms(t0));

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -161,6 +162,39 @@ struct ClosedLoopResult {
 /// planner, simulation or GPU propagate after the manifest was rewritten with status "failed".
 ClosedLoopResult RunClosedLoop(const World& world, gpu::GlContext& gl, planner::Planner& planner,
                                const ClosedLoopOptions& options);
+
+/// The closed loop driven from outside, one step at a time (the Python module's Env): the
+/// same manifest, logs, simulation and observation as RunClosedLoop, with plans that the caller
+/// makes (planner::Toolkit::PlanAction, or a built-in planner's Plan). The constructor starts
+/// the run (step 0, the initial observation); Close ends it. A session destroyed unclosed
+/// leaves its manifest "interrupted". options.resume is refused (InputError).
+class ClosedLoopSession {
+ public:
+  ClosedLoopSession(const World& world, gpu::GlContext& gl, const ClosedLoopOptions& options);
+  ~ClosedLoopSession();
+  ClosedLoopSession(const ClosedLoopSession&) = delete;
+  ClosedLoopSession& operator=(const ClosedLoopSession&) = delete;
+
+  /// What the simulation reports now (the mast height included), as a planner sees it.
+  WorldState State() const;
+  const ClosedLoopResult& Result() const;
+  /// The number the next step gets (1 after the initial observation).
+  int NextStep() const;
+  /// Why the loop's rules (stop rule, max_steps, no progress, wall time, a stop request) end
+  /// the run before the next step; empty while it may go on.
+  std::string StopReason();
+  /// Executes, observes and logs one plan (plan.stop must be false): the new record.
+  /// InputError after Close; any other error marks the run failed and propagates.
+  const StepRecord& Step(planner::StepPlan plan);
+  /// Ends the run "finished" with this reason (empty: the rules' reason, or "closed by the
+  /// caller"). Idempotent.
+  const ClosedLoopResult& Close(const std::string& reason = "");
+  bool closed() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 /// The header of steps.csv (docs/closed_loop.md lists the meaning of every column).
 const std::vector<std::string>& StepsCsvColumns();
