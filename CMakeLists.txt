@@ -59,6 +59,14 @@ find_package(ompl REQUIRED)   # OMPL_INCLUDE_DIRS / OMPL_LIBRARIES (no imported 
 find_library(EGL_LIBRARY EGL REQUIRED)
 find_library(GLESv2_LIBRARY GLESv2 REQUIRED)
 find_program(GLSLANG_VALIDATOR glslangValidator)
+# The Python module (python/): Debian's interpreter, whose numpy and pybind11 the set-up
+# installs (a pyenv or venv python3 earlier on PATH would lack them).
+if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 2.10 REQUIRED CONFIG)
 include(cmake/ExternalBaselines.cmake)
 
 include(cmake/EmbedShaders.cmake)
@@ -73,4 +81,12 @@ if(ARTICOVER_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+# After enable_testing(): python/ adds the Python tests. Not in sanitizer builds: the
+# interpreter would need the sanitizer runtime preloaded, and the C++ tests cover the same
+# library code there.
+if(ARTICOVER_SANITIZE AND NOT ARTICOVER_SANITIZE STREQUAL "OFF")
+  message(STATUS "python/: not built with sanitizers (${ARTICOVER_SANITIZE})")
+else()
+  add_subdirectory(python)
 endif()

@@ -15,9 +15,10 @@ configure: setup
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
-# Only the `articover` command line and the libraries it links: what `make run` needs.
+# Only the `articover` command line, the Python module (build/python) and the libraries they
+# link: what `make run` needs, without the test executables.
 build-cli: configure
-	@cmake --build $(BUILD) -j $(JOBS) --target articover
+	@cmake --build $(BUILD) -j $(JOBS) --target articover _articover
 
 run: build-cli
 	@bash scripts/run_default.sh $(BUILD) $(OUT)

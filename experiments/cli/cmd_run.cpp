@@ -63,36 +63,6 @@ std::vector<std::string> OwnCommandLine() {
   return args;
 }
 
-// The coverable bound of the run's observation model (computed once, then from the cache):
-// the denominator of coverage_of_coverable and the base of coverage:F and min_gain_fraction.
-void AttachBound(const World& world, gpu::GlContext& gl, const planner::PlannerParams& pp,
-                 bool quiet, experiments::ClosedLoopOptions& opt) {
-  experiments::BoundParams bp;
-  bp.mode = gpu::ParseIgMode(pp.ig_mode, "ig_mode");
-  bp.max_incidence_deg = pp.max_incidence_deg;
-  const std::string key = experiments::BoundKey(world, bp);
-  if (!quiet) {
-    std::fprintf(stderr, "coverable bound %s: from the cache or computed now (--no-bound skips)\n",
-                 key.c_str());
-  }
-  bool cached = false;
-  experiments::Bound b = experiments::CachedBound(world, gl, bp, &cached);
-  opt.bound = {{"key", b.key}, {"params", bp.ToJson()}};
-  if (b.coverable_texels <= 0) {
-    std::fprintf(stderr, "%s\n", experiments::UncoverableMessage(world).c_str());
-    opt.coverable_texels = 0;
-    return;
-  }
-  opt.coverable_texels = b.coverable_texels;
-  opt.coverable_mask = std::move(b.mask);
-  if (!quiet) {
-    std::fprintf(
-        stderr, "coverable bound: %lld of %lld ROI texels (%s)\n",
-        static_cast<long long>(b.coverable_texels), static_cast<long long>(b.total_texels),
-        cached ? "cached" : ("computed in " + std::to_string(int(b.wall_s + 0.5)) + " s").c_str());
-  }
-}
-
 int Run(const RunArgs& a) {
   if (a.world.empty()) throw InputError("", "world", "a world file is required (or --resume)");
   if (a.max_steps < 0) throw InputError("", "--max-steps", "must be >= 0");
@@ -163,7 +133,7 @@ int Run(const RunArgs& a) {
   opt.gpu_device = a.gpu_device;
   opt.sim.noise_seed = a.seed;  // noise is off unless --variation noise; it follows the seed
   opt.resume = a.resume;
-  if (!a.no_bound) AttachBound(world, *gl, pp, a.quiet, opt);
+  if (!a.no_bound) experiments::AttachCoverableBound(world, *gl, pp, a.quiet, opt);
 
   experiments::InstallStopSignalHandlers();
   const experiments::ClosedLoopResult r = experiments::RunClosedLoop(world, *gl, *planner, opt);

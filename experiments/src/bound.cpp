@@ -1,5 +1,6 @@
 // The coverable bound (articover/experiments/bound.h, docs/observation.md).
 #include "articover/experiments/bound.h"
+#include "articover/experiments/closed_loop.h"
 
 #include <algorithm>
 #include <chrono>
@@ -558,6 +559,36 @@ std::string UncoverableMessage(const World& world) {
   return world.source.string() +
          ": rois: no ROI texel can be observed from any reachable camera "
          "pose in any configuration; coverage_of_coverable is undefined";
+}
+
+// The coverable bound of the run's observation model (computed once, then from the cache):
+// the denominator of coverage_of_coverable and the base of coverage:F and min_gain_fraction.
+void AttachCoverableBound(const World& world, gpu::GlContext& gl, const planner::PlannerParams& pp,
+                          bool quiet, ClosedLoopOptions& opt) {
+  BoundParams bp;
+  bp.mode = gpu::ParseIgMode(pp.ig_mode, "ig_mode");
+  bp.max_incidence_deg = pp.max_incidence_deg;
+  const std::string key = BoundKey(world, bp);
+  if (!quiet) {
+    std::fprintf(stderr, "coverable bound %s: from the cache or computed now (--no-bound skips)\n",
+                 key.c_str());
+  }
+  bool cached = false;
+  Bound b = CachedBound(world, gl, bp, &cached);
+  opt.bound = {{"key", b.key}, {"params", bp.ToJson()}};
+  if (b.coverable_texels <= 0) {
+    std::fprintf(stderr, "%s\n", UncoverableMessage(world).c_str());
+    opt.coverable_texels = 0;
+    return;
+  }
+  opt.coverable_texels = b.coverable_texels;
+  opt.coverable_mask = std::move(b.mask);
+  if (!quiet) {
+    std::fprintf(
+        stderr, "coverable bound: %lld of %lld ROI texels (%s)\n",
+        static_cast<long long>(b.coverable_texels), static_cast<long long>(b.total_texels),
+        cached ? "cached" : ("computed in " + std::to_string(int(b.wall_s + 0.5)) + " s").c_str());
+  }
 }
 
 }  // namespace articover::experiments

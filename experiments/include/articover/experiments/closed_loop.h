@@ -163,6 +163,13 @@ struct ClosedLoopResult {
 ClosedLoopResult RunClosedLoop(const World& world, gpu::GlContext& gl, planner::Planner& planner,
                                const ClosedLoopOptions& options);
 
+/// Sets options.coverable_texels, coverable_mask and bound from the coverable bound of the
+/// planner's observation model (experiments/bound.h: from the cache, or computed once). A world
+/// with nothing coverable gets coverable_texels 0 and UncoverableMessage on stderr.
+void AttachCoverableBound(const World& world, gpu::GlContext& gl,
+                          const planner::PlannerParams& params, bool quiet,
+                          ClosedLoopOptions& options);
+
 /// The closed loop driven from outside, one step at a time (the Python module's Env): the
 /// same manifest, logs, simulation and observation as RunClosedLoop, with plans that the caller
 /// makes (planner::Toolkit::PlanAction, or a built-in planner's Plan). The constructor starts
