@@ -199,6 +199,16 @@ const std::vector<KeyEntry>& Entries() {
            &planner::PlannerParams::cells_per_config, 0);
     pp_int("pair_candidates", "with consider_pairs: pairs among the best N singles",
            &planner::PlannerParams::pair_candidates, 2);
+    pp_int("lookahead_horizon", "lookahead: steps per planned sequence",
+           &planner::PlannerParams::lookahead_horizon, 1);
+    pp_int("lookahead_beam", "lookahead: sequences kept per depth",
+           &planner::PlannerParams::lookahead_beam, 1);
+    e.push_back({{"lookahead_stop", "lookahead: horizon (sequence gain below cost) or utility"},
+                 [](const std::string& v, const std::string& el, Target& t) {
+                   if (v != "horizon" && v != "utility")
+                     throw InputError("", el, "must be 'horizon' or 'utility', got '" + v + "'");
+                   t.params.lookahead_stop = v;
+                 }});
     e.push_back({{"opening_tolerance", "an object this close to an opening counts as at it"},
                  [](const std::string& v, const std::string& el, Target& t) {
                    t.params.opening_tolerance = ParseDouble(v, el);

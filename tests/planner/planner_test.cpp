@@ -1,6 +1,8 @@
 // Planner strategies on tiny analytic worlds, CPU ray-cast IG (no GL needed).
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "articover/planner/plan_json.h"
 #include "articover/planner/planner.h"
 #include "articover/sim/error.h"
@@ -193,6 +195,84 @@ TEST(Planner, OpenAllFirstReplayedStepsAreNotOpenedAgain) {
   resumed->Replay(p0);
   resumed->SetStepIndex(1);
   EXPECT_EQ(WithoutTimings(resumed->Plan(s1, none), w).dump(), WithoutTimings(p1, w).dump());
+}
+
+// Three cupboards along the wall x = 1..1.4 at y = -1, 0, +1 and the robot far away in the
+// opposite corner, with travel priced so that reaching the first one costs more than its view
+// is worth beyond its opening cost, while each further one, a metre along the wall, pays. The
+// opening cost is set from the greedy planner's own pricing of the first step.
+World FarCupboards(double* first_u) {
+  World w = PlannerWorld();
+  w.robot.initial_pose = Pose2{-1.7, -1.7, 0.0};
+  w.robot.camera.far_m = 1.2;  // each ROI is seen only from in front of its cupboard
+  w.costs.travel_cost_per_m = 1.0;
+  AddCupboard(w, +1.0, "a", 20.0, true, -1.0, -1.0);
+  AddCupboard(w, +1.0, "b", 20.0, true, 0.0, 1.0);
+  AddCupboard(w, +1.0, "c", 20.0, true, 1.0, 1.0);
+  for (ArticulatedObject& o : w.objects) o.cost = {0.0, 0.0};
+  PlannerParams probe = FastParams();
+  probe.stop_on_negative_utility = false;
+  const StepPlan free = PlanOnce(w, "greedy-panorama", probe);
+  EXPECT_FALSE(free.stop) << free.stop_reason;
+  const Candidate& c = free.chosen;
+  const double travel = c.cost.travel + c.cost.inflation;
+  EXPECT_GT(travel, 2.0) << "the first view must be far: " << ToJson(free, w).dump(1);
+  const double fixed = c.gain_utility - (travel + 1.0) / 2.0;
+  for (ArticulatedObject& o : w.objects) o.cost = {fixed, 0.0};
+  *first_u = c.gain_utility - travel - fixed;
+  return w;
+}
+
+TEST(Planner, LookaheadOpensWhatPaysOffOnlyWithItsNeighbours) {
+  double first_u = 0.0;
+  const World w = FarCupboards(&first_u);
+  ASSERT_LT(first_u, 0.0);
+  const StepPlan greedy = PlanOnce(w, "greedy-panorama", FastParams());
+  EXPECT_TRUE(greedy.stop);
+  EXPECT_EQ(greedy.stop_reason, "utility below zero");
+  // With a horizon of one step the lookahead is the greedy rule and stops too.
+  PlannerParams one = FastParams();
+  one.lookahead_horizon = 1;
+  const StepPlan myopic = PlanOnce(w, "lookahead", one);
+  EXPECT_TRUE(myopic.stop);
+  EXPECT_EQ(myopic.stop_reason, "predicted utility of every sequence below zero");
+
+  auto planner = MakePlanner("lookahead", w, nullptr, FastParams());
+  WorldState state = WorldState::Initial(w);
+  CoverageState seen = CoverageState::Empty(w);
+  std::set<int> opened;
+  for (int step = 0; step < 3; ++step) {
+    SCOPED_TRACE("step " + std::to_string(step));
+    const StepPlan s = planner->Plan(state, seen);
+    ASSERT_FALSE(s.stop) << s.stop_reason << "\n" << ToJson(s, w).dump(1);
+    ASSERT_EQ(s.chosen.objects.size(), 1u);
+    EXPECT_GT(s.chosen.ig_confirmed, 0);
+    if (step == 0) {
+      EXPECT_LT(s.chosen.utility, 0.0) << "the first step alone does not pay";
+      bool sequence = false;
+      for (const std::string& e : s.events) sequence |= e.find(" -> ") != std::string::npos;
+      EXPECT_TRUE(sequence) << ToJson(s, w).dump(1);
+    }
+    opened.insert(s.chosen.objects[0]);
+    state = After(state, s);
+    // The view saw the opened cupboard's back wall (cupboard i holds ROI i).
+    seen.observed[size_t(s.chosen.objects[0])] = w.rois[size_t(s.chosen.objects[0])].texel_mask;
+  }
+  EXPECT_EQ(opened.size(), 3u) << "every cupboard opened, each once";
+  // Everything seen: nothing is left to gain.
+  EXPECT_TRUE(planner->Plan(state, seen).stop);
+}
+
+TEST(Planner, LookaheadParametersAreValidated) {
+  PlannerParams p = FastParams();
+  p.lookahead_horizon = 0;
+  EXPECT_THROW(p.Validate(), InputError);
+  p = FastParams();
+  p.lookahead_beam = 0;
+  EXPECT_THROW(p.Validate(), InputError);
+  p = FastParams();
+  p.lookahead_stop = "never";
+  EXPECT_THROW(p.Validate(), InputError);
 }
 
 TEST(Planner, WithoutTheUtilityRuleTheBestGainingCandidateIsTaken) {

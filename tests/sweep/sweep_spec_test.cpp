@@ -218,10 +218,12 @@ TEST(Expansion, ShippedSpecsValidate) {
     const char* file;
     const char* kind;
   };
-  for (const Shipped& sh : {Shipped{"smoke.yaml", "run"}, Shipped{"kitchen_coverage.yaml", "run"},
-                            Shipped{"kitchen_coverage_exhaustive.yaml", "run"},
-                            Shipped{"articulation_cost_ablation.yaml", "run"},
-                            Shipped{"heuristic_quality.yaml", "utility"}}) {
+  for (const Shipped& sh :
+       {Shipped{"smoke.yaml", "run"}, Shipped{"kitchen_coverage.yaml", "run"},
+        Shipped{"kitchen_coverage_exhaustive.yaml", "run"},
+        Shipped{"articulation_cost_ablation.yaml", "run"},
+        Shipped{"heuristic_quality.yaml", "utility"}, Shipped{"lookahead_horizon.yaml", "run"},
+        Shipped{"lookahead_vs_greedy.yaml", "run"}}) {
     SCOPED_TRACE(sh.file);
     const SweepSpec s = LoadSweepSpec(kSource / "experiments" / sh.file, dir / sh.file);
     EXPECT_EQ(s.kind, sh.kind);

@@ -123,6 +123,13 @@ struct PlannerParams {
   /// of EACH configuration are confirmed with Alg. 4, so that one configuration whose estimates
   /// run high cannot crowd out every other one (docs/planner.md).
   int cells_per_config = 1;
+  /// "lookahead" (docs/planner.md): sequences of up to lookahead_horizon steps over the sites
+  /// (a configuration and its best confirmed view), searched with a beam of lookahead_beam.
+  int lookahead_horizon = 3;
+  int lookahead_beam = 16;
+  /// "horizon": stop when no sequence's predicted gain exceeds its cost; "utility": the paper's
+  /// rule, stop when the first step's own U < 0 (with stop_on_negative_utility).
+  std::string lookahead_stop = "horizon";
   /// Orientation search at a confirmed cell: "panorama" (every yaw x pitch sample estimated
   /// from one id cube per camera height, gpu/orientation_scorer.h, then the best
   /// orientation_confirm samples of each height evaluated by the exact Alg. 4) or "exhaustive"

@@ -1,0 +1,335 @@
+// "lookahead": a non-myopic planner over sequences of steps (docs/planner.md, "lookahead").
+//
+// A site is a configuration (one object opened, or closed, or opened after closing what
+// blocks it, as greedy-panorama considers them; or "move nothing") with its best view confirmed
+// by Alg. 4. Each step the planner searches, with a beam, the sequences of up to
+// lookahead_horizon sites that maximise the predicted sum of gain utility minus Eq. 1 cost, and
+// takes the first step of the best one. Why sequences: an object whose own view is worth less
+// than what reaching it costs can still pay off with its neighbours, and closing what blocks the
+// way shows nothing by itself.
+//
+// Evaluating a site (Alg. 6 ranking plus Alg. 4 confirmation) is the expensive part, so sites
+// are evaluated lazily: the gain a site was confirmed with stays its bound in later steps (what
+// is observed only grows, so a view gains no more later), and only the first site of the best
+// sequence must have been confirmed this step; a stale one is re-evaluated and the search
+// repeated. A site no step has evaluated yet has no bound and is evaluated first.
+#include <algorithm>
+#include <set>
+
+#include "articover/sim/physics.h"
+#include "engine_planner.h"
+
+namespace articover::planner::detail {
+namespace {
+
+/// A site's best view as last confirmed, kept across steps.
+struct SiteMemo {
+  bool evaluated = false;
+  Candidate best;  // ig_confirmed <= 0: nothing to see
+};
+
+/// A site of this step: its configuration and what the search needs of it.
+struct Site {
+  std::string key;
+  Configuration config;
+  SiteMemo* memo = nullptr;
+  bool fresh = false;  // confirmed in this step
+  double first_value = -kInfD;
+};
+
+struct Sequence {
+  std::vector<int> sites;
+  std::set<int> objects;  // moved by some step of the sequence
+  double value = 0.0;
+  double gain_texels = 0.0;
+  double cost = 0.0;
+};
+
+constexpr int kConfirmPerSite = 3;          // cells of a site confirmed by the full Alg. 4 search
+constexpr double kNearObjectM = 3.0;        // coarse fallback: cells this close to the object
+constexpr double kMinLookFraction = 0.001;  // of the ROI texels: the least a plain view shows
+
+class Lookahead : public EnginePlanner {
+ public:
+  using EnginePlanner::EnginePlanner;
+
+  StepPlan Plan(const WorldState& state, const CoverageState& coverage) override {
+    stop_reason_.clear();
+    StepPlan plan = EnginePlanner::Plan(state, coverage);
+    if (!stop_reason_.empty()) {
+      plan.stop = true;
+      plan.stop_reason = stop_reason_;
+    }
+    return plan;
+  }
+  // The memo is a cache of bounds, rebuilt by the first steps; a resumed run re-evaluates.
+  void SetStepIndex(int next) override {
+    memo_.clear();
+    memo_evaluated_ = 0;
+    EnginePlanner::SetStepIndex(next);
+  }
+
+ protected:
+  std::vector<Candidate> Candidates(const WorldState& state, StepPlan* plan) override;
+
+ private:
+  std::vector<Site> MakeSites(StepPlan* plan);
+  void Evaluate(Site& s, StepPlan* plan);
+  std::vector<Candidate> Confirmed(ConfigMaps& m, std::vector<std::pair<double, int>> ranked);
+  std::vector<std::pair<double, int>> CoarseRanking(ConfigMaps& m);
+  double FirstStepValue(Site& s);
+  double StepValue(const Site& s, const Vec2& from) const;
+  Sequence Search(std::vector<Site>& sites) const;
+  std::string Describe(const Sequence& q, const std::vector<Site>& sites) const;
+
+  std::map<std::string, SiteMemo> memo_;
+  int memo_evaluated_ = 0;
+  std::string stop_reason_;
+};
+
+std::vector<Site> Lookahead::MakeSites(StepPlan* plan) {
+  std::vector<Configuration> configs = engine_.GreedyConfigurations();
+  AddClosingConfigurations(&configs, plan);
+  std::vector<Site> sites;
+  for (const Configuration& c : configs) {
+    Site s;
+    s.key = c.mode + ":" + c.label + ":" + std::to_string(c.opening);
+    s.config = c;
+    sites.push_back(s);
+  }
+  for (Site& s : sites) s.memo = &memo_[s.key];
+  return sites;
+}
+
+// The best confirmed view of a site now: Alg. 6 ranking (as greedy-panorama), or where it
+// promises nothing the coarse Alg. 4 ranking of the cells near the moved object (the utility
+// maps miss views into drawers), the best kConfirmPerSite cells confirmed by Alg. 4.
+void Lookahead::Evaluate(Site& s, StepPlan* plan) {
+  const auto t0 = Clock::now();
+  s.fresh = true;
+  s.memo->evaluated = true;
+  s.memo->best = Candidate{};
+  ConfigMaps& m = engine_.Maps(s.config);
+  if (!m.ok || m.reachable.empty()) return;
+  std::vector<std::pair<double, int>> ranked;
+  if (engine_.Estimator()) {
+    try {
+      const gpu::UtilityMap um = engine_.UtilityMapOf(m);
+      for (int cell : m.reachable) {
+        const float u = um.utility.data[size_t(cell)];
+        if (std::isfinite(u) && um.ig_texels.data[size_t(cell)] > 0.0f)
+          ranked.emplace_back(u, cell);
+      }
+    } catch (const InputError& e) {
+      plan->events.push_back("lookahead: utility map of " + s.config.label +
+                             " skipped: " + e.what());
+    }
+  }
+  std::vector<Candidate> confirmed = Confirmed(m, ranked);
+  bool gain = false;
+  for (const Candidate& c : confirmed) gain |= c.ig_confirmed > 0;
+  if (!gain) confirmed = Confirmed(m, CoarseRanking(m));
+  for (const Candidate& c : confirmed) {
+    if (c.ig_confirmed > s.memo->best.ig_confirmed ||
+        (c.ig_confirmed == s.memo->best.ig_confirmed && c.utility > s.memo->best.utility)) {
+      s.memo->best = c;
+    }
+  }
+  engine_.AddTiming("plan/lookahead/evaluate", engine_.Ms(t0));
+}
+
+std::vector<Candidate> Lookahead::Confirmed(ConfigMaps& m,
+                                            std::vector<std::pair<double, int>> ranked) {
+  std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) {
+    if (a.first != b.first) return a.first > b.first;
+    return a.second < b.second;
+  });
+  std::vector<std::pair<ConfigMaps*, int>> items;
+  for (size_t i = 0; i < ranked.size() && int(i) < kConfirmPerSite; ++i) {
+    items.emplace_back(&m, ranked[i].second);
+  }
+  std::vector<Candidate> out = engine_.ConfirmMany(items);
+  for (size_t i = 0; i < out.size(); ++i) out[i].ig_estimated = ranked[i].first;
+  return out;
+}
+
+// Coarse Alg. 4 estimate minus priced cost at strided cells within kNearObjectM of the moved
+// objects' manipulation poses (of every reachable cell when nothing moves).
+std::vector<std::pair<double, int>> Lookahead::CoarseRanking(ConfigMaps& m) {
+  std::vector<Vec2> near;
+  for (int j : m.config.moved) {
+    if (auto pose = ManipulationPose(engine_.world(), engine_.state(), j)) {
+      near.emplace_back(pose->x, pose->y);
+    }
+  }
+  const gpu::GridGeometry& g = m.nav.geometry;
+  std::vector<std::pair<double, int>> ranked;
+  for (int cell : engine_.StridedCells(m, engine_.params().exhaustive_stride_cells)) {
+    const Vec2 c = g.CellCenter(cell % g.width, cell / g.width);
+    bool close = near.empty();
+    for (const Vec2& p : near) close |= (c - p).norm() <= kNearObjectM;
+    if (!close) continue;
+    const double ig = engine_.Estimate(m, cell);
+    if (ig <= 0.0) continue;
+    ranked.emplace_back(engine_.AtPose(m, cell, 0.0, 0.0, 0.0, int64_t(ig)).utility, cell);
+  }
+  return ranked;
+}
+
+// U of a site's best view as the next step: its own confirmed utility (travel from the base
+// along this configuration's path field).
+double Lookahead::FirstStepValue(Site& s) {
+  const Candidate& b = s.memo->best;
+  if (b.ig_confirmed <= 0) return -kInfD;
+  ConfigMaps& m = engine_.Maps(s.config);
+  if (!m.ok) return -kInfD;
+  const gpu::GridGeometry& g = m.nav.geometry;
+  const Eigen::Vector2i c = g.CellOf(Vec2(b.base.x, b.base.y));
+  if (!g.Contains(c.x(), c.y())) return -kInfD;
+  const int cell = g.Index(c.x(), c.y());
+  if (!std::isfinite(m.travel_m[size_t(cell)])) return -kInfD;
+  // Re-priced from where the robot is now (the memo may be of an earlier step).
+  Candidate now = engine_.AtPose(m, cell, b.camera_height_m, b.camera_yaw_rad, b.camera_pitch_rad,
+                                 b.ig_confirmed);
+  return now.utility;
+}
+
+// U of a site's best view as a later step: travel priced by the straight distance from the
+// previous view (a lower bound of the path), articulation from the current state.
+double Lookahead::StepValue(const Site& s, const Vec2& from) const {
+  const Candidate& b = s.memo->best;
+  if (b.ig_confirmed <= 0) return -kInfD;
+  const double metres = (Vec2(b.base.x, b.base.y) - from).norm();
+  const CostTerms c = PriceStep(engine_.world(), 0, metres, b.cost.articulation);
+  return GainUtility(engine_.world(), double(b.ig_confirmed)) -
+         engine_.world().costs.beta * c.total();
+}
+
+Sequence Lookahead::Search(std::vector<Site>& sites) const {
+  const PlannerParams& p = engine_.params();
+  std::vector<Sequence> beam, all;
+  // A view that moves nothing and shows almost nothing is no step of its own: it would only
+  // precede the sequence's real steps (the closed loop counts it as no progress).
+  const double min_look = kMinLookFraction * double(engine_.world().TotalRoiTexels());
+  for (int i = 0; i < int(sites.size()); ++i) {
+    if (!std::isfinite(sites[i].first_value)) continue;
+    if (sites[i].config.moved.empty() && double(sites[i].memo->best.ig_confirmed) < min_look) {
+      continue;
+    }
+    Sequence q;
+    q.sites = {i};
+    q.objects.insert(sites[i].config.moved.begin(), sites[i].config.moved.end());
+    q.value = sites[i].first_value;
+    beam.push_back(q);
+  }
+  auto better = [](const Sequence& a, const Sequence& b) {
+    if (a.value != b.value) return a.value > b.value;
+    return a.sites < b.sites;
+  };
+  for (int depth = 1; !beam.empty(); ++depth) {
+    std::stable_sort(beam.begin(), beam.end(), better);
+    if (int(beam.size()) > p.lookahead_beam) beam.resize(size_t(p.lookahead_beam));
+    all.insert(all.end(), beam.begin(), beam.end());
+    if (depth >= p.lookahead_horizon) break;
+    std::vector<Sequence> next;
+    for (const Sequence& q : beam) {
+      const Candidate& last = sites[size_t(q.sites.back())].memo->best;
+      for (int i = 0; i < int(sites.size()); ++i) {
+        const Site& s = sites[size_t(i)];
+        // Later steps open things: "move nothing" is a first step only, and no object moves
+        // twice in a sequence.
+        if (s.config.moved.empty() || !std::isfinite(s.first_value)) continue;
+        bool clash = false;
+        for (int j : s.config.moved) clash |= q.objects.count(j) > 0;
+        if (clash) continue;
+        const double v = StepValue(s, Vec2(last.base.x, last.base.y));
+        if (!std::isfinite(v)) continue;
+        Sequence n = q;
+        n.sites.push_back(i);
+        n.objects.insert(s.config.moved.begin(), s.config.moved.end());
+        n.value += v;
+        next.push_back(std::move(n));
+      }
+    }
+    beam = std::move(next);
+  }
+  if (all.empty()) return {};
+  return *std::min_element(all.begin(), all.end(), better);
+}
+
+std::string Lookahead::Describe(const Sequence& q, const std::vector<Site>& sites) const {
+  std::string s = "lookahead: ";
+  for (size_t k = 0; k < q.sites.size(); ++k) {
+    const Site& site = sites[size_t(q.sites[k])];
+    s += (k ? " -> " : "") + site.config.label + " (" +
+         std::to_string(site.memo->best.ig_confirmed) + " texels)";
+  }
+  char v[64];
+  std::snprintf(v, sizeof v, ", predicted U %.4f", q.value);
+  return s + v;
+}
+
+std::vector<Candidate> Lookahead::Candidates(const WorldState&, StepPlan* plan) {
+  std::vector<Site> sites = MakeSites(plan);
+  int evaluated = 0, fresh_new = 0;
+  // Sites no step has evaluated: all of them in the first step, then at most lookahead_beam a
+  // step (closing configurations appear in numbers once doors are open); the others wait.
+  const bool first_step = memo_evaluated_ == 0;
+  for (Site& s : sites) {
+    const bool unknown = !s.memo->evaluated;
+    if (unknown && !first_step && fresh_new >= engine_.params().lookahead_beam) continue;
+    // "Move nothing" is cheap to confirm and changes with every view: always fresh.
+    if (unknown || s.config.moved.empty()) {
+      Evaluate(s, plan);
+      ++evaluated;
+      fresh_new += unknown ? 1 : 0;
+    }
+  }
+  memo_evaluated_ += evaluated;
+  // Search with the bounds; re-evaluate the stale sites of the best sequence (their bound may
+  // be far above what they show now) until it consists of sites confirmed in this step.
+  Sequence best;
+  for (size_t round = 0; round <= sites.size(); ++round) {
+    for (Site& s : sites) s.first_value = FirstStepValue(s);
+    best = Search(sites);
+    bool stale = false;
+    for (int i : best.sites) {
+      Site& s = sites[size_t(i)];
+      if (s.fresh || !s.memo->evaluated) continue;
+      Evaluate(s, plan);
+      ++evaluated;
+      stale = true;
+    }
+    if (!stale) break;
+  }
+  plan->events.push_back("lookahead: " + std::to_string(evaluated) + " of " +
+                         std::to_string(sites.size()) + " sites evaluated this step");
+  if (best.sites.empty()) return {};  // nothing gains anything: Finish stops
+  plan->events.push_back(Describe(best, sites));
+  const PlannerParams& p = engine_.params();
+  const bool horizon = p.lookahead_stop == "horizon";
+  if (p.stop_on_negative_utility && horizon && best.value < 0.0) {
+    stop_reason_ = "predicted utility of every sequence below zero";
+    return {};
+  }
+  // The horizon rule decided: the first step is taken even when its own U is negative.
+  must_step_ = horizon || !p.stop_on_negative_utility;
+  Site& first = sites[size_t(best.sites.front())];
+  ConfigMaps& m = engine_.Maps(first.config);
+  const Candidate& b = first.memo->best;
+  const Eigen::Vector2i c = m.nav.geometry.CellOf(Vec2(b.base.x, b.base.y));
+  Candidate chosen = engine_.AtPose(m, m.nav.geometry.Index(c.x(), c.y()), b.camera_height_m,
+                                    b.camera_yaw_rad, b.camera_pitch_rad, b.ig_confirmed);
+  chosen.base = b.base;
+  chosen.ig_estimated = b.ig_estimated;
+  return {chosen};
+}
+
+}  // namespace
+
+std::unique_ptr<Planner> MakeLookahead(const std::string& name, const World& world,
+                                       gpu::GlContext* gl, const PlannerParams& params) {
+  return std::make_unique<Lookahead>(name, world, gl, params);
+}
+
+}  // namespace articover::planner::detail
