@@ -114,7 +114,7 @@ TEST(Planner, SameSeedGivesIdenticalSteps) {
   World w = PlannerWorld();
   AddCupboard(w, +1.0, "near");
   AddCupboard(w, -1.0, "far");
-  for (const std::string name : {"greedy-panorama", "random", "open-all-first"}) {
+  for (const std::string name : {"greedy-panorama", "random", "open-all-first", "lookahead"}) {
     SCOPED_TRACE(name);
     PlannerParams p = FastParams();
     p.seed = 7;
