@@ -19,6 +19,9 @@ if(ARTICOVER_HAVE_EMBREE)
   target_compile_definitions(articover_experiments PUBLIC ARTICOVER_HAVE_EMBREE=1)
 endif()
 target_compile_definitions(articover_experiments PRIVATE ARTICOVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# python:MODULE:CLASS planners run articover's Python host from here (src/external_planner.cpp).
+target_compile_definitions(articover_experiments PRIVATE
+                           ARTICOVER_PYTHON_DIR="${CMAKE_BINARY_DIR}/python")
 # The git revision of run manifests, taken at every build (cmake/GitRevision.cmake).
 set(ARTICOVER_GIT_REV_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/articover_git_rev.h)
 add_custom_target(articover_git_rev ALL

@@ -3,7 +3,8 @@
 // closed loop logs it, plus the effective parameters and the renderer) and plan.png: the scene
 // from far above (nearly orthographic), the combined utility map on the floor, the chosen
 // viewpoint as a frustum and the OMPL-validated base path (the paper's Fig. 5a).
-// STATE.json format: docs/planner.md.
+// STATE.json format: docs/planner.md. An external planner (exec:, python:) plans one step and
+// is ended; its stderr goes to DIR/planner.err.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -19,6 +20,7 @@
 #include <vector>
 
 #include "articover/experiments/build_info.h"
+#include "articover/experiments/external_planner.h"
 #include "articover/experiments/npy.h"
 #include "articover/gpu/camera.h"
 #include "articover/gpu/context.h"
@@ -44,6 +46,7 @@ struct PlanOptions {
   bool detour = false;
   bool no_png = false;
   int height_samples = 3, ig_width = 160, ig_height = 120, panorama_width = 256;
+  double planner_timeout_s = 600.0;
 };
 
 double Number(const nlohmann::json& j, const std::string& file, const std::string& element) {
@@ -245,10 +248,16 @@ void Run(const PlanOptions& o) {
   } catch (const EnvironmentError& e) {
     renderer = std::string("none (") + e.what() + ")";
   }
-  auto planner = planner::MakePlanner(o.planner, world, ctx.get(), params);
+  experiments::CheckPlannerTimeout(o.planner_timeout_s);
+  experiments::ExternalPlannerOptions eo;
+  eo.out_dir = o.out;
+  eo.timeout_s = o.planner_timeout_s;
+  eo.world_path = o.world;
+  auto planner = experiments::MakeRunPlanner(o.planner, world, ctx.get(), params, eo);
   const auto t1 = Clock::now();
   const planner::StepPlan plan = planner->Plan(state, coverage);
   const auto t2 = Clock::now();
+  planner->OnRunEnd("finished", "one plan");
 
   std::error_code ec;
   fs::create_directories(o.out, ec);
@@ -278,7 +287,7 @@ void Run(const PlanOptions& o) {
   for (int k : plan.chosen.objects)
     what += (what.empty() ? "" : "+") + world.objects[size_t(k)].name;
   std::printf("%s: %s%s  U=%.4f IG=%lld at (%.2f, %.2f) path %.2f m (grid %.2f m), %.0f ms -> %s\n",
-              o.planner.c_str(), plan.stop ? "STOP " : "",
+              planner->name().c_str(), plan.stop ? "STOP " : "",
               plan.stop ? plan.stop_reason.c_str()
                         : (what.empty() ? "move nothing" : ("open " + what).c_str()),
               plan.chosen.utility, (long long)plan.chosen.ig_confirmed, plan.chosen.base.x,
@@ -294,7 +303,12 @@ const Registrar kReg{
       sub.add_option("--state", o->state, "STATE.json (docs/planner.md); default: initial state");
       std::string names;
       for (const std::string& n : planner::PlannerNames()) names += (names.empty() ? "" : ", ") + n;
-      sub.add_option("--planner", o->planner, "one of: " + names)->capture_default_str();
+      sub.add_option("--planner", o->planner,
+                     "one of: " + names + "; or \"exec:COMMAND\", python:MODULE:CLASS")
+          ->capture_default_str();
+      sub.add_option("--planner-timeout-s", o->planner_timeout_s,
+                     "an external planner's time for each answer")
+          ->capture_default_str();
       sub.add_option("--seed", o->seed, "seed (random planner, OMPL)")->capture_default_str();
       sub.add_option("--top-cells", o->top_cells, "cells confirmed with Alg. 4")
           ->capture_default_str();

@@ -1,9 +1,11 @@
 // articover run WORLD [--planner NAME] [--seed S] [--max-steps N] [--max-wall-s T] [--snapshots]
 //                     [--stop RULE] [--min-gain-fraction F] [--variation none|start|noise]
-//                     [--no-bound] [--gpu-device N] --out DIR
+//                     [--no-bound] [--gpu-device N] [--planner-timeout-s T] --out DIR
 // The closed loop of Sec. V-C (experiments/closed_loop.h): plan -> execute in Bullet -> observe
 // -> log. Files and columns: docs/closed_loop.md. SIGINT/SIGTERM end the run after the current
-// step with status "interrupted" (exit code 128 + signal); a second signal kills at once.
+// step with status "interrupted" (exit code 128 + signal); a second signal kills at once. An
+// external planner (exec:, python:; docs/external-planners.md) that fails ends the run with
+// status "planner_failed" and exit code 3.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -18,6 +20,7 @@
 
 #include "articover/experiments/bound.h"
 #include "articover/experiments/closed_loop.h"
+#include "articover/experiments/external_planner.h"
 #include "articover/experiments/overrides.h"
 #include "articover/gpu/context.h"
 #include "articover/planner/planner.h"
@@ -43,6 +46,7 @@ struct RunArgs {
   bool quiet = false;
   bool no_bound = false;  // --no-bound: coverable texels unknown, coverage_of_coverable blank
   int gpu_device = -1;
+  double planner_timeout_s = 600.0;  // an external planner's time per message
   int obs_width = 0, obs_height = 0;
   int ig_width = 0, ig_height = 0;
   std::string ig_mode;  // empty: PlannerParams' default
@@ -105,6 +109,14 @@ int Run(const RunArgs& a) {
   }
   experiments::CheckMinGainFraction(a.min_gain_fraction);
   experiments::CheckVariation(a.variation);
+  experiments::CheckPlannerTimeout(a.planner_timeout_s);
+  const bool external = planner::IsExternalPlannerName(a.planner);
+  experiments::ExternalCommand command;
+  if (external) {
+    command = experiments::ParseExternalPlanner(a.planner);
+    // Its memory lives in another process: the replayed steps cannot restore it.
+    if (a.resume) throw InputError("", "--resume", "an external planner's run cannot be resumed");
+  }
   const experiments::StopRule stop =
       a.stop.empty() ? experiments::DefaultStopRule(a.planner) : experiments::ParseStopRule(a.stop);
   World world = LoadWorld(a.world);
@@ -140,7 +152,12 @@ int Run(const RunArgs& a) {
                                        "llvmpipe works without a GPU): ") +
                            e.what());
   }
-  std::unique_ptr<planner::Planner> planner = planner::MakePlanner(a.planner, world, gl.get(), pp);
+  experiments::ExternalPlannerOptions eo;
+  eo.out_dir = a.out;
+  eo.timeout_s = a.planner_timeout_s;
+  eo.world_path = a.world;
+  std::unique_ptr<planner::Planner> planner =
+      experiments::MakeRunPlanner(a.planner, world, gl.get(), pp, eo);
 
   experiments::ClosedLoopOptions opt;
   opt.out_dir = a.out;
@@ -157,6 +174,13 @@ int Run(const RunArgs& a) {
   opt.progress = !a.quiet;
   opt.world_path = a.world;
   opt.planner_name = a.planner;
+  if (external) {
+    opt.planner_name = planner->name();  // the hello's: the name of reports
+    opt.planner_external = {{"spec", a.planner},
+                            {"command", command.shell},
+                            {"protocol", experiments::kPlannerProtocol},
+                            {"timeout_s", a.planner_timeout_s}};
+  }
   opt.seed = a.seed;
   opt.planner_params = pp;
   opt.command_line = OwnCommandLine();
@@ -175,11 +199,17 @@ int Run(const RunArgs& a) {
     std::snprintf(buf, sizeof(buf), " (%.2f of coverable)", r.steps.back().coverage_of_coverable);
     of_coverable = buf;
   }
+  const char* prefix = r.status == "interrupted"      ? "interrupted: "
+                       : r.status == "planner_failed" ? "planner failed: "
+                                                      : "";
   std::printf("%scoverage %.2f%s after %d step%s, %.0f s simulated, results in %s (%s: %s)\n",
-              r.status == "interrupted" ? "interrupted: " : "", r.coverage_fraction,
-              of_coverable.c_str(), planned, planned == 1 ? "" : "s", r.sim_time_s, a.out.c_str(),
-              r.status.c_str(), r.stop_reason.c_str());
+              prefix, r.coverage_fraction, of_coverable.c_str(), planned, planned == 1 ? "" : "s",
+              r.sim_time_s, a.out.c_str(), r.status.c_str(), r.stop_reason.c_str());
   std::fflush(stdout);
+  if (r.status == "planner_failed") {
+    std::fprintf(stderr, "articover: planner failed: %s\n", r.stop_reason.c_str());
+    return 3;
+  }
   if (r.status == "interrupted") {
     const int sig = experiments::StopSignalNumber();
     return 128 + (sig > 0 ? sig : 2);
@@ -303,7 +333,12 @@ const Registrar kReg{
       sub.add_option("world", a->world, "world file (.yaml, .urdf, .dae); not with --resume");
       sub.add_option("--planner", a->planner,
                      "planner name (greedy-panorama, static, open-all-first, random, "
-                     "greedy-exhaustive)")
+                     "greedy-exhaustive), or an external planner: \"exec:COMMAND\" or "
+                     "python:MODULE:CLASS (docs/external-planners.md)")
+          ->capture_default_str();
+      sub.add_option("--planner-timeout-s", a->planner_timeout_s,
+                     "an external planner's time for each answer; past it the run ends "
+                     "planner_failed")
           ->capture_default_str();
       sub.add_option("--seed", a->seed, "seed of the planner (and of simulation noise)")
           ->capture_default_str();

@@ -1,10 +1,12 @@
 // articover: the command line. Exit codes: 0 success, 1 internal failure, 2 bad input
-// (a one-line message naming file, element and problem), 3 unusable environment (no GL context).
+// (a one-line message naming file, element and problem), 3 unusable environment (no GL context)
+// or an external planner that failed (planner::PlannerFailed).
 #include <algorithm>
 #include <cstdio>
 #include <exception>
 
 #include "articover/experiments/build_info.h"
+#include "articover/planner/planner.h"
 #include "articover/sim/error.h"
 #include "command.h"
 
@@ -36,6 +38,9 @@ int main(int argc, char** argv) {
   } catch (const articover::InputError& e) {
     std::fprintf(stderr, "articover: error: %s\n", e.what());
     return 2;
+  } catch (const articover::planner::PlannerFailed& e) {
+    std::fprintf(stderr, "articover: planner failed: %s\n", e.what());
+    return 3;
   } catch (const articover::EnvironmentError& e) {
     std::fprintf(stderr, "articover: environment error: %s\n", e.what());
     return 3;

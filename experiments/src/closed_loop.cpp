@@ -846,7 +846,8 @@ class LoopRun {
   void Replay();
   void ObserveInitial();
   bool PlanAndRun(int step);  // false when the planner stopped
-  void Finish();
+  planner::LoopContext Context(int step) const;
+  void Finish(const std::string& error = "");  // error: the manifest's (planner_failed)
   void FinishManifest(const std::string& status, const std::string& error);
   void WriteMasks();
 
@@ -957,6 +958,7 @@ void LoopRun::StartManifest() {
   m["planner"] = {{"name", opt_.planner_name.empty() ? reported : opt_.planner_name},
                   {"reported_name", reported},
                   {"params", planner::ToJson(opt_.planner_params)}};
+  if (!opt_.planner_external.is_null()) m["planner"]["external"] = opt_.planner_external;
   m["seed"] = opt_.seed;
   m["simulation"] = ToJson(sim_params_);
   m["manipulation"] = ToJson(opt_.manipulation);
@@ -1376,6 +1378,7 @@ bool LoopRun::PlanAndRun(int step) {
   StepRecord rec;
   rec.step = step;
   const WorldState before = SimState();
+  planner_->BeforePlan(Context(step));
   auto t_plan = Clock::now();
   rec.plan = planner_->Plan(before, result_.coverage);
   rec.plan_wall_ms = MsSince(t_plan);
@@ -1411,7 +1414,8 @@ const StepRecord& LoopRun::RunPlan(StepRecord rec, Clock::time_point t_step) {
   return result_.steps.back();
 }
 
-// The final masks; written at every end that is not a failure (finished, interrupted).
+// The final masks; written at every end that is not a failure (finished, interrupted,
+// planner_failed).
 void LoopRun::WriteMasks() {
   json masks = json::array(), seen = json::array();
   for (size_t i = 0; i < world_.rois.size(); ++i) {
@@ -1448,7 +1452,18 @@ void LoopRun::FinishManifest(const std::string& status, const std::string& error
   WriteFileAtomic(out_ / "manifest.json", manifest_.dump(2) + "\n");
 }
 
-void LoopRun::Finish() {
+planner::LoopContext LoopRun::Context(int step) const {
+  planner::LoopContext c;
+  c.step = step;
+  c.sim_time_s = result_.sim_time_s;
+  if (opt_.coverable_texels > 0) {
+    c.coverage_of_coverable =
+        result_.steps.empty() ? 0.0 : result_.steps.back().coverage_of_coverable;
+  }
+  return c;
+}
+
+void LoopRun::Finish(const std::string& error) {
   if (opt_.progress && opt_.progress_stream && tty_) std::fputc('\n', opt_.progress_stream);
   if (files_) {
     WriteMasks();
@@ -1458,7 +1473,7 @@ void LoopRun::Finish() {
     }
   }
   result_.wall_s = std::chrono::duration<double>(Clock::now() - t_start_).count();
-  FinishManifest(result_.status, "");
+  FinishManifest(result_.status, error);
   if (files_ && result_.status == "finished") {
     WriteFileAtomic(out_ / "FINISHED", "finished " + UtcNowIso8601() + "\n");
   }
@@ -1504,15 +1519,29 @@ void LoopRun::Fail(const std::string& error) {
 }
 
 ClosedLoopResult LoopRun::Run() {
-  Begin();
   try {
-    for (int step = next_step_; !StopBeforePlan(step) && PlanAndRun(step); step = next_step_) {
-    }
-    Finish();
+    Begin();
   } catch (const std::exception& e) {
-    Fail(e.what());
+    planner_->OnRunEnd("failed", e.what());
     throw;
   }
+  try {
+    try {
+      for (int step = next_step_; !StopBeforePlan(step) && PlanAndRun(step); step = next_step_) {
+      }
+      Finish();
+    } catch (const planner::PlannerFailed& e) {
+      // The planner, not the run, broke: every finished step is kept as at a normal end.
+      result_.status = "planner_failed";
+      result_.stop_reason = e.what();
+      Finish(e.what());
+    }
+  } catch (const std::exception& e) {
+    Fail(e.what());
+    planner_->OnRunEnd("failed", e.what());
+    throw;
+  }
+  planner_->OnRunEnd(result_.status, result_.stop_reason);
   return result_;
 }
 

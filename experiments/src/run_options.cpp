@@ -138,7 +138,8 @@ SimulationParams WithNoise(SimulationParams params, uint64_t seed) {
 }
 
 const std::vector<std::string>& RunOptionKeys() {
-  static const std::vector<std::string> keys = {"stop", "variation", "min_gain_fraction"};
+  static const std::vector<std::string> keys = {"stop", "variation", "min_gain_fraction",
+                                                "planner_timeout_s"};
   return keys;
 }
 
@@ -162,6 +163,11 @@ void CheckRunOption(const std::string& key, const std::string& value, const std:
     const std::optional<double> v = Number(value);
     if (!v) throw InputError("", element, "'" + value + "' is not a finite number");
     CheckMinGainFraction(*v, element);
+  } else if (key == "planner_timeout_s") {
+    const std::optional<double> v = Number(value);
+    if (!v || !(*v > 0.0)) {
+      throw InputError("", element, "'" + value + "' is not a number of seconds > 0");
+    }
   } else {
     throw InputError("", element, "'" + key + "' is not a run option");
   }

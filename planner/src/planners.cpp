@@ -485,8 +485,12 @@ std::vector<std::string> PlannerNames() {
   return {"greedy-panorama", "static", "open-all-first", "random", "greedy-exhaustive"};
 }
 
+bool IsExternalPlannerName(const std::string& name) {
+  return name.starts_with("exec:") || name.starts_with("python:");
+}
+
 bool StopsOnNegativeUtilityByDefault(const std::string& name) {
-  return name != "random" && name != "open-all-first";
+  return name != "random" && name != "open-all-first" && !IsExternalPlannerName(name);
 }
 
 std::unique_ptr<Planner> MakePlanner(const std::string& name, const World& world,
@@ -498,6 +502,12 @@ std::unique_ptr<Planner> MakePlanner(const std::string& name, const World& world
   if (name == "random") return std::make_unique<RandomPlanner>(name, world, gl, params);
   if (name == "greedy-exhaustive")
     return std::make_unique<GreedyExhaustive>(name, world, gl, params);
+  if (IsExternalPlannerName(name)) {
+    throw InputError("", "planner",
+                     "'" + name +
+                         "' is an external planner: it runs as a child process of a run "
+                         "(experiments::MakeRunPlanner), not in MakePlanner");
+  }
   std::string known;
   for (const std::string& n : PlannerNames()) known += (known.empty() ? "" : ", ") + n;
   throw InputError("", "planner", "unknown planner '" + name + "' (known: " + known + ")");

@@ -13,3 +13,10 @@ add_dependencies(closed_loop_test articover)
 articover_add_test(NAME resume_test SOURCES resume_test.cpp LIBS articover_experiments GL)
 target_compile_definitions(resume_test PRIVATE ARTICOVER_CLI="$<TARGET_FILE:articover>")
 add_dependencies(resume_test articover)
+# External planners over the exec: protocol (docs/external-planners.md): Python 3 scripts
+# (/usr/bin/python3, standard library only) as planners, in process and through the CLI.
+articover_add_test(NAME external_planner_test SOURCES external_planner_test.cpp
+                   LIBS articover_experiments articover_planner GL)
+target_compile_definitions(external_planner_test PRIVATE ARTICOVER_CLI="$<TARGET_FILE:articover>"
+                           ARTICOVER_BINARY_DIR="${CMAKE_BINARY_DIR}")
+add_dependencies(external_planner_test articover)

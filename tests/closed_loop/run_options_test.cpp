@@ -2,7 +2,8 @@
 // (experiments/run_options.h), CPU only:
 //  - stop rules parse to what they say, print back the same, and malformed ones are InputErrors
 //    naming the option, in process and through `articover run` (exit 2 before any GL context);
-//  - the planners' default rules;
+//  - the planners' default rules (external planners: gain) and the commands of exec: and
+//    python: names;
 //  - variation "start": the start pose is a free, reachable cell of a reachable surface drawn
 //    from the seed: the same for the same seed, different for different seeds.
 #include <gtest/gtest.h>
@@ -13,6 +14,7 @@
 #include <string>
 
 #include "../common/cli_util.h"
+#include "articover/experiments/external_planner.h"
 #include "articover/experiments/run_options.h"
 #include "articover/gpu/navigation.h"
 #include "articover/sim/error.h"
@@ -64,13 +66,47 @@ TEST(StopRule, PlannersHaveTheirDocumentedDefaults) {
   for (const char* p : {"greedy-panorama", "greedy-exhaustive", "static"}) {
     EXPECT_EQ(DefaultStopRule(p).ToString(), "utility") << p;
   }
-  for (const char* p : {"random", "open-all-first"}) {
+  for (const char* p : {"random", "open-all-first", "exec:python3 p.py", "python:m:C"}) {
     EXPECT_EQ(DefaultStopRule(p).ToString(), "gain") << p;
   }
 }
 
+TEST(ExternalPlannerNames, ExecAndPythonCommands) {
+  EXPECT_TRUE(planner::IsExternalPlannerName("exec:x"));
+  EXPECT_TRUE(planner::IsExternalPlannerName("python:m:C"));
+  EXPECT_FALSE(planner::IsExternalPlannerName("static"));
+  EXPECT_EQ(ParseExternalPlanner("exec:python3 'my planner.py' --fast").shell,
+            "python3 'my planner.py' --fast");
+  EXPECT_TRUE(ParseExternalPlanner("exec:./p").env.empty());
+  const ExternalCommand py = ParseExternalPlanner("python:my_pkg.planners:Nearest_2");
+  EXPECT_EQ(py.shell,
+            "\"${ARTICOVER_PYTHON:-python3}\" -m articover.host my_pkg.planners:Nearest_2");
+  ASSERT_EQ(py.env.size(), 1u);
+  EXPECT_EQ(py.env[0].first, "PYTHONPATH");
+  // The build's python folder first, then the current directory.
+  const std::string& path = py.env[0].second;
+  const size_t colon = path.find(':');
+  EXPECT_TRUE(path.substr(0, colon).ends_with("/python")) << path;
+  EXPECT_EQ(path.substr(colon + 1, fs::current_path().string().size()),
+            fs::current_path().string());
+  for (const char* bad :
+       {"exec:", "exec:   ", "python:", "python:mod", "python::C", "python:m:", "python:1m:C",
+        "python:m:C:D", "python:m.:C", "python:m;rm:C", "python:m:C D", "static"}) {
+    const std::string e = ErrorOf([&] { ParseExternalPlanner(bad); });
+    EXPECT_NE(e.find("--planner"), std::string::npos) << bad << ": " << e;
+  }
+  EXPECT_NE(ErrorOf([] { ParseExternalPlanner("python:x", "planners[2]"); }).find("planners[2]"),
+            std::string::npos);
+}
+
 TEST(RunOptions, KeysAndValuesOfSweeps) {
-  for (const char* k : {"stop", "variation", "min_gain_fraction"}) EXPECT_TRUE(IsRunOptionKey(k));
+  for (const char* k : {"stop", "variation", "min_gain_fraction", "planner_timeout_s"}) {
+    EXPECT_TRUE(IsRunOptionKey(k));
+  }
+  EXPECT_EQ(RunOptionFlag("planner_timeout_s"), "--planner-timeout-s");
+  EXPECT_NO_THROW(CheckRunOption("planner_timeout_s", "2.5", "params.planner_timeout_s"));
+  EXPECT_THROW(CheckRunOption("planner_timeout_s", "0", "params.planner_timeout_s"), InputError);
+  EXPECT_THROW(CheckRunOption("planner_timeout_s", "x", "params.planner_timeout_s"), InputError);
   EXPECT_FALSE(IsRunOptionKey("alpha"));
   EXPECT_EQ(RunOptionFlag("min_gain_fraction"), "--min-gain-fraction");
   EXPECT_NO_THROW(CheckRunOption("stop", "budget:2", "params.stop"));
@@ -99,6 +135,9 @@ TEST(RunOptions, BadValuesStopTheRunBeforeItStarts) {
       {{"--planner", "random", "--set", "stop_on_negative_utility=true"},
        "stop_on_negative_utility"},
       {{"--set", "stop=gain"}, "use --stop"},
+      {{"--planner", "exec:"}, "--planner"},
+      {{"--planner", "python:no_class"}, "--planner"},
+      {{"--planner", "exec:true", "--planner-timeout-s", "0"}, "--planner-timeout-s"},
   };
   for (size_t i = 0; i < cases.size(); ++i) {
     const Case& c = cases[i];

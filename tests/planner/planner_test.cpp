@@ -234,6 +234,14 @@ TEST(Planner, UnknownNameAndBadParamsAreInputErrors) {
   PlannerParams p = FastParams();
   p.openings = {1.5};
   EXPECT_THROW(MakePlanner("static", w, nullptr, p), InputError);
+  // External planners are child processes of a run (experiments::MakeRunPlanner), not made here.
+  try {
+    MakePlanner("exec:python3 p.py", w, nullptr, FastParams());
+    ADD_FAILURE() << "an exec: name was made in process";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is an external planner"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(StopsOnNegativeUtilityByDefault("python:m:C"));
 }
 
 }  // namespace

@@ -85,6 +85,9 @@ struct ClosedLoopOptions {
   // checked against the stop rule).
   std::string world_path;
   std::string planner_name;
+  /// An external planner (docs/external-planners.md): its --planner text, the shell command it
+  /// runs and the protocol, recorded as the manifest's planner.external; null for built-ins.
+  nlohmann::json planner_external;
   uint64_t seed = 0;
   planner::PlannerParams planner_params;
   std::vector<std::string> command_line;
@@ -147,7 +150,8 @@ struct StepRecord {
 };
 
 struct ClosedLoopResult {
-  std::string status;       // "finished", "interrupted" (a stop request)
+  std::string status;       // "finished", "interrupted" (a stop request), "planner_failed"
+                            // (planner::PlannerFailed: stop_reason is its message)
   std::string stop_reason;  // the planner's, "max steps", "wall-time limit", "no progress ...",
                             // "stop requested"
   std::vector<StepRecord> steps;  // plan.utility_map is not kept (memory of long runs)
@@ -158,8 +162,11 @@ struct ClosedLoopResult {
 };
 
 /// Runs the loop. `planner` must have been made for `world` (and `gl`). Writes the files of
-/// docs/closed_loop.md when options.out_dir is set (created if missing). Exceptions from the
+/// docs/closed_loop.md when options.out_dir is set (created if missing). A planner::PlannerFailed
+/// from the planner ends the run "planner_failed" like a normal end (masks, logs of every
+/// finished step, the manifest with `error`) and is not rethrown. Other exceptions from the
 /// planner, simulation or GPU propagate after the manifest was rewritten with status "failed".
+/// The planner's OnRunEnd is called with the final status in every case.
 ClosedLoopResult RunClosedLoop(const World& world, gpu::GlContext& gl, planner::Planner& planner,
                                const ClosedLoopOptions& options);
 

@@ -31,7 +31,7 @@ struct StopRule {
 /// else is an InputError("", option, ...) that quotes the text and lists the forms.
 StopRule ParseStopRule(const std::string& text, const std::string& option = "--stop");
 /// The rule of a planner when --stop is not given: "utility" for greedy-panorama,
-/// greedy-exhaustive and static, "gain" for random and open-all-first
+/// greedy-exhaustive and static, "gain" for random, open-all-first and external planners
 /// (planner::StopsOnNegativeUtilityByDefault).
 StopRule DefaultStopRule(const std::string& planner_name);
 
@@ -50,8 +50,8 @@ Pose2 DrawStartPose(const World& world, uint64_t seed);
 SimulationParams WithNoise(SimulationParams params, uint64_t seed);
 
 /// The run options a sweep spec may set in params: / grid: besides the parameter keys of
-/// overrides.h: "stop", "variation", "min_gain_fraction" (passed to `articover run` as --stop,
-/// --variation, --min-gain-fraction).
+/// overrides.h: "stop", "variation", "min_gain_fraction", "planner_timeout_s" (passed to
+/// `articover run` as --stop, --variation, --min-gain-fraction, --planner-timeout-s).
 const std::vector<std::string>& RunOptionKeys();
 bool IsRunOptionKey(const std::string& key);
 /// The `articover run` option of a run-option key ("--stop", ...).

@@ -9,8 +9,11 @@
 // maps from panoramas, Alg. 5-6), "greedy-exhaustive" (true utility from Alg. 4 at every
 // reachable cell; the ground truth, slow), "random" (the original's random-search baseline),
 // "static" (greedy, never articulates), "open-all-first" (open every object, nearest first,
-// one per step, then plan statically). docs/planner.md states each rule.
+// one per step, then plan statically). docs/planner.md states each rule. Planners outside
+// articover ("exec:COMMAND", "python:MODULE:CLASS", docs/external-planners.md) are made by
+// experiments/external_planner.h: they need the run's folder and a child process.
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -142,6 +145,24 @@ struct PlannerParams {
   void Validate() const;  // throws InputError naming the field
 };
 
+/// A planner that cannot go on: an external planner that exited, crashed, did not answer in
+/// time or broke its protocol. The closed loop ends the run with status "planner_failed" (the
+/// finished steps stay logged) instead of "failed"; the message names the planner and says what
+/// happened.
+class PlannerFailed : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// What the closed loop knows before a step that Plan's arguments do not carry; planners that
+/// report it (the external protocol's `plan` message) keep it.
+struct LoopContext {
+  int step = 0;             // the number the step gets in the logs (1 = the first planned)
+  double sim_time_s = 0.0;  // simulated time so far
+  /// Observed texels inside the coverable bound / coverable texels; NaN when unknown.
+  double coverage_of_coverable = std::numeric_limits<double>::quiet_NaN();
+};
+
 class Planner {
  public:
   virtual ~Planner() = default;
@@ -157,20 +178,33 @@ class Planner {
   /// that remember what they did (open-all-first: the objects it has opened) rebuild that memory
   /// from it; the others need nothing.
   virtual void Replay(const StepPlan& executed) { (void)executed; }
+  /// Called by the closed loop before every Plan call.
+  virtual void BeforePlan(const LoopContext& context) { (void)context; }
+  /// Called once when the run has ended, with its status ("finished", "interrupted", "failed",
+  /// "planner_failed") and stop reason or error; an external planner is told and closed. Must
+  /// not throw.
+  virtual void OnRunEnd(const std::string& status, const std::string& reason) {
+    (void)status, (void)reason;
+  }
 };
 
 /// The Alg. 4 parameters of the observation model the params choose (ig_mode,
 /// max_incidence_deg; optics and resolution left at their defaults).
 gpu::InfoGainParams ObservationModel(const PlannerParams& params);
 
-/// Throws InputError for an unknown name (listing the known ones). `gl` may be null for
+/// Throws InputError for an unknown name (listing the known ones) and for an external planner's
+/// name (IsExternalPlannerName: experiments::MakeRunPlanner makes those). `gl` may be null for
 /// planners/backends that can run on the CPU alone.
 std::unique_ptr<Planner> MakePlanner(const std::string& name, const World& world,
                                      gpu::GlContext* gl, const PlannerParams& params);
 std::vector<std::string> PlannerNames();
+/// Whether the name is one of a planner outside articover: "exec:COMMAND" or
+/// "python:MODULE:CLASS" (docs/external-planners.md). Only the prefix is checked here.
+bool IsExternalPlannerName(const std::string& name);
 /// Whether the planner of this name stops on U < 0 by default (`articover run` without
 /// --stop): true for greedy-panorama, greedy-exhaustive and static (the paper's rule), false for
-/// the baselines random and open-all-first, whose rule is to go on while anything is gained.
+/// the baselines random and open-all-first, whose rule is to go on while anything is gained,
+/// and false for external planners (they decide themselves when to stop and report no U).
 bool StopsOnNegativeUtilityByDefault(const std::string& name);
 
 }  // namespace articover::planner
