@@ -72,7 +72,8 @@ struct Curve {
 struct RunData {
   RunMetrics m;
   fs::path dir;
-  std::string group;  // grouping key
+  std::string group;         // grouping key
+  std::string planner_spec;  // an external planner's --planner text (its name is the hello's)
   Curve curve;
   json comparison;        // utility jobs
   std::string steps_csv;  // the whole log: runs of a group with equal logs are identical
@@ -223,6 +224,16 @@ std::string FolderStatus(const fs::path& d) {
     return "failed, exit " + std::to_string(e.value("exit_code", 0));
   }
   return "unfinished";
+}
+
+// An external planner's run (manifest planner.external, docs/external-planners.md) is named by
+// the planner's hello name, as the manifest's planner.name; its --planner text is kept apart.
+void ExternalPlannerOf(const json& manifest, RunData& r) {
+  if (r.m.kind != "run" || !manifest.is_object() || !manifest.contains("planner")) return;
+  const json& p = manifest["planner"];
+  if (!p.is_object() || !p.contains("external") || !p["external"].is_object()) return;
+  if (p.contains("name") && p["name"].is_string()) r.m.planner = p["name"].get<std::string>();
+  r.planner_spec = p["external"].value("spec", "");
 }
 
 // The coverage-of-coverable levels at which reports state the cost and the simulated time.
@@ -634,8 +645,9 @@ ReportResult MakeReport(const ReportOptions& o) {
       r.m.world_file = u.value("world_file", "");
       r.m.object = u.value("object", "");
     }
-    std::string identity = r.m.kind + "|" + r.m.world + "|" + r.m.planner + "|" + r.m.object + "|" +
-                           std::to_string(r.m.seed);
+    ExternalPlannerOf(man, r);
+    std::string identity = r.m.kind + "|" + r.m.world + "|" + r.m.planner + "|" + r.planner_spec +
+                           "|" + r.m.object + "|" + std::to_string(r.m.seed);
     for (const auto& [k, v] : r.m.params) identity += "|" + k + "=" + v;
     if (!identities.insert(identity).second) {
       res.duplicates.push_back(d.string());
@@ -704,7 +716,7 @@ ReportResult MakeReport(const ReportOptions& o) {
       notes.push_back(r.dir.string() + ": no first_seen_<i>.npy (an older run); no object search");
     }
     SearchMetrics(r, placements[r.m.world]);
-    std::string g = r.m.world + "|" + r.m.planner;
+    std::string g = r.m.world + "|" + r.m.planner + "|" + r.planner_spec;
     for (const auto& [k, v] : r.m.params) g += "|" + k + "=" + v;
     r.group = g;
   }
@@ -723,7 +735,7 @@ ReportResult MakeReport(const ReportOptions& o) {
 
   // ---- groups ----
   struct Group {
-    std::string world, planner, params_text, key;
+    std::string world, planner, params_text, key, spec;
     std::vector<const RunData*> runs;
     bool identical = false;  // several runs, byte-identical steps.csv: the seeds varied nothing
   };
@@ -731,9 +743,18 @@ ReportResult MakeReport(const ReportOptions& o) {
   for (const auto& r : runs) {
     if (r.m.kind != "run") continue;
     if (groups.empty() || groups.back().key != r.group) {
-      groups.push_back({r.m.world, r.m.planner, ParamsText(r.m.params, varying), r.group, {}});
+      groups.push_back(
+          {r.m.world, r.m.planner, ParamsText(r.m.params, varying), r.group, r.planner_spec, {}});
     }
     groups.back().runs.push_back(&r);
+  }
+  // Two external commands that give the same hello name are told apart by their text.
+  std::map<std::string, std::set<std::string>> specs_of_name;
+  for (const Group& g : groups) specs_of_name[g.world + "|" + g.planner].insert(g.spec);
+  for (Group& g : groups) {
+    if (!g.spec.empty() && specs_of_name[g.world + "|" + g.planner].size() > 1) {
+      g.planner += " [" + g.spec + "]";
+    }
   }
   for (Group& g : groups) {
     g.identical = g.runs.size() > 1;

@@ -219,7 +219,7 @@ std::string JobFolderStatus(const fs::path& folder) {
   const json m = ReadJson(folder / "manifest.json");
   if (m.is_object() && m.contains("status") && m["status"].is_string()) {
     const std::string s = m["status"];
-    if (s == "failed" || s == "interrupted") return s;
+    if (s == "failed" || s == "interrupted" || s == "planner_failed") return s;
   }
   const json e = ReadJson(folder / "sweep_exit.json");
   if (e.is_object()) {

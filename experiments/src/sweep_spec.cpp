@@ -11,6 +11,7 @@
 #include <set>
 #include <system_error>
 
+#include "articover/experiments/external_planner.h"
 #include "articover/experiments/run_options.h"
 #include "articover/experiments/sweep.h"
 #include "articover/planner/planner.h"
@@ -217,6 +218,42 @@ std::string Sanitize(const std::string& s) {
   return t;
 }
 
+// 64-bit FNV-1a: a short, stable fingerprint of a planner's text for its folder label.
+uint64_t Fnv1a(const std::string& s) {
+  uint64_t h = 1469598103934665603ULL;
+  for (unsigned char ch : s) h = (h ^ ch) * 1099511628211ULL;
+  return h;
+}
+
+// The folder label of each planner of a spec, in order. Built-in names are their own label;
+// an external planner's text (spaces, slashes, quotes) becomes [A-Za-z0-9._-], at most
+// kMaxPlannerLabel characters (a long one keeps its start and a fingerprint of the whole), and
+// distinct from every earlier label.
+std::map<std::string, std::string> PlannerLabels(const std::vector<std::string>& planners) {
+  constexpr size_t kMaxPlannerLabel = 48;
+  std::map<std::string, std::string> out;
+  std::set<std::string> used;
+  for (const std::string& p : planners) {
+    std::string label = p;
+    char hash[20];
+    std::snprintf(hash, sizeof hash, "%08llx", (unsigned long long)(Fnv1a(p) & 0xffffffffULL));
+    if (planner::IsExternalPlannerName(p)) {
+      label.clear();
+      for (unsigned char ch : p) {
+        label.push_back(std::isalnum(ch) || ch == '.' || ch == '-' || ch == '_' ? char(ch) : '_');
+      }
+      if (label.size() > kMaxPlannerLabel)
+        label = label.substr(0, kMaxPlannerLabel - 9) + "-" + hash;
+    }
+    if (used.count(label)) label += std::string("-") + hash;
+    const std::string base = label;
+    for (int k = 2; used.count(label); ++k) label = base + "-" + std::to_string(k);
+    used.insert(label);
+    out[p] = label;
+  }
+  return out;
+}
+
 // Writes the generated kitchen of `seed` to out/worlds/LABEL/ once: a temporary directory
 // renamed into place, so that concurrent shards never see a half-written world (the generator
 // is deterministic, so whoever renames first wins with identical files).
@@ -385,14 +422,20 @@ SweepSpec LoadSweepSpec(const fs::path& file, const fs::path& out_dir) {
     for (size_t i = 0; i < pl.size(); ++i) {
       const std::string el = "planners[" + std::to_string(i) + "]";
       const std::string p = Scalar(c, pl[i], el);
-      if (std::find(known.begin(), known.end(), p) == known.end()) {
+      if (planner::IsExternalPlannerName(p)) {
+        try {
+          ParseExternalPlanner(p, el);
+        } catch (const InputError& e) {
+          c.Fail(el, e.problem(), pl[i]);
+        }
+      } else if (std::find(known.begin(), known.end(), p) == known.end()) {
         std::string list;
         for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
         const std::string near = DidYouMean(p, known);
         c.Fail(el,
                "unknown planner '" + p + "'" +
                    (near.empty() ? std::string() : " (did you mean " + near + "?)") +
-                   "; known: " + list,
+                   "; known: " + list + ", or exec:COMMAND, python:MODULE:CLASS",
                pl[i]);
       }
       if (std::find(spec.planners.begin(), spec.planners.end(), p) != spec.planners.end()) {
@@ -559,6 +602,7 @@ std::vector<SweepJob> ExpandSweep(const SweepSpec& spec) {
     for (const auto& o : p) s += (s.empty() ? "" : "+") + o.key + "=" + o.value;
     return Sanitize(s);
   };
+  const std::map<std::string, std::string> planner_label = PlannerLabels(spec.planners);
   for (const auto& w : spec.worlds) {
     std::vector<Override> fixed = spec.params;
     fixed.insert(fixed.end(), w.params.begin(), w.params.end());
@@ -604,8 +648,8 @@ std::vector<SweepJob> ExpandSweep(const SweepSpec& spec) {
           j.point = point;
           j.overrides = fixed;
           j.overrides.insert(j.overrides.end(), point.begin(), point.end());
-          j.folder =
-              w.label + "__" + planner + "__" + point_label(point) + "__s" + std::to_string(seed);
+          j.folder = w.label + "__" + planner_label.at(planner) + "__" + point_label(point) +
+                     "__s" + std::to_string(seed);
           j.args = {"run",
                     w.file.string(),
                     "--planner",

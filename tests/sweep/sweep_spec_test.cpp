@@ -212,6 +212,45 @@ TEST(Expansion, RunOptionsBecomeOptionsOfTheRun) {
   fs::remove_all(dir);
 }
 
+TEST(Expansion, ExternalPlannersGetSafeUniqueFolders) {
+  const fs::path dir = FreshDir("external_names");
+  const fs::path spec = dir / "s.yaml";
+  const std::string longer = "exec:python3 /some/where/far/away/" + std::string(80, 'p') + ".py";
+  WriteText(spec, "name: t\nworlds: [" + kCupboard.string() +
+                      "]\nplanners: [static, \"exec:python3 'my planner.py' --x=1\",\n"
+                      "  \"exec:python3 'my planner.py' --x_1\", \"" +
+                      longer + "\", \"python:pkg.mod:Cls\"]\n");
+  const SweepSpec s = LoadSweepSpec(spec, dir / "out");
+  const std::vector<SweepJob> jobs = ExpandSweep(s);
+  ASSERT_EQ(jobs.size(), 5u);
+  EXPECT_EQ(jobs[0].folder, "cupboard__static__default__s1");
+  EXPECT_EQ(jobs[1].folder, "cupboard__exec_python3__my_planner.py__--x_1__default__s1");
+  EXPECT_EQ(jobs[4].folder, "cupboard__python_pkg.mod_Cls__default__s1");
+  std::set<std::string> folders;
+  for (const SweepJob& j : jobs) {
+    folders.insert(j.folder);
+    for (char ch : j.folder) {
+      EXPECT_TRUE(std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' || ch == '-' ||
+                  ch == '_' || ch == '=' || ch == '+')
+          << j.folder;
+    }
+    EXPECT_LE(j.folder.size(), std::string("cupboard____default__s1").size() + 48) << j.folder;
+  }
+  EXPECT_EQ(folders.size(), jobs.size()) << "two planners share a folder";
+  // The planner's text is passed as one argument, as written.
+  EXPECT_EQ(jobs[3].planner, longer);
+  EXPECT_NE(std::find(jobs[3].args.begin(), jobs[3].args.end(), longer), jobs[3].args.end());
+  EXPECT_EQ(ExpandSweep(LoadSweepSpec(spec, dir / "out"))[3].folder, jobs[3].folder);
+  // Malformed external names are spec errors with their line.
+  WriteText(spec, "name: t\nworlds: [" + kCupboard.string() + "]\nplanners:\n  - static\n" +
+                      "  - \"python:no_class\"\n");
+  const std::string e = ErrorOf([&] { LoadSweepSpec(spec, dir / "out"); });
+  EXPECT_NE(e.find("planners[1]: 'python:no_class' is not python:MODULE:CLASS"), std::string::npos)
+      << e;
+  EXPECT_NE(e.find("(line 5)"), std::string::npos) << e;
+  fs::remove_all(dir);
+}
+
 TEST(Expansion, ShippedSpecsValidate) {
   const fs::path dir = FreshDir("shipped");
   struct Shipped {

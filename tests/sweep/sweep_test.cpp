@@ -8,7 +8,8 @@
 //  - 3 shards into 3 folders, merged by the report = the unsharded report; the shards are a
 //    second execution of the same spec, and their steps.csv are byte-identical (determinism);
 //  - the emitted Slurm array script of experiments/smoke.yaml, run locally once per array task
-//    (Slurm itself is not installed in CI), completes every job, and the report merges them.
+//    (Slurm itself is not installed in CI), completes every job, and the report merges them;
+//  - an exec: planner (a Python script) beside static: both finish and both are reported.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/file.h>
@@ -20,6 +21,7 @@
 #include <thread>
 
 #include "../common/cli_util.h"
+#include "../common/external_planners.h"
 #include "articover/experiments/report.h"
 
 namespace {
@@ -424,6 +426,43 @@ TEST_F(SweepTest, EmittedSlurmArrayRunsLocally) {
   EXPECT_NE(Slurp(base_ / "slurm_report.out").find("report: 4 runs in 2 groups"),
             std::string::npos);
   EXPECT_TRUE(fs::exists(dir / "report" / "report.html"));
+}
+
+// An external planner (docs/external-planners.md) beside a built-in one: the sweep runs the
+// exec: command as any planner, its folder name is the sanitised command, and the report groups
+// its run under the name the planner gave in its hello.
+TEST(SweepExternalPlanner, ExecPlannerBesideStaticIsReported) {
+  const fs::path dir = FreshDir("sweep_external");
+  const std::string exec =
+      ExecPlanner(dir / "planner", "planner.py", PlannerScript("fixed-door", FixedDoorBody()));
+  WriteText(dir / "spec.yaml", "name: external\nworlds: [" + kCupboard.string() +
+                                   "]\nplanners: [static, \"" + exec +
+                                   "\"]\nseeds: [1]\nlimits: {max_steps: 2}\n"
+                                   "observation: {width_px: 160, height_px: 120}\n"
+                                   "params: {planner_timeout_s: 120}\n");
+  const fs::path out = dir / "sweep";
+  ASSERT_EQ(Cli({"sweep", (dir / "spec.yaml").string(), "--jobs", "2", "--out", out.string()}, dir,
+                "sweep"),
+            0)
+      << Slurp(dir / "sweep.err") << Slurp(dir / "sweep.out");
+  const CsvTable runs = Csv(out / "runs.csv");
+  ASSERT_EQ(runs.rows.size(), 2u);
+  for (const auto& r : runs.rows) {
+    EXPECT_EQ(r[runs.Col("status")], "finished") << r[runs.Col("folder")];
+    for (char ch : r[runs.Col("folder")]) {
+      EXPECT_TRUE(std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' || ch == '-' ||
+                  ch == '_' || ch == '=' || ch == '+')
+          << r[runs.Col("folder")];
+    }
+  }
+  EXPECT_EQ(runs.rows[1][runs.Col("planner")], exec);
+  ASSERT_EQ(Cli({"report", out.string(), "--out", (out / "report").string()}, dir, "report"), 0)
+      << Slurp(dir / "report.err");
+  const CsvTable summary = Csv(out / "report" / "summary.csv");
+  std::set<std::string> planners;
+  for (const auto& r : summary.rows) planners.insert(r[summary.Col("planner")]);
+  EXPECT_EQ(planners, (std::set<std::string>{"static", "fixed-door"}));
+  EXPECT_NE(Slurp(out / "report" / "summary.md").find("fixed-door"), std::string::npos);
 }
 
 }  // namespace

@@ -107,7 +107,8 @@ SweepSummary RunSweep(const SweepSpec& spec, const std::vector<SweepJob>& jobs,
 std::pair<int, int> ParseShard(const std::string& text);
 
 /// The status of a job folder as found on disk: "finished" (FINISHED marker), "missing",
-/// "running" (a process holds its lock), "failed", "interrupted" or "unfinished".
+/// "running" (a process holds its lock), "failed", "interrupted", "planner_failed" (an external
+/// planner failed; docs/external-planners.md) or "unfinished".
 std::string JobFolderStatus(const std::filesystem::path& folder);
 
 /// A Slurm job-array script: one array task per shard, each `articover sweep SPEC --shard
