@@ -41,9 +41,7 @@ void Run(BoundArgs a) {
   a.params.mode = articover::gpu::ParseIgMode(a.ig_mode, "--ig-mode");
   a.params.Validate();
   const articover::World world = articover::LoadWorld(a.world);
-  if (world.TotalRoiTexels() == 0) {
-    throw InputError(a.world, "rois", "the world has no ROI texel: there is nothing to cover");
-  }
+  articover::experiments::RequireRoiTexels(world);
   articover::gpu::ContextOptions copt;
   copt.device_index = a.gpu_device;
   auto ctx = articover::gpu::GlContext::Create(copt);

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "articover/experiments/bound.h"
 #include "articover/experiments/build_info.h"
 #include "articover/experiments/external_planner.h"
 #include "articover/experiments/npy.h"
@@ -226,6 +227,7 @@ void Run(const PlanOptions& o) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   const World world = LoadWorld(o.world);
+  experiments::RequireRoiTexels(world);
   WorldState state = WorldState::Initial(world);
   CoverageState coverage = CoverageState::Empty(world);
   if (!o.state.empty()) LoadState(world, o.state, &state, &coverage);

@@ -90,6 +90,7 @@ int Run(const RunArgs& a) {
   const experiments::StopRule stop =
       a.stop.empty() ? experiments::DefaultStopRule(a.planner) : experiments::ParseStopRule(a.stop);
   World world = LoadWorld(a.world);
+  experiments::RequireRoiTexels(world);
 
   planner::PlannerParams pp;
   pp.seed = a.seed;

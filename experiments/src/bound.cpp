@@ -555,6 +555,13 @@ Bound CachedBound(const World& world, gpu::GlContext& gl, const BoundParams& par
   return b;
 }
 
+void RequireRoiTexels(const World& world) {
+  if (world.TotalRoiTexels() > 0) return;
+  throw InputError(world.source.string(), "rois",
+                   "the world has no ROI texel: there is nothing to cover (ROIs are marked in a "
+                   "world YAML, docs/world-format.md)");
+}
+
 std::string UncoverableMessage(const World& world) {
   return world.source.string() +
          ": rois: no ROI texel can be observed from any reachable camera "

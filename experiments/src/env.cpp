@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "articover/experiments/bound.h"
 #include "articover/experiments/overrides.h"
 #include "articover/experiments/run_options.h"
 #include "articover/gpu/context.h"
@@ -41,6 +42,7 @@ struct Env::Impl {
 };
 
 void Env::Impl::Configure() {
+  RequireRoiTexels(world);
   if (eo.max_steps < 0) throw InputError("", "max_steps", "must be >= 0");
   if (eo.max_no_gain_steps < 0) throw InputError("", "max_no_gain_steps", "must be >= 0");
   CheckMinGainFraction(eo.min_gain_fraction, "min_gain_fraction");

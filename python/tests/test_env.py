@@ -87,6 +87,8 @@ class EnvApi(unittest.TestCase):
             articover.Env(CUPBOARD, stop="whenever")
         with self.assertRaisesRegex(ValueError, "nope.yaml"):
             articover.Env("nope.yaml")
+        with self.assertRaisesRegex(ValueError, "no ROI texel"):
+            articover.Env(CUPBOARD.replace(".yaml", ".urdf"))
         with self.assertRaisesRegex(ValueError, "no_such_key"):
             articover.Env(CUPBOARD, params={"no_such_key": 1})
 

@@ -8,6 +8,8 @@
 //    from the seed: the same for the same seed, different for different seeds.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <functional>
 #include <set>
@@ -203,6 +205,23 @@ TEST(Variation, UnknownVariationsAndNoiseValues) {
   EXPECT_GT(n.base_noise_yaw_rad_per_sqrt_m, 0.0);
   EXPECT_GT(n.articulation_noise_p, 0.0);
   EXPECT_NO_THROW(n.validate());
+}
+
+// A world without any ROI texel (a bare URDF) is refused by every command that measures
+// coverage, with exit 2 and one line naming the file and `rois`, before anything runs.
+TEST(NoRoi, RunPlanAndBoundExitTwoWithOneLine) {
+  const fs::path dir = FreshDir("no_roi");
+  const std::string urdf = std::string(ARTICOVER_SOURCE_DIR) + "/worlds/cupboard/cupboard.urdf";
+  for (const std::string cmd : {"run", "plan", "bound"}) {
+    SCOPED_TRACE(cmd);
+    const int rc = articover::testing::Cli({cmd, urdf, "--out", (dir / cmd).string()}, dir, cmd);
+    EXPECT_EQ(rc, 2);
+    const std::string err = articover::testing::Slurp(dir / (cmd + ".err"));
+    EXPECT_NE(err.find("cupboard.urdf: rois: the world has no ROI texel"), std::string::npos)
+        << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    EXPECT_FALSE(fs::exists(dir / cmd / "manifest.json"));
+  }
 }
 
 }  // namespace

@@ -88,6 +88,10 @@ Bound ReadBound(const std::filesystem::path& dir, const World& world);
 Bound CachedBound(const World& world, gpu::GlContext& gl, const BoundParams& params,
                   bool* cached = nullptr);
 
+/// InputError (file: the world, element: rois) when the world has no ROI texel at all: every
+/// command that measures coverage refuses such a world instead of reporting a coverage of 0.
+void RequireRoiTexels(const World& world);
+
 /// The line every command prints when no ROI texel can be observed at all.
 std::string UncoverableMessage(const World& world);
 
