@@ -99,221 +99,269 @@ struct Frame {
   Eigen::Affine3d X_LN;  // node frame in its link frame (may scale)
 };
 
-}  // namespace
+// The sorted, distinct key times of a channel's position and rotation keys.
+std::vector<double> KeyTimes(const aiNodeAnim* ch) {
+  std::vector<double> times;
+  for (unsigned k = 0; k < ch->mNumPositionKeys; ++k) times.push_back(ch->mPositionKeys[k].mTime);
+  for (unsigned k = 0; k < ch->mNumRotationKeys; ++k) times.push_back(ch->mRotationKeys[k].mTime);
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+  return times;
+}
 
-World LoadColladaCompat(const fs::path& path, LoadContext& ctx) {
-  const std::string file = path.string();
-  AddRoot(ctx.allowed_roots, NormalAbsolute(path).parent_path());
-  Assimp::Importer importer;
-  const aiScene* scene = ReadScene(importer, path, file, "scene");
-  World w;
-  w.source = path;
-  w.name = path.stem().string();
-  w.links.push_back(NamedLink("world"));
-  const double d = ctx.options.texels_per_m > 0 ? ctx.options.texels_per_m : 100.0;
+// An ROI from a mesh's PNG texture: red texels are the region of interest.
+RoiSurface TexturedRoi(const TriangleMesh& mesh, const fs::path& tex, LoadContext& ctx,
+                       const std::string& file, const std::string& el) {
+  RoiSurface roi;
+  const RgbaImage img = LoadPng(tex, kMaxTextureSide, file, el + ".texture");
+  roi.mesh = mesh;
+  roi.texture_width = img.width;
+  roi.texture_height = img.height;
+  roi.texel_mask.assign(size_t(img.width) * img.height, 0);
+  // uv v = 0 is the image's bottom row (Collada/OpenGL); mask row j covers
+  // v in [j/H, (j+1)/H), i.e. PNG row H-1-j.
+  for (int j = 0; j < img.height; ++j) {
+    const uint8_t* row = &img.rgba[size_t(img.height - 1 - j) * img.width * 4];
+    for (int i = 0; i < img.width; ++i) {
+      const uint8_t* px = row + 4 * i;
+      const bool red = px[0] > 127 && px[1] < 77 && px[2] < 77;
+      roi.texel_mask[size_t(j) * img.width + i] = red ? 1 : 0;
+    }
+  }
+  roi.texel_count = std::count(roi.texel_mask.begin(), roi.texel_mask.end(), uint8_t{1});
+  roi.area_m2 = mesh.area_m2();
+  roi.texels_per_m = roi.area_m2 > 0 ? std::sqrt(double(roi.texel_count) / roi.area_m2) : 0.0;
+  for (const Vec2f& uv : mesh.uvs) {
+    if (uv.x() < -1e-4f || uv.x() > 1.0001f || uv.y() < -1e-4f || uv.y() > 1.0001f) {
+      ctx.Warn(file + ": " + el + ": uvs outside [0,1] (texture wrapping is not modelled)");
+      break;
+    }
+  }
+  if (roi.texel_count == 0) {
+    ctx.Warn(file + ": " + el + ": the ROI texture has no red texels");
+  }
+  return roi;
+}
 
+// The World of one compat-mode scene, built by a depth-first walk over its nodes.
+class CompatSceneReader {
+ public:
+  CompatSceneReader(const fs::path& path, LoadContext& ctx, const aiScene* scene)
+      : path_(path), file_(path.string()), ctx_(ctx), scene_(scene) {}
+
+  World Read() {
+    w_.source = path_;
+    w_.name = path_.stem().string();
+    w_.links.push_back(NamedLink("world"));
+    std::vector<Frame> stack{
+        {scene_->mRootNode, 0, SceneToZUp(path_) * ToEigen(scene_->mRootNode->mTransformation)}};
+    while (!stack.empty()) {
+      Frame f = stack.back();
+      stack.pop_back();
+      VisitNode(f, stack);
+    }
+    AddReachable();
+    w_.grid.inscribed_radius_m = w_.robot.footprint_radius_m;
+    return std::move(w_);
+  }
+
+ private:
   struct PlaneMesh {
     int link;
     TriangleMesh mesh;
   };
-  std::vector<PlaneMesh> planes;
-  std::set<std::string> link_names{"world"};
 
-  std::vector<Frame> stack{
-      {scene->mRootNode, 0, SceneToZUp(path) * ToEigen(scene->mRootNode->mTransformation)}};
-  while (!stack.empty()) {
-    Frame f = stack.back();
-    stack.pop_back();
+  double TexelsPerM() const {
+    return ctx_.options.texels_per_m > 0 ? ctx_.options.texels_per_m : 100.0;
+  }
+
+  void VisitNode(const Frame& f, std::vector<Frame>& stack) {
     const std::string name = f.node->mName.C_Str();
     const std::string el = "node[" + name + "]";
-    if (!f.X_LN.matrix().allFinite()) throw InputError(file, el, "NaN or infinite transform");
-
-    // Meshes of this node.
-    for (unsigned i = 0; i < f.node->mNumMeshes; ++i) {
-      if (f.node->mMeshes[i] >= scene->mNumMeshes) continue;
-      const aiMesh* am = scene->mMeshes[f.node->mMeshes[i]];
-      TriangleMesh mesh = ConvertMesh(scene, am, f.X_LN, path, ctx, file, el);
-      if (mesh.indices.empty()) continue;
-      const std::string mname = name + (f.node->mNumMeshes > 1 ? "/" + std::to_string(i) : "");
-      mesh.name = mname;
-      if (name == "Plane") {
-        planes.push_back({f.link, std::move(mesh)});
-        continue;  // the reachable surface is not scene geometry
-      }
-      if (StartsWithNoCase(name, "target")) {
-        RoiSurface roi;
-        fs::path tex = mesh.material.texture;
-        std::string ext = Lower(tex.extension().string());
-        if (!tex.empty() && ext == ".png" && mesh.uvs.size() == mesh.positions.size()) {
-          const RgbaImage img = LoadPng(tex, kMaxTextureSide, file, el + ".texture");
-          roi.mesh = mesh;
-          roi.texture_width = img.width;
-          roi.texture_height = img.height;
-          roi.texel_mask.assign(size_t(img.width) * img.height, 0);
-          // uv v = 0 is the image's bottom row (Collada/OpenGL); mask row j covers
-          // v in [j/H, (j+1)/H), i.e. PNG row H-1-j.
-          for (int j = 0; j < img.height; ++j) {
-            const uint8_t* row = &img.rgba[size_t(img.height - 1 - j) * img.width * 4];
-            for (int i = 0; i < img.width; ++i) {
-              const uint8_t* px = row + 4 * i;
-              const bool red = px[0] > 127 && px[1] < 77 && px[2] < 77;
-              roi.texel_mask[size_t(j) * img.width + i] = red ? 1 : 0;
-            }
-          }
-          roi.texel_count = std::count(roi.texel_mask.begin(), roi.texel_mask.end(), uint8_t{1});
-          roi.area_m2 = mesh.area_m2();
-          roi.texels_per_m =
-              roi.area_m2 > 0 ? std::sqrt(double(roi.texel_count) / roi.area_m2) : 0.0;
-          for (const Vec2f& uv : mesh.uvs) {
-            if (uv.x() < -1e-4f || uv.x() > 1.0001f || uv.y() < -1e-4f || uv.y() > 1.0001f) {
-              ctx.Warn(file + ": " + el + ": uvs outside [0,1] (texture wrapping is not modelled)");
-              break;
-            }
-          }
-          if (roi.texel_count == 0) {
-            ctx.Warn(file + ": " + el + ": the ROI texture has no red texels");
-          }
-        } else {
-          ctx.Warn(file + ": " + el + ": no PNG texture with uvs; using an automatic atlas at " +
-                   std::to_string(d) + " texels/m");
-          try {
-            roi = BuildRoiAtlas(mesh, d);
-          } catch (const std::invalid_argument& e) {
-            throw InputError(file, el, e.what());
-          }
-        }
-        roi.name = mname;
-        roi.link = f.link;
-        w.rois.push_back(std::move(roi));
-      }
-      Geometry g;
-      g.link = f.link;
-      g.mesh = static_cast<int>(w.meshes.size());
-      if (name == "floor") g.role = GeometryRole::kFloor;
-      if (name == "FloorProjection") {
-        g.role = GeometryRole::kVisualOnly;
-        g.collision = false;
-      }
-      w.geometries.push_back(g);
-      w.meshes.push_back(std::move(mesh));
-    }
-
+    if (!f.X_LN.matrix().allFinite()) throw InputError(file_, el, "NaN or infinite transform");
+    for (unsigned i = 0; i < f.node->mNumMeshes; ++i) AddNodeMesh(f, i, name, el);
     if (name == "Camera_001" || name == "Camera_002") {
       PanoramaAnchor a;
       a.name = name;
       a.link = f.link;
       a.position_in_link = f.X_LN.translation();
-      w.panorama_anchors.push_back(a);
+      w_.panorama_anchors.push_back(a);
     }
-    if (name == "Camera") {
-      for (unsigned c = 0; c < scene->mNumCameras; ++c) {
-        const aiCamera* cam = scene->mCameras[c];
-        if (cam->mName.C_Str() != name) continue;
-        // assimp's Collada importer stores the full xfov in mHorizontalFOV (radians).
-        if (cam->mHorizontalFOV > 0 && cam->mHorizontalFOV < 3.14) {
-          w.robot.camera.fov_h_rad = cam->mHorizontalFOV;
-        }
-        if (cam->mAspect > 0.05 && cam->mAspect < 20) {
-          w.robot.camera.height =
-              std::max(1, static_cast<int>(std::lround(w.robot.camera.width / cam->mAspect)));
-        }
-      }
-    }
-
+    if (name == "Camera") ReadCamera(name);
     // Children: animated ones start a link with a keyframed joint.
     for (unsigned c = 0; c < f.node->mNumChildren; ++c) {
       const aiNode* child = f.node->mChildren[c];
-      const Eigen::Affine3d local = ToEigen(child->mTransformation);
-      const aiNodeAnim* ch = FindChannel(scene, child->mName.C_Str());
+      const aiNodeAnim* ch = FindChannel(scene_, child->mName.C_Str());
       if (!Moves(ch)) {
-        stack.push_back({child, f.link, f.X_LN * local});
+        stack.push_back({child, f.link, f.X_LN * ToEigen(child->mTransformation)});
         continue;
       }
-      const std::string cname = child->mName.C_Str();
-      const std::string cel = "node[" + cname + "]";
-      double s = 1;
-      Eigen::Matrix3d R_P;
-      if (!SplitUniformScale(f.X_LN.linear(), s, R_P)) {
-        throw InputError(file, cel,
-                         "animated node under a non-uniform or mirroring scale is not supported");
-      }
-      if (Varies(ch->mScalingKeys, ch->mNumScalingKeys)) {
-        throw InputError(file, cel,
-                         "scale animation is not supported (translation and rotation are)");
-      }
-      // Static parts of the node transform fill channels without keys.
-      aiVector3D st, sp;
-      aiQuaternion sr;
-      child->mTransformation.Decompose(st, sr, sp);
-      Vec3 scale(sp.x, sp.y, sp.z);
-      if (ch->mNumScalingKeys > 0) {
-        const aiVector3D& k = ch->mScalingKeys[0].mValue;
-        scale = Vec3(k.x, k.y, k.z);
-      }
-      const Vec3 static_t(st.x, st.y, st.z);
-      const Eigen::Quaterniond static_r(sr.w, sr.x, sr.y, sr.z);
-      std::vector<double> times;
-      for (unsigned k = 0; k < ch->mNumPositionKeys; ++k)
-        times.push_back(ch->mPositionKeys[k].mTime);
-      for (unsigned k = 0; k < ch->mNumRotationKeys; ++k)
-        times.push_back(ch->mRotationKeys[k].mTime);
-      std::sort(times.begin(), times.end());
-      times.erase(std::unique(times.begin(), times.end()), times.end());
-      const double t0 = times.front(), t1 = times.back();
-      if (!(std::isfinite(t0) && std::isfinite(t1))) throw InputError(file, cel, "NaN key time");
-
-      Joint joint;
-      std::string lname = cname;
-      for (int k = 2; link_names.count(lname); ++k) lname = cname + "_" + std::to_string(k);
-      link_names.insert(lname);
-      joint.name = lname;
-      joint.type = JointType::kKeyframed;
-      joint.parent_link = f.link;
-      joint.child_link = static_cast<int>(w.links.size());
-      joint.X_PJ.linear() = R_P;
-      joint.X_PJ.translation() = f.X_LN.translation();
-      joint.lower = 0.0;
-      joint.upper = 1.0;
-      for (double t : times) {
-        Keyframe kf;
-        kf.t = t1 > t0 ? (t - t0) / (t1 - t0) : 0.0;
-        kf.X_JC.linear() = RotationAt(ch, t, static_r).toRotationMatrix();
-        kf.X_JC.translation() = s * PositionAt(ch, t, static_t);
-        if (!kf.X_JC.matrix().allFinite()) throw InputError(file, cel, "NaN or infinite key");
-        joint.keyframes.push_back(kf);
-      }
-      Link link = NamedLink(lname);
-      link.parent_joint = static_cast<int>(w.joints.size());
-      w.links.push_back(link);
-      w.joints.push_back(joint);
-      ArticulatedObject o;
-      o.name = lname;
-      o.joint = link.parent_joint;
-      o.q_closed = 0.0;
-      o.q_open = 1.0;
-      o.kind = "keyframed";
-      w.objects.push_back(o);
-      stack.push_back({child, joint.child_link, Eigen::Affine3d(Eigen::Scaling(s * scale))});
+      stack.push_back(AddKeyframedChild(f, child, ch));
     }
   }
 
-  if (!planes.empty()) {
-    const std::vector<Iso3> X_WL = LinkPoses(w, WorldState::Initial(w));
+  void AddNodeMesh(const Frame& f, unsigned i, const std::string& name, const std::string& el) {
+    if (f.node->mMeshes[i] >= scene_->mNumMeshes) return;
+    const aiMesh* am = scene_->mMeshes[f.node->mMeshes[i]];
+    TriangleMesh mesh = ConvertMesh(scene_, am, f.X_LN, path_, ctx_, file_, el);
+    if (mesh.indices.empty()) return;
+    const std::string mname = name + (f.node->mNumMeshes > 1 ? "/" + std::to_string(i) : "");
+    mesh.name = mname;
+    if (name == "Plane") {
+      planes_.push_back({f.link, std::move(mesh)});
+      return;  // the reachable surface is not scene geometry
+    }
+    if (StartsWithNoCase(name, "target")) {
+      RoiSurface roi = Roi(mesh, el);
+      roi.name = mname;
+      roi.link = f.link;
+      w_.rois.push_back(std::move(roi));
+    }
+    Geometry g;
+    g.link = f.link;
+    g.mesh = static_cast<int>(w_.meshes.size());
+    if (name == "floor") g.role = GeometryRole::kFloor;
+    if (name == "FloorProjection") {
+      g.role = GeometryRole::kVisualOnly;
+      g.collision = false;
+    }
+    w_.geometries.push_back(g);
+    w_.meshes.push_back(std::move(mesh));
+  }
+
+  RoiSurface Roi(const TriangleMesh& mesh, const std::string& el) {
+    const fs::path tex = mesh.material.texture;
+    const std::string ext = Lower(tex.extension().string());
+    if (!tex.empty() && ext == ".png" && mesh.uvs.size() == mesh.positions.size()) {
+      return TexturedRoi(mesh, tex, ctx_, file_, el);
+    }
+    const double d = TexelsPerM();
+    ctx_.Warn(file_ + ": " + el + ": no PNG texture with uvs; using an automatic atlas at " +
+              std::to_string(d) + " texels/m");
+    try {
+      return BuildRoiAtlas(mesh, d);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(file_, el, e.what());
+    }
+  }
+
+  void ReadCamera(const std::string& name) {
+    for (unsigned c = 0; c < scene_->mNumCameras; ++c) {
+      const aiCamera* cam = scene_->mCameras[c];
+      if (cam->mName.C_Str() != name) continue;
+      // assimp's Collada importer stores the full xfov in mHorizontalFOV (radians).
+      if (cam->mHorizontalFOV > 0 && cam->mHorizontalFOV < 3.14) {
+        w_.robot.camera.fov_h_rad = cam->mHorizontalFOV;
+      }
+      if (cam->mAspect > 0.05 && cam->mAspect < 20) {
+        w_.robot.camera.height =
+            std::max(1, static_cast<int>(std::lround(w_.robot.camera.width / cam->mAspect)));
+      }
+    }
+  }
+
+  // A link with a keyframed joint (and its articulated object) for an animated child; returns
+  // the child's frame in the new link.
+  Frame AddKeyframedChild(const Frame& f, const aiNode* child, const aiNodeAnim* ch) {
+    const std::string cname = child->mName.C_Str();
+    const std::string cel = "node[" + cname + "]";
+    double s = 1;
+    Eigen::Matrix3d R_P;
+    if (!SplitUniformScale(f.X_LN.linear(), s, R_P)) {
+      throw InputError(file_, cel,
+                       "animated node under a non-uniform or mirroring scale is not supported");
+    }
+    if (Varies(ch->mScalingKeys, ch->mNumScalingKeys)) {
+      throw InputError(file_, cel,
+                       "scale animation is not supported (translation and rotation are)");
+    }
+    // Static parts of the node transform fill channels without keys.
+    aiVector3D st, sp;
+    aiQuaternion sr;
+    child->mTransformation.Decompose(st, sr, sp);
+    Vec3 scale(sp.x, sp.y, sp.z);
+    if (ch->mNumScalingKeys > 0) {
+      const aiVector3D& k = ch->mScalingKeys[0].mValue;
+      scale = Vec3(k.x, k.y, k.z);
+    }
+    const std::vector<double> times = KeyTimes(ch);
+    const double t0 = times.front(), t1 = times.back();
+    if (!(std::isfinite(t0) && std::isfinite(t1))) throw InputError(file_, cel, "NaN key time");
+
+    Joint joint;
+    std::string lname = cname;
+    for (int k = 2; link_names_.count(lname); ++k) lname = cname + "_" + std::to_string(k);
+    link_names_.insert(lname);
+    joint.name = lname;
+    joint.type = JointType::kKeyframed;
+    joint.parent_link = f.link;
+    joint.child_link = static_cast<int>(w_.links.size());
+    joint.X_PJ.linear() = R_P;
+    joint.X_PJ.translation() = f.X_LN.translation();
+    joint.lower = 0.0;
+    joint.upper = 1.0;
+    const Vec3 static_t(st.x, st.y, st.z);
+    const Eigen::Quaterniond static_r(sr.w, sr.x, sr.y, sr.z);
+    for (double t : times) {
+      Keyframe kf;
+      kf.t = t1 > t0 ? (t - t0) / (t1 - t0) : 0.0;
+      kf.X_JC.linear() = RotationAt(ch, t, static_r).toRotationMatrix();
+      kf.X_JC.translation() = s * PositionAt(ch, t, static_t);
+      if (!kf.X_JC.matrix().allFinite()) throw InputError(file_, cel, "NaN or infinite key");
+      joint.keyframes.push_back(kf);
+    }
+    AddKeyframedObject(lname, joint);
+    return {child, joint.child_link, Eigen::Affine3d(Eigen::Scaling(s * scale))};
+  }
+
+  void AddKeyframedObject(const std::string& lname, const Joint& joint) {
+    Link link = NamedLink(lname);
+    link.parent_joint = static_cast<int>(w_.joints.size());
+    w_.links.push_back(link);
+    w_.joints.push_back(joint);
+    ArticulatedObject o;
+    o.name = lname;
+    o.joint = link.parent_joint;
+    o.q_closed = 0.0;
+    o.q_open = 1.0;
+    o.kind = "keyframed";
+    w_.objects.push_back(o);
+  }
+
+  void AddReachable() {
+    if (planes_.empty()) {
+      ctx_.Warn(file_ + ": no 'Plane' node; the reachable surface is the default floor area");
+      w_.reachable.push_back(DefaultReachable(w_));
+      return;
+    }
+    const std::vector<Iso3> X_WL = LinkPoses(w_, WorldState::Initial(w_));
     AlignedBox3 box;
-    for (const PlaneMesh& p : planes) {
+    for (const PlaneMesh& p : planes_) {
       for (const Vec3f& v : p.mesh.positions) box.extend(X_WL[p.link] * v.cast<double>());
     }
     ReachableSurface r;
     r.name = "Plane";
     r.region = AlignedBox2(box.min().head<2>(), box.max().head<2>());
     r.z_min = r.z_max = box.center().z();
-    w.reachable.push_back(r);
-  } else {
-    ctx.Warn(file + ": no 'Plane' node; the reachable surface is the default floor area");
-    w.reachable.push_back(DefaultReachable(w));
+    w_.reachable.push_back(r);
   }
-  w.grid.inscribed_radius_m = w.robot.footprint_radius_m;
-  return w;
+
+  const fs::path& path_;
+  const std::string file_;
+  LoadContext& ctx_;
+  const aiScene* scene_;
+  World w_;
+  std::vector<PlaneMesh> planes_;
+  std::set<std::string> link_names_{"world"};
+};
+
+}  // namespace
+
+World LoadColladaCompat(const fs::path& path, LoadContext& ctx) {
+  AddRoot(ctx.allowed_roots, NormalAbsolute(path).parent_path());
+  Assimp::Importer importer;
+  const aiScene* scene = ReadScene(importer, path, path.string(), "scene");
+  return CompatSceneReader(path, ctx, scene).Read();
 }
 
 World LoadBareMesh(const fs::path& path, LoadContext& ctx) {

@@ -1064,136 +1064,170 @@ struct Rect {
   bool Overlaps(const Rect& o) const { return x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1; }
 };
 
-Scene BuildKitchen(uint64_t seed, int attempt) {
-  Rng rng(SplitMix(seed ^ SplitMix(uint64_t(attempt) + 0x5EEDull)));
-  Scene sc;
-  Model& m = sc.m;
-  const double RX = rng.Grid(4.0, 6.0, 0.05), RY = rng.Grid(3.0, 5.0, 0.05);
-  sc.rx = RX;
-  sc.ry = RY;
-  const int li = rng.Index(3);
-  sc.layout = li == 0 ? "single" : li == 1 ? "L" : "galley";
-  const bool L = sc.layout == "L", galley = sc.layout == "galley";
-  Builder b{sc, rng, {}};
+// One kitchen: the plan (room, layout, rows, which containers hold ROIs, doorway) is drawn
+// first, then the rows, appliances, countertops, table and robot start are built. The units run
+// in a fixed order because every one of them draws from the same random sequence.
+class KitchenBuilder {
+ public:
+  KitchenBuilder(uint64_t seed, int attempt)
+      : rng_(SplitMix(seed ^ SplitMix(uint64_t(attempt) + 0x5EEDull))), b_{sc_, rng_, {}} {}
 
-  // --- plan: fridge, pantry, rows
-  const bool fridge = rng.Chance(0.85);
-  const double fw = rng.Pick(std::vector<double>{0.6, 0.65, 0.7});
-  const double fh = rng.Grid(1.75, 1.9, 0.01);
-  const bool fridge_west = fridge && !L && rng.Chance(0.5);
-  const bool pantry = rng.Chance(galley ? 0.6 : 0.7);
-  const double pw = rng.Grid(0.6, 1.0, 0.05);
-  // north row range [n0, n1] of base modules (fridge outside it)
-  double n0 = L ? 0.65 : (fridge_west ? fw : 0.0);
-  double n_avail_end = RX - ((pantry && !galley) ? 0.6 : 0.0) - ((fridge && !fridge_west) ? fw : 0);
-  const double n_target = std::max(2.0, rng.Uniform(0.6, 1.0) * (n_avail_end - n0));
-  bool dishwasher_used = false;
-  std::vector<ModulePlan> north =
-      PlanRow(rng, std::min(n_target, n_avail_end - n0), dishwasher_used, false);
-  std::vector<ModulePlan> west, south;
-  double w_len = 0, s_len = 0;
-  if (L) {
-    const double avail = RY - 0.6 - kCornerFiller - 0.3;
-    w_len = std::max(1.2, rng.Uniform(0.5, 1.0) * avail);
-    west = PlanRow(rng, std::min(w_len, avail), dishwasher_used, false);
+  Scene Build() {
+    PlanRoom();
+    PlanRows();
+    PlanRois();
+    AddRoomShell();
+    BuildRows();
+    BuildFridge();
+    BuildPantry();
+    BuildCountertops();
+    keepout_.push_back(doorway_keepout_);
+    PlaceTable();
+    PlaceRobotStart();
+    return std::move(sc_);
   }
-  if (galley) {
-    const double avail = RX - (pantry ? 2 * pw + 0.15 : 0.0);
-    s_len = std::max(1.2, rng.Uniform(0.5, 1.0) * avail);
-    south = PlanRow(rng, std::min(s_len, avail), dishwasher_used, false);
-  }
-  const bool uppers_n = rng.Chance(0.85), uppers_w = L && rng.Chance(0.85);
-  const double n1 = n0 + RowLength(north);
-  std::vector<ModulePlan> upper_n, upper_w;
-  const double un0 = L ? 0.4 : n0;
-  if (uppers_n) upper_n = PlanRow(rng, n1 - un0, dishwasher_used, true);
-  // south end of the west base row
-  const double w_end = RY - 0.6 - (L ? kCornerFiller : 0.0) - RowLength(west);
-  if (uppers_w) upper_w = PlanRow(rng, (RY - 0.35) - w_end, dishwasher_used, true);
 
-  // --- which containers hold ROIs: a random subset, at least 3
-  std::vector<std::vector<bool>*> flags;
-  for (auto* row : {&north, &west, &south, &upper_n, &upper_w}) {
-    for (auto& p : *row) {
-      p.roi.assign(size_t(std::max(1, p.drawers)), false);
-      for (size_t i = 0; i < p.roi.size(); ++i) p.roi[i] = rng.Chance(0.6);
-      flags.push_back(&p.roi);
+ private:
+  // The room, the layout, the fridge and the pantry.
+  void PlanRoom() {
+    rx_ = rng_.Grid(4.0, 6.0, 0.05);
+    ry_ = rng_.Grid(3.0, 5.0, 0.05);
+    sc_.rx = rx_;
+    sc_.ry = ry_;
+    const int li = rng_.Index(3);
+    sc_.layout = li == 0 ? "single" : li == 1 ? "L" : "galley";
+    l_shape_ = sc_.layout == "L";
+    galley_ = sc_.layout == "galley";
+    fridge_ = rng_.Chance(0.85);
+    fw_ = rng_.Pick(std::vector<double>{0.6, 0.65, 0.7});
+    fh_ = rng_.Grid(1.75, 1.9, 0.01);
+    fridge_west_ = fridge_ && !l_shape_ && rng_.Chance(0.5);
+    pantry_ = rng_.Chance(galley_ ? 0.6 : 0.7);
+    pw_ = rng_.Grid(0.6, 1.0, 0.05);
+  }
+
+  // The base rows (north; west for L; south for galley) and the wall rows above them.
+  void PlanRows() {
+    // north row range [n0, n1] of base modules (fridge outside it)
+    n0_ = l_shape_ ? 0.65 : (fridge_west_ ? fw_ : 0.0);
+    const double n_avail_end =
+        rx_ - ((pantry_ && !galley_) ? 0.6 : 0.0) - ((fridge_ && !fridge_west_) ? fw_ : 0);
+    const double n_target = std::max(2.0, rng_.Uniform(0.6, 1.0) * (n_avail_end - n0_));
+    bool dishwasher_used = false;
+    north_ = PlanRow(rng_, std::min(n_target, n_avail_end - n0_), dishwasher_used, false);
+    if (l_shape_) {
+      const double avail = ry_ - 0.6 - kCornerFiller - 0.3;
+      const double w_len = std::max(1.2, rng_.Uniform(0.5, 1.0) * avail);
+      west_ = PlanRow(rng_, std::min(w_len, avail), dishwasher_used, false);
+    }
+    if (galley_) {
+      const double avail = rx_ - (pantry_ ? 2 * pw_ + 0.15 : 0.0);
+      const double s_len = std::max(1.2, rng_.Uniform(0.5, 1.0) * avail);
+      south_ = PlanRow(rng_, std::min(s_len, avail), dishwasher_used, false);
+    }
+    uppers_n_ = rng_.Chance(0.85);
+    uppers_w_ = l_shape_ && rng_.Chance(0.85);
+    n1_ = n0_ + RowLength(north_);
+    un0_ = l_shape_ ? 0.4 : n0_;
+    if (uppers_n_) upper_n_ = PlanRow(rng_, n1_ - un0_, dishwasher_used, true);
+    // south end of the west base row
+    w_end_ = ry_ - 0.6 - (l_shape_ ? kCornerFiller : 0.0) - RowLength(west_);
+    if (uppers_w_) upper_w_ = PlanRow(rng_, (ry_ - 0.35) - w_end_, dishwasher_used, true);
+  }
+
+  // Which containers hold ROIs: a random subset, at least 3.
+  void PlanRois() {
+    std::vector<std::vector<bool>*> flags;
+    for (auto* row : {&north_, &west_, &south_, &upper_n_, &upper_w_}) {
+      for (auto& p : *row) {
+        p.roi.assign(size_t(std::max(1, p.drawers)), false);
+        for (size_t i = 0; i < p.roi.size(); ++i) p.roi[i] = rng_.Chance(0.6);
+        flags.push_back(&p.roi);
+      }
+    }
+    fridge_roi_ = rng_.Chance(0.6);
+    pantry_roi_ = rng_.Chance(0.6);
+    auto count_rois = [&] {
+      int n = (fridge_ && fridge_roi_ ? 1 : 0) + (pantry_ && pantry_roi_ ? 1 : 0);
+      for (auto* f : flags)
+        for (bool v : *f) n += v;
+      return n;
+    };
+    for (int guard = 0; count_rois() < 3 && guard < 100 && !flags.empty(); ++guard) {
+      auto* f = flags[size_t(rng_.Index(int(flags.size())))];
+      (*f)[size_t(rng_.Index(int(f->size())))] = true;
     }
   }
-  bool fridge_roi = rng.Chance(0.6), pantry_roi = rng.Chance(0.6);
-  auto count_rois = [&] {
-    int n = (fridge && fridge_roi ? 1 : 0) + (pantry && pantry_roi ? 1 : 0);
-    for (auto* f : flags)
-      for (bool v : *f) n += v;
-    return n;
-  };
-  for (int guard = 0; count_rois() < 3 && guard < 100 && !flags.empty(); ++guard) {
-    auto* f = flags[size_t(rng.Index(int(flags.size())))];
-    (*f)[size_t(rng.Index(int(f->size())))] = true;
-  }
 
-  // --- doorway
-  std::vector<WallGap> gaps;
-  Rect doorway_keepout{};
-  if (galley) {
-    const double lo = pantry ? 1.0 : 0.8, hi = RY - 0.75 - 0.9;
-    const double a = hi > lo ? rng.Grid(lo, hi, 0.05) : lo;
-    gaps.push_back({'E', a, a + 0.9});
-    doorway_keepout = {RX - 1.0, a, RX, a + 0.9};
-  } else {
-    const double a = rng.Grid(L ? 1.0 : 0.6, RX - 1.6, 0.05);
-    gaps.push_back({'S', a, a + 0.9});
-    doorway_keepout = {a, 0.0, a + 0.9, 1.0};
-  }
-  FloorAndWalls(m, 0.0, 0.0, RX, RY, gaps);
-
-  // --- build the rows
-  std::vector<Rect> keepout;  // table keep-out: fronts + 1 m
-  if (L) {
-    ModulePlan corner;
-    corner.type = "corner";
-    corner.width = 0.65;
-    b.BuildRow('N', 0.0, +1, {corner}, false);
-  }
-  b.BuildRow('N', n0, +1, north, false);
-  keepout.push_back({0.0, RY - 1.75, RX, RY});
-  if (L) {
-    // A filler between the corner and the west run: without it a west drawer (or the
-    // dishwasher door) next to the corner runs into the handles of the north run's first module.
-    m.AddLink("corner_filler", "world");
-    m.Box("corner_filler", "panel", {0.0, RY - 0.6 - kCornerFiller, 0.1}, {0.6, RY - 0.6, 0.87},
-          "front");
-    m.Box("corner_filler", "plinth", {0.02, RY - 0.6 - kCornerFiller, 0.0}, {0.54, RY - 0.6, 0.1},
-          "dark");
-    b.BuildRow('W', RY - 0.6 - kCornerFiller, -1, west, false);
-    keepout.push_back({0.0, w_end - 0.3, 1.75, RY});
-  }
-  if (galley) {
-    b.BuildRow('S', 0.0, +1, south, false);
-    keepout.push_back({0.0, 0.0, RX, 1.75});
-  }
-  if (uppers_n) {
-    if (L) {
-      const size_t roi0 = m.rois.size(), obj0 = m.objects.size();
-      Section sec;
-      sec.type = "panel";
-      sec.roi = false;
-      Cabinet(m, "upper_corner", {0.2, RY - 0.35, 0.0}, 0.0, 0.4, 0.35, 0.7, 1.40, {sec}, T, false);
-      b.Record("upper_corner", "wall_corner", 0.4, obj0, roi0);
+  // Floor and walls with the doorway (east wall for galley, else south).
+  void AddRoomShell() {
+    std::vector<WallGap> gaps;
+    if (galley_) {
+      const double lo = pantry_ ? 1.0 : 0.8, hi = ry_ - 0.75 - 0.9;
+      const double a = hi > lo ? rng_.Grid(lo, hi, 0.05) : lo;
+      gaps.push_back({'E', a, a + 0.9});
+      doorway_keepout_ = {rx_ - 1.0, a, rx_, a + 0.9};
+    } else {
+      const double a = rng_.Grid(l_shape_ ? 1.0 : 0.6, rx_ - 1.6, 0.05);
+      gaps.push_back({'S', a, a + 0.9});
+      doorway_keepout_ = {a, 0.0, a + 0.9, 1.0};
     }
-    b.BuildRow('N', un0, +1, upper_n, true);
+    FloorAndWalls(sc_.m, 0.0, 0.0, rx_, ry_, gaps);
   }
-  if (uppers_w) b.BuildRow('W', RY - 0.35, -1, upper_w, true);
 
-  // fridge at an end of the north row, hinged towards the counter
-  if (fridge) {
+  // The planned rows; the table keeps out of the fronts + 1 m.
+  void BuildRows() {
+    Model& m = sc_.m;
+    if (l_shape_) {
+      ModulePlan corner;
+      corner.type = "corner";
+      corner.width = 0.65;
+      b_.BuildRow('N', 0.0, +1, {corner}, false);
+    }
+    b_.BuildRow('N', n0_, +1, north_, false);
+    keepout_.push_back({0.0, ry_ - 1.75, rx_, ry_});
+    if (l_shape_) {
+      // A filler between the corner and the west run: without it a west drawer (or the
+      // dishwasher door) next to the corner runs into the handles of the north run's first
+      // module.
+      m.AddLink("corner_filler", "world");
+      m.Box("corner_filler", "panel", {0.0, ry_ - 0.6 - kCornerFiller, 0.1}, {0.6, ry_ - 0.6, 0.87},
+            "front");
+      m.Box("corner_filler", "plinth", {0.02, ry_ - 0.6 - kCornerFiller, 0.0},
+            {0.54, ry_ - 0.6, 0.1}, "dark");
+      b_.BuildRow('W', ry_ - 0.6 - kCornerFiller, -1, west_, false);
+      keepout_.push_back({0.0, w_end_ - 0.3, 1.75, ry_});
+    }
+    if (galley_) {
+      b_.BuildRow('S', 0.0, +1, south_, false);
+      keepout_.push_back({0.0, 0.0, rx_, 1.75});
+    }
+    if (uppers_n_) {
+      if (l_shape_) {
+        const size_t roi0 = m.rois.size(), obj0 = m.objects.size();
+        Section sec;
+        sec.type = "panel";
+        sec.roi = false;
+        Cabinet(m, "upper_corner", {0.2, ry_ - 0.35, 0.0}, 0.0, 0.4, 0.35, 0.7, 1.40, {sec}, T,
+                false);
+        b_.Record("upper_corner", "wall_corner", 0.4, obj0, roi0);
+      }
+      b_.BuildRow('N', un0_, +1, upper_n_, true);
+    }
+    if (uppers_w_) b_.BuildRow('W', ry_ - 0.35, -1, upper_w_, true);
+  }
+
+  // The fridge at an end of the north row, hinged towards the counter.
+  void BuildFridge() {
+    if (!fridge_) return;
+    Model& m = sc_.m;
     const size_t roi0 = m.rois.size(), obj0 = m.objects.size();
-    const double cx = fridge_west ? fw / 2 : n1 + fw / 2;
+    const double cx = fridge_west_ ? fw_ / 2 : n1_ + fw_ / 2;
     Section sec;
     sec.type = "door";
     sec.name = "fridge_door";
     sec.Td = 0.035;
-    sec.door.hinge = fridge_west ? "right" : "left";
+    sec.door.hinge = fridge_west_ ? "right" : "left";
     sec.door.mass = 8.0;
     sec.door.cost = kFridgeCost;
     sec.door.kind = "fridge_door";
@@ -1205,110 +1239,134 @@ Scene BuildKitchen(uint64_t seed, int attempt) {
     sec.shelves = {0.42, 0.82, 1.22};
     sec.shelf_t = 0.006;
     sec.shelf_mat = "glass";
-    sec.roi = fridge_roi;
-    Cabinet(m, "fridge", {cx, RY - 0.7, 0.0}, 0.0, fw, 0.7, fh, 0.02, {sec}, 0.04, false,
+    sec.roi = fridge_roi_;
+    Cabinet(m, "fridge", {cx, ry_ - 0.7, 0.0}, 0.0, fw_, 0.7, fh_, 0.02, {sec}, 0.04, false,
             "appliance");
-    b.Record("fridge", "fridge", fw, obj0, roi0);
+    b_.Record("fridge", "fridge", fw_, obj0, roi0);
   }
-  // pantry with a sliding door: on the east wall (door slides towards -y), or at the east end of
-  // the galley's south row (door slides towards -x into the free gap)
-  Rect pantry_rect{};
-  if (pantry) {
+
+  // The pantry with a sliding door: on the east wall (door slides towards -y), or at the east
+  // end of the galley's south row (door slides towards -x into the free gap).
+  void BuildPantry() {
+    if (!pantry_) return;
+    Model& m = sc_.m;
     const size_t roi0 = m.rois.size(), obj0 = m.objects.size();
-    if (galley) {
-      SlidingCabinet(m, "pantry", {RX - pw / 2 - 0.02, 0.5, 0.0}, 180.0, pw, 0.5, 2.0, 0.02,
-                     {0.45, 0.85, 1.25}, "pantry_door", 8.0, pantry_roi);
-      pantry_rect = {RX - 2 * pw - 0.1, 0.0, RX, 1.6};
+    Rect pantry_rect{};
+    if (galley_) {
+      SlidingCabinet(m, "pantry", {rx_ - pw_ / 2 - 0.02, 0.5, 0.0}, 180.0, pw_, 0.5, 2.0, 0.02,
+                     {0.45, 0.85, 1.25}, "pantry_door", 8.0, pantry_roi_);
+      pantry_rect = {rx_ - 2 * pw_ - 0.1, 0.0, rx_, 1.6};
     } else {
-      const double cy = RY - 0.1 - pw / 2;
-      SlidingCabinet(m, "pantry", {RX - 0.5, cy, 0.0}, -90.0, pw, 0.5, 2.0, 0.02,
-                     {0.45, 0.85, 1.25}, "pantry_door", 8.0, pantry_roi);
-      pantry_rect = {RX - 1.6, cy - 1.5 * pw - 0.1, RX, RY};
+      const double cy = ry_ - 0.1 - pw_ / 2;
+      SlidingCabinet(m, "pantry", {rx_ - 0.5, cy, 0.0}, -90.0, pw_, 0.5, 2.0, 0.02,
+                     {0.45, 0.85, 1.25}, "pantry_door", 8.0, pantry_roi_);
+      pantry_rect = {rx_ - 1.6, cy - 1.5 * pw_ - 0.1, rx_, ry_};
     }
-    keepout.push_back(pantry_rect);
-    b.Record("pantry", "pantry", pw, obj0, roi0);
+    keepout_.push_back(pantry_rect);
+    b_.Record("pantry", "pantry", pw_, obj0, roi0);
   }
-  // countertops
-  {
+
+  // Countertops over the base rows, maybe with an ROI on the north one.
+  void BuildCountertops() {
+    Model& m = sc_.m;
     const size_t roi0 = m.rois.size();
     m.AddLink("countertop", "world");
-    const double fy = RY - 0.6, zc = 0.87;
-    const double c0 = L ? 0.0 : n0;
-    if (n1 > c0 + 1e-9)
-      m.Box("countertop", "north", {c0, fy - 0.02, zc}, {n1, RY, zc + 0.03}, "counter");
-    if (L && !west.empty())
-      m.Box("countertop", "west", {0.0, w_end, zc}, {0.62, fy - 0.02, zc + 0.03}, "counter");
-    const double s1 = RowLength(south);
-    if (galley && s1 > 0)
+    const double fy = ry_ - 0.6, zc = 0.87;
+    const double c0 = l_shape_ ? 0.0 : n0_;
+    if (n1_ > c0 + 1e-9)
+      m.Box("countertop", "north", {c0, fy - 0.02, zc}, {n1_, ry_, zc + 0.03}, "counter");
+    if (l_shape_ && !west_.empty())
+      m.Box("countertop", "west", {0.0, w_end_, zc}, {0.62, fy - 0.02, zc + 0.03}, "counter");
+    const double s1 = RowLength(south_);
+    if (galley_ && s1 > 0)
       m.Box("countertop", "south", {0.0, 0.0, zc}, {s1, 0.62, zc + 0.03}, "counter");
-    if (n1 - n0 >= 1.0 && rng.Chance(0.7)) {
-      const double len = rng.Grid(0.8, std::min(1.7, n1 - n0 - 0.1), 0.05);
-      const double x = rng.Uniform(n0 + 0.05 + len / 2, n1 - 0.05 - len / 2);
+    if (n1_ - n0_ >= 1.0 && rng_.Chance(0.7)) {
+      const double len = rng_.Grid(0.8, std::min(1.7, n1_ - n0_ - 0.1), 0.05);
+      const double x = rng_.Uniform(n0_ + 0.05 + len / 2, n1_ - 0.05 - len / 2);
       m.rois.push_back(
           {"countertop", "countertop", {x, fy + 0.28, zc + 0.03 + ROI_LIFT}, {len, 0.5, 0.0}, {}});
     }
     if (m.L("countertop").shapes.empty()) {
-      m.Box("countertop", "north", {c0, fy - 0.02, zc}, {c0 + 0.1, RY, zc + 0.03}, "counter");
+      m.Box("countertop", "north", {c0, fy - 0.02, zc}, {c0 + 0.1, ry_, zc + 0.03}, "counter");
     }
-    b.Record("countertop", "countertop", n1 - c0, m.objects.size(), roi0);
+    b_.Record("countertop", "countertop", n1_ - c0, m.objects.size(), roi0);
   }
-  keepout.push_back(doorway_keepout);
-  // table and chairs in the free floor (1 m in front of every front, 0.35 m from walls)
-  if (rng.Chance(0.8)) {
+
+  // Table and chairs in the free floor (1 m in front of every front, 0.35 m from walls).
+  void PlaceTable() {
+    if (!rng_.Chance(0.8)) return;
     const std::vector<std::array<double, 2>> sizes = {
         {1.2, 0.8}, {1.0, 0.7}, {1.4, 0.8}, {0.8, 0.8}};
-    const auto ts = rng.Pick(sizes);
-    const int chairs = rng.Chance(0.5) ? 4 : 2;
+    const auto ts = rng_.Pick(sizes);
+    const int chairs = rng_.Chance(0.5) ? 4 : 2;
     for (int tries = 0; tries < 60; ++tries) {
       const double hx = ts[0] / 2 + 0.05, hy = 0.86 + 0.05;
-      if (RX - 2 * hx - 0.7 <= 0 || RY - 2 * hy - 0.7 <= 0) break;
-      const double cx = rng.Grid(0.35 + hx, RX - 0.35 - hx, 0.05);
-      const double cy = rng.Grid(0.35 + hy, RY - 0.35 - hy, 0.05);
+      if (rx_ - 2 * hx - 0.7 <= 0 || ry_ - 2 * hy - 0.7 <= 0) break;
+      const double cx = rng_.Grid(0.35 + hx, rx_ - 0.35 - hx, 0.05);
+      const double cy = rng_.Grid(0.35 + hy, ry_ - 0.35 - hy, 0.05);
       const Rect r{cx - hx, cy - hy, cx + hx, cy + hy};
       bool ok = true;
-      for (const auto& k : keepout) ok = ok && !r.Overlaps(k);
+      for (const auto& k : keepout_) ok = ok && !r.Overlaps(k);
       if (!ok) continue;
-      const size_t roi0 = m.rois.size();
-      Table(m, "table", cx, cy, ts[0], ts[1]);
-      if (rng.Chance(0.7)) {
-        m.rois.push_back({"table_top",
-                          "table",
-                          {0.0, 0.0, 0.75 + ROI_LIFT},
-                          {ts[0] - 0.1, ts[1] - 0.1, 0.0},
-                          {}});
-      }
-      // chairs along the long sides (backs away from the table), as in worlds/kitchen
-      const double off = ts[0] >= 1.2 ? 0.3 : 0.0;
-      const std::vector<double> dxs =
-          chairs == 4 && off > 0 ? std::vector<double>{-off, off} : std::vector<double>{0.0};
-      int k = 0;
-      for (double dx : dxs) {
-        Chair(m, "chair_" + std::to_string(++k), cx + dx, cy + 0.65, 0.0);
-        Chair(m, "chair_" + std::to_string(++k), cx + dx, cy - 0.65, 180.0);
-      }
-      b.Record("table", "table", ts[0], m.objects.size(), roi0);
-      keepout.push_back(r);
+      AddTable(ts, chairs, cx, cy);
+      keepout_.push_back(r);
       break;
     }
   }
-  // robot start: a free spot (>= 0.35 m from every obstacle in the height band)
-  {
-    const std::vector<Obb> closed = WorldBoxes(m, {});
-    sc.start = {RX / 2, RY / 2, std::numbers::pi / 2};
+
+  void AddTable(const std::array<double, 2>& ts, int chairs, double cx, double cy) {
+    Model& m = sc_.m;
+    const size_t roi0 = m.rois.size();
+    Table(m, "table", cx, cy, ts[0], ts[1]);
+    if (rng_.Chance(0.7)) {
+      m.rois.push_back(
+          {"table_top", "table", {0.0, 0.0, 0.75 + ROI_LIFT}, {ts[0] - 0.1, ts[1] - 0.1, 0.0}, {}});
+    }
+    // chairs along the long sides (backs away from the table), as in worlds/kitchen
+    const double off = ts[0] >= 1.2 ? 0.3 : 0.0;
+    const std::vector<double> dxs =
+        chairs == 4 && off > 0 ? std::vector<double>{-off, off} : std::vector<double>{0.0};
+    int k = 0;
+    for (double dx : dxs) {
+      Chair(m, "chair_" + std::to_string(++k), cx + dx, cy + 0.65, 0.0);
+      Chair(m, "chair_" + std::to_string(++k), cx + dx, cy - 0.65, 180.0);
+    }
+    b_.Record("table", "table", ts[0], m.objects.size(), roi0);
+  }
+
+  // Robot start: a free spot (>= 0.35 m from every obstacle in the height band).
+  void PlaceRobotStart() {
+    const std::vector<Obb> closed = WorldBoxes(sc_.m, {});
+    sc_.start = {rx_ / 2, ry_ / 2, std::numbers::pi / 2};
     for (int tries = 0; tries < 400; ++tries) {
-      const double x = rng.Grid(0.4, RX - 0.4, 0.05), y = rng.Grid(0.4, RY - 0.4, 0.05);
+      const double x = rng_.Grid(0.4, rx_ - 0.4, 0.05), y = rng_.Grid(0.4, ry_ - 0.4, 0.05);
       if (FootprintClearance(closed, x, y) >= 0.35) {
-        sc.start.x = x;
-        sc.start.y = y;
+        sc_.start.x = x;
+        sc_.start.y = y;
         break;
       }
     }
     const double yaws[4] = {0.0, 90.0, 180.0, -90.0};
-    sc.start_yaw_deg = yaws[rng.Index(4)];
-    sc.start.yaw = sc.start_yaw_deg * std::numbers::pi / 180.0;
+    sc_.start_yaw_deg = yaws[rng_.Index(4)];
+    sc_.start.yaw = sc_.start_yaw_deg * std::numbers::pi / 180.0;
   }
-  return sc;
-}
+
+  Rng rng_;
+  Scene sc_;
+  Builder b_;  // refers to sc_ and rng_
+  double rx_ = 0, ry_ = 0;
+  bool l_shape_ = false, galley_ = false;
+  bool fridge_ = false, fridge_west_ = false, pantry_ = false;
+  double fw_ = 0, fh_ = 0, pw_ = 0;
+  double n0_ = 0, n1_ = 0, un0_ = 0, w_end_ = 0;
+  std::vector<ModulePlan> north_, west_, south_, upper_n_, upper_w_;
+  bool uppers_n_ = false, uppers_w_ = false;
+  bool fridge_roi_ = false, pantry_roi_ = false;
+  Rect doorway_keepout_{};
+  std::vector<Rect> keepout_;  // table keep-out
+};
+
+Scene BuildKitchen(uint64_t seed, int attempt) { return KitchenBuilder(seed, attempt).Build(); }
 
 GeneratedWorld Finish(const Scene& sc, uint64_t seed, int attempt) {
   GeneratedWorld g;

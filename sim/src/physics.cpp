@@ -250,7 +250,36 @@ struct Simulation::Impl {
     return std::normal_distribution<double>(0.0, sigma)(rng);
   }
 
+  // What Build derives from the world before it creates the Bullet objects.
+  struct Layout {
+    std::vector<int> owner;          // per link: the object whose joint moves it, -1 = static
+    std::vector<Iso3> X_WL;          // link poses at the initial state
+    std::vector<double> q0;          // joint positions at the initial state
+    std::vector<MassProps> mass;     // per object: its welded subtree, in the child link frame
+    std::vector<int> parent_object;  // per object: the multibody object it is mounted on, or -1
+    // Frame of an object's multibody link in Bullet: child link orientation, origin at the COM.
+    Iso3 X_WK(const World& w, int o) const {
+      Iso3 X = X_WL[w.joints[w.objects[o].joint].child_link];
+      X.translation() += X.linear() * mass[o].com;
+      return X;
+    }
+  };
+
   void Build(const World& w, const WorldState& initial);
+  void CreateDynamicsWorld();
+  std::vector<int> LinkOwners(const World& w) const;
+  void AddStaticGeometry(const World& w, const Layout& L);
+  void SetUpObject(const World& w, size_t o, const std::vector<double>& q0);
+  MassProps SubtreeMass(const World& w, const Layout& L, size_t o) const;
+  std::vector<int> ParentObjects(const World& w, const std::vector<int>& owner);
+  void AddMultiBody(const World& w, const Layout& L, size_t root);
+  void SetUpMultiBodyLink(const World& w, const Layout& L, btMultiBody& mb,
+                          const std::vector<int>& link_index, int o);
+  void AddLinkCollider(const World& w, const Layout& L, btMultiBody& mb, int o);
+  void AddJointConstraints(btMultiBody& mb, Object& ob);
+  void AddKeyframedBody(const World& w, const Layout& L, size_t o);
+  void AddRobot(const World& w, const WorldState& initial);
+  void NoteInitialOverlap();
   void ExcludeTouchingPairs(const World& w, const WorldState& initial);
   void SetObjectPositions(const std::vector<double>& q);
   void PlaceRobot();
@@ -273,6 +302,35 @@ struct Simulation::Impl {
 void Simulation::Impl::Build(const World& w, const WorldState& initial) {
   ARTICOVER_CHECK(initial.articulation.size() == w.objects.size());
   world = &w;
+  CreateDynamicsWorld();
+  Layout L;
+  L.owner = LinkOwners(w);
+  // Poses at the initial state give every welded relative pose and the static poses.
+  L.X_WL = LinkPoses(w, initial);
+  L.q0 = JointPositions(w, initial);
+  AddStaticGeometry(w, L);
+
+  objects.resize(w.objects.size());
+  L.mass.resize(w.objects.size());
+  for (size_t o = 0; o < w.objects.size(); ++o) {
+    SetUpObject(w, o, L.q0);
+    L.mass[o] = SubtreeMass(w, L, o);
+  }
+  L.parent_object = ParentObjects(w, L.owner);
+  // One multibody per tree of nested objects.
+  for (size_t root = 0; root < w.objects.size(); ++root) {
+    if (objects[root].kind != Kind::kMultiBody || L.parent_object[root] >= 0) continue;
+    AddMultiBody(w, L, root);
+  }
+  for (size_t o = 0; o < w.objects.size(); ++o) {
+    if (objects[o].kind == Kind::kKeyframed) AddKeyframedBody(w, L, o);
+  }
+  AddRobot(w, initial);
+  ExcludeTouchingPairs(w, initial);
+  NoteInitialOverlap();
+}
+
+void Simulation::Impl::CreateDynamicsWorld() {
   config = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher = std::make_unique<btCollisionDispatcher>(config.get());
   broadphase = std::make_unique<btDbvtBroadphase>();
@@ -281,8 +339,10 @@ void Simulation::Impl::Build(const World& w, const WorldState& initial) {
                                                       solver.get(), config.get());
   dworld->setGravity(btVector3(0, 0, static_cast<btScalar>(-params.gravity_mps2)));
   dworld->getSolverInfo().m_numIterations = 50;
+}
 
-  const size_t n_links = w.links.size();
+// owner[l]: the object whose joint moves link l (nearest object joint above it), -1 = static.
+std::vector<int> Simulation::Impl::LinkOwners(const World& w) const {
   std::vector<int> object_of_joint(w.joints.size(), -1);
   for (size_t o = 0; o < w.objects.size(); ++o) {
     const ArticulatedObject& obj = w.objects[o];
@@ -293,9 +353,8 @@ void Simulation::Impl::Build(const World& w, const WorldState& initial) {
                        "joint '" + w.joints[obj.joint].name + "' is fixed and cannot be actuated");
     object_of_joint[obj.joint] = static_cast<int>(o);
   }
-  // owner[l]: the object whose joint moves link l (nearest object joint above it), -1 = static.
-  std::vector<int> owner(n_links, -1);
-  for (size_t l = 0; l < n_links; ++l) {
+  std::vector<int> owner(w.links.size(), -1);
+  for (size_t l = 0; l < w.links.size(); ++l) {
     int link = static_cast<int>(l);
     int j = w.links[link].parent_joint;
     while (j >= 0) {
@@ -307,21 +366,20 @@ void Simulation::Impl::Build(const World& w, const WorldState& initial) {
       j = w.links[link].parent_joint;
     }
   }
-  // Poses at the initial state give every welded relative pose and the static poses.
-  const std::vector<Iso3> X_WL = LinkPoses(w, initial);
-  const std::vector<double> q0 = JointPositions(w, initial);
+  return owner;
+}
 
-  // ---- static geometry ----
+void Simulation::Impl::AddStaticGeometry(const World& w, const Layout& L) {
   for (const Geometry& g : w.geometries) {
     if (!g.collision || g.role == GeometryRole::kVisualOnly) continue;
-    if (owner[g.link] >= 0) continue;
+    if (L.owner[g.link] >= 0) continue;
     const TriangleMesh& mesh = w.meshes[g.mesh];
     btTransform X_MS;
     btCollisionShape* shape = shapes.StaticShape(mesh, &X_MS);
     if (!shape) continue;
     auto co = std::make_unique<btCollisionObject>();
     co->setCollisionShape(shape);
-    co->setWorldTransform(ToBt(X_WL[g.link]) * X_MS);
+    co->setWorldTransform(ToBt(L.X_WL[g.link]) * X_MS);
     co->setFriction(static_cast<btScalar>(params.friction_coefficient));
     co->setUserIndex(AddName(mesh.name + " (link " + w.links[g.link].name + ")"));
     const bool floor = g.role == GeometryRole::kFloor;
@@ -329,94 +387,98 @@ void Simulation::Impl::Build(const World& w, const WorldState& initial) {
                                floor ? kGroupMoving : (kGroupMoving | kGroupRobot));
     static_objects.push_back(std::move(co));
   }
+}
 
-  // ---- objects ----
-  objects.resize(w.objects.size());
-  std::vector<MassProps> mass(w.objects.size());
-  for (size_t o = 0; o < w.objects.size(); ++o) {
-    const ArticulatedObject& obj = w.objects[o];
-    const Joint& joint = w.joints[obj.joint];
-    Object& ob = objects[o];
-    ob.joint = &joint;
-    ob.kind = joint.type == JointType::kKeyframed ? Kind::kKeyframed : Kind::kMultiBody;
-    ob.revolute = joint.type == JointType::kRevolute || joint.type == JointType::kContinuous;
-    ob.limited = (joint.type == JointType::kRevolute || joint.type == JointType::kPrismatic) &&
-                 std::isfinite(joint.lower) && std::isfinite(joint.upper) &&
-                 joint.lower < joint.upper;
-    ob.lower = joint.lower;
-    ob.upper = joint.upper;
-    if (ob.kind == Kind::kKeyframed) {
-      ob.speed_limit = params.keyframe_speed_per_s;
-      ob.tolerance = 1e-6;
-      ob.limited = true;
-      ob.lower = 0.0;
-      ob.upper = 1.0;
-    } else if (ob.revolute) {
-      ob.speed_limit = joint.velocity > 0 ? joint.velocity : params.default_revolute_speed_radps;
-      ob.tolerance = params.revolute_tolerance_rad;
-    } else {
-      ob.speed_limit = joint.velocity > 0 ? joint.velocity : params.default_prismatic_speed_mps;
-      ob.tolerance = params.prismatic_tolerance_m;
-    }
-    ob.q_target = q0[obj.joint];
-    ob.q = q0[obj.joint];
-
-    // Mass properties of the welded subtree, in the child link frame.
-    const int child = joint.child_link;
-    const Iso3 X_CW = X_WL[child].inverse();
-    MassProps& mp = mass[o];
-    std::vector<double> m_l;
-    std::vector<Vec3> c_l, i_l;
-    for (size_t l = 0; l < n_links; ++l) {
-      if (owner[l] != static_cast<int>(o)) continue;
-      const Iso3 X_CL = X_CW * X_WL[l];
-      AlignedBox3 box;
-      for (const Geometry& g : w.geometries) {
-        if (g.link != static_cast<int>(l) || !g.collision || g.role == GeometryRole::kVisualOnly)
-          continue;
-        for (const Vec3f& p : w.meshes[g.mesh].positions) box.extend(X_CL * p.cast<double>());
-      }
-      const Link& link = w.links[l];
-      const Vec3 size = box.isEmpty() ? Vec3::Zero() : Vec3(box.sizes().cwiseMax(0.01));
-      double m = 0.0;
-      if (link.mass_kg) {
-        m = *link.mass_kg;
-      } else if (!box.isEmpty()) {
-        m = params.density_kg_m3 * size.prod();
-      }
-      if (m <= 0.0) continue;
-      const Vec3 com = link.com_in_link_m
-                           ? Vec3(X_CL * *link.com_in_link_m)
-                           : (box.isEmpty() ? Vec3(X_CL.translation()) : Vec3(box.center()));
-      Vec3 inertia = BoxInertia(m, size);
-      if (link.inertia_diag_kgm2) {
-        const Eigen::Matrix3d R = X_CL.linear();
-        inertia = (R * link.inertia_diag_kgm2->asDiagonal() * R.transpose()).diagonal();
-      }
-      m_l.push_back(m);
-      c_l.push_back(com);
-      i_l.push_back(inertia);
-      mp.mass += m;
-    }
-    if (mp.mass > 0.0) {
-      for (size_t k = 0; k < m_l.size(); ++k) mp.com += m_l[k] / mp.mass * c_l[k];
-      for (size_t k = 0; k < m_l.size(); ++k) {
-        const Vec3 r = c_l[k] - mp.com;
-        mp.inertia +=
-            i_l[k] + m_l[k] * Vec3(r.y() * r.y() + r.z() * r.z(), r.x() * r.x() + r.z() * r.z(),
-                                   r.x() * r.x() + r.y() * r.y());
-      }
-    }
-    if (mp.mass < params.min_link_mass_kg) {
-      const double scale = mp.mass > 0 ? params.min_link_mass_kg / mp.mass : 0.0;
-      mp.inertia =
-          mp.mass > 0 ? Vec3(mp.inertia * scale) : Vec3::Constant(0.01 * params.min_link_mass_kg);
-      mp.mass = params.min_link_mass_kg;
-    }
-    mp.inertia = mp.inertia.cwiseMax(1e-4 * mp.mass);
+// The controller's view of object o: kind, limits, speed limit, tolerance, initial target.
+void Simulation::Impl::SetUpObject(const World& w, size_t o, const std::vector<double>& q0) {
+  const ArticulatedObject& obj = w.objects[o];
+  const Joint& joint = w.joints[obj.joint];
+  Object& ob = objects[o];
+  ob.joint = &joint;
+  ob.kind = joint.type == JointType::kKeyframed ? Kind::kKeyframed : Kind::kMultiBody;
+  ob.revolute = joint.type == JointType::kRevolute || joint.type == JointType::kContinuous;
+  ob.limited = (joint.type == JointType::kRevolute || joint.type == JointType::kPrismatic) &&
+               std::isfinite(joint.lower) && std::isfinite(joint.upper) &&
+               joint.lower < joint.upper;
+  ob.lower = joint.lower;
+  ob.upper = joint.upper;
+  if (ob.kind == Kind::kKeyframed) {
+    ob.speed_limit = params.keyframe_speed_per_s;
+    ob.tolerance = 1e-6;
+    ob.limited = true;
+    ob.lower = 0.0;
+    ob.upper = 1.0;
+  } else if (ob.revolute) {
+    ob.speed_limit = joint.velocity > 0 ? joint.velocity : params.default_revolute_speed_radps;
+    ob.tolerance = params.revolute_tolerance_rad;
+  } else {
+    ob.speed_limit = joint.velocity > 0 ? joint.velocity : params.default_prismatic_speed_mps;
+    ob.tolerance = params.prismatic_tolerance_m;
   }
+  ob.q_target = q0[obj.joint];
+  ob.q = q0[obj.joint];
+}
 
-  // Parent object of each object (the owner of its joint's parent link), if simulated together.
+// Mass properties of object o's welded subtree, in the child link frame: each link's own
+// (URDF) values or its collision box at params.density_kg_m3, combined about the common COM.
+MassProps Simulation::Impl::SubtreeMass(const World& w, const Layout& L, size_t o) const {
+  const Joint& joint = w.joints[w.objects[o].joint];
+  const Iso3 X_CW = L.X_WL[joint.child_link].inverse();
+  MassProps mp;
+  std::vector<double> m_l;
+  std::vector<Vec3> c_l, i_l;
+  for (size_t l = 0; l < w.links.size(); ++l) {
+    if (L.owner[l] != static_cast<int>(o)) continue;
+    const Iso3 X_CL = X_CW * L.X_WL[l];
+    AlignedBox3 box;
+    for (const Geometry& g : w.geometries) {
+      if (g.link != static_cast<int>(l) || !g.collision || g.role == GeometryRole::kVisualOnly)
+        continue;
+      for (const Vec3f& p : w.meshes[g.mesh].positions) box.extend(X_CL * p.cast<double>());
+    }
+    const Link& link = w.links[l];
+    const Vec3 size = box.isEmpty() ? Vec3::Zero() : Vec3(box.sizes().cwiseMax(0.01));
+    double m = 0.0;
+    if (link.mass_kg) {
+      m = *link.mass_kg;
+    } else if (!box.isEmpty()) {
+      m = params.density_kg_m3 * size.prod();
+    }
+    if (m <= 0.0) continue;
+    const Vec3 com = link.com_in_link_m
+                         ? Vec3(X_CL * *link.com_in_link_m)
+                         : (box.isEmpty() ? Vec3(X_CL.translation()) : Vec3(box.center()));
+    Vec3 inertia = BoxInertia(m, size);
+    if (link.inertia_diag_kgm2) {
+      const Eigen::Matrix3d R = X_CL.linear();
+      inertia = (R * link.inertia_diag_kgm2->asDiagonal() * R.transpose()).diagonal();
+    }
+    m_l.push_back(m);
+    c_l.push_back(com);
+    i_l.push_back(inertia);
+    mp.mass += m;
+  }
+  if (mp.mass > 0.0) {
+    for (size_t k = 0; k < m_l.size(); ++k) mp.com += m_l[k] / mp.mass * c_l[k];
+    for (size_t k = 0; k < m_l.size(); ++k) {
+      const Vec3 r = c_l[k] - mp.com;
+      mp.inertia +=
+          i_l[k] + m_l[k] * Vec3(r.y() * r.y() + r.z() * r.z(), r.x() * r.x() + r.z() * r.z(),
+                                 r.x() * r.x() + r.y() * r.y());
+    }
+  }
+  if (mp.mass < params.min_link_mass_kg) {
+    const double scale = mp.mass > 0 ? params.min_link_mass_kg / mp.mass : 0.0;
+    mp.inertia =
+        mp.mass > 0 ? Vec3(mp.inertia * scale) : Vec3::Constant(0.01 * params.min_link_mass_kg);
+    mp.mass = params.min_link_mass_kg;
+  }
+  mp.inertia = mp.inertia.cwiseMax(1e-4 * mp.mass);
+  return mp;
+}
+
+// Parent object of each object (the owner of its joint's parent link), if simulated together.
+std::vector<int> Simulation::Impl::ParentObjects(const World& w, const std::vector<int>& owner) {
   std::vector<int> parent_object(w.objects.size(), -1);
   for (size_t o = 0; o < w.objects.size(); ++o) {
     const int po = owner[w.joints[w.objects[o].joint].parent_link];
@@ -428,157 +490,159 @@ void Simulation::Impl::Build(const World& w, const WorldState& initial) {
                       w.objects[po].name + ": its base is frozen at the initial pose");
     }
   }
-  // Frame of each multibody link in Bullet: child link orientation, origin at the COM.
-  auto X_WK = [&](int o) {
-    Iso3 X = X_WL[w.joints[w.objects[o].joint].child_link];
-    X.translation() += X.linear() * mass[o].com;
-    return X;
-  };
+  return parent_object;
+}
 
-  // ---- multibodies: one per tree of nested objects ----
-  std::vector<btMultiBodyLinkCollider*> collider_of(w.objects.size(), nullptr);
-  for (size_t root = 0; root < w.objects.size(); ++root) {
-    if (objects[root].kind != Kind::kMultiBody || parent_object[root] >= 0) continue;
-    std::vector<int> order{static_cast<int>(root)};  // BFS: parents before children
-    for (size_t k = 0; k < order.size(); ++k) {
-      for (size_t o = 0; o < w.objects.size(); ++o) {
-        if (parent_object[o] == order[k]) order.push_back(static_cast<int>(o));
-      }
+// The fixed-base multibody of the tree of nested objects under `root`, its colliders and its
+// joint motors and limits.
+void Simulation::Impl::AddMultiBody(const World& w, const Layout& L, size_t root) {
+  std::vector<int> order{static_cast<int>(root)};  // BFS: parents before children
+  for (size_t k = 0; k < order.size(); ++k) {
+    for (size_t o = 0; o < w.objects.size(); ++o) {
+      if (L.parent_object[o] == order[k]) order.push_back(static_cast<int>(o));
     }
-    std::vector<int> link_index(w.objects.size(), -1);
-    for (size_t k = 0; k < order.size(); ++k) link_index[order[k]] = static_cast<int>(k);
-
-    const int root_parent_link = w.joints[w.objects[root].joint].parent_link;
-    const Iso3 X_WB = X_WL[root_parent_link];
-    auto mb = std::make_unique<btMultiBody>(static_cast<int>(order.size()), 1.0f,
-                                            btVector3(1, 1, 1), /*fixedBase=*/true,
-                                            /*canSleep=*/false);
-    mb->setBaseWorldTransform(ToBt(X_WB));
-    mb->setHasSelfCollision(false);
-    mb->setLinearDamping(0.0f);
-    mb->setAngularDamping(0.0f);
-    mb->setUseGyroTerm(true);
-    for (int o : order) {
-      const ArticulatedObject& obj = w.objects[o];
-      const Joint& joint = w.joints[obj.joint];
-      const int po = parent_object[o];
-      // Bullet parent frame F: the base (root) or the parent object's COM frame.
-      const Iso3 X_WF = po < 0 ? X_WB : X_WK(po);
-      const Iso3 X_WJ = X_WL[joint.parent_link] * joint.X_PJ;
-      const Iso3 X_FJ = X_WF.inverse() * X_WJ;
-      const Eigen::Quaterniond q_FJ(X_FJ.linear());
-      const btQuaternion rot_parent_to_this =
-          btQuaternion(static_cast<btScalar>(q_FJ.x()), static_cast<btScalar>(q_FJ.y()),
-                       static_cast<btScalar>(q_FJ.z()), static_cast<btScalar>(q_FJ.w()))
-              .inverse();
-      const btVector3 axis = ToBt(Vec3(joint.axis.normalized()));
-      const int parent_index = po < 0 ? -1 : link_index[po];
-      if (objects[o].revolute) {
-        mb->setupRevolute(link_index[o], static_cast<btScalar>(mass[o].mass), ToBt(mass[o].inertia),
-                          parent_index, rot_parent_to_this, axis, ToBt(Vec3(X_FJ.translation())),
-                          ToBt(mass[o].com), /*disableParentCollision=*/true);
-      } else {
-        mb->setupPrismatic(link_index[o], static_cast<btScalar>(mass[o].mass),
-                           ToBt(mass[o].inertia), parent_index, rot_parent_to_this, axis,
-                           ToBt(Vec3(X_FJ.translation())), ToBt(mass[o].com),
-                           /*disableParentCollision=*/true);
-      }
-    }
-    mb->finalizeMultiDof();
-    for (int o : order)
-      mb->setJointPos(link_index[o], static_cast<btScalar>(q0[w.objects[o].joint]));
-    dworld->addMultiBody(mb.get(), kGroupMoving,
-                         kGroupStatic | kGroupFloor | kGroupMoving | kGroupRobot);
-
-    const double dt_sub = params.time_step_s / params.substeps;
-    for (int o : order) {
-      Object& ob = objects[o];
-      ob.mb = mb.get();
-      ob.link = link_index[o];
-      // Collider: compound of convex pieces in the link's COM frame.
-      const Iso3 X_KW = X_WK(o).inverse();
-      btCompoundShape* compound = nullptr;
-      for (const Geometry& g : w.geometries) {
-        if (owner[g.link] != o || !g.collision || g.role == GeometryRole::kVisualOnly) continue;
-        btTransform X_MS;
-        btCollisionShape* piece =
-            shapes.ConvexShape(w.meshes[g.mesh], params.collision_margin_m, &X_MS);
-        if (!piece) continue;
-        if (!compound) compound = shapes.NewCompound();
-        compound->addChildShape(ToBt(X_KW * X_WL[g.link]) * X_MS, piece);
-      }
-      if (compound) {
-        auto col = std::make_unique<LinkCollider>(mb.get(), ob.link);
-        col->setCollisionShape(compound);
-        col->setFriction(static_cast<btScalar>(params.friction_coefficient));
-        col->setWorldTransform(ToBt(X_WK(o)));
-        col->setUserIndex(AddName("object " + w.objects[o].name));
-        dworld->addCollisionObject(col.get(), kGroupMoving,
-                                   kGroupStatic | kGroupFloor | kGroupMoving | kGroupRobot);
-        mb->getLink(ob.link).m_collider = col.get();
-        collider_of[o] = col.get();
-        ob.collider = col.get();
-        link_colliders.push_back(std::move(col));
-      }
-      const double effort = ob.joint->effort > 0
-                                ? ob.joint->effort
-                                : (ob.revolute ? params.default_revolute_effort_Nm
-                                               : params.default_prismatic_effort_N);
-      auto motor = std::make_unique<btMultiBodyJointMotor>(mb.get(), ob.link, 0.0f,
-                                                           static_cast<btScalar>(effort * dt_sub));
-      ob.motor = motor.get();
-      dworld->addMultiBodyConstraint(motor.get());
-      constraints.push_back(std::move(motor));
-      if (params.joint_friction > 0) {
-        auto fr = std::make_unique<btMultiBodyJointMotor>(
-            mb.get(), ob.link, 0.0f, static_cast<btScalar>(params.joint_friction * dt_sub));
-        ob.friction = fr.get();
-        dworld->addMultiBodyConstraint(fr.get());
-        constraints.push_back(std::move(fr));
-      }
-      if (ob.limited) {
-        auto lim = std::make_unique<btMultiBodyJointLimitConstraint>(
-            mb.get(), ob.link, static_cast<btScalar>(ob.lower), static_cast<btScalar>(ob.upper));
-        dworld->addMultiBodyConstraint(lim.get());
-        constraints.push_back(std::move(lim));
-      }
-    }
-    multibodies.push_back(std::move(mb));
   }
+  std::vector<int> link_index(w.objects.size(), -1);
+  for (size_t k = 0; k < order.size(); ++k) link_index[order[k]] = static_cast<int>(k);
 
-  // ---- keyframed objects: kinematic bodies ----
-  for (size_t o = 0; o < w.objects.size(); ++o) {
+  const int root_parent_link = w.joints[w.objects[root].joint].parent_link;
+  auto mb = std::make_unique<btMultiBody>(static_cast<int>(order.size()), 1.0f, btVector3(1, 1, 1),
+                                          /*fixedBase=*/true,
+                                          /*canSleep=*/false);
+  mb->setBaseWorldTransform(ToBt(L.X_WL[root_parent_link]));
+  mb->setHasSelfCollision(false);
+  mb->setLinearDamping(0.0f);
+  mb->setAngularDamping(0.0f);
+  mb->setUseGyroTerm(true);
+  for (int o : order) SetUpMultiBodyLink(w, L, *mb, link_index, o);
+  mb->finalizeMultiDof();
+  for (int o : order)
+    mb->setJointPos(link_index[o], static_cast<btScalar>(L.q0[w.objects[o].joint]));
+  dworld->addMultiBody(mb.get(), kGroupMoving,
+                       kGroupStatic | kGroupFloor | kGroupMoving | kGroupRobot);
+  for (int o : order) {
     Object& ob = objects[o];
-    if (ob.kind != Kind::kKeyframed) continue;
-    const Joint& joint = *ob.joint;
-    ob.X_WJ = X_WL[joint.parent_link] * joint.X_PJ;
-    const Iso3 X_CW = X_WL[joint.child_link].inverse();
-    btCompoundShape* compound = nullptr;
-    for (const Geometry& g : w.geometries) {
-      if (owner[g.link] != static_cast<int>(o) || !g.collision ||
-          g.role == GeometryRole::kVisualOnly)
-        continue;
-      btTransform X_MS;
-      btCollisionShape* piece =
-          shapes.ConvexShape(w.meshes[g.mesh], params.collision_margin_m, &X_MS);
-      if (!piece) continue;
-      if (!compound) compound = shapes.NewCompound();
-      compound->addChildShape(ToBt(X_CW * X_WL[g.link]) * X_MS, piece);
-    }
-    if (!compound) continue;
-    btRigidBody::btRigidBodyConstructionInfo info(0.0f, nullptr, compound);
-    auto body = std::make_unique<btRigidBody>(info);
-    body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
-    body->setActivationState(DISABLE_DEACTIVATION);
-    body->setWorldTransform(ToBt(X_WL[joint.child_link]));
-    body->setUserIndex(AddName("object " + w.objects[o].name));
-    dworld->addRigidBody(body.get(), kGroupMoving,
-                         kGroupStatic | kGroupFloor | kGroupMoving | kGroupRobot);
-    ob.collider = body.get();
-    kinematic_bodies.push_back(std::move(body));
+    ob.mb = mb.get();
+    ob.link = link_index[o];
+    AddLinkCollider(w, L, *mb, o);
+    AddJointConstraints(*mb, ob);
   }
+  multibodies.push_back(std::move(mb));
+}
 
-  // ---- robot base: kinematic cylinder ----
+void Simulation::Impl::SetUpMultiBodyLink(const World& w, const Layout& L, btMultiBody& mb,
+                                          const std::vector<int>& link_index, int o) {
+  const Joint& joint = w.joints[w.objects[o].joint];
+  const int po = L.parent_object[o];
+  // Bullet parent frame F: the base (the root's parent link) or the parent object's COM frame.
+  const Iso3 X_WF = po < 0 ? L.X_WL[joint.parent_link] : L.X_WK(w, po);
+  const Iso3 X_WJ = L.X_WL[joint.parent_link] * joint.X_PJ;
+  const Iso3 X_FJ = X_WF.inverse() * X_WJ;
+  const Eigen::Quaterniond q_FJ(X_FJ.linear());
+  const btQuaternion rot_parent_to_this =
+      btQuaternion(static_cast<btScalar>(q_FJ.x()), static_cast<btScalar>(q_FJ.y()),
+                   static_cast<btScalar>(q_FJ.z()), static_cast<btScalar>(q_FJ.w()))
+          .inverse();
+  const btVector3 axis = ToBt(Vec3(joint.axis.normalized()));
+  const int parent_index = po < 0 ? -1 : link_index[po];
+  const MassProps& mp = L.mass[o];
+  if (objects[o].revolute) {
+    mb.setupRevolute(link_index[o], static_cast<btScalar>(mp.mass), ToBt(mp.inertia), parent_index,
+                     rot_parent_to_this, axis, ToBt(Vec3(X_FJ.translation())), ToBt(mp.com),
+                     /*disableParentCollision=*/true);
+  } else {
+    mb.setupPrismatic(link_index[o], static_cast<btScalar>(mp.mass), ToBt(mp.inertia), parent_index,
+                      rot_parent_to_this, axis, ToBt(Vec3(X_FJ.translation())), ToBt(mp.com),
+                      /*disableParentCollision=*/true);
+  }
+}
+
+// Collider of object o's multibody link: a compound of convex pieces in the link's COM frame.
+void Simulation::Impl::AddLinkCollider(const World& w, const Layout& L, btMultiBody& mb, int o) {
+  Object& ob = objects[o];
+  const Iso3 X_KW = L.X_WK(w, o).inverse();
+  btCompoundShape* compound = nullptr;
+  for (const Geometry& g : w.geometries) {
+    if (L.owner[g.link] != o || !g.collision || g.role == GeometryRole::kVisualOnly) continue;
+    btTransform X_MS;
+    btCollisionShape* piece =
+        shapes.ConvexShape(w.meshes[g.mesh], params.collision_margin_m, &X_MS);
+    if (!piece) continue;
+    if (!compound) compound = shapes.NewCompound();
+    compound->addChildShape(ToBt(X_KW * L.X_WL[g.link]) * X_MS, piece);
+  }
+  if (!compound) return;
+  auto col = std::make_unique<LinkCollider>(&mb, ob.link);
+  col->setCollisionShape(compound);
+  col->setFriction(static_cast<btScalar>(params.friction_coefficient));
+  col->setWorldTransform(ToBt(L.X_WK(w, o)));
+  col->setUserIndex(AddName("object " + w.objects[o].name));
+  dworld->addCollisionObject(col.get(), kGroupMoving,
+                             kGroupStatic | kGroupFloor | kGroupMoving | kGroupRobot);
+  mb.getLink(ob.link).m_collider = col.get();
+  ob.collider = col.get();
+  link_colliders.push_back(std::move(col));
+}
+
+// The joint motor (the controller), the joint friction motor and the joint limit of ob.
+void Simulation::Impl::AddJointConstraints(btMultiBody& mb, Object& ob) {
+  const double dt_sub = params.time_step_s / params.substeps;
+  const double effort = ob.joint->effort > 0 ? ob.joint->effort
+                                             : (ob.revolute ? params.default_revolute_effort_Nm
+                                                            : params.default_prismatic_effort_N);
+  auto motor = std::make_unique<btMultiBodyJointMotor>(&mb, ob.link, 0.0f,
+                                                       static_cast<btScalar>(effort * dt_sub));
+  ob.motor = motor.get();
+  dworld->addMultiBodyConstraint(motor.get());
+  constraints.push_back(std::move(motor));
+  if (params.joint_friction > 0) {
+    auto fr = std::make_unique<btMultiBodyJointMotor>(
+        &mb, ob.link, 0.0f, static_cast<btScalar>(params.joint_friction * dt_sub));
+    ob.friction = fr.get();
+    dworld->addMultiBodyConstraint(fr.get());
+    constraints.push_back(std::move(fr));
+  }
+  if (ob.limited) {
+    auto lim = std::make_unique<btMultiBodyJointLimitConstraint>(
+        &mb, ob.link, static_cast<btScalar>(ob.lower), static_cast<btScalar>(ob.upper));
+    dworld->addMultiBodyConstraint(lim.get());
+    constraints.push_back(std::move(lim));
+  }
+}
+
+// A keyframed object: a kinematic body of convex pieces in its child link frame.
+void Simulation::Impl::AddKeyframedBody(const World& w, const Layout& L, size_t o) {
+  Object& ob = objects[o];
+  const Joint& joint = *ob.joint;
+  ob.X_WJ = L.X_WL[joint.parent_link] * joint.X_PJ;
+  const Iso3 X_CW = L.X_WL[joint.child_link].inverse();
+  btCompoundShape* compound = nullptr;
+  for (const Geometry& g : w.geometries) {
+    if (L.owner[g.link] != static_cast<int>(o) || !g.collision ||
+        g.role == GeometryRole::kVisualOnly)
+      continue;
+    btTransform X_MS;
+    btCollisionShape* piece =
+        shapes.ConvexShape(w.meshes[g.mesh], params.collision_margin_m, &X_MS);
+    if (!piece) continue;
+    if (!compound) compound = shapes.NewCompound();
+    compound->addChildShape(ToBt(X_CW * L.X_WL[g.link]) * X_MS, piece);
+  }
+  if (!compound) return;
+  btRigidBody::btRigidBodyConstructionInfo info(0.0f, nullptr, compound);
+  auto body = std::make_unique<btRigidBody>(info);
+  body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+  body->setActivationState(DISABLE_DEACTIVATION);
+  body->setWorldTransform(ToBt(L.X_WL[joint.child_link]));
+  body->setUserIndex(AddName("object " + w.objects[o].name));
+  dworld->addRigidBody(body.get(), kGroupMoving,
+                       kGroupStatic | kGroupFloor | kGroupMoving | kGroupRobot);
+  ob.collider = body.get();
+  kinematic_bodies.push_back(std::move(body));
+}
+
+// The robot base: a kinematic cylinder over the robot's height band, at the initial pose.
+void Simulation::Impl::AddRobot(const World& w, const WorldState& initial) {
   const double bottom = w.floor_z + w.robot.height_band_min_m;
   const double top = std::max(initial.camera_height_m + w.floor_z, bottom + 0.1);
   const double half_h = 0.5 * (top - bottom);
@@ -598,9 +662,9 @@ void Simulation::Impl::Build(const World& w, const WorldState& initial) {
   tilt = initial.camera_tilt_rad;
   camera_height = initial.camera_height_m;
   PlaceRobot();
+}
 
-  ExcludeTouchingPairs(w, initial);
-
+void Simulation::Impl::NoteInitialOverlap() {
   PenetrationCallback overlap;
   overlap.self = robot.get();
   overlap.m_collisionFilterGroup = kGroupRobot;
