@@ -113,6 +113,232 @@ void OpeningEdges(const std::string& prefix, int axis_a, double lo, double hi, d
 
 double Extent(const AlignedBox3& b, int axis) { return b.max()[axis] - b.min()[axis]; }
 
+// Where the robot stands: the reachable plane's centre (outward fallback).
+Eigen::Vector2d ReachCentre(const World& world) {
+  for (const ReachableSurface& r : world.reachable) {
+    if (r.kind == ReachableSurface::Kind::kPlane) return r.region.center();
+  }
+  return Eigen::Vector2d::Zero();
+}
+
+// The object under test closed (b0) and at the tested p (bp), and its opening's axes.
+struct ObjectOpening {
+  const World& world;
+  const ArticulatedObject& obj;
+  const Joint& joint;
+  const std::vector<Iso3>& X_WL;  // at the tested p
+  Eigen::Vector2d reach_centre;
+  AlignedBox3 b0, bp, parent;
+  int axis_a = 0, axis_h = 1;  // long horizontal axis, the other one
+  Eigen::Vector2d move;        // of the moving part's centre, closed to tested
+  double rot = 0.0;            // rotation of the moving part, closed to tested
+
+  ObjectOpening(const World& w, const WorldState& state, const std::vector<Iso3>& X_WL_p,
+                int object, const Eigen::Vector2d& reach)
+      : world(w),
+        obj(w.objects[size_t(object)]),
+        joint(w.joints[size_t(obj.joint)]),
+        X_WL(X_WL_p),
+        reach_centre(reach) {
+    WorldState closed = state;
+    closed.articulation[size_t(object)] = 0.0;
+    const std::vector<Iso3> X_WL0 = LinkPoses(world, closed);
+    b0 = LinkBounds(world, X_WL0, joint.child_link);
+    bp = LinkBounds(world, X_WL, joint.child_link);
+    if (b0.isEmpty()) {
+      throw InputError(world.source.string(), "object " + obj.name,
+                       "its child link '" + world.links[size_t(joint.child_link)].name +
+                           "' has no collision geometry: no opening to derive");
+    }
+    parent = LinkBounds(world, X_WL, joint.parent_link);
+    axis_a = Extent(b0, 0) >= Extent(b0, 1) ? 0 : 1;
+    axis_h = 1 - axis_a;
+    move = (bp.center() - b0.center()).head<2>();
+    const Iso3 X_WC0 = X_WL0[size_t(joint.child_link)], X_WCp = X_WL[size_t(joint.child_link)];
+    rot = Eigen::AngleAxisd(X_WC0.linear().transpose() * X_WCp.linear()).angle();
+  }
+
+  bool Revolute() const {
+    return joint.type == JointType::kRevolute || joint.type == JointType::kContinuous ||
+           (joint.type == JointType::kKeyframed && rot > 0.05);
+  }
+
+  // Outward sign along h: where the moving part went, else away from the parent (unless the
+  // parent is the root), else towards the reachable region.
+  double OutwardSign(bool use_motion) const {
+    if (use_motion && std::abs(move[axis_h]) > 1e-3) return move[axis_h] > 0 ? 1.0 : -1.0;
+    if (joint.parent_link != 0 && !parent.isEmpty()) {
+      const double d = b0.center()[axis_h] - parent.center()[axis_h];
+      if (std::abs(d) > 1e-3) return d > 0 ? 1.0 : -1.0;
+    }
+    return reach_centre[axis_h] - b0.center()[axis_h] >= 0 ? 1.0 : -1.0;
+  }
+
+  [[noreturn]] void TooSmall(const std::string& what) const {
+    throw InputError(world.source.string(), "object " + obj.name,
+                     what + ": no opening to place anchors at");
+  }
+
+  void DoorEdges(const AnchorOptions& o, std::vector<Edge>* edges) const {
+    if (rot < 0.05) TooSmall("the tested p opens the door by only " + Num(rot) + " rad");
+    const double s = OutwardSign(true);
+    const double outer = s > 0 ? b0.max()[axis_h] : b0.min()[axis_h];
+    const Vec3 hinge_W = X_WL[size_t(joint.parent_link)] * joint.X_PJ.translation();
+    const bool lo_is_hinge =
+        std::abs(hinge_W[axis_a] - b0.min()[axis_a]) < std::abs(hinge_W[axis_a] - b0.max()[axis_a]);
+    OpeningEdges(obj.name, axis_a, b0.min()[axis_a], b0.max()[axis_a], outer, s, b0.min().z(),
+                 b0.max().z(), o.points_per_edge, o, lo_is_hinge ? "hinge_edge" : "free_edge",
+                 lo_is_hinge ? "free_edge" : "hinge_edge", edges);
+  }
+
+  void DrawerEdges(const AnchorOptions& o, std::vector<Edge>* edges) const {
+    if (std::abs(move[axis_h]) < 0.05) {
+      TooSmall("the tested p pulls the drawer out by only " + Num(move.norm()) + " m");
+    }
+    const double s = move[axis_h] > 0 ? 1.0 : -1.0;
+    const double outer = s > 0 ? b0.max()[axis_h] : b0.min()[axis_h];
+    OpeningEdges(obj.name, axis_a, bp.min()[axis_a], bp.max()[axis_a], outer, s,
+                 bp.max().z() + 0.02, bp.max().z() + 0.02, 1, o, "front_edge_lo", "front_edge_hi",
+                 edges);
+  }
+
+  void SlidingDoorEdges(const AnchorOptions& o, std::vector<Edge>* edges) const {
+    const double l0 = b0.min()[axis_a], h0 = b0.max()[axis_a];
+    const double lp = bp.min()[axis_a], hp = bp.max()[axis_a];
+    const double left = std::min(h0, lp) - l0, right = h0 - std::max(l0, hp);
+    double lo = l0, hi = h0;
+    if (left >= right) {
+      hi = std::min(h0, lp);
+    } else {
+      lo = std::max(l0, hp);
+    }
+    if (hi - lo < 0.05) {
+      TooSmall("the tested p uncovers only " + Num(std::max(0.0, hi - lo)) + " m of the opening");
+    }
+    const double s = OutwardSign(false);
+    // In front of the outermost of the panel's two positions (it slides in a track in front).
+    const double outer = s > 0 ? std::max(b0.max()[axis_h], bp.max()[axis_h])
+                               : std::min(b0.min()[axis_h], bp.min()[axis_h]);
+    OpeningEdges(obj.name, axis_a, lo, hi, outer, s, b0.min().z(), b0.max().z(), o.points_per_edge,
+                 o, "edge_lo", "edge_hi", edges);
+  }
+};
+
+// The opening edges of the object under test (a door, a drawer or a sliding door by how its
+// moving part moved), with a note on how it was treated.
+std::vector<Edge> ObjectEdges(const World& world, const WorldState& state,
+                              const std::vector<Iso3>& X_WL, int object, const AnchorOptions& o,
+                              AnchorSet* set) {
+  const ObjectOpening op(world, state, X_WL, object, ReachCentre(world));
+  const bool revolute = op.Revolute();
+  const std::string kind = revolute ? "door"
+                           : std::abs(op.move[op.axis_h]) >= std::abs(op.move[op.axis_a])
+                               ? "drawer"
+                               : "sliding_door";
+  set->notes.push_back("object '" + op.obj.name +
+                       "' (p = " + Num(state.articulation[size_t(object)]) + "): treated as " +
+                       kind + " (joint " + op.joint.name + ", long axis " +
+                       (op.axis_a == 0 ? "x" : "y") + ")");
+  std::vector<Edge> edges;
+  if (revolute) {
+    op.DoorEdges(o, &edges);
+  } else if (kind == "drawer") {
+    op.DrawerEdges(o, &edges);
+  } else {
+    op.SlidingDoorEdges(o, &edges);
+  }
+  return edges;
+}
+
+// A windowed anchor inside the opening between the first two edges.
+UtilityAnchor InsideAnchor(const std::string& object_name, const std::vector<Edge>& edges,
+                           const AnchorOptions& o) {
+  const Edge& e0 = edges[0];
+  const Edge& e1 = edges[1];
+  const Eigen::Vector2d mid = 0.5 * (e0.xy + e1.xy) + e0.inward * (2.0 * o.front_offset_m);
+  UtilityAnchor a =
+      AnchorAt(object_name + "/inside", "inside", Vec3(mid.x(), mid.y(), 0.5 * (e0.z_lo + e0.z_hi)),
+               e0.inward, e0.to_centre);
+  a.window_px = -1;  // resolved per panorama width in ScanSpecFor (half the camera FOV)
+  return a;
+}
+
+// The world's panorama anchors, posed with their link (not yet given a scan).
+std::vector<UtilityAnchor> WorldAnchors(const World& world, const std::vector<Iso3>& X_WL) {
+  std::vector<UtilityAnchor> out;
+  for (const PanoramaAnchor& pa : world.panorama_anchors) {
+    UtilityAnchor a;
+    a.name = "world/" + pa.name;
+    a.source = "world";
+    a.position_W = X_WL[size_t(pa.link)] * pa.position_in_link;
+    out.push_back(a);
+  }
+  return out;
+}
+
+// Pseudo-openings at the ROIs' footprints (each long side of an ROI's bounding box is treated
+// as an opening, its corners as edges).
+std::vector<Edge> RoiCornerEdges(const World& world, const std::vector<Iso3>& X_WL,
+                                 const AnchorOptions& o) {
+  std::vector<Edge> edges;
+  for (const RoiSurface& roi : world.rois) {
+    AlignedBox3 b;
+    b.setEmpty();
+    for (const Vec3f& p : roi.mesh.positions) b.extend(X_WL[size_t(roi.link)] * p.cast<double>());
+    if (b.isEmpty()) continue;
+    const int axis_a = Extent(b, 0) >= Extent(b, 1) ? 0 : 1;
+    const int axis_h = 1 - axis_a;
+    const double z = Extent(b, 2) < 0.05 ? b.max().z() + 0.05 : b.center().z();
+    for (double s : {1.0, -1.0}) {
+      const double outer = s > 0 ? b.max()[axis_h] : b.min()[axis_h];
+      OpeningEdges("roi/" + roi.name + (s > 0 ? "/pos" : "/neg"), axis_a, b.min()[axis_a],
+                   b.max()[axis_a], outer, s, z, z, 1, o, "corner_lo", "corner_hi", &edges);
+    }
+  }
+  return edges;
+}
+
+// Gives each world anchor the scan of its nearest edge and shares that edge's unit weight
+// among the world anchors on it and the edge's own derived anchors (when those are in the set).
+void AttachWorldAnchors(const std::vector<UtilityAnchor>& world_anchors,
+                        const std::vector<Edge>& edges, AnchorSet* set) {
+  std::vector<int> members(edges.size(), 0);
+  std::vector<int> nearest(world_anchors.size(), 0);
+  for (size_t i = 0; i < world_anchors.size(); ++i) {
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t k = 0; k < edges.size(); ++k) {
+      const double d = (edges[k].xy - world_anchors[i].position_W.head<2>()).norm();
+      if (d < best) {
+        best = d;
+        nearest[i] = int(k);
+      }
+    }
+    ++members[size_t(nearest[i])];
+  }
+  const bool derived = !set->anchors.empty();
+  for (size_t i = 0; i < world_anchors.size(); ++i) {
+    const Edge& e = edges[size_t(nearest[i])];
+    UtilityAnchor a = AnchorAt(world_anchors[i].name, "world", world_anchors[i].position_W,
+                               e.inward, e.to_centre);
+    const int n = members[size_t(nearest[i])] + (derived ? std::max(1, e.points) : 0);
+    a.weight = 1.0 / n;
+    set->anchors.push_back(a);
+  }
+  if (derived) {
+    for (auto& a : set->anchors) {
+      if (a.source != "object") continue;
+      for (size_t k = 0; k < edges.size(); ++k) {
+        if (a.name.rfind(edges[k].name + "/", 0) == 0) {
+          a.weight = 1.0 / (members[k] + std::max(1, edges[k].points));
+        }
+      }
+    }
+  }
+  set->notes.push_back(std::to_string(world_anchors.size()) +
+                       " world anchors, each scanned like its nearest " +
+                       (derived ? "opening edge" : "ROI-corner edge"));
+}
+
 }  // namespace
 
 // ------------------------------------------------------------------------------------------
@@ -173,141 +399,21 @@ AnchorSet MakeUtilityAnchors(const World& world, const WorldState& state, int ob
                          std::to_string(world.objects.size()) + " objects)");
   }
   const std::vector<Iso3> X_WL = LinkPoses(world, state);
-  // Where the robot stands: the reachable plane's centre (outward fallback).
-  Eigen::Vector2d reach_centre = Eigen::Vector2d::Zero();
-  for (const ReachableSurface& r : world.reachable) {
-    if (r.kind == ReachableSurface::Kind::kPlane) {
-      reach_centre = r.region.center();
-      break;
-    }
-  }
   std::vector<Edge> edges;
   if (object >= 0) {
-    const ArticulatedObject& obj = world.objects[size_t(object)];
-    const Joint& joint = world.joints[size_t(obj.joint)];
-    WorldState closed = state;
-    closed.articulation[size_t(object)] = 0.0;
-    const std::vector<Iso3> X_WL0 = LinkPoses(world, closed);
-    const AlignedBox3 b0 = LinkBounds(world, X_WL0, joint.child_link);
-    const AlignedBox3 bp = LinkBounds(world, X_WL, joint.child_link);
-    if (b0.isEmpty()) {
-      throw InputError(world.source.string(), "object " + obj.name,
-                       "its child link '" + world.links[size_t(joint.child_link)].name +
-                           "' has no collision geometry: no opening to derive");
-    }
-    const AlignedBox3 parent = LinkBounds(world, X_WL, joint.parent_link);
-    const int axis_a = Extent(b0, 0) >= Extent(b0, 1) ? 0 : 1;  // long horizontal axis
-    const int axis_h = 1 - axis_a;
-    const Eigen::Vector2d move = (bp.center() - b0.center()).head<2>();
-    // Outward sign along h: where the moving part went, else away from the parent (unless the
-    // parent is the root), else towards the reachable region.
-    auto outward_sign = [&](bool use_motion) {
-      if (use_motion && std::abs(move[axis_h]) > 1e-3) return move[axis_h] > 0 ? 1.0 : -1.0;
-      if (joint.parent_link != 0 && !parent.isEmpty()) {
-        const double d = b0.center()[axis_h] - parent.center()[axis_h];
-        if (std::abs(d) > 1e-3) return d > 0 ? 1.0 : -1.0;
-      }
-      return reach_centre[axis_h] - b0.center()[axis_h] >= 0 ? 1.0 : -1.0;
-    };
-    const Iso3 X_WC0 = X_WL0[size_t(joint.child_link)], X_WCp = X_WL[size_t(joint.child_link)];
-    const double rot = Eigen::AngleAxisd(X_WC0.linear().transpose() * X_WCp.linear()).angle();
-    const bool revolute = joint.type == JointType::kRevolute ||
-                          joint.type == JointType::kContinuous ||
-                          (joint.type == JointType::kKeyframed && rot > 0.05);
-    const std::string kind = revolute                                           ? "door"
-                             : std::abs(move[axis_h]) >= std::abs(move[axis_a]) ? "drawer"
-                                                                                : "sliding_door";
-    set.notes.push_back("object '" + obj.name + "' (p = " +
-                        Num(state.articulation[size_t(object)]) + "): treated as " + kind +
-                        " (joint " + joint.name + ", long axis " + (axis_a == 0 ? "x" : "y") + ")");
-    if (revolute) {
-      if (rot < 0.05) {
-        throw InputError(world.source.string(), "object " + obj.name,
-                         "the tested p opens the door by only " + Num(rot) +
-                             " rad: no opening to place anchors at");
-      }
-      const double s = outward_sign(true);
-      const double outer = s > 0 ? b0.max()[axis_h] : b0.min()[axis_h];
-      const Vec3 hinge_W = X_WL[size_t(joint.parent_link)] * joint.X_PJ.translation();
-      const bool lo_is_hinge = std::abs(hinge_W[axis_a] - b0.min()[axis_a]) <
-                               std::abs(hinge_W[axis_a] - b0.max()[axis_a]);
-      OpeningEdges(obj.name, axis_a, b0.min()[axis_a], b0.max()[axis_a], outer, s, b0.min().z(),
-                   b0.max().z(), o.points_per_edge, o, lo_is_hinge ? "hinge_edge" : "free_edge",
-                   lo_is_hinge ? "free_edge" : "hinge_edge", &edges);
-    } else if (kind == "drawer") {
-      if (std::abs(move[axis_h]) < 0.05) {
-        throw InputError(world.source.string(), "object " + obj.name,
-                         "the tested p pulls the drawer out by only " + Num(move.norm()) +
-                             " m: no opening to place anchors at");
-      }
-      const double s = move[axis_h] > 0 ? 1.0 : -1.0;
-      const double outer = s > 0 ? b0.max()[axis_h] : b0.min()[axis_h];
-      OpeningEdges(obj.name, axis_a, bp.min()[axis_a], bp.max()[axis_a], outer, s,
-                   bp.max().z() + 0.02, bp.max().z() + 0.02, 1, o, "front_edge_lo", "front_edge_hi",
-                   &edges);
-    } else {
-      const double l0 = b0.min()[axis_a], h0 = b0.max()[axis_a];
-      const double lp = bp.min()[axis_a], hp = bp.max()[axis_a];
-      const double left = std::min(h0, lp) - l0, right = h0 - std::max(l0, hp);
-      double lo = l0, hi = h0;
-      if (left >= right) {
-        hi = std::min(h0, lp);
-      } else {
-        lo = std::max(l0, hp);
-      }
-      if (hi - lo < 0.05) {
-        throw InputError(world.source.string(), "object " + obj.name,
-                         "the tested p uncovers only " + Num(std::max(0.0, hi - lo)) +
-                             " m of the opening: no opening to place anchors at");
-      }
-      const double s = outward_sign(false);
-      // In front of the outermost of the panel's two positions (it slides in a track in front).
-      const double outer = s > 0 ? std::max(b0.max()[axis_h], bp.max()[axis_h])
-                                 : std::min(b0.min()[axis_h], bp.min()[axis_h]);
-      OpeningEdges(obj.name, axis_a, lo, hi, outer, s, b0.min().z(), b0.max().z(),
-                   o.points_per_edge, o, "edge_lo", "edge_hi", &edges);
-    }
+    edges = ObjectEdges(world, state, X_WL, object, o, &set);
     for (const Edge& e : edges) EmitEdge(e, &set.anchors);
     if (o.inside_opening && !edges.empty()) {
-      const Edge& e0 = edges[0];
-      const Edge& e1 = edges[1];
-      const Eigen::Vector2d mid = 0.5 * (e0.xy + e1.xy) + e0.inward * (2.0 * o.front_offset_m);
-      UtilityAnchor a =
-          AnchorAt(obj.name + "/inside", "inside",
-                   Vec3(mid.x(), mid.y(), 0.5 * (e0.z_lo + e0.z_hi)), e0.inward, e0.to_centre);
-      a.window_px = -1;  // resolved per panorama width in ScanSpecFor (half the camera FOV)
-      set.anchors.push_back(a);
+      set.anchors.push_back(InsideAnchor(world.objects[size_t(object)].name, edges, o));
     }
   }
-  // World-named anchors, posed with their link; they take the scan of the nearest derived edge
-  // (or, without one, of the nearest ROI-corner edge below) and share its weight.
-  std::vector<UtilityAnchor> world_anchors;
-  if (o.world_anchors) {
-    for (const PanoramaAnchor& pa : world.panorama_anchors) {
-      UtilityAnchor a;
-      a.name = "world/" + pa.name;
-      a.source = "world";
-      a.position_W = X_WL[size_t(pa.link)] * pa.position_in_link;
-      world_anchors.push_back(a);
-    }
-  }
+  // World-named anchors take the scan of the nearest derived edge (or, without one, of the
+  // nearest ROI-corner edge below) and share its weight.
+  const std::vector<UtilityAnchor> world_anchors =
+      o.world_anchors ? WorldAnchors(world, X_WL) : std::vector<UtilityAnchor>{};
   if (edges.empty()) {
-    // No object under test: pseudo-openings at the ROIs' footprints (each long side of an
-    // ROI's bounding box is treated as an opening, its corners as edges).
-    for (const RoiSurface& roi : world.rois) {
-      AlignedBox3 b;
-      b.setEmpty();
-      for (const Vec3f& p : roi.mesh.positions) b.extend(X_WL[size_t(roi.link)] * p.cast<double>());
-      if (b.isEmpty()) continue;
-      const int axis_a = Extent(b, 0) >= Extent(b, 1) ? 0 : 1;
-      const int axis_h = 1 - axis_a;
-      const double z = Extent(b, 2) < 0.05 ? b.max().z() + 0.05 : b.center().z();
-      for (double s : {1.0, -1.0}) {
-        const double outer = s > 0 ? b.max()[axis_h] : b.min()[axis_h];
-        OpeningEdges("roi/" + roi.name + (s > 0 ? "/pos" : "/neg"), axis_a, b.min()[axis_a],
-                     b.max()[axis_a], outer, s, z, z, 1, o, "corner_lo", "corner_hi", &edges);
-      }
-    }
+    // No object under test: the ROIs' bounding-box corners.
+    edges = RoiCornerEdges(world, X_WL, o);
     if (world_anchors.empty()) {
       for (const Edge& e : edges) EmitEdge(e, &set.anchors);
       for (auto& a : set.anchors) a.source = "roi-corner";
@@ -319,44 +425,7 @@ AnchorSet MakeUtilityAnchors(const World& world, const WorldState& state, int ob
       }
     }
   }
-  if (!world_anchors.empty() && !edges.empty()) {
-    std::vector<int> members(edges.size(), 0);
-    std::vector<int> nearest(world_anchors.size(), 0);
-    for (size_t i = 0; i < world_anchors.size(); ++i) {
-      double best = std::numeric_limits<double>::infinity();
-      for (size_t k = 0; k < edges.size(); ++k) {
-        const double d = (edges[k].xy - world_anchors[i].position_W.head<2>()).norm();
-        if (d < best) {
-          best = d;
-          nearest[i] = int(k);
-        }
-      }
-      ++members[size_t(nearest[i])];
-    }
-    const bool derived = !set.anchors.empty();
-    for (size_t i = 0; i < world_anchors.size(); ++i) {
-      const Edge& e = edges[size_t(nearest[i])];
-      UtilityAnchor a = AnchorAt(world_anchors[i].name, "world", world_anchors[i].position_W,
-                                 e.inward, e.to_centre);
-      // Share the edge's unit weight with its derived anchors (if those are in the set).
-      const int n = members[size_t(nearest[i])] + (derived ? std::max(1, e.points) : 0);
-      a.weight = 1.0 / n;
-      set.anchors.push_back(a);
-    }
-    if (derived) {
-      for (auto& a : set.anchors) {
-        if (a.source != "object") continue;
-        for (size_t k = 0; k < edges.size(); ++k) {
-          if (a.name.rfind(edges[k].name + "/", 0) == 0) {
-            a.weight = 1.0 / (members[k] + std::max(1, edges[k].points));
-          }
-        }
-      }
-    }
-    set.notes.push_back(std::to_string(world_anchors.size()) +
-                        " world anchors, each scanned like its nearest " +
-                        (derived ? "opening edge" : "ROI-corner edge"));
-  }
+  if (!world_anchors.empty() && !edges.empty()) AttachWorldAnchors(world_anchors, edges, &set);
   if (set.anchors.empty()) {
     set.notes.push_back(
         "no anchors: the world has no articulated object under test, no panorama_anchors and "
