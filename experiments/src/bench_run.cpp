@@ -336,7 +336,48 @@ class Runner {
 
   json Machine();
   void Nbv(json* report);
+  // What every case of one size set shares.
+  struct SetCases {
+    SetCases(const SizeSet& set, const World& kitchen)
+        : s(set),
+          world(kitchen),
+          state0(WorldState::Initial(kitchen)),
+          at(state0.base.x, state0.base.y, state0.camera_height_m) {}
+    const SizeSet& s;
+    const World& world;            // the kitchen
+    WorldState state0;             // its initial state
+    Vec3 at;                       // the camera at the robot's start
+    std::string grid;              // "WxH" of the set's navigation grid
+    double px = 0.0;               // its cells
+    std::string auto_dt, auto_sp;  // the auto distance and path backends' names
+    gpu::GridGeometry world_grid;  // the kitchen's grid at its resolution (Alg. 6's cells)
+    int face = 0;                  // Alg. 5's cube face side
+    gpu::Panorama pano;            // rendered by Alg. 5's case, the input of Alg. 6's
+  };
+  // One case of Table II per size set: the sections that select it and its rows.
+  struct AlgCase {
+    std::vector<const char*> sections;
+    void (Runner::*run)(SetCases&);
+  };
+  static const AlgCase kAlgCases[];
+
   void Algorithms(json* report);
+  void SetAutoChoices();
+  json SizeSetJson(const SizeSet& s) const;
+  void DistanceCases(SetCases& c);
+  void DistanceCase(const SetCases& c, const std::string& name);
+  void PathCases(SetCases& c);
+  void PathCase(const SetCases& c, const std::string& name, int hop);
+  void InfoGainCases(SetCases& c);
+  void InfoGainCase(const SetCases& c, const std::string& name, const std::vector<Iso3>& poses);
+  void CompareEmbreeWithGles(const SetCases& c, const gpu::InfoGainParams& p,
+                             const std::vector<Iso3>& batch, int64_t sum, json& r);
+  void FinishGlesInfoGain(const SetCases& c, const gpu::InfoGainParams& p,
+                          const std::vector<Iso3>& batch, const json& t, json& r);
+  void PanoramaCase(SetCases& c);
+  void UtilityCases(SetCases& c);
+  void UtilityCase(const SetCases& c, const std::string& integrator, gpu::IntegralMethod method,
+                   const std::string& label);
   SizeSet MakeSizeSet(const std::string& name);
   void OpenCvDistanceRow(const SizeSet& s, const std::string& grid);
 
@@ -651,18 +692,16 @@ void Runner::OpenCvDistanceRow(const SizeSet& s, const std::string& grid) {
 #endif
 }
 
+// The cases in the report's order; Alg. 5's renders the panorama that Alg. 6's integrate.
+const Runner::AlgCase Runner::kAlgCases[] = {
+    {{"alg1"}, &Runner::DistanceCases}, {{"alg2", "alg3"}, &Runner::PathCases},
+    {{"alg4"}, &Runner::InfoGainCases}, {{"alg5", "alg6"}, &Runner::PanoramaCase},
+    {{"alg6"}, &Runner::UtilityCases},
+};
+
 void Runner::Algorithms(json* report) {
-  const bool gl = ctx_ != nullptr;
   const World& world = Kitchen();
-  const WorldState state0 = WorldState::Initial(world);
-  const Vec3 at(state0.base.x, state0.base.y, state0.camera_height_m);
-  auto_ig_ = gl ? "gles: PlannerParams::ig_backend \"auto\" = gles when a GL context exists"
-                : "cpu-raycast: no GL context";
-  auto_integrator_ =
-      gl && ctx_->caps().compute && !ctx_->caps().software
-          ? "gles: UtilityParams::integrator \"auto\" = gles on a hardware renderer with compute"
-          : "cpu: UtilityParams::integrator \"auto\" = cpu on a software renderer or without "
-            "compute shaders";
+  SetAutoChoices();
   // The auto choices of Alg. 1-3 as the planner's navigator makes them on the kitchen (a
   // software renderer decides without measuring; hardware measures at the kitchen grid).
   MakeSizeSet("default");
@@ -670,340 +709,18 @@ void Runner::Algorithms(json* report) {
   for (const std::string& set_name : o_.sizes) {
     const SizeSet s = MakeSizeSet(set_name);
     const gpu::GridGeometry& g = s.weights.geometry;
-    const double px = double(g.size());
-    const std::string grid = SizeName(g.width, g.height);
-    sets.push_back({{"name", s.name},
-                    {"grid", grid},
-                    {"grid_source", s.grid_source},
-                    {"ig_camera", SizeName(s.ig_w, s.ig_h)},
-                    {"ig_poses_per_frame", s.ig_poses},
-                    {"raycast_poses_per_frame", s.raycast_poses},
-                    {"embree_poses_per_frame", s.embree_poses},
-                    {"panorama", SizeName(s.pano_w, s.pano_w / 2)},
-                    {"cube_face", s.pano_face > 0 ? s.pano_face : s.pano_w / 2}});
-    const std::string auto_dt = auto_distance_.substr(0, auto_distance_.find(':'));
-    const std::string auto_sp = auto_path_.substr(0, auto_path_.find(':'));
-
-    // ---- Alg. 1 ----
-    if (o_.Selected("alg1")) {
-      for (const char* b : {"gles-jfa", "gles-jfa-bounded", "cpu-edt"}) {
-        const std::string name = b;
-        const bool is_gl = name.rfind("gles", 0) == 0;
-        json r = Row(1, s.name, grid, name, is_gl ? "gles" : "cpu");
-        r["auto"] = name == auto_dt;
-        if (is_gl && !gl) {
-          Unavailable(r, "n/a", no_gl_);
-          continue;
-        }
-        try {
-          auto dt = gpu::MakeDistanceTransform(name, is_gl ? ctx_.get() : nullptr,
-                                               gpu::InflationParams{}.inflation_radius_m);
-          gpu::DistanceField f;
-          // Into one field kept across the frames (buffers reused where the backend can), as
-          // OpenCV's row reuses its output matrix: like for like.
-          const json t = TimeFrames(is_gl, 1.0, [&] { dt->ComputeInto(s.occupancy, f); });
-          r["iterations"] = f.passes;
-          r["iterations_kind"] =
-              is_gl ? "JFA shader passes (jumps; init and final fused in)" : "separable EDT passes";
-          if (is_gl) {
-            Finish(
-                r, t, [&](const bench::Calibration& c) { return c.PassesMs(f.passes, px, 9); },
-                std::to_string(f.passes) + " 9-tap passes over " + grid);
-          } else {
-            Finish(r, t);
-          }
-        } catch (const std::exception& e) {
-          Unavailable(r, "n/a", e.what());
-        }
-      }
-      OpenCvDistanceRow(s, grid);
-    }
-
-    // ---- Alg. 2 / 3 ----
-    if (o_.Selected("alg2") || o_.Selected("alg3")) {
-      int64_t reached = 0;
-      // The Bellman-Ford floor (docs/performance.md, "Floors"): hop depth x (one 9-tap pass over
-      // the grid + one synchronisation), the hop depth from the exact CPU field. It is the floor
-      // of both Bellman-Ford algorithms; gles-bf-xfb and gles-bf-tiles touch only the frontier /
-      // the active tiles, ways past this floor, so their tighter work floor (passes x sync +
-      // reached cells x 9 taps) is reported beside it.
-      const int hop = std::max(
-          1, gpu::HopDepth(
-                 gpu::MakeShortestPathSolver("cpu-dial", nullptr)->Solve(s.weights, s.source),
-                 s.weights));
-      for (const char* b :
-           {"gles-bf-xfb", "gles-bf-flags", "gles-bf-tiles", "cpu-dial", "cpu-dijkstra"}) {
-        const std::string name = b;
-        const bool is_gl = name.rfind("gles", 0) == 0;
-        const int alg = name == "gles-bf-xfb" ? 2 : 3;
-        if (!o_.Selected(alg == 2 ? "alg2" : "alg3") && is_gl) continue;
-        json r = Row(alg, s.name, grid, name, is_gl ? "gles" : "cpu");
-        r["auto"] = name == auto_sp;
-        if (!is_gl) r["notes"].push_back("CPU baseline of Alg. 2-3");
-        if (name == "gles-bf-tiles") {
-          r["notes"].push_back("compute-shader variant: tiles relaxed to convergence");
-        }
-        if (is_gl && !gl) {
-          Unavailable(r, "n/a", no_gl_);
-          continue;
-        }
-        try {
-          auto solver = gpu::MakeShortestPathSolver(name, is_gl ? ctx_.get() : nullptr);
-          gpu::PathField f;
-          const json t = TimeFrames(is_gl, 1.0, [&] { f = solver->Solve(s.weights, s.source); });
-          reached = 0;
-          for (int32_t d : f.dist.data) reached += d != gpu::kUnreachable;
-          r["reached_cells"] = reached;
-          if (is_gl) {
-            r["iterations"] = f.iterations;
-            r["iterations_kind"] = "Bellman-Ford passes";
-            r["global_passes"] = f.global_passes;
-            r["hop_depth"] = hop;
-            if (name != "gles-bf-flags" && local_cal_.ok && t["wall"].is_object()) {
-              const int passes =
-                  name == "gles-bf-tiles" && f.global_passes > 0 ? f.global_passes : f.iterations;
-              const double work_ms =
-                  passes * local_cal_.sync_ms + local_cal_.WorkMs(double(reached), 9);
-              const double mean = t["wall"]["mean_ms"].get<double>();
-              r["work_floor"] = {
-                  {"ms", work_ms},
-                  {"ratio", work_ms > 0.0 ? mean / work_ms : 0.0},
-                  {"formula", std::to_string(passes) + " synchronised passes + " +
-                                  std::to_string(reached) + " reached cells x 9 taps"}};
-              r["notes"].push_back(WorkFloorNote(r["work_floor"]));
-            }
-            Finish(
-                r, t, [&](const bench::Calibration& c) { return c.PassesMs(hop, px, 9); },
-                "hop depth " + std::to_string(hop) + " x 9-tap pass over " + grid);
-          } else {
-            Finish(r, t);
-          }
-        } catch (const std::exception& e) {
-          Unavailable(r, "n/a", e.what());
-        }
-      }
-    }
-
-    // ---- Alg. 4 ----
-    if (o_.Selected("alg4")) {
-      const gpu::OrientationSamples samples = gpu::OrientationSamples::ForRobot(world.robot);
-      std::vector<Iso3> poses;
-      for (double yaw : samples.Yaws())
-        for (double pitch : samples.Pitches())
-          poses.push_back(gpu::CameraPoseYawPitch(at, yaw, pitch));
-      for (const char* b : {"gles", "cpu-raycast", "embree-raycast"}) {
-        const std::string name = b;
-        const bool is_gl = name == "gles";
-        const bool is_embree = name == "embree-raycast";
-        json r = Row(4, s.name, SizeName(s.ig_w, s.ig_h), name,
-                     is_gl ? "gles" : (is_embree ? "external" : "cpu"));
-        r["auto"] = name == auto_ig_.substr(0, auto_ig_.find(':'));
-        if (is_gl && !gl) {
-          Unavailable(r, "n/a", no_gl_);
-          continue;
-        }
-        if (is_embree && !EmbreeInfoGainAvailable()) {
-          Unavailable(r, "not installed",
-                      "Embree ray casting (one ray per pixel) is the usual ray-casting IG "
-                      "baseline; this build has no Embree (scripts/setup.sh installs "
-                      "libembree-dev; cmake/ExternalBaselines.cmake finds it)");
-          continue;
-        }
-        // Ray casting costs per ROI texel (cpu-raycast) or per pixel (Embree), so both
-        // evaluate a spread subset of the poses.
-        std::vector<Iso3> batch;
-        const int want = is_gl ? s.ig_poses : (is_embree ? s.embree_poses : s.raycast_poses);
-        for (int k = 0; k < want; ++k) {
-          batch.push_back(poses[size_t(k) * poses.size() / size_t(want)]);
-        }
-        r["poses_per_frame"] = batch.size();
-        r["notes"].push_back("time per view: one EvaluateBatch of " + std::to_string(batch.size()) +
-                             " orientations at the robot's start "
-                             "position / " +
-                             std::to_string(batch.size()));
-        if (name == "cpu-raycast")
-          r["notes"].push_back(
-              "CPU baseline: articover's ray casting (BVH), one ray per "
-              "unobserved ROI texel");
-        try {
-          gpu::InfoGainParams p;
-          p.width_px = s.ig_w;
-          p.height_px = s.ig_h;
-          std::unique_ptr<gpu::InfoGainEvaluator> ig;
-          if (is_embree) {
-            auto e = std::make_unique<EmbreeInfoGain>(world, p);
-            r["threads"] = e->threads();
-            r["notes"].push_back("external baseline: Embree " + EmbreeVersion() +
-                                 " ray casting, one ray per pixel centre (rtcIntersect1, "
-                                 "rtcOccluded1 for the ROI hits) on " +
-                                 std::to_string(e->threads()) + " thread(s)");
-            ig = std::move(e);
-          } else {
-            ig = gpu::MakeInfoGain(name, is_gl ? ctx_.get() : nullptr, world, p);
-          }
-          ig->SetState(state0);
-          int64_t sum = 0;
-          const json t = TimeFrames(is_gl, double(batch.size()), [&] {
-            sum = 0;
-            for (int64_t v : ig->EvaluateBatch(batch)) sum += v;
-          });
-          r["gain_sum"] = sum;
-          if (is_embree && gl) {
-            // The same poses through the GLES backend in pixels mode: both sample the pixel
-            // centres, so the counts agree up to texels on silhouettes and coplanar ties.
-            gpu::InfoGainParams pixels = p;
-            pixels.mode = gpu::IgMode::kPixels;
-            auto gles = gpu::MakeInfoGain("gles", ctx_.get(), world, pixels);
-            gles->SetState(state0);
-            int64_t gles_sum = 0;
-            for (int64_t v : gles->EvaluateBatch(batch)) gles_sum += v;
-            const double rel =
-                gles_sum > 0 ? double(sum - gles_sum) / double(gles_sum) : double(sum != 0);
-            r["gles_gain_sum_same_poses"] = gles_sum;
-            r["relative_difference_to_gles"] = rel;
-            char buf[160];
-            std::snprintf(buf, sizeof buf,
-                          "gain over its %zu poses %lld vs the GLES backend's %lld (%+.2f %%)",
-                          batch.size(), static_cast<long long>(sum),
-                          static_cast<long long>(gles_sum), 100.0 * rel);
-            r["notes"].push_back(buf);
-          }
-          if (is_gl) {
-            const double pixels = double(s.ig_w) * s.ig_h;
-            // Every camera pixel touched once (the ROI pass only adds ROI fragments), every
-            // triangle that reaches the view set up once.
-            double tris = 0.0;
-            const gpu::InfoGainParams resolved = p.Resolve(world);
-            std::vector<std::vector<float>> clip(batch.size());
-            for (size_t k = 0; k < batch.size(); ++k)
-              tris += bench::TrianglesInView(world, state0, bench::IgView(resolved, batch[k]),
-                                             &clip[k]);
-            tris /= double(batch.size());
-            r["triangles_in_view"] = tris;
-            const double views = double(batch.size());
-            MeasureRasterBound(r, s.ig_w, s.ig_h, clip, double(batch.size()),
-                               "the " +
-                                   std::to_string(std::llround(bench::Triangles(clip) / views)) +
-                                   " front-facing triangles in the view, in clip space, one "
-                                   "draw into a " +
-                                   SizeName(s.ig_w, s.ig_h) + " depth buffer per view");
-            Finish(
-                r, t,
-                [&](const bench::Calibration& c) {
-                  return c.WorkMs(pixels, 0) + c.TrianglesMs(tris) + c.sync_ms / views;
-                },
-                SizeName(s.ig_w, s.ig_h) + " pixels written once + " +
-                    std::to_string(std::llround(tris)) +
-                    " triangles in the view set up once + 1 sync per batch");
-          } else {
-            Finish(r, t);
-          }
-        } catch (const std::exception& e) {
-          Unavailable(r, "n/a", e.what());
-        }
-      }
-    }
-
-    // ---- Alg. 5 / 6 ----
-    gpu::Panorama pano;
-    const gpu::GridGeometry world_grid = gpu::MakeGridGeometry(world, world.grid.resolution_m);
-    const int face = s.pano_face > 0 ? s.pano_face : s.pano_w / 2;
-    if ((o_.Selected("alg5") || o_.Selected("alg6")) && gl) {
-      gpu::PanoramaParams pp;
-      pp.width_px = s.pano_w;
-      pp.face_px = s.pano_face;
-      gpu::PanoramaRenderer renderer(*ctx_, world, world_grid, pp);
-      renderer.SetState(state0);
-      json r = Row(5, s.name, SizeName(s.pano_w, s.pano_w / 2) + " face " + std::to_string(face),
-                   "gles", "gles");
-      r["auto"] = true;
-      r["notes"].push_back("no CPU backend (rasterisation only)");
-      const json t = TimeFrames(true, 1.0, [&] { renderer.Render(at, &pano); });
-      if (o_.Selected("alg5")) {
-        const double work = 6.0 * face * face + double(s.pano_w) * (s.pano_w / 2);
-        double tris = 0.0;
-        std::vector<std::vector<float>> clip(6);
-        for (int f = 0; f < 6; ++f)
-          tris +=
-              bench::TrianglesInView(world, state0, bench::FaceView(f, at, pp), &clip[size_t(f)]);
-        r["triangles_in_view"] = tris;
-        MeasureRasterBound(r, face, face, clip, 1.0,
-                           "the " + std::to_string(std::llround(bench::Triangles(clip))) +
-                               " front-facing triangles in the 6 faces, in clip space, one "
-                               "draw into a " +
-                               SizeName(face, face) + " depth buffer per face");
-        Finish(
-            r, t,
-            [&](const bench::Calibration& c) {
-              return c.WorkMs(work, 0) + c.TrianglesMs(tris) + c.sync_ms;
-            },
-            "6 x " + SizeName(face, face) + " + " + SizeName(s.pano_w, s.pano_w / 2) +
-                " pixels written once + " + std::to_string(std::llround(tris)) +
-                " triangles in the 6 faces set up once + 1 sync");
-      }
-    } else if (o_.Selected("alg5")) {
-      Unavailable(Row(5, s.name, SizeName(s.pano_w, s.pano_w / 2), "gles", "gles"), "n/a", no_gl_);
-    }
-    if (o_.Selected("alg6")) {
-      struct Variant {
-        const char* integrator;
-        gpu::IntegralMethod method;
-        const char* label;
-      };
-      for (const Variant& v :
-           {Variant{"gles", gpu::IntegralMethod::kPropagation, "gles-propagation"},
-            Variant{"gles", gpu::IntegralMethod::kScan, "gles-scan"},
-            Variant{"cpu", gpu::IntegralMethod::kScan, "cpu-scan"}}) {
-        const bool is_gl = std::string(v.integrator) == "gles";
-        json r = Row(6, s.name, SizeName(s.pano_w, s.pano_w / 2), v.label, is_gl ? "gles" : "cpu");
-        r["auto"] =
-            std::string(v.integrator) == auto_integrator_.substr(0, auto_integrator_.find(':')) &&
-            v.method == gpu::IntegralMethod::kScan;
-        if (v.method == gpu::IntegralMethod::kPropagation) {
-          r["notes"].push_back("the paper's neighbour propagation (W - 1 passes)");
-        }
-        if (!gl) {
-          Unavailable(r, "n/a", "needs a panorama (Alg. 5, GLES): " + no_gl_);
-          continue;
-        }
-        try {
-          auto in = gpu::MakePanoramaIntegrator(v.integrator, is_gl ? ctx_.get() : nullptr);
-          const gpu::ScanSpec spec{s.pano_w / 4, -1, 0};
-          int passes = 0;
-          const json t = TimeFrames(is_gl, 1.0, [&] {
-            in->CellGains(pano, spec, int(world_grid.size()), v.method, &passes);
-          });
-          r["iterations"] = passes;
-          r["iterations_kind"] = "integral passes";
-          const double pixels = double(s.pano_w) * (s.pano_w / 2);
-          if (v.method == gpu::IntegralMethod::kPropagation && local_cal_.ok &&
-              t["wall"].is_object()) {
-            // The formulation's own floor: its init pass, W - 1 propagation passes and the
-            // lookup, each one fetch per pixel, and one synchronisation. Against it the row shows
-            // how well the paper's formulation is implemented; against the algorithm's floor,
-            // what the formulation costs.
-            const double work_ms = local_cal_.WorkMs((passes + 2) * pixels, 1) + local_cal_.sync_ms;
-            const double mean = t["wall"]["mean_ms"].get<double>();
-            r["work_floor"] = {
-                {"ms", work_ms},
-                {"ratio", work_ms > 0.0 ? mean / work_ms : 0.0},
-                {"formula", std::to_string(passes + 2) + " x " + SizeName(s.pano_w, s.pano_w / 2) +
-                                " x 1 tap (init, W - 1 passes, lookup) + 1 sync"}};
-            r["notes"].push_back(WorkFloorNote(r["work_floor"]));
-          }
-          if (is_gl) {
-            Finish(
-                r, t,
-                [&](const bench::Calibration& c) { return c.WorkMs(3.0 * pixels, 1) + c.sync_ms; },
-                "3 x " + SizeName(s.pano_w, s.pano_w / 2) +
-                    " (2-pass summed-area scan + lookup) + 1 sync");
-          } else {
-            Finish(r, t);
-          }
-        } catch (const std::exception& e) {
-          Unavailable(r, "n/a", e.what());
-        }
-      }
+    SetCases c(s, world);
+    c.grid = SizeName(g.width, g.height);
+    c.px = double(g.size());
+    c.auto_dt = auto_distance_.substr(0, auto_distance_.find(':'));
+    c.auto_sp = auto_path_.substr(0, auto_path_.find(':'));
+    c.world_grid = gpu::MakeGridGeometry(world, world.grid.resolution_m);
+    c.face = s.pano_face > 0 ? s.pano_face : s.pano_w / 2;
+    sets.push_back(SizeSetJson(s));
+    for (const AlgCase& a : kAlgCases) {
+      bool selected = false;
+      for (const char* section : a.sections) selected = selected || o_.Selected(section);
+      if (selected) (this->*a.run)(c);
     }
   }
   (*report)["size_sets"] = sets;
@@ -1015,6 +732,368 @@ void Runner::Algorithms(json* report) {
   (*report)["auto"]["note"] =
       "Alg. 1-3: the choice of the planner's Navigator on the kitchen (NavigationParams "
       "\"auto\"); rows marked auto at other sizes use the same name";
+}
+
+void Runner::SetAutoChoices() {
+  const bool gl = ctx_ != nullptr;
+  auto_ig_ = gl ? "gles: PlannerParams::ig_backend \"auto\" = gles when a GL context exists"
+                : "cpu-raycast: no GL context";
+  auto_integrator_ =
+      gl && ctx_->caps().compute && !ctx_->caps().software
+          ? "gles: UtilityParams::integrator \"auto\" = gles on a hardware renderer with compute"
+          : "cpu: UtilityParams::integrator \"auto\" = cpu on a software renderer or without "
+            "compute shaders";
+}
+
+json Runner::SizeSetJson(const SizeSet& s) const {
+  const gpu::GridGeometry& g = s.weights.geometry;
+  return {{"name", s.name},
+          {"grid", SizeName(g.width, g.height)},
+          {"grid_source", s.grid_source},
+          {"ig_camera", SizeName(s.ig_w, s.ig_h)},
+          {"ig_poses_per_frame", s.ig_poses},
+          {"raycast_poses_per_frame", s.raycast_poses},
+          {"embree_poses_per_frame", s.embree_poses},
+          {"panorama", SizeName(s.pano_w, s.pano_w / 2)},
+          {"cube_face", s.pano_face > 0 ? s.pano_face : s.pano_w / 2}};
+}
+
+// ---- Alg. 1 ----
+void Runner::DistanceCases(SetCases& c) {
+  for (const char* b : {"gles-jfa", "gles-jfa-bounded", "cpu-edt"}) DistanceCase(c, b);
+  OpenCvDistanceRow(c.s, c.grid);
+}
+
+void Runner::DistanceCase(const SetCases& c, const std::string& name) {
+  const bool is_gl = name.rfind("gles", 0) == 0;
+  json r = Row(1, c.s.name, c.grid, name, is_gl ? "gles" : "cpu");
+  r["auto"] = name == c.auto_dt;
+  if (is_gl && !ctx_) {
+    Unavailable(r, "n/a", no_gl_);
+    return;
+  }
+  try {
+    auto dt = gpu::MakeDistanceTransform(name, is_gl ? ctx_.get() : nullptr,
+                                         gpu::InflationParams{}.inflation_radius_m);
+    gpu::DistanceField f;
+    // Into one field kept across the frames (buffers reused where the backend can), as
+    // OpenCV's row reuses its output matrix: like for like.
+    const json t = TimeFrames(is_gl, 1.0, [&] { dt->ComputeInto(c.s.occupancy, f); });
+    r["iterations"] = f.passes;
+    r["iterations_kind"] =
+        is_gl ? "JFA shader passes (jumps; init and final fused in)" : "separable EDT passes";
+    if (is_gl) {
+      Finish(
+          r, t, [&](const bench::Calibration& cal) { return cal.PassesMs(f.passes, c.px, 9); },
+          std::to_string(f.passes) + " 9-tap passes over " + c.grid);
+    } else {
+      Finish(r, t);
+    }
+  } catch (const std::exception& e) {
+    Unavailable(r, "n/a", e.what());
+  }
+}
+
+// ---- Alg. 2 / 3 ----
+void Runner::PathCases(SetCases& c) {
+  // The Bellman-Ford floor (docs/performance.md, "Floors"): hop depth x (one 9-tap pass over
+  // the grid + one synchronisation), the hop depth from the exact CPU field. It is the floor
+  // of both Bellman-Ford algorithms; gles-bf-xfb and gles-bf-tiles touch only the frontier /
+  // the active tiles, ways past this floor, so their tighter work floor (passes x sync +
+  // reached cells x 9 taps) is reported beside it.
+  const int hop = std::max(
+      1, gpu::HopDepth(
+             gpu::MakeShortestPathSolver("cpu-dial", nullptr)->Solve(c.s.weights, c.s.source),
+             c.s.weights));
+  for (const char* b :
+       {"gles-bf-xfb", "gles-bf-flags", "gles-bf-tiles", "cpu-dial", "cpu-dijkstra"}) {
+    PathCase(c, b, hop);
+  }
+}
+
+void Runner::PathCase(const SetCases& c, const std::string& name, int hop) {
+  const bool is_gl = name.rfind("gles", 0) == 0;
+  const int alg = name == "gles-bf-xfb" ? 2 : 3;
+  if (!o_.Selected(alg == 2 ? "alg2" : "alg3") && is_gl) return;
+  json r = Row(alg, c.s.name, c.grid, name, is_gl ? "gles" : "cpu");
+  r["auto"] = name == c.auto_sp;
+  if (!is_gl) r["notes"].push_back("CPU baseline of Alg. 2-3");
+  if (name == "gles-bf-tiles") {
+    r["notes"].push_back("compute-shader variant: tiles relaxed to convergence");
+  }
+  if (is_gl && !ctx_) {
+    Unavailable(r, "n/a", no_gl_);
+    return;
+  }
+  try {
+    auto solver = gpu::MakeShortestPathSolver(name, is_gl ? ctx_.get() : nullptr);
+    gpu::PathField f;
+    const json t = TimeFrames(is_gl, 1.0, [&] { f = solver->Solve(c.s.weights, c.s.source); });
+    int64_t reached = 0;
+    for (int32_t d : f.dist.data) reached += d != gpu::kUnreachable;
+    r["reached_cells"] = reached;
+    if (!is_gl) {
+      Finish(r, t);
+      return;
+    }
+    r["iterations"] = f.iterations;
+    r["iterations_kind"] = "Bellman-Ford passes";
+    r["global_passes"] = f.global_passes;
+    r["hop_depth"] = hop;
+    if (name != "gles-bf-flags" && local_cal_.ok && t["wall"].is_object()) {
+      const int passes =
+          name == "gles-bf-tiles" && f.global_passes > 0 ? f.global_passes : f.iterations;
+      const double work_ms = passes * local_cal_.sync_ms + local_cal_.WorkMs(double(reached), 9);
+      const double mean = t["wall"]["mean_ms"].get<double>();
+      r["work_floor"] = {{"ms", work_ms},
+                         {"ratio", work_ms > 0.0 ? mean / work_ms : 0.0},
+                         {"formula", std::to_string(passes) + " synchronised passes + " +
+                                         std::to_string(reached) + " reached cells x 9 taps"}};
+      r["notes"].push_back(WorkFloorNote(r["work_floor"]));
+    }
+    Finish(
+        r, t, [&](const bench::Calibration& cal) { return cal.PassesMs(hop, c.px, 9); },
+        "hop depth " + std::to_string(hop) + " x 9-tap pass over " + c.grid);
+  } catch (const std::exception& e) {
+    Unavailable(r, "n/a", e.what());
+  }
+}
+
+// ---- Alg. 4 ----
+void Runner::InfoGainCases(SetCases& c) {
+  const gpu::OrientationSamples samples = gpu::OrientationSamples::ForRobot(c.world.robot);
+  std::vector<Iso3> poses;
+  for (double yaw : samples.Yaws())
+    for (double pitch : samples.Pitches())
+      poses.push_back(gpu::CameraPoseYawPitch(c.at, yaw, pitch));
+  for (const char* b : {"gles", "cpu-raycast", "embree-raycast"}) InfoGainCase(c, b, poses);
+}
+
+void Runner::InfoGainCase(const SetCases& c, const std::string& name,
+                          const std::vector<Iso3>& poses) {
+  const SizeSet& s = c.s;
+  const bool is_gl = name == "gles";
+  const bool is_embree = name == "embree-raycast";
+  json r = Row(4, s.name, SizeName(s.ig_w, s.ig_h), name,
+               is_gl ? "gles" : (is_embree ? "external" : "cpu"));
+  r["auto"] = name == auto_ig_.substr(0, auto_ig_.find(':'));
+  if (is_gl && !ctx_) {
+    Unavailable(r, "n/a", no_gl_);
+    return;
+  }
+  if (is_embree && !EmbreeInfoGainAvailable()) {
+    Unavailable(r, "not installed",
+                "Embree ray casting (one ray per pixel) is the usual ray-casting IG "
+                "baseline; this build has no Embree (scripts/setup.sh installs "
+                "libembree-dev; cmake/ExternalBaselines.cmake finds it)");
+    return;
+  }
+  // Ray casting costs per ROI texel (cpu-raycast) or per pixel (Embree), so both
+  // evaluate a spread subset of the poses.
+  std::vector<Iso3> batch;
+  const int want = is_gl ? s.ig_poses : (is_embree ? s.embree_poses : s.raycast_poses);
+  for (int k = 0; k < want; ++k) {
+    batch.push_back(poses[size_t(k) * poses.size() / size_t(want)]);
+  }
+  r["poses_per_frame"] = batch.size();
+  r["notes"].push_back("time per view: one EvaluateBatch of " + std::to_string(batch.size()) +
+                       " orientations at the robot's start "
+                       "position / " +
+                       std::to_string(batch.size()));
+  if (name == "cpu-raycast")
+    r["notes"].push_back(
+        "CPU baseline: articover's ray casting (BVH), one ray per "
+        "unobserved ROI texel");
+  try {
+    gpu::InfoGainParams p;
+    p.width_px = s.ig_w;
+    p.height_px = s.ig_h;
+    std::unique_ptr<gpu::InfoGainEvaluator> ig;
+    if (is_embree) {
+      auto e = std::make_unique<EmbreeInfoGain>(c.world, p);
+      r["threads"] = e->threads();
+      r["notes"].push_back("external baseline: Embree " + EmbreeVersion() +
+                           " ray casting, one ray per pixel centre (rtcIntersect1, "
+                           "rtcOccluded1 for the ROI hits) on " +
+                           std::to_string(e->threads()) + " thread(s)");
+      ig = std::move(e);
+    } else {
+      ig = gpu::MakeInfoGain(name, is_gl ? ctx_.get() : nullptr, c.world, p);
+    }
+    ig->SetState(c.state0);
+    int64_t sum = 0;
+    const json t = TimeFrames(is_gl, double(batch.size()), [&] {
+      sum = 0;
+      for (int64_t v : ig->EvaluateBatch(batch)) sum += v;
+    });
+    r["gain_sum"] = sum;
+    if (is_embree && ctx_) CompareEmbreeWithGles(c, p, batch, sum, r);
+    if (is_gl) {
+      FinishGlesInfoGain(c, p, batch, t, r);
+    } else {
+      Finish(r, t);
+    }
+  } catch (const std::exception& e) {
+    Unavailable(r, "n/a", e.what());
+  }
+}
+
+// The same poses through the GLES backend in pixels mode: both sample the pixel centres, so
+// the counts agree up to texels on silhouettes and coplanar ties.
+void Runner::CompareEmbreeWithGles(const SetCases& c, const gpu::InfoGainParams& p,
+                                   const std::vector<Iso3>& batch, int64_t sum, json& r) {
+  gpu::InfoGainParams pixels = p;
+  pixels.mode = gpu::IgMode::kPixels;
+  auto gles = gpu::MakeInfoGain("gles", ctx_.get(), c.world, pixels);
+  gles->SetState(c.state0);
+  int64_t gles_sum = 0;
+  for (int64_t v : gles->EvaluateBatch(batch)) gles_sum += v;
+  const double rel = gles_sum > 0 ? double(sum - gles_sum) / double(gles_sum) : double(sum != 0);
+  r["gles_gain_sum_same_poses"] = gles_sum;
+  r["relative_difference_to_gles"] = rel;
+  char buf[160];
+  std::snprintf(buf, sizeof buf,
+                "gain over its %zu poses %lld vs the GLES backend's %lld (%+.2f %%)", batch.size(),
+                static_cast<long long>(sum), static_cast<long long>(gles_sum), 100.0 * rel);
+  r["notes"].push_back(buf);
+}
+
+// Alg. 4's floor: every camera pixel touched once (the ROI pass only adds ROI fragments), every
+// triangle that reaches the view set up once; and its rasterisation bound.
+void Runner::FinishGlesInfoGain(const SetCases& c, const gpu::InfoGainParams& p,
+                                const std::vector<Iso3>& batch, const json& t, json& r) {
+  const SizeSet& s = c.s;
+  const double pixels = double(s.ig_w) * s.ig_h;
+  double tris = 0.0;
+  const gpu::InfoGainParams resolved = p.Resolve(c.world);
+  std::vector<std::vector<float>> clip(batch.size());
+  for (size_t k = 0; k < batch.size(); ++k)
+    tris += bench::TrianglesInView(c.world, c.state0, bench::IgView(resolved, batch[k]), &clip[k]);
+  tris /= double(batch.size());
+  r["triangles_in_view"] = tris;
+  const double views = double(batch.size());
+  MeasureRasterBound(r, s.ig_w, s.ig_h, clip, double(batch.size()),
+                     "the " + std::to_string(std::llround(bench::Triangles(clip) / views)) +
+                         " front-facing triangles in the view, in clip space, one "
+                         "draw into a " +
+                         SizeName(s.ig_w, s.ig_h) + " depth buffer per view");
+  Finish(
+      r, t,
+      [&](const bench::Calibration& cal) {
+        return cal.WorkMs(pixels, 0) + cal.TrianglesMs(tris) + cal.sync_ms / views;
+      },
+      SizeName(s.ig_w, s.ig_h) + " pixels written once + " + std::to_string(std::llround(tris)) +
+          " triangles in the view set up once + 1 sync per batch");
+}
+
+// ---- Alg. 5 ----
+// Renders the panorama of Alg. 6's cases (whether or not Alg. 5 is reported).
+void Runner::PanoramaCase(SetCases& c) {
+  const SizeSet& s = c.s;
+  if (!ctx_) {
+    if (o_.Selected("alg5")) {
+      Unavailable(Row(5, s.name, SizeName(s.pano_w, s.pano_w / 2), "gles", "gles"), "n/a", no_gl_);
+    }
+    return;
+  }
+  gpu::PanoramaParams pp;
+  pp.width_px = s.pano_w;
+  pp.face_px = s.pano_face;
+  gpu::PanoramaRenderer renderer(*ctx_, c.world, c.world_grid, pp);
+  renderer.SetState(c.state0);
+  json r = Row(5, s.name, SizeName(s.pano_w, s.pano_w / 2) + " face " + std::to_string(c.face),
+               "gles", "gles");
+  r["auto"] = true;
+  r["notes"].push_back("no CPU backend (rasterisation only)");
+  const json t = TimeFrames(true, 1.0, [&] { renderer.Render(c.at, &c.pano); });
+  if (!o_.Selected("alg5")) return;
+  const int face = c.face;
+  const double work = 6.0 * face * face + double(s.pano_w) * (s.pano_w / 2);
+  double tris = 0.0;
+  std::vector<std::vector<float>> clip(6);
+  for (int f = 0; f < 6; ++f)
+    tris +=
+        bench::TrianglesInView(c.world, c.state0, bench::FaceView(f, c.at, pp), &clip[size_t(f)]);
+  r["triangles_in_view"] = tris;
+  MeasureRasterBound(r, face, face, clip, 1.0,
+                     "the " + std::to_string(std::llround(bench::Triangles(clip))) +
+                         " front-facing triangles in the 6 faces, in clip space, one "
+                         "draw into a " +
+                         SizeName(face, face) + " depth buffer per face");
+  Finish(
+      r, t,
+      [&](const bench::Calibration& cal) {
+        return cal.WorkMs(work, 0) + cal.TrianglesMs(tris) + cal.sync_ms;
+      },
+      "6 x " + SizeName(face, face) + " + " + SizeName(s.pano_w, s.pano_w / 2) +
+          " pixels written once + " + std::to_string(std::llround(tris)) +
+          " triangles in the 6 faces set up once + 1 sync");
+}
+
+// ---- Alg. 6 ----
+void Runner::UtilityCases(SetCases& c) {
+  struct Variant {
+    const char* integrator;
+    gpu::IntegralMethod method;
+    const char* label;
+  };
+  for (const Variant& v : {Variant{"gles", gpu::IntegralMethod::kPropagation, "gles-propagation"},
+                           Variant{"gles", gpu::IntegralMethod::kScan, "gles-scan"},
+                           Variant{"cpu", gpu::IntegralMethod::kScan, "cpu-scan"}}) {
+    UtilityCase(c, v.integrator, v.method, v.label);
+  }
+}
+
+void Runner::UtilityCase(const SetCases& c, const std::string& integrator,
+                         gpu::IntegralMethod method, const std::string& label) {
+  const SizeSet& s = c.s;
+  const bool is_gl = integrator == "gles";
+  json r = Row(6, s.name, SizeName(s.pano_w, s.pano_w / 2), label, is_gl ? "gles" : "cpu");
+  r["auto"] = integrator == auto_integrator_.substr(0, auto_integrator_.find(':')) &&
+              method == gpu::IntegralMethod::kScan;
+  if (method == gpu::IntegralMethod::kPropagation) {
+    r["notes"].push_back("the paper's neighbour propagation (W - 1 passes)");
+  }
+  if (!ctx_) {
+    Unavailable(r, "n/a", "needs a panorama (Alg. 5, GLES): " + no_gl_);
+    return;
+  }
+  try {
+    auto in = gpu::MakePanoramaIntegrator(integrator, is_gl ? ctx_.get() : nullptr);
+    const gpu::ScanSpec spec{s.pano_w / 4, -1, 0};
+    int passes = 0;
+    const json t = TimeFrames(is_gl, 1.0, [&] {
+      in->CellGains(c.pano, spec, int(c.world_grid.size()), method, &passes);
+    });
+    r["iterations"] = passes;
+    r["iterations_kind"] = "integral passes";
+    const double pixels = double(s.pano_w) * (s.pano_w / 2);
+    if (method == gpu::IntegralMethod::kPropagation && local_cal_.ok && t["wall"].is_object()) {
+      // The formulation's own floor: its init pass, W - 1 propagation passes and the
+      // lookup, each one fetch per pixel, and one synchronisation. Against it the row shows
+      // how well the paper's formulation is implemented; against the algorithm's floor,
+      // what the formulation costs.
+      const double work_ms = local_cal_.WorkMs((passes + 2) * pixels, 1) + local_cal_.sync_ms;
+      const double mean = t["wall"]["mean_ms"].get<double>();
+      r["work_floor"] = {
+          {"ms", work_ms},
+          {"ratio", work_ms > 0.0 ? mean / work_ms : 0.0},
+          {"formula", std::to_string(passes + 2) + " x " + SizeName(s.pano_w, s.pano_w / 2) +
+                          " x 1 tap (init, W - 1 passes, lookup) + 1 sync"}};
+      r["notes"].push_back(WorkFloorNote(r["work_floor"]));
+    }
+    if (is_gl) {
+      Finish(
+          r, t,
+          [&](const bench::Calibration& cal) { return cal.WorkMs(3.0 * pixels, 1) + cal.sync_ms; },
+          "3 x " + SizeName(s.pano_w, s.pano_w / 2) +
+              " (2-pass summed-area scan + lookup) + 1 sync");
+    } else {
+      Finish(r, t);
+    }
+  } catch (const std::exception& e) {
+    Unavailable(r, "n/a", e.what());
+  }
 }
 
 void Runner::Nbv(json* report) {
