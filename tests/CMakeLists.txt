@@ -13,9 +13,11 @@ function(articover_add_test)
     set(_label cpu)
   endif()
   # Coverable bounds that runs compute are cached in the build tree, never in the user's home.
-  gtest_discover_tests(${ARG_NAME} PROPERTIES LABELS ${_label} DISCOVERY_TIMEOUT 60
-                       ENVIRONMENT "ARTICOVER_CACHE_DIR=${CMAKE_BINARY_DIR}/test-cache"
-                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  # DISCOVERY_TIMEOUT is a keyword of its own: inside PROPERTIES it would end that list early.
+  gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60
+                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+                       PROPERTIES LABELS ${_label}
+                       ENVIRONMENT "ARTICOVER_CACHE_DIR=${CMAKE_BINARY_DIR}/test-cache")
 endfunction()
 
 file(GLOB _test_dirs LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS

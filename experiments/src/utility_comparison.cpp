@@ -2,6 +2,8 @@
 // against the exhaustive Alg. 4 ground truth, with heat maps and the comparison's numbers.
 #include "articover/experiments/utility_comparison.h"
 
+#include "articover/experiments/bound.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -309,6 +311,7 @@ fs::path CreateOutDir(const std::string& dir) {
 std::string WriteUtilityComparison(const UtilityComparisonOptions& o, const std::string& out_dir) {
   json timings;
   const World world = LoadWorld(o.world_file);
+  RequireRoiTexels(world);
   WorldState state = WorldState::Initial(world);
   const std::vector<double> p_prev = state.articulation;
   Estimate e(o, world, state);

@@ -209,12 +209,14 @@ TEST(Variation, UnknownVariationsAndNoiseValues) {
 
 // A world without any ROI texel (a bare URDF) is refused by every command that measures
 // coverage, with exit 2 and one line naming the file and `rois`, before anything runs.
-TEST(NoRoi, RunPlanAndBoundExitTwoWithOneLine) {
+TEST(NoRoi, RunPlanUtilityAndBoundExitTwoWithOneLine) {
   const fs::path dir = FreshDir("no_roi");
   const std::string urdf = std::string(ARTICOVER_SOURCE_DIR) + "/worlds/cupboard/cupboard.urdf";
-  for (const std::string cmd : {"run", "plan", "bound"}) {
+  for (const std::string cmd : {"run", "plan", "bound", "utility"}) {
     SCOPED_TRACE(cmd);
-    const int rc = articover::testing::Cli({cmd, urdf, "--out", (dir / cmd).string()}, dir, cmd);
+    std::vector<std::string> args = {cmd, urdf, "--out", (dir / cmd).string()};
+    if (cmd == "utility") args.insert(args.end(), {"--object", "sliding_door"});
+    const int rc = articover::testing::Cli(args, dir, cmd);
     EXPECT_EQ(rc, 2);
     const std::string err = articover::testing::Slurp(dir / (cmd + ".err"));
     EXPECT_NE(err.find("cupboard.urdf: rois: the world has no ROI texel"), std::string::npos)
