@@ -51,7 +51,12 @@ Eigen::Vector2i ResolveSourceCell(const Grid<uint8_t>& nav2, const Eigen::Vector
                                   SourceMode mode, double snap_radius_m, std::string* note) {
   const GridGeometry& g = nav2.geometry;
   const Eigen::Vector2i c = g.CellOf(from_m);
-  const std::string where = "(" + Num(from_m.x()) + ", " + Num(from_m.y()) + ") m";
+  // Appended piecewise: "(" + std::string&& trips GCC 12's -Wrestrict false positive.
+  std::string where = "(";
+  where += Num(from_m.x());
+  where += ", ";
+  where += Num(from_m.y());
+  where += ") m";
   if (!g.Contains(c.x(), c.y())) {
     const Eigen::Vector2d hi = g.origin_m + g.resolution_m * Eigen::Vector2d(g.width, g.height);
     throw InputError("", "start",

@@ -88,9 +88,13 @@ inline std::string Collada(const std::string& up_axis, const std::string& geomet
 inline std::string ColladaGeometry(const std::string& id, const std::vector<double>& xyz,
                                    const std::vector<int>& tris, const std::vector<double>& uv = {},
                                    const std::string& material = "") {
+  // Appended piecewise: "literal" + std::string&& trips GCC 12's -Wrestrict false positive.
   auto join = [](const auto& v) {
     std::string s;
-    for (const auto& x : v) s += (s.empty() ? "" : " ") + std::to_string(x);
+    for (const auto& x : v) {
+      if (!s.empty()) s += ' ';
+      s += std::to_string(x);
+    }
     return s;
   };
   std::string g = "<geometry id=\"" + id + "\" name=\"" + id + "\"><mesh>\n";
@@ -116,11 +120,18 @@ inline std::string ColladaGeometry(const std::string& id, const std::vector<doub
   std::string p;
   if (!uv.empty()) {
     g += "<input semantic=\"TEXCOORD\" source=\"#" + id + "-uv\" offset=\"1\" set=\"0\"/>";
-    for (int i : tris) p += (p.empty() ? "" : " ") + std::to_string(i) + " " + std::to_string(i);
+    for (int i : tris) {
+      if (!p.empty()) p += ' ';
+      p += std::to_string(i);
+      p += ' ';
+      p += std::to_string(i);
+    }
   } else {
     p = join(tris);
   }
-  g += "<p>" + p + "</p></triangles>\n</mesh></geometry>\n";
+  g += "<p>";
+  g += p;
+  g += "</p></triangles>\n</mesh></geometry>\n";
   return g;
 }
 
