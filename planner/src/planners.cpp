@@ -232,11 +232,56 @@ class RandomPlanner : public EnginePlanner {
   }
 };
 
+/// The built-in planners: one row each, in the order PlannerNames lists them. `utility`: the
+/// default stop rule is the paper's (U < 0); the baselines go on while anything is gained.
+struct PlannerEntry {
+  const char* name;
+  bool utility;
+  std::unique_ptr<Planner> (*make)(const std::string&, const World&, gpu::GlContext*,
+                                   const PlannerParams&);
+};
+
+template <typename T>
+std::unique_ptr<Planner> Make(const std::string& n, const World& w, gpu::GlContext* gl,
+                              const PlannerParams& p) {
+  return std::make_unique<T>(n, w, gl, p);
+}
+
+std::unique_ptr<Planner> MakeGreedy(const std::string& n, const World& w, gpu::GlContext* gl,
+                                    const PlannerParams& p) {
+  return std::make_unique<GreedyRanked>(n, true, w, gl, p);
+}
+
+std::unique_ptr<Planner> MakeStatic(const std::string& n, const World& w, gpu::GlContext* gl,
+                                    const PlannerParams& p) {
+  return std::make_unique<GreedyRanked>(n, false, w, gl, p);
+}
+
+const std::vector<PlannerEntry>& Registry() {
+  static const std::vector<PlannerEntry> kPlanners = {
+      {"greedy-panorama", true, &MakeGreedy},
+      {"static", true, &MakeStatic},
+      {"open-all-first", false, &Make<OpenAllFirst>},
+      {"random", false, &Make<RandomPlanner>},
+      {"greedy-exhaustive", true, &Make<GreedyExhaustive>},
+      {"lookahead", true, &detail::MakeLookahead},
+  };
+  return kPlanners;
+}
+
+const PlannerEntry* Find(const std::string& name) {
+  for (const PlannerEntry& e : Registry()) {
+    if (name == e.name) return &e;
+  }
+  return nullptr;
+}
+
 }  // namespace
 
 std::vector<std::string> PlannerNames() {
-  return {"greedy-panorama",   "static",   "open-all-first", "random",
-          "greedy-exhaustive", "lookahead"};
+  std::vector<std::string> names;
+  for (const PlannerEntry& e : Registry()) names.emplace_back(e.name);
+  return names;
 }
 
 bool IsExternalPlannerName(const std::string& name) {
@@ -244,19 +289,13 @@ bool IsExternalPlannerName(const std::string& name) {
 }
 
 bool StopsOnNegativeUtilityByDefault(const std::string& name) {
-  return name != "random" && name != "open-all-first" && !IsExternalPlannerName(name);
+  const PlannerEntry* e = Find(name);
+  return e ? e->utility : !IsExternalPlannerName(name);
 }
 
 std::unique_ptr<Planner> MakePlanner(const std::string& name, const World& world,
                                      gpu::GlContext* gl, const PlannerParams& params) {
-  if (name == "greedy-panorama")
-    return std::make_unique<GreedyRanked>(name, true, world, gl, params);
-  if (name == "static") return std::make_unique<GreedyRanked>(name, false, world, gl, params);
-  if (name == "open-all-first") return std::make_unique<OpenAllFirst>(name, world, gl, params);
-  if (name == "lookahead") return detail::MakeLookahead(name, world, gl, params);
-  if (name == "random") return std::make_unique<RandomPlanner>(name, world, gl, params);
-  if (name == "greedy-exhaustive")
-    return std::make_unique<GreedyExhaustive>(name, world, gl, params);
+  if (const PlannerEntry* e = Find(name)) return e->make(name, world, gl, params);
   if (IsExternalPlannerName(name)) {
     throw InputError("", "planner",
                      "'" + name +
