@@ -921,7 +921,7 @@ LoopRun::LoopRun(const World& world, gpu::GlContext& gl, planner::Planner* plann
       out_(opt.out_dir) {
   ValidateLoopOptions(opt, world);
   sim_params_ = opt.variation == "noise" ? WithNoise(opt.sim, opt.seed) : opt.sim;
-  sim_params_.validate();
+  sim_params_.Validate();
   start_state_ = WorldState::Initial(world);
   if (opt.variation == "start") start_state_.base = DrawStartPose(world, opt.seed);
   obs_ = ObservationParams(world, opt);

@@ -64,7 +64,7 @@ struct DepthCallback : btCollisionWorld::ContactResultCallback {
 
 }  // namespace
 
-void CollisionCheckParams::validate() const {
+void CollisionCheckParams::Validate() const {
   if (!(max_sample_travel_m > 0.0) || !std::isfinite(max_sample_travel_m))
     throw InputError("", "collision.max_sample_travel_m",
                      Fmt("must be > 0, got %g", max_sample_travel_m));
@@ -334,7 +334,7 @@ void ObjectCollisionChecker::Impl::CheckQuery(const WorldState& base, int a, int
 ObjectCollisionChecker::ObjectCollisionChecker(const World& world,
                                                const CollisionCheckParams& params)
     : impl_(std::make_unique<Impl>()) {
-  params.validate();
+  params.Validate();
   impl_->params = params;
   impl_->Build(world);
 }

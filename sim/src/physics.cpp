@@ -124,7 +124,7 @@ Vec3 BoxInertia(double m, const Vec3& size) {
 // Params
 // ------------------------------------------------------------------------------------------
 
-void SimulationParams::validate() const {
+void SimulationParams::Validate() const {
   auto positive = [](double v, const char* name) {
     if (!(v > 0.0) || !std::isfinite(v))
       throw InputError("", std::string("simulation.") + name, Fmt("must be > 0, got %g", v));
@@ -979,7 +979,7 @@ ExecutionResult Simulation::Impl::MoveKeyframed(int object, double q_target) {
 Simulation::Simulation(const World& world, const WorldState& initial,
                        const SimulationParams& params)
     : impl_(std::make_unique<Impl>()) {
-  params.validate();
+  params.Validate();
   impl_->params = params;
   impl_->rng.seed(params.noise_seed);
   impl_->Build(world, initial);

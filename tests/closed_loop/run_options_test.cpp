@@ -204,7 +204,7 @@ TEST(Variation, UnknownVariationsAndNoiseValues) {
   EXPECT_GT(n.base_noise_rotation_fraction, 0.0);
   EXPECT_GT(n.base_noise_yaw_rad_per_sqrt_m, 0.0);
   EXPECT_GT(n.articulation_noise_p, 0.0);
-  EXPECT_NO_THROW(n.validate());
+  EXPECT_NO_THROW(n.Validate());
 }
 
 // A world without any ROI texel (a bare URDF) is refused by every command that measures

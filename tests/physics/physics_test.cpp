@@ -122,17 +122,17 @@ TEST(PhysicsTest, BulletIsTheFloat32Build) {
 
 TEST(PhysicsTest, ParamsValidateNamesTheField) {
   SimulationParams p;
-  EXPECT_NO_THROW(p.validate());
+  EXPECT_NO_THROW(p.Validate());
   p.time_step_s = -1.0;
   try {
-    p.validate();
+    p.Validate();
     FAIL() << "no throw";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("simulation.time_step_s"), std::string::npos) << e.what();
   }
   SimulationParams q;
   q.substeps = 0;
-  EXPECT_THROW(q.validate(), InputError);
+  EXPECT_THROW(q.Validate(), InputError);
   // Defaults the docs state.
   const SimulationParams d;
   EXPECT_DOUBLE_EQ(d.time_step_s, 1.0 / 240.0);

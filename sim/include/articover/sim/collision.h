@@ -49,7 +49,7 @@ struct CollisionCheckParams {
   int min_samples = 8;                 // path samples after the start, at least
 
   /// Throws InputError("", "collision.<field>", "...") for the first bad field.
-  void validate() const;
+  void Validate() const;
 };
 
 class ObjectCollisionChecker {

@@ -52,7 +52,7 @@
 
 namespace articover {
 
-/// Simulation parameters (defaults are what docs say; validate() names a bad field).
+/// Simulation parameters (defaults are what docs say; Validate() names a bad field).
 struct SimulationParams {
   // ---- integration ----
   double time_step_s = 1.0 / 240.0;  // control step; every call advances in whole steps
@@ -101,7 +101,7 @@ struct SimulationParams {
   double articulation_noise_p = 0.0;             // sigma added to every commanded p target
 
   /// Throws InputError("", "simulation.<field>", "...") for the first bad field.
-  void validate() const;
+  void Validate() const;
 };
 
 /// What one command did.
