@@ -310,8 +310,10 @@ TEST_F(ExternalPlannerTest, CrashAfterTheFirstStepKeepsItAndExitsThree) {
 }
 
 TEST_F(ExternalPlannerTest, HangIsKilledAtTheTimeout) {
-  const Outcome o = RunScript("hang", "for m in plans():\n    time.sleep(3600)\n", 2.0);
-  ExpectPlannerFailed(o, 0, "did not answer the plan of step 1 within 2 s (--planner-timeout-s)");
+  // 5 s: the timeout also bounds the hello, which a cold Python on a loaded runner (or under
+  // ASan) may need a few seconds for.
+  const Outcome o = RunScript("hang", "for m in plans():\n    time.sleep(3600)\n", 5.0);
+  ExpectPlannerFailed(o, 0, "did not answer the plan of step 1 within 5 s (--planner-timeout-s)");
   EXPECT_LT(o.wall_s, 30.0);
 }
 
