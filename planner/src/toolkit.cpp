@@ -134,6 +134,13 @@ StepPlan Toolkit::PlanAction(const WorldState& state, const CoverageState& cover
   ConfigMaps& m = impl_->Begin(state, coverage, action.articulation, &plan);
   Impl::RequireMaps(m);
   const Viewpoint& v = action.viewpoint;
+  const std::vector<double> heights = impl_->engine.Heights();
+  const auto [lo, hi] = std::minmax_element(heights.begin(), heights.end());
+  if (!(v.z_m >= *lo - 1e-6 && v.z_m <= *hi + 1e-6)) {
+    throw InputError("action", "viewpoint",
+                     "camera height " + std::to_string(v.z_m) + " m is outside the mast's range [" +
+                         std::to_string(*lo) + ", " + std::to_string(*hi) + "] m");
+  }
   const int cell = impl_->CellOf(v);
   if (!std::isfinite(m.travel_m[size_t(cell)])) {
     throw InputError("action", "viewpoint",

@@ -79,6 +79,8 @@ class EnvApi(unittest.TestCase):
             self.env.costmap({DOOR: 2.0})
         with self.assertRaisesRegex(ValueError, "off the navigation grid"):
             self.env.step({"viewpoint": (100.0, 0.0, 1.2, 0.0, 0.0)})
+        with self.assertRaisesRegex(ValueError, "outside the mast's range"):
+            self.env.step({"viewpoint": (INSIDE[0], INSIDE[1], 3.0, INSIDE[3], INSIDE[4])})
         with self.assertRaisesRegex(ValueError, r"\(x, y, z, yaw, pitch\)"):
             self.env.step({"viewpoint": (0.0, 0.0)})
         with self.assertRaisesRegex(ValueError, "unknown key"):

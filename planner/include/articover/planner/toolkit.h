@@ -57,8 +57,9 @@ class Toolkit {
   /// The action as the step the loop executes: objects whose target differs from the state by
   /// more than PlannerParams::opening_tolerance are moved, the viewpoint's cost priced by Eq. 1
   /// at its cell, its gain confirmed by Alg. 4, the base path validated by OMPL. Mode
-  /// "external". InputError when the action has the wrong length, a p outside [0, 1], or a
-  /// viewpoint off the grid, unreachable or without an OMPL path in that configuration.
+  /// "external". InputError when the action has the wrong length, a p outside [0, 1], a camera
+  /// height the mast does not reach, or a viewpoint off the grid, unreachable or without an
+  /// OMPL path in that configuration.
   /// `step_index` seeds OMPL as the built-in planners' step counter does.
   StepPlan PlanAction(const WorldState& state, const CoverageState& coverage, const Action& action,
                       int step_index);
