@@ -1,25 +1,22 @@
-# articover_experiments wires everything: the closed loop, logs, sweeps, reports.
+# articover_experiments wires everything: the closed loop, logs, sweeps, reports; src/ holds one
+# folder per concern (docs/architecture.md). articover_experiments_bench is `articover bench`,
+# a target of its own so that its external baselines reach nothing else.
 # The `articover` executable is the command line; each subcommand is one cli/cmd_*.cpp that
 # registers itself (compiled into the executable, so static registration is never dropped).
-file(GLOB ARTICOVER_EXP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+set(_src ${CMAKE_CURRENT_SOURCE_DIR}/src)
+file(GLOB_RECURSE ARTICOVER_EXP_SOURCES CONFIGURE_DEPENDS ${_src}/loop/*.cpp ${_src}/sweep/*.cpp
+     ${_src}/report/*.cpp ${_src}/quality/*.cpp)
 add_library(articover_experiments STATIC ${ARTICOVER_EXP_SOURCES})
 target_include_directories(articover_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# src/: the private headers the folders share (json_file.h).
+target_include_directories(articover_experiments PRIVATE ${_src})
 target_link_libraries(articover_experiments PUBLIC articover_planner articover_gpu articover_sim
                       nlohmann_json::nlohmann_json)
-# yaml-cpp: sweep specs (src/sweep_spec.cpp); the source dir locates scripts/report.py.
+# yaml-cpp: sweep specs (src/sweep/sweep_spec.cpp); the source dir locates scripts/report.py.
 target_link_libraries(articover_experiments PRIVATE yaml-cpp)
-# The bench's external baselines, when found (cmake/ExternalBaselines.cmake). PUBLIC definitions:
-# the bench tests check that a baseline the build has is measured.
-if(ARTICOVER_HAVE_OPENCV)
-  target_link_libraries(articover_experiments PRIVATE articover_opencv)
-  target_compile_definitions(articover_experiments PUBLIC ARTICOVER_HAVE_OPENCV=1)
-endif()
-if(ARTICOVER_HAVE_EMBREE)
-  target_link_libraries(articover_experiments PRIVATE embree)
-  target_compile_definitions(articover_experiments PUBLIC ARTICOVER_HAVE_EMBREE=1)
-endif()
 target_compile_definitions(articover_experiments PRIVATE ARTICOVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# python:MODULE:CLASS planners run articover's Python host from here (src/external_planner.cpp).
+# python:MODULE:CLASS planners run articover's Python host from here
+# (src/loop/external_planner.cpp).
 target_compile_definitions(articover_experiments PRIVATE
                            ARTICOVER_PYTHON_DIR="${CMAKE_BINARY_DIR}/python")
 # The git revision of run manifests, taken at every build (cmake/GitRevision.cmake).
@@ -32,10 +29,26 @@ add_custom_target(articover_git_rev ALL
 add_dependencies(articover_experiments articover_git_rev)
 target_include_directories(articover_experiments PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
+# The Table II benchmark (src/bench/). Not named articover_bench: that is the Google Benchmark
+# executable of bench/ (docs/benchmarks.md).
+file(GLOB_RECURSE ARTICOVER_EXP_BENCH_SOURCES CONFIGURE_DEPENDS ${_src}/bench/*.cpp)
+add_library(articover_experiments_bench STATIC ${ARTICOVER_EXP_BENCH_SOURCES})
+target_link_libraries(articover_experiments_bench PUBLIC articover_experiments)
+# The bench's external baselines, when found (cmake/ExternalBaselines.cmake). PUBLIC definitions:
+# the bench tests check that a baseline the build has is measured.
+if(ARTICOVER_HAVE_OPENCV)
+  target_link_libraries(articover_experiments_bench PRIVATE articover_opencv)
+  target_compile_definitions(articover_experiments_bench PUBLIC ARTICOVER_HAVE_OPENCV=1)
+endif()
+if(ARTICOVER_HAVE_EMBREE)
+  target_link_libraries(articover_experiments_bench PRIVATE embree)
+  target_compile_definitions(articover_experiments_bench PUBLIC ARTICOVER_HAVE_EMBREE=1)
+endif()
+
 file(GLOB ARTICOVER_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(articover ${ARTICOVER_CLI_SOURCES})
 target_include_directories(articover PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-target_link_libraries(articover PRIVATE articover_experiments CLI11::CLI11)
+target_link_libraries(articover PRIVATE articover_experiments_bench CLI11::CLI11)
 set_target_properties(articover PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 if(ARTICOVER_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)

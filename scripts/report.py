@@ -3,7 +3,7 @@
 
 Usage: report.py REPORT_DATA.json OUT_DIR
 Called by `articover report` with /usr/bin/python3 (Debian's python3-matplotlib, python3-numpy);
-reads report_data.json (written by experiments/src/report.cpp: groups with mean/sd, per-run
+reads report_data.json (written by experiments/src/report/report.cpp: groups with mean/sd, per-run
 curves, heuristic-quality jobs) and writes into OUT_DIR:
   coverage_<world>.png/.svg    coverage vs step, vs cumulative cost, vs simulated time,
                                mean +- sd band per (planner, parameters) across seeds

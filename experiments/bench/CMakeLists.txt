@@ -7,5 +7,5 @@ add_executable(articover_bench bench_grid.cpp bench_ig.cpp)
 set_source_files_properties(bench_ig.cpp PROPERTIES COMPILE_DEFINITIONS
                             ARTICOVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(articover_bench PRIVATE ${PROJECT_SOURCE_DIR}/gpu/src)
-target_link_libraries(articover_bench PRIVATE articover_experiments benchmark::benchmark)
+target_link_libraries(articover_bench PRIVATE articover_experiments_bench benchmark::benchmark)
 set_target_properties(articover_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -1,12 +1,13 @@
-// The views behind the bench's floors and rasterisation bounds (experiments/src/bench_internal.h):
-// which triangles reach a view, which face it, and where their corners land in clip space,
-// against closed-form values on one-quad and one-box worlds; and RasterBound on the context.
+// The views behind the bench's floors and rasterisation bounds
+// (experiments/src/bench/bench_internal.h): which triangles reach a view, which face it, and where
+// their corners land in clip space, against closed-form values on one-quad and one-box worlds;
+// and RasterBound on the context.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
-#include "../../experiments/src/bench_internal.h"
+#include "../../experiments/src/bench/bench_internal.h"
 #include "../info_gain/test_worlds.h"
 #include "articover/gpu/context.h"
 
