@@ -187,10 +187,8 @@ std::unique_ptr<Env> MakeEnv(const std::string& world, uint64_t seed, const py::
   return std::make_unique<Env>(o);
 }
 
-}  // namespace
-
-PYBIND11_MODULE(_articover, m) {
-  m.doc() = "articover: closed-loop NBV coverage of articulated scenes (docs/python.md)";
+// articover's errors as Python's: bad input is a ValueError, a missing GL context a RuntimeError.
+void RegisterExceptions() {
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
@@ -200,7 +198,9 @@ PYBIND11_MODULE(_articover, m) {
       PyErr_SetString(PyExc_RuntimeError, e.what());
     }
   });
+}
 
+void BindGrid(py::module_& m) {
   py::class_<articover::gpu::GridGeometry>(m, "Grid")
       .def_property_readonly("origin_m",
                              [](const articover::gpu::GridGeometry& g) {
@@ -224,14 +224,19 @@ PYBIND11_MODULE(_articover, m) {
         return "Grid(" + std::to_string(g.width) + "x" + std::to_string(g.height) + ", " +
                std::to_string(g.resolution_m) + " m)";
       });
+}
 
-  py::class_<Env>(m, "Env")
-      .def(py::init(&MakeEnv), py::arg("world"), py::arg("seed") = 1,
-           py::arg("out_dir") = py::none(), py::arg("planner") = "python",
-           py::arg("max_steps") = 20, py::arg("max_no_gain_steps") = 2,
-           py::arg("min_gain_fraction") = 0.001, py::arg("stop") = "gain",
-           py::arg("variation") = "none", py::arg("bound") = true, py::arg("obs_size") = py::none(),
-           py::arg("params") = py::none(), py::arg("progress") = false)
+using EnvClass = py::class_<Env>;
+
+// The episode: construction, reset, step, plan, close (and the context manager), and the
+// read-only properties.
+void BindEnvEpisode(EnvClass& env) {
+  env.def(py::init(&MakeEnv), py::arg("world"), py::arg("seed") = 1,
+          py::arg("out_dir") = py::none(), py::arg("planner") = "python", py::arg("max_steps") = 20,
+          py::arg("max_no_gain_steps") = 2, py::arg("min_gain_fraction") = 0.001,
+          py::arg("stop") = "gain", py::arg("variation") = "none", py::arg("bound") = true,
+          py::arg("obs_size") = py::none(), py::arg("params") = py::none(),
+          py::arg("progress") = false)
       .def("reset",
            [](Env& e) {
              {
@@ -282,17 +287,27 @@ PYBIND11_MODULE(_articover, m) {
       .def_property_readonly("out_dir", [](const Env& e) { return e.options().out_dir.string(); })
       .def_property_readonly("running", &Env::running)
       .def(
-          "costmap",
-          [](Env& e, const py::object& art) {
-            const Targets t = TargetsOf(art);
-            articover::gpu::Grid<uint8_t> g;
-            {
-              py::gil_scoped_release r;
-              g = e.Costmap(t);
-            }
-            return ToNumpy(g);
-          },
-          py::arg("articulation") = py::none())
+          "__enter__", [](Env& e) -> Env& { return e; }, py::return_value_policy::reference)
+      .def("__exit__", [](Env& e, const py::args&) {
+        py::gil_scoped_release r;
+        e.Close();
+      });
+}
+
+// The maps and gains of a configuration (planner::Toolkit through Env), as owned numpy arrays.
+void BindEnvMaps(EnvClass& env) {
+  env.def(
+         "costmap",
+         [](Env& e, const py::object& art) {
+           const Targets t = TargetsOf(art);
+           articover::gpu::Grid<uint8_t> g;
+           {
+             py::gil_scoped_release r;
+             g = e.Costmap(t);
+           }
+           return ToNumpy(g);
+         },
+         py::arg("articulation") = py::none())
       .def(
           "path_cost",
           [](Env& e, const py::object& art) {
@@ -332,11 +347,16 @@ PYBIND11_MODULE(_articover, m) {
             std::copy(gains.begin(), gains.end(), a.mutable_data());
             return a;
           },
-          py::arg("poses"), py::arg("articulation") = py::none())
-      .def(
-          "__enter__", [](Env& e) -> Env& { return e; }, py::return_value_policy::reference)
-      .def("__exit__", [](Env& e, const py::args&) {
-        py::gil_scoped_release r;
-        e.Close();
-      });
+          py::arg("poses"), py::arg("articulation") = py::none());
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_articover, m) {
+  m.doc() = "articover: closed-loop NBV coverage of articulated scenes (docs/python.md)";
+  RegisterExceptions();
+  BindGrid(m);
+  EnvClass env(m, "Env");
+  BindEnvEpisode(env);
+  BindEnvMaps(env);
 }

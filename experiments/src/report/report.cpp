@@ -597,8 +597,75 @@ std::string KindTableMd(const std::vector<RunData>& runs) {
   return md.str();
 }
 
-ReportResult MakeReport(const ReportOptions& o) {
-  ReportResult res;
+namespace {
+
+// The job a folder holds (kind, world, planner, seed, parameters): a sweep's sweep_run.json
+// when there is one, else a bare `articover run`'s manifest, else a utility job's utility.json.
+RunData ReadJobIdentity(const fs::path& d) {
+  RunData r;
+  r.dir = d;
+  r.m.folder = d.string();
+  const json sj = ReadJson(d / "sweep_run.json");
+  const json man = ReadJson(d / "manifest.json");
+  if (sj.is_object()) {
+    r.m.kind = sj.value("kind", "run");
+    r.m.world = sj.value("world", "");
+    r.m.world_file = sj.value("world_file", "");
+    r.m.planner = sj.value("planner", "");
+    r.m.object = sj.value("object", "");
+    r.m.seed = sj.value("seed", uint64_t(0));
+    if (sj.contains("params") && sj["params"].is_object()) {
+      for (auto it = sj["params"].begin(); it != sj["params"].end(); ++it) {
+        r.m.params[it.key()] = it.value().get<std::string>();
+      }
+    }
+  } else if (man.is_object()) {  // a bare `articover run` folder
+    r.m.kind = "run";
+    r.m.world = man["world"].value("name", "world");
+    r.m.world_file = man["world"].value("path_absolute", man["world"].value("path", ""));
+    r.m.planner = man["planner"].value("name", "");
+    r.m.seed = man.value("seed", uint64_t(0));
+    r.m.params = SetArgs(man.value("command_line", json::array()));
+  } else {
+    const json u = ReadJson(d / "utility.json");
+    r.m.kind = "utility";
+    r.m.world = u.value("world", "world");
+    r.m.world_file = u.value("world_file", "");
+    r.m.object = u.value("object", "");
+  }
+  ExternalPlannerOf(man, r);
+  return r;
+}
+
+// Two folders with the same identity hold the same run (a sweep given twice, a copied folder).
+std::string JobIdentity(const RunData& r) {
+  std::string identity = r.m.kind + "|" + r.m.world + "|" + r.m.planner + "|" + r.planner_spec +
+                         "|" + r.m.object + "|" + std::to_string(r.m.seed);
+  for (const auto& [k, v] : r.m.params) identity += "|" + k + "=" + v;
+  return identity;
+}
+
+// A utility job's values from comparison.json, a run's from its logs; false (and why) when the
+// folder lacks them.
+bool LoadJob(RunData& r, std::string* why) {
+  if (r.m.kind != "utility") return LoadRun(r, why);
+  r.comparison = ReadJson(r.dir / "comparison.json");
+  if (!r.comparison.is_object()) {
+    *why = "no comparison.json";
+    return false;
+  }
+  for (const char* k : {"spearman", "pearson", "ig_spearman", "ig_pearson", "top10_overlap",
+                        "regret_relative", "cells"}) {
+    r.m.values[k] = r.comparison.contains(k) && r.comparison[k].is_number()
+                        ? r.comparison[k].get<double>()
+                        : kNaN;
+  }
+  return true;
+}
+
+// The finished jobs under the inputs, each once; unfinished and unreadable folders go to
+// res.excluded, second copies of a job to res.duplicates.
+std::vector<RunData> LoadJobs(const ReportOptions& o, ReportResult& res) {
   if (o.inputs.empty()) throw InputError("", "DIR", "no run or sweep folder given");
   std::vector<fs::path> folders;
   for (const auto& in : o.inputs) {
@@ -607,91 +674,57 @@ ReportResult MakeReport(const ReportOptions& o) {
   }
   std::vector<RunData> runs;
   std::set<std::string> identities;
-  std::vector<std::string> notes;
   for (const auto& d : folders) {
     const std::string status = FolderStatus(d);
     if (status != "finished") {
       res.excluded.push_back(d.string() + " (" + status + ")");
       continue;
     }
-    RunData r;
-    r.dir = d;
-    r.m.folder = d.string();
-    const json sj = ReadJson(d / "sweep_run.json");
-    const json man = ReadJson(d / "manifest.json");
-    if (sj.is_object()) {
-      r.m.kind = sj.value("kind", "run");
-      r.m.world = sj.value("world", "");
-      r.m.world_file = sj.value("world_file", "");
-      r.m.planner = sj.value("planner", "");
-      r.m.object = sj.value("object", "");
-      r.m.seed = sj.value("seed", uint64_t(0));
-      if (sj.contains("params") && sj["params"].is_object()) {
-        for (auto it = sj["params"].begin(); it != sj["params"].end(); ++it) {
-          r.m.params[it.key()] = it.value().get<std::string>();
-        }
-      }
-    } else if (man.is_object()) {  // a bare `articover run` folder
-      r.m.kind = "run";
-      r.m.world = man["world"].value("name", "world");
-      r.m.world_file = man["world"].value("path_absolute", man["world"].value("path", ""));
-      r.m.planner = man["planner"].value("name", "");
-      r.m.seed = man.value("seed", uint64_t(0));
-      r.m.params = SetArgs(man.value("command_line", json::array()));
-    } else {
-      const json u = ReadJson(d / "utility.json");
-      r.m.kind = "utility";
-      r.m.world = u.value("world", "world");
-      r.m.world_file = u.value("world_file", "");
-      r.m.object = u.value("object", "");
-    }
-    ExternalPlannerOf(man, r);
-    std::string identity = r.m.kind + "|" + r.m.world + "|" + r.m.planner + "|" + r.planner_spec +
-                           "|" + r.m.object + "|" + std::to_string(r.m.seed);
-    for (const auto& [k, v] : r.m.params) identity += "|" + k + "=" + v;
-    if (!identities.insert(identity).second) {
+    RunData r = ReadJobIdentity(d);
+    if (!identities.insert(JobIdentity(r)).second) {
       res.duplicates.push_back(d.string());
       continue;
     }
     std::string why;
-    if (r.m.kind == "utility") {
-      r.comparison = ReadJson(d / "comparison.json");
-      if (!r.comparison.is_object()) {
-        res.excluded.push_back(d.string() + " (no comparison.json)");
-        continue;
-      }
-      for (const char* k : {"spearman", "pearson", "ig_spearman", "ig_pearson", "top10_overlap",
-                            "regret_relative", "cells"}) {
-        r.m.values[k] = r.comparison.contains(k) && r.comparison[k].is_number()
-                            ? r.comparison[k].get<double>()
-                            : kNaN;
-      }
-    } else if (!LoadRun(r, &why)) {
+    if (!LoadJob(r, &why)) {
       res.excluded.push_back(d.string() + " (" + why + ")");
       continue;
     }
     runs.push_back(std::move(r));
   }
+  return runs;
+}
 
-  // Parameters that differ between runs name the groups; the others are common.
-  std::vector<std::string> all_keys;
+struct ParamKeys {
+  std::vector<std::string> all;      // every parameter key of any job, sorted
+  std::vector<std::string> varying;  // those whose value differs between runs: they name groups
+};
+
+// Parameters that differ between runs name the groups; the others are common.
+ParamKeys FindParamKeys(const std::vector<RunData>& runs) {
+  ParamKeys keys;
   for (const auto& r : runs) {
     for (const auto& [k, v] : r.m.params) {
-      if (std::find(all_keys.begin(), all_keys.end(), k) == all_keys.end()) all_keys.push_back(k);
+      if (std::find(keys.all.begin(), keys.all.end(), k) == keys.all.end()) keys.all.push_back(k);
     }
   }
-  std::sort(all_keys.begin(), all_keys.end());
-  std::vector<std::string> varying;
-  for (const auto& k : all_keys) {
+  std::sort(keys.all.begin(), keys.all.end());
+  for (const auto& k : keys.all) {
     std::set<std::string> vals;
     for (const auto& r : runs) {
       if (r.m.kind != "run") continue;
       auto it = r.m.params.find(k);
       vals.insert(it == r.m.params.end() ? std::string("\x01") : it->second);
     }
-    if (vals.size() > 1) varying.push_back(k);
+    if (vals.size() > 1) keys.varying.push_back(k);
   }
+  return keys;
+}
 
+// Per run: the normalised areas, the object search and the group key; `notes` gathers what
+// could not be measured.
+void DeriveRunMetrics(std::vector<RunData>& runs, const ReportOptions& o,
+                      std::vector<std::string>& notes) {
   // Normalisation of the areas: per world, the largest final cost / simulated time in the set.
   std::map<std::string, double> max_cost, max_time;
   for (const auto& r : runs) {
@@ -720,6 +753,10 @@ ReportResult MakeReport(const ReportOptions& o) {
     for (const auto& [k, v] : r.m.params) g += "|" + k + "=" + v;
     r.group = g;
   }
+}
+
+// Kind, then group, object, seed and folder: every table lists a group's runs together.
+void SortJobs(std::vector<RunData>& runs) {
   std::sort(runs.begin(), runs.end(), [](const RunData& a, const RunData& b) {
     if (a.m.kind != b.m.kind) return a.m.kind < b.m.kind;
     if (a.group != b.group) return a.group < b.group;
@@ -727,18 +764,17 @@ ReportResult MakeReport(const ReportOptions& o) {
     if (a.m.seed != b.m.seed) return a.m.seed < b.m.seed;
     return a.m.folder < b.m.folder;
   });
+}
 
-  std::error_code ec;
-  fs::create_directories(o.out_dir, ec);
-  if (ec) throw InputError(o.out_dir.string(), "--out", "cannot create: " + ec.message());
-  const fs::path out = o.out_dir;
+struct Group {
+  std::string world, planner, params_text, key, spec;
+  std::vector<const RunData*> runs;
+  bool identical = false;  // several runs, byte-identical steps.csv: the seeds varied nothing
+};
 
-  // ---- groups ----
-  struct Group {
-    std::string world, planner, params_text, key, spec;
-    std::vector<const RunData*> runs;
-    bool identical = false;  // several runs, byte-identical steps.csv: the seeds varied nothing
-  };
+// The runs' groups in the order of the sorted runs.
+std::vector<Group> MakeGroups(const std::vector<RunData>& runs,
+                              const std::vector<std::string>& varying) {
   std::vector<Group> groups;
   for (const auto& r : runs) {
     if (r.m.kind != "run") continue;
@@ -760,7 +796,11 @@ ReportResult MakeReport(const ReportOptions& o) {
     g.identical = g.runs.size() > 1;
     for (const RunData* r : g.runs) g.identical &= r->steps_csv == g.runs.front()->steps_csv;
   }
-  res.groups = int(groups.size());
+  return groups;
+}
+
+// Writes summary.csv (a group per row, mean and sd of every metric); returns the same as JSON.
+json WriteSummaryCsv(const std::vector<Group>& groups, const fs::path& out) {
   const auto& names = ReportMetricNames();
   std::vector<std::string> header = {"world", "planner", "params", "runs", "seeds", "identical"};
   for (const auto& n : names) {
@@ -770,8 +810,12 @@ ReportResult MakeReport(const ReportOptions& o) {
   std::string csv = CsvRow(header) + "\n";
   json jgroups = json::array();
   for (const auto& g : groups) {
+    // Appended piecewise: "literal" + std::string&& trips GCC 12's -Wrestrict false positive.
     std::string seeds;
-    for (const auto* r : g.runs) seeds += (seeds.empty() ? "" : ";") + std::to_string(r->m.seed);
+    for (const auto* r : g.runs) {
+      if (!seeds.empty()) seeds += ';';
+      seeds += std::to_string(r->m.seed);
+    }
     std::vector<std::string> row = {g.world,       g.planner,
                                     g.params_text, std::to_string(g.runs.size()),
                                     seeds,         g.identical ? "1" : "0"};
@@ -793,16 +837,45 @@ ReportResult MakeReport(const ReportOptions& o) {
     csv += CsvRow(row) + "\n";
   }
   WriteFileAtomic(out / "summary.csv", csv);
-  res.files.push_back("summary.csv");
+  return jgroups;
+}
 
-  // ---- per-run metrics ----
+struct JobsJson {
+  json runs = json::array();     // closed-loop runs with their curves
+  json utility = json::array();  // utility jobs with their comparison.json
+};
+
+// A closed-loop run as report_data.json lists it: its values and its curves.
+json RunJson(const RunData& r, const std::vector<std::string>& varying) {
+  json params = json::object();
+  for (const auto& [k, v] : r.m.params) params[k] = v;
+  json vals = json::object();
+  for (const auto& [k, v] : r.m.values) vals[k] = std::isfinite(v) ? json(v) : json(nullptr);
+  return {{"folder", r.m.folder},
+          {"world", r.m.world},
+          {"planner", r.m.planner},
+          {"seed", r.m.seed},
+          {"params", params},
+          {"params_text", ParamsText(r.m.params, varying)},
+          {"group", r.group},
+          {"values", vals},
+          {"step", r.curve.step},
+          {"coverage", r.curve.coverage},
+          {"coverage_of_coverable", r.curve.coverage_of_coverable},
+          {"sim_time", r.curve.sim_time},
+          {"cost", r.curve.cost}};
+}
+
+// Writes report_runs.csv (a job per row); returns the jobs as JSON.
+JobsJson WriteRunsCsv(const std::vector<RunData>& runs, const std::vector<std::string>& varying,
+                      const fs::path& out) {
   std::vector<std::string> rh = {"kind", "world", "planner", "object", "seed", "params", "folder"};
-  for (const auto& n : names) rh.push_back(n);
+  for (const auto& n : ReportMetricNames()) rh.push_back(n);
   for (const char* k : {"spearman", "pearson", "ig_spearman", "top10_overlap", "regret_relative"}) {
     rh.push_back(k);
   }
   std::string rcsv = CsvRow(rh) + "\n";
-  json jruns = json::array(), jutil = json::array();
+  JobsJson jobs;
   for (const auto& r : runs) {
     std::vector<std::string> row = {r.m.kind,
                                     r.m.world,
@@ -817,153 +890,153 @@ ReportResult MakeReport(const ReportOptions& o) {
     }
     rcsv += CsvRow(row) + "\n";
     if (r.m.kind == "run") {
-      json params = json::object();
-      for (const auto& [k, v] : r.m.params) params[k] = v;
-      json vals = json::object();
-      for (const auto& [k, v] : r.m.values) vals[k] = std::isfinite(v) ? json(v) : json(nullptr);
-      jruns.push_back({{"folder", r.m.folder},
-                       {"world", r.m.world},
-                       {"planner", r.m.planner},
-                       {"seed", r.m.seed},
-                       {"params", params},
-                       {"params_text", ParamsText(r.m.params, varying)},
-                       {"group", r.group},
-                       {"values", vals},
-                       {"step", r.curve.step},
-                       {"coverage", r.curve.coverage},
-                       {"coverage_of_coverable", r.curve.coverage_of_coverable},
-                       {"sim_time", r.curve.sim_time},
-                       {"cost", r.curve.cost}});
+      jobs.runs.push_back(RunJson(r, varying));
     } else {
-      jutil.push_back({{"folder", r.m.folder},
-                       {"world", r.m.world},
-                       {"object", r.m.object},
-                       {"comparison", r.comparison}});
+      jobs.utility.push_back({{"folder", r.m.folder},
+                              {"world", r.m.world},
+                              {"object", r.m.object},
+                              {"comparison", r.comparison}});
     }
   }
   WriteFileAtomic(out / "report_runs.csv", rcsv);
-  res.files.push_back("report_runs.csv");
-  res.runs = int(jruns.size());
-  res.utility_jobs = int(jutil.size());
+  return jobs;
+}
 
-  // ---- markdown ----
-  // Identical runs (and a single run) have no spread to show: their value alone; the runs
-  // column says which.
-  const auto& pm = GroupValue;
-  bool any_coverable = false;
-  for (const auto& g : jgroups)
-    any_coverable |= !g["final_coverage_of_coverable"]["mean"].is_null();
-  std::ostringstream md;
-  md << "# articover report\n\n"
-     << res.runs << " finished runs in " << groups.size() << " groups (mean ± sd across seeds)";
-  if (res.utility_jobs) md << ", " << res.utility_jobs << " heuristic-quality jobs";
-  md << ".\n\n";
+// The parameters every run shares (the keys that do not vary), with their value.
+json CommonParams(const std::vector<RunData>& runs, const ParamKeys& keys) {
   json common = json::object();
-  if (!runs.empty()) {
-    for (const auto& k : all_keys) {
-      if (std::find(varying.begin(), varying.end(), k) != varying.end()) continue;
-      for (const auto& r : runs) {
-        auto it = r.m.params.find(k);
-        if (it != r.m.params.end()) {
-          common[k] = it->second;
-          break;
-        }
+  if (runs.empty()) return common;
+  for (const auto& k : keys.all) {
+    if (std::find(keys.varying.begin(), keys.varying.end(), k) != keys.varying.end()) continue;
+    for (const auto& r : runs) {
+      auto it = r.m.params.find(k);
+      if (it != r.m.params.end()) {
+        common[k] = it->second;
+        break;
       }
     }
   }
-  if (!common.empty()) {
-    md << "Parameters common to all runs:";
-    for (auto it = common.begin(); it != common.end(); ++it) {
-      md << " `" << it.key() << "=" << it.value().get<std::string>() << "`";
-    }
-    md << ".\n\n";
-  }
-  std::vector<std::vector<std::string>> table;
+  return common;
+}
+
+// A markdown table's cells, as report_data.json carries them for the HTML.
+struct TableCells {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+};
+
+// The header of the groups' table; "coverage of coverable" only where some run knows it.
+std::vector<std::string> GroupTableHeader(bool any_coverable) {
   std::vector<std::string> th = {"world",         "planner",          "params",
                                  "runs",          "final coverage",   "steps",
                                  "sim time [s]",  "travel cost",      "articulation cost",
                                  "plan ms/step",  "AUC cov-cost",     "AUC cov-time",
                                  "search: found", "search: time [s]", "search: steps"};
   if (any_coverable) th.insert(th.begin() + 5, "coverage of coverable");
-  if (!groups.empty()) {
-    md << "| " << th[0];
-    for (size_t i = 1; i < th.size(); ++i) md << " | " << th[i];
-    md << " |\n|";
-    for (size_t i = 0; i < th.size(); ++i) md << (i < 3 ? "---|" : "---:|");
+  return th;
+}
+
+// One row of the groups' table. Identical runs (and a single run) have no spread to show:
+// their value alone; the runs column says which.
+std::vector<std::string> GroupTableRow(const json& g, bool any_coverable) {
+  const auto& pm = GroupValue;
+  const int n = g["runs"].get<int>();
+  std::vector<std::string> cells = {
+      g["world"].get<std::string>(),
+      g["planner"].get<std::string>(),
+      g["params"].get<std::string>(),
+      std::to_string(n) + (g["identical"].get<bool>() ? " (identical)" : ""),
+      pm(g, "final_coverage", 3),
+      pm(g, "steps", 1),
+      pm(g, "sim_time_s", 1),
+      pm(g, "travel_cost", 3),
+      pm(g, "articulation_cost", 3),
+      pm(g, "plan_ms_per_step", 0),
+      pm(g, "auc_cost", 3),
+      pm(g, "auc_time", 3),
+      pm(g, "search_found", 2),
+      pm(g, "search_time_s", 1),
+      pm(g, "search_step", 2)};
+  if (any_coverable) cells.insert(cells.begin() + 5, pm(g, "final_coverage_of_coverable", 3));
+  return cells;
+}
+
+// The groups' table (its cells in `table`), then a line per group whose seeds varied nothing.
+std::string GroupTableMd(const json& jgroups, bool any_coverable, TableCells& table) {
+  table.header = GroupTableHeader(any_coverable);
+  if (jgroups.empty()) return "";
+  const std::vector<std::string>& th = table.header;
+  std::ostringstream md;
+  md << "| " << th[0];
+  for (size_t i = 1; i < th.size(); ++i) md << " | " << th[i];
+  md << " |\n|";
+  for (size_t i = 0; i < th.size(); ++i) md << (i < 3 ? "---|" : "---:|");
+  md << "\n";
+  for (const auto& g : jgroups) {
+    table.rows.push_back(GroupTableRow(g, any_coverable));
+    md << "|";
+    for (const auto& c : table.rows.back()) md << " " << c << " |";
     md << "\n";
-    for (const auto& g : jgroups) {
-      const int n = g["runs"].get<int>();
-      std::vector<std::string> cells = {
-          g["world"].get<std::string>(),
-          g["planner"].get<std::string>(),
-          g["params"].get<std::string>(),
-          std::to_string(n) + (g["identical"].get<bool>() ? " (identical)" : ""),
-          pm(g, "final_coverage", 3),
-          pm(g, "steps", 1),
-          pm(g, "sim_time_s", 1),
-          pm(g, "travel_cost", 3),
-          pm(g, "articulation_cost", 3),
-          pm(g, "plan_ms_per_step", 0),
-          pm(g, "auc_cost", 3),
-          pm(g, "auc_time", 3),
-          pm(g, "search_found", 2),
-          pm(g, "search_time_s", 1),
-          pm(g, "search_step", 2)};
-      if (any_coverable) cells.insert(cells.begin() + 5, pm(g, "final_coverage_of_coverable", 3));
-      table.push_back(cells);
-      md << "|";
-      for (const auto& c : cells) md << " " << c << " |";
-      md << "\n";
-    }
+  }
+  md << "\n";
+  for (const auto& g : jgroups) {
+    if (!g["identical"].get<bool>()) continue;
+    md << "- " << g["world"].get<std::string>() << " / " << g["planner"].get<std::string>()
+       << (g["params"] == "default" ? "" : " (" + g["params"].get<std::string>() + ")")
+       << ": identical across " << g["runs"].get<int>() << " seeds (byte-identical steps.csv: "
+       << "the seeds varied nothing; a sweep's variation: start or noise makes them differ)\n";
+  }
+  if (std::any_of(jgroups.begin(), jgroups.end(),
+                  [](const json& g) { return g["identical"].get<bool>(); })) {
     md << "\n";
-    for (const auto& g : jgroups) {
-      if (!g["identical"].get<bool>()) continue;
-      md << "- " << g["world"].get<std::string>() << " / " << g["planner"].get<std::string>()
-         << (g["params"] == "default" ? "" : " (" + g["params"].get<std::string>() + ")")
-         << ": identical across " << g["runs"].get<int>() << " seeds (byte-identical steps.csv: "
-         << "the seeds varied nothing; a sweep's variation: start or noise makes them differ)\n";
-    }
-    if (std::any_of(jgroups.begin(), jgroups.end(),
-                    [](const json& g) { return g["identical"].get<bool>(); })) {
-      md << "\n";
+  }
+  return md.str();
+}
+
+// The heuristic-quality table of the utility jobs (its cells in `rows`), their means and the
+// table per object kind.
+std::string UtilityTableMd(const json& jutil, const std::vector<RunData>& runs,
+                           std::vector<std::vector<std::string>>& rows) {
+  if (jutil.empty()) return "";
+  std::ostringstream md;
+  md << "## Heuristic quality (estimated Alg. 6 vs exhaustive Alg. 4 utility)\n\n"
+     << "| world | object | cells | Spearman | Pearson | IG Spearman | top-10 overlap | regret "
+        "(rel.) |\n|---|---|---:|---:|---:|---:|---:|---:|\n";
+  for (const auto& u : jutil) {
+    const json& c = u["comparison"];
+    auto f = [&](const char* k, int d) {
+      return c.contains(k) && c[k].is_number() ? Num(c[k].get<double>(), d) : std::string("n/a");
+    };
+    std::vector<std::string> cells = {u["world"].get<std::string>(),
+                                      u["object"].is_string() ? u["object"].get<std::string>() : "",
+                                      f("cells", 0),
+                                      f("spearman", 3),
+                                      f("pearson", 3),
+                                      f("ig_spearman", 3),
+                                      f("top10_overlap", 2),
+                                      f("regret_relative", 3)};
+    rows.push_back(cells);
+    md << "|";
+    for (const auto& x : cells) md << " " << x << " |";
+    md << "\n";
+  }
+  std::vector<double> sp, pe;
+  for (const auto& r : runs) {
+    if (r.m.kind == "utility") {
+      sp.push_back(r.m.values.at("spearman"));
+      pe.push_back(r.m.values.at("pearson"));
     }
   }
-  if (any_coverable) md << ReachTableMd(jgroups);
-  std::vector<std::vector<std::string>> utable;
-  if (!jutil.empty()) {
-    md << "## Heuristic quality (estimated Alg. 6 vs exhaustive Alg. 4 utility)\n\n"
-       << "| world | object | cells | Spearman | Pearson | IG Spearman | top-10 overlap | regret "
-          "(rel.) |\n|---|---|---:|---:|---:|---:|---:|---:|\n";
-    for (const auto& u : jutil) {
-      const json& c = u["comparison"];
-      auto f = [&](const char* k, int d) {
-        return c.contains(k) && c[k].is_number() ? Num(c[k].get<double>(), d) : std::string("n/a");
-      };
-      std::vector<std::string> cells = {
-          u["world"].get<std::string>(),
-          u["object"].is_string() ? u["object"].get<std::string>() : "",
-          f("cells", 0),
-          f("spearman", 3),
-          f("pearson", 3),
-          f("ig_spearman", 3),
-          f("top10_overlap", 2),
-          f("regret_relative", 3)};
-      utable.push_back(cells);
-      md << "|";
-      for (const auto& x : cells) md << " " << x << " |";
-      md << "\n";
-    }
-    std::vector<double> sp, pe;
-    for (const auto& r : runs) {
-      if (r.m.kind == "utility") {
-        sp.push_back(r.m.values.at("spearman"));
-        pe.push_back(r.m.values.at("pearson"));
-      }
-    }
-    md << "\nMean over jobs: Spearman " << Fmt(Mean(sp), 3) << " ± " << Fmt(Sd(sp), 3)
-       << ", Pearson " << Fmt(Mean(pe), 3) << " ± " << Fmt(Sd(pe), 3) << ".\n\n";
-    md << KindTableMd(runs);
-  }
+  md << "\nMean over jobs: Spearman " << Fmt(Mean(sp), 3) << " ± " << Fmt(Sd(sp), 3) << ", Pearson "
+     << Fmt(Mean(pe), 3) << " ± " << Fmt(Sd(pe), 3) << ".\n\n";
+  md << KindTableMd(runs);
+  return md.str();
+}
+
+// The definitions of the metrics, then the folders not counted and the notes.
+std::string FootnotesMd(const ReportOptions& o, const ReportResult& res,
+                        std::vector<std::string> notes) {
+  std::ostringstream md;
   md << "Definitions (docs/experiments.md): coverage = observed / total ROI texels (coverage of "
         "coverable = observed / the coverable texels, where the runs know them); cost = the "
         "chosen steps' planned Eq. 1 terms summed (travel + articulation + inflation); AUC = "
@@ -985,11 +1058,48 @@ ReportResult MakeReport(const ReportOptions& o) {
     md << "\nNotes:\n";
     for (const auto& n : notes) md << "- " << n << "\n";
   }
-  WriteFileAtomic(out / "summary.md", md.str());
-  res.files.push_back("summary.md");
+  return md.str();
+}
 
-  // ---- data for the plots and the HTML ----
-  json snap = json::array();
+// summary.md and the parts of it that report_data.json carries for the HTML.
+struct Summary {
+  std::string md;
+  json common;
+  TableCells table;                              // the groups' table
+  std::vector<std::vector<std::string>> utable;  // the heuristic-quality table
+};
+
+Summary SummaryMd(const ReportOptions& o, const ReportResult& res, const std::vector<RunData>& runs,
+                  const ParamKeys& keys, const json& jgroups, const JobsJson& jobs,
+                  const std::vector<std::string>& notes) {
+  Summary s;
+  bool any_coverable = false;
+  for (const auto& g : jgroups)
+    any_coverable |= !g["final_coverage_of_coverable"]["mean"].is_null();
+  std::ostringstream md;
+  md << "# articover report\n\n"
+     << res.runs << " finished runs in " << res.groups << " groups (mean ± sd across seeds)";
+  if (res.utility_jobs) md << ", " << res.utility_jobs << " heuristic-quality jobs";
+  md << ".\n\n";
+  s.common = CommonParams(runs, keys);
+  if (!s.common.empty()) {
+    md << "Parameters common to all runs:";
+    for (auto it = s.common.begin(); it != s.common.end(); ++it) {
+      md << " `" << it.key() << "=" << it.value().get<std::string>() << "`";
+    }
+    md << ".\n\n";
+  }
+  md << GroupTableMd(jgroups, any_coverable, s.table);
+  if (any_coverable) md << ReachTableMd(jgroups);
+  md << UtilityTableMd(jobs.utility, runs, s.utable);
+  md << FootnotesMd(o, res, notes);
+  s.md = md.str();
+  return s;
+}
+
+// The first run with camera snapshots: up to 8 of them and its final top view, for the HTML.
+json Snapshots(const std::vector<RunData>& runs) {
+  std::error_code ec;
   for (const auto& r : runs) {
     if (r.m.kind != "run" || !fs::is_directory(r.dir / "snapshots")) continue;
     std::vector<std::string> files;
@@ -1003,21 +1113,52 @@ ReportResult MakeReport(const ReportOptions& o) {
     if (fs::exists(r.dir / "snapshots" / "final_top.png")) {
       files.push_back((r.dir / "snapshots" / "final_top.png").string());
     }
-    snap = {{"folder", r.m.folder}, {"files", files}};
-    break;
+    return {{"folder", r.m.folder}, {"files", files}};
   }
+  return json::array();
+}
+
+}  // namespace
+
+ReportResult MakeReport(const ReportOptions& o) {
+  ReportResult res;
+  std::vector<RunData> runs = LoadJobs(o, res);
+  const ParamKeys keys = FindParamKeys(runs);
+  std::vector<std::string> notes;
+  DeriveRunMetrics(runs, o, notes);
+  SortJobs(runs);
+
+  std::error_code ec;
+  fs::create_directories(o.out_dir, ec);
+  if (ec) throw InputError(o.out_dir.string(), "--out", "cannot create: " + ec.message());
+  const fs::path out = o.out_dir;
+
+  const std::vector<Group> groups = MakeGroups(runs, keys.varying);
+  res.groups = int(groups.size());
+  const json jgroups = WriteSummaryCsv(groups, out);
+  res.files.push_back("summary.csv");
+  const JobsJson jobs = WriteRunsCsv(runs, keys.varying, out);
+  res.files.push_back("report_runs.csv");
+  res.runs = int(jobs.runs.size());
+  res.utility_jobs = int(jobs.utility.size());
+
+  const Summary s = SummaryMd(o, res, runs, keys, jgroups, jobs, notes);
+  WriteFileAtomic(out / "summary.md", s.md);
+  res.files.push_back("summary.md");
+
+  // ---- data for the plots and the HTML ----
   json data = {{"groups", jgroups},
-               {"runs", jruns},
-               {"utility", jutil},
-               {"varying", varying},
-               {"common", common},
-               {"table_header", th},
-               {"table", table},
-               {"utility_table", utable},
-               {"summary_md", md.str()},
+               {"runs", jobs.runs},
+               {"utility", jobs.utility},
+               {"varying", keys.varying},
+               {"common", s.common},
+               {"table_header", s.table.header},
+               {"table", s.table.rows},
+               {"utility_table", s.utable},
+               {"summary_md", s.md},
                {"excluded", res.excluded},
                {"duplicates", res.duplicates},
-               {"snapshots", snap}};
+               {"snapshots", Snapshots(runs)}};
   WriteFileAtomic(out / "report_data.json", data.dump(1) + "\n");
   res.files.push_back("report_data.json");
   if (o.plots) {

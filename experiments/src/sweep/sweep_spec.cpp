@@ -286,29 +286,23 @@ const std::vector<std::string> kUtilityOptions = {
     "stride",         "open",     "resolution", "panorama_width", "integrator",    "method",
     "inside_opening", "ig_width", "ig_height",  "yaw_samples",    "pitch_samples", "roi_scope"};
 
-}  // namespace
+// The top-level entries of a spec by key.
+using TopKeys = std::map<std::string, YAML::Node>;
 
-SweepSpec LoadSweepSpec(const fs::path& file, const fs::path& out_dir) {
-  const Ctx c{file.string()};
-  YAML::Node root;
+YAML::Node ParseSpecFile(const fs::path& file) {
   try {
-    root = YAML::LoadFile(file.string());
+    return YAML::LoadFile(file.string());
   } catch (const YAML::BadFile&) {
     throw InputError(file.string(), "", "cannot read the sweep spec");
   } catch (const YAML::Exception& e) {
     throw InputError(file.string(), "",
                      "YAML syntax error: " + e.msg + LineSuffix(e.mark.line + 1));
   }
-  if (!root.IsMap()) c.Fail("", "a sweep spec is a mapping (name, worlds, planners, ...)", root);
+}
 
-  SweepSpec spec;
-  spec.file = file;
-  spec.name = file.stem().string();
-  const fs::path base = fs::absolute(file).parent_path();
-  std::map<std::string, YAML::Node> top;
-  for (const auto& [key, value] : Entries(c, root, "", kTopKeys)) top[key] = value;
+// name: and kind:, and the keys that only the other kind uses rejected.
+void ReadNameAndKind(const Ctx& c, TopKeys& top, SweepSpec& spec) {
   auto has = [&](const char* k) { return top.count(k) > 0; };
-
   if (has("name")) spec.name = Scalar(c, top["name"], "name");
   if (has("kind")) {
     spec.kind = Scalar(c, top["kind"], "kind");
@@ -316,8 +310,7 @@ SweepSpec LoadSweepSpec(const fs::path& file, const fs::path& out_dir) {
       c.Fail("kind", "'" + spec.kind + "' is not run or utility", top["kind"]);
     }
   }
-  const bool utility = spec.kind == "utility";
-  if (utility) {
+  if (spec.kind == "utility") {
     for (const char* k :
          {"planners", "seeds", "params", "grid", "limits", "observation", "snapshots"}) {
       if (has(k)) c.Fail(k, "not used by kind: utility", top[k]);
@@ -327,257 +320,328 @@ SweepSpec LoadSweepSpec(const fs::path& file, const fs::path& out_dir) {
       if (has(k)) c.Fail(k, "only used by kind: utility", top[k]);
     }
   }
+}
 
-  // ---- worlds ----
-  if (!has("worlds")) c.Fail("worlds", "missing (a list of world files or generator seeds)", root);
+// The worlds of a spec in order, each label (made folder-safe) used once.
+class WorldList {
+ public:
+  WorldList(const Ctx& c, SweepSpec& spec) : c_(c), spec_(spec) {}
+  void Add(SweepWorld w, const std::string& el) {
+    w.label = Sanitize(w.label);
+    auto [it, fresh] = label_line_.emplace(w.label, w.line);
+    if (!fresh) {
+      c_.Fail(el,
+              "world label '" + w.label + "' is used twice (also line " +
+                  std::to_string(it->second) + "); give one a name:",
+              w.line);
+    }
+    spec_.worlds.push_back(std::move(w));
+  }
+
+ private:
+  const Ctx& c_;
+  SweepSpec& spec_;
+  std::map<std::string, int> label_line_;
+};
+
+// A world entry `generate: kitchen` with seed: or seeds:: one world per seed.
+void ReadGeneratedWorlds(const Ctx& c, const YAML::Node& n, std::map<std::string, YAML::Node>& m,
+                         const std::string& el, const std::vector<Override>& params,
+                         WorldList& worlds) {
+  const std::string kind = Scalar(c, m["generate"], el + ".generate");
+  if (kind != "kitchen") {
+    c.Fail(el + ".generate", "unknown generator '" + kind + "' (known: kitchen)", m["generate"]);
+  }
+  std::vector<std::pair<uint64_t, int>> seeds;
+  if (m.count("seed") == m.count("seeds")) {
+    c.Fail(el, "generate: needs exactly one of seed: or seeds:", n);
+  }
+  if (m.count("seed")) {
+    seeds.push_back({Seed(c, m["seed"], el + ".seed"), Line(m["seed"])});
+  } else {
+    const YAML::Node s = m["seeds"];
+    if (!s.IsSequence() || s.size() == 0) {
+      c.Fail(el + ".seeds", "expected a non-empty list of seeds, got " + Describe(s), s);
+    }
+    if (m.count("name")) c.Fail(el + ".name", "only with a single seed:", m["name"]);
+    for (size_t k = 0; k < s.size(); ++k) {
+      seeds.push_back({Seed(c, s[k], el + ".seeds[" + std::to_string(k) + "]"), Line(s[k])});
+    }
+  }
+  for (const auto& [seed, line] : seeds) {
+    SweepWorld w;
+    w.line = line;
+    w.generated = true;
+    w.generator_seed = seed;
+    w.label =
+        m.count("name") ? Scalar(c, m["name"], el + ".name") : kind + "-gen" + std::to_string(seed);
+    w.params = params;
+    worlds.Add(std::move(w), el);
+  }
+}
+
+// One entry of worlds:: a file path, or a mapping with file: or generate:. Relative paths are
+// relative to the spec's folder `base`.
+void ReadWorldEntry(const Ctx& c, const YAML::Node& n, const std::string& el, const fs::path& base,
+                    WorldList& worlds) {
+  if (n.IsScalar()) {
+    SweepWorld w;
+    w.line = Line(n);
+    const fs::path p(n.Scalar());
+    w.file = p.is_absolute() ? p : (base / p).lexically_normal();
+    w.label = p.stem().string();
+    worlds.Add(std::move(w), el);
+    return;
+  }
+  std::map<std::string, YAML::Node> m;
+  for (const auto& [key, value] :
+       Entries(c, n, el, {"file", "generate", "seed", "seeds", "name", "params"})) {
+    m[key] = value;
+  }
+  std::vector<Override> params;
+  if (m.count("params")) params = Params(c, m["params"], el + ".params");
+  if (m.count("file") == m.count("generate")) {
+    c.Fail(el, "needs exactly one of file: or generate:", n);
+  }
+  if (!m.count("file")) {
+    ReadGeneratedWorlds(c, n, m, el, params, worlds);
+    return;
+  }
+  if (m.count("seed") || m.count("seeds")) c.Fail(el + ".seed", "only with generate:", n);
+  SweepWorld w;
+  w.line = Line(n);
+  const fs::path p(Scalar(c, m["file"], el + ".file"));
+  w.file = p.is_absolute() ? p : (base / p).lexically_normal();
+  w.label = m.count("name") ? Scalar(c, m["name"], el + ".name") : p.stem().string();
+  w.params = params;
+  worlds.Add(std::move(w), el);
+}
+
+void ReadWorlds(const Ctx& c, const YAML::Node& root, TopKeys& top, const fs::path& base,
+                SweepSpec& spec) {
+  if (!top.count("worlds")) {
+    c.Fail("worlds", "missing (a list of world files or generator seeds)", root);
+  }
   const YAML::Node wl = top["worlds"];
   if (!wl.IsSequence() || wl.size() == 0) {
     c.Fail("worlds", "expected a non-empty list, got " + Describe(wl), wl);
   }
-  std::map<std::string, int> label_line;
-  auto add_world = [&](SweepWorld w, const std::string& el) {
-    w.label = Sanitize(w.label);
-    auto [it, fresh] = label_line.emplace(w.label, w.line);
-    if (!fresh) {
-      c.Fail(el,
-             "world label '" + w.label + "' is used twice (also line " +
-                 std::to_string(it->second) + "); give one a name:",
-             w.line);
-    }
-    spec.worlds.push_back(std::move(w));
-  };
+  WorldList worlds(c, spec);
   for (size_t i = 0; i < wl.size(); ++i) {
-    const YAML::Node n = wl[i];
-    const std::string el = "worlds[" + std::to_string(i) + "]";
-    if (n.IsScalar()) {
-      SweepWorld w;
-      w.line = Line(n);
-      const fs::path p(n.Scalar());
-      w.file = p.is_absolute() ? p : (base / p).lexically_normal();
-      w.label = p.stem().string();
-      add_world(std::move(w), el);
-      continue;
+    ReadWorldEntry(c, wl[i], "worlds[" + std::to_string(i) + "]", base, worlds);
+  }
+}
+
+// planners:: built-in names or external planners (exec:, python:), each once.
+void ReadPlanners(const Ctx& c, const YAML::Node& root, TopKeys& top, SweepSpec& spec) {
+  if (!top.count("planners")) c.Fail("planners", "missing (a list of planner names)", root);
+  const YAML::Node pl = top["planners"];
+  if (!pl.IsSequence() || pl.size() == 0) {
+    c.Fail("planners", "expected a non-empty list, got " + Describe(pl), pl);
+  }
+  const std::vector<std::string> known = planner::PlannerNames();
+  for (size_t i = 0; i < pl.size(); ++i) {
+    const std::string el = "planners[" + std::to_string(i) + "]";
+    const std::string p = Scalar(c, pl[i], el);
+    if (planner::IsExternalPlannerName(p)) {
+      try {
+        ParseExternalPlanner(p, el);
+      } catch (const InputError& e) {
+        c.Fail(el, e.problem(), pl[i]);
+      }
+    } else if (std::find(known.begin(), known.end(), p) == known.end()) {
+      std::string list;
+      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+      const std::string near = DidYouMean(p, known);
+      c.Fail(el,
+             "unknown planner '" + p + "'" +
+                 (near.empty() ? std::string() : " (did you mean " + near + "?)") +
+                 "; known: " + list + ", or exec:COMMAND, python:MODULE:CLASS",
+             pl[i]);
     }
+    if (std::find(spec.planners.begin(), spec.planners.end(), p) != spec.planners.end()) {
+      c.Fail(el, "planner '" + p + "' listed twice", pl[i]);
+    }
+    spec.planners.push_back(p);
+  }
+}
+
+// seeds:: a list, or {first: S, count: N}; 1 when left out. No seed twice.
+void ReadSeeds(const Ctx& c, TopKeys& top, SweepSpec& spec) {
+  if (!top.count("seeds")) {
+    spec.seeds = {1};
+    return;
+  }
+  const YAML::Node s = top["seeds"];
+  if (s.IsSequence()) {
+    if (s.size() == 0) c.Fail("seeds", "empty list", s);
+    for (size_t i = 0; i < s.size(); ++i) {
+      spec.seeds.push_back(Seed(c, s[i], "seeds[" + std::to_string(i) + "]"));
+    }
+  } else if (s.IsMap()) {
     std::map<std::string, YAML::Node> m;
-    for (const auto& [key, value] :
-         Entries(c, n, el, {"file", "generate", "seed", "seeds", "name", "params"})) {
-      m[key] = value;
-    }
-    std::vector<Override> params;
-    if (m.count("params")) params = Params(c, m["params"], el + ".params");
-    if (m.count("file") == m.count("generate")) {
-      c.Fail(el, "needs exactly one of file: or generate:", n);
-    }
-    if (m.count("file")) {
-      if (m.count("seed") || m.count("seeds")) c.Fail(el + ".seed", "only with generate:", n);
-      SweepWorld w;
-      w.line = Line(n);
-      const fs::path p(Scalar(c, m["file"], el + ".file"));
-      w.file = p.is_absolute() ? p : (base / p).lexically_normal();
-      w.label = m.count("name") ? Scalar(c, m["name"], el + ".name") : p.stem().string();
-      w.params = params;
-      add_world(std::move(w), el);
-      continue;
-    }
-    const std::string kind = Scalar(c, m["generate"], el + ".generate");
-    if (kind != "kitchen") {
-      c.Fail(el + ".generate", "unknown generator '" + kind + "' (known: kitchen)", m["generate"]);
-    }
-    std::vector<std::pair<uint64_t, int>> seeds;
-    if (m.count("seed") == m.count("seeds")) {
-      c.Fail(el, "generate: needs exactly one of seed: or seeds:", n);
-    }
-    if (m.count("seed")) {
-      seeds.push_back({Seed(c, m["seed"], el + ".seed"), Line(m["seed"])});
-    } else {
-      const YAML::Node s = m["seeds"];
-      if (!s.IsSequence() || s.size() == 0) {
-        c.Fail(el + ".seeds", "expected a non-empty list of seeds, got " + Describe(s), s);
-      }
-      if (m.count("name")) c.Fail(el + ".name", "only with a single seed:", m["name"]);
-      for (size_t k = 0; k < s.size(); ++k) {
-        seeds.push_back({Seed(c, s[k], el + ".seeds[" + std::to_string(k) + "]"), Line(s[k])});
-      }
-    }
-    for (const auto& [seed, line] : seeds) {
-      SweepWorld w;
-      w.line = line;
-      w.generated = true;
-      w.generator_seed = seed;
-      w.label = m.count("name") ? Scalar(c, m["name"], el + ".name")
-                                : kind + "-gen" + std::to_string(seed);
-      w.params = params;
-      add_world(std::move(w), el);
-    }
-  }
-
-  // ---- planners, seeds ----
-  if (!utility) {
-    if (!has("planners")) c.Fail("planners", "missing (a list of planner names)", root);
-    const YAML::Node pl = top["planners"];
-    if (!pl.IsSequence() || pl.size() == 0) {
-      c.Fail("planners", "expected a non-empty list, got " + Describe(pl), pl);
-    }
-    const std::vector<std::string> known = planner::PlannerNames();
-    for (size_t i = 0; i < pl.size(); ++i) {
-      const std::string el = "planners[" + std::to_string(i) + "]";
-      const std::string p = Scalar(c, pl[i], el);
-      if (planner::IsExternalPlannerName(p)) {
-        try {
-          ParseExternalPlanner(p, el);
-        } catch (const InputError& e) {
-          c.Fail(el, e.problem(), pl[i]);
-        }
-      } else if (std::find(known.begin(), known.end(), p) == known.end()) {
-        std::string list;
-        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-        const std::string near = DidYouMean(p, known);
-        c.Fail(el,
-               "unknown planner '" + p + "'" +
-                   (near.empty() ? std::string() : " (did you mean " + near + "?)") +
-                   "; known: " + list + ", or exec:COMMAND, python:MODULE:CLASS",
-               pl[i]);
-      }
-      if (std::find(spec.planners.begin(), spec.planners.end(), p) != spec.planners.end()) {
-        c.Fail(el, "planner '" + p + "' listed twice", pl[i]);
-      }
-      spec.planners.push_back(p);
-    }
-    if (!has("seeds")) {
-      spec.seeds = {1};
-    } else {
-      const YAML::Node s = top["seeds"];
-      if (s.IsSequence()) {
-        if (s.size() == 0) c.Fail("seeds", "empty list", s);
-        for (size_t i = 0; i < s.size(); ++i) {
-          spec.seeds.push_back(Seed(c, s[i], "seeds[" + std::to_string(i) + "]"));
-        }
-      } else if (s.IsMap()) {
-        std::map<std::string, YAML::Node> m;
-        for (const auto& [k, v] : Entries(c, s, "seeds", {"first", "count"})) m[k] = v;
-        if (!m.count("count")) c.Fail("seeds.count", "missing", s);
-        const uint64_t first = m.count("first") ? Seed(c, m["first"], "seeds.first") : 1;
-        const int count = Integer(c, m["count"], "seeds.count", 1);
-        for (int i = 0; i < count; ++i) spec.seeds.push_back(first + uint64_t(i));
-      } else {
-        c.Fail("seeds", "expected a list of seeds or {first: S, count: N}, got " + Describe(s), s);
-      }
-      std::set<uint64_t> uniq(spec.seeds.begin(), spec.seeds.end());
-      if (uniq.size() != spec.seeds.size()) c.Fail("seeds", "a seed is listed twice", s);
-    }
-    if (has("params")) spec.params = Params(c, top["params"], "params");
-    if (has("grid")) {
-      const YAML::Node g = top["grid"];
-      const auto entries = Entries(c, g, "grid", {});
-      if (entries.empty()) c.Fail("grid", "empty grid (leave grid: out for a single point)", g);
-      for (const auto& [key, values] : entries) {
-        const std::string el = "grid." + key;
-        CheckKey(c, key, el, values);
-        SweepAxis axis{key, {}, Line(values)};
-        if (!values.IsSequence() || values.size() == 0) {
-          c.Fail(el, "empty grid: expected a non-empty list of values, got " + Describe(values),
-                 values);
-        }
-        for (size_t i = 0; i < values.size(); ++i) {
-          const std::string vel = el + "[" + std::to_string(i) + "]";
-          axis.values.push_back(OverrideValue(c, values[i], vel));
-          CheckValue(c, key, axis.values.back(), vel, values[i]);
-        }
-        for (const auto& p : spec.params) {
-          if (p.key == key) c.Fail(el, "also set in params:", values);
-        }
-        spec.grid.push_back(std::move(axis));
-      }
-    }
-    if (has("limits")) {
-      for (const auto& [k, v] :
-           Entries(c, top["limits"], "limits", {"max_steps", "max_no_gain_steps", "max_wall_s"})) {
-        if (k == "max_steps") spec.max_steps = Integer(c, v, "limits.max_steps", 0);
-        if (k == "max_no_gain_steps") {
-          spec.max_no_gain_steps = Integer(c, v, "limits.max_no_gain_steps", 0);
-        }
-        if (k == "max_wall_s") {
-          spec.max_wall_s = Number(c, v, "limits.max_wall_s");
-          if (spec.max_wall_s < 0) c.Fail("limits.max_wall_s", "must be >= 0", v);
-        }
-      }
-    }
-    if (has("observation")) {
-      for (const auto& [k, v] :
-           Entries(c, top["observation"], "observation", {"width_px", "height_px"})) {
-        (k == "width_px" ? spec.obs_width : spec.obs_height) = Integer(c, v, "observation." + k, 1);
-      }
-    }
-    if (has("snapshots")) spec.snapshots = Bool(c, top["snapshots"], "snapshots");
+    for (const auto& [k, v] : Entries(c, s, "seeds", {"first", "count"})) m[k] = v;
+    if (!m.count("count")) c.Fail("seeds.count", "missing", s);
+    const uint64_t first = m.count("first") ? Seed(c, m["first"], "seeds.first") : 1;
+    const int count = Integer(c, m["count"], "seeds.count", 1);
+    for (int i = 0; i < count; ++i) spec.seeds.push_back(first + uint64_t(i));
   } else {
-    if (has("objects")) {
-      const YAML::Node o = top["objects"];
-      if (o.IsScalar() && o.Scalar() == "all") {
-      } else if (o.IsSequence() && o.size() > 0) {
-        for (size_t i = 0; i < o.size(); ++i) {
-          spec.objects.push_back(Scalar(c, o[i], "objects[" + std::to_string(i) + "]"));
-        }
-      } else {
-        c.Fail("objects", "expected all or a non-empty list of object names", o);
-      }
-    }
-    if (has("utility")) {
-      for (const auto& [k, v] : Entries(c, top["utility"], "utility", kUtilityOptions)) {
-        spec.utility_options.push_back({k, Scalar(c, v, "utility." + k)});
-      }
-    }
+    c.Fail("seeds", "expected a list of seeds or {first: S, count: N}, got " + Describe(s), s);
   }
+  std::set<uint64_t> uniq(spec.seeds.begin(), spec.seeds.end());
+  if (uniq.size() != spec.seeds.size()) c.Fail("seeds", "a seed is listed twice", s);
+}
 
-  // ---- the worlds load, and every override applies to each of them ----
-  for (size_t i = 0; i < spec.worlds.size(); ++i) {
-    SweepWorld& w = spec.worlds[i];
-    const std::string el = "worlds[" + std::to_string(i) + "]";
-    if (w.generated) {
-      try {
-        w.file = WriteGenerated(GenerateKitchen(w.generator_seed), out_dir, w.label);
-      } catch (const InputError& e) {
-        c.Fail(el, std::string("generated world cannot be written: ") + e.what(), w.line);
-      }
+// grid:: an axis per key with its non-empty list of values; no key also in params:.
+void ReadGrid(const Ctx& c, const YAML::Node& g, SweepSpec& spec) {
+  const auto entries = Entries(c, g, "grid", {});
+  if (entries.empty()) c.Fail("grid", "empty grid (leave grid: out for a single point)", g);
+  for (const auto& [key, values] : entries) {
+    const std::string el = "grid." + key;
+    CheckKey(c, key, el, values);
+    SweepAxis axis{key, {}, Line(values)};
+    if (!values.IsSequence() || values.size() == 0) {
+      c.Fail(el, "empty grid: expected a non-empty list of values, got " + Describe(values),
+             values);
     }
-    World world;
-    try {
-      world = LoadWorld(w.file);
-    } catch (const InputError& e) {
-      c.Fail(el, "world '" + w.file.string() + "' fails to load: " + e.what(), w.line);
+    for (size_t i = 0; i < values.size(); ++i) {
+      const std::string vel = el + "[" + std::to_string(i) + "]";
+      axis.values.push_back(OverrideValue(c, values[i], vel));
+      CheckValue(c, key, axis.values.back(), vel, values[i]);
     }
-    auto check = [&](const std::vector<Override>& ov, int line) {
-      try {
-        CheckParameters(ov, world, spec.planners);
-      } catch (const InputError& e) {
-        c.Fail(el, "parameters do not apply to world '" + w.label + "': " + e.what(), line);
-      }
-    };
-    std::vector<Override> fixed = spec.params;
-    fixed.insert(fixed.end(), w.params.begin(), w.params.end());
-    check(fixed, w.line);
-    for (const auto& axis : spec.grid) {
-      for (const auto& v : axis.values) {
-        std::vector<Override> ov = fixed;
-        ov.push_back({axis.key, v});
-        check(ov, axis.line);
-      }
+    for (const auto& p : spec.params) {
+      if (p.key == key) c.Fail(el, "also set in params:", values);
     }
-    if (utility) {
-      for (const auto& name : spec.objects) {
-        if (world.FindObject(name) < 0) {
-          std::string known;
-          for (const auto& o : world.objects) known += (known.empty() ? "" : ", ") + o.name;
-          c.Fail("objects",
-                 "world '" + w.label + "' has no articulated object '" + name +
-                     "' (known: " + known + ")",
-                 top["objects"]);
-        }
+    spec.grid.push_back(std::move(axis));
+  }
+}
+
+// limits:, observation: and snapshots:, the options every run of the sweep gets.
+void ReadRunLimits(const Ctx& c, TopKeys& top, SweepSpec& spec) {
+  if (top.count("limits")) {
+    for (const auto& [k, v] :
+         Entries(c, top["limits"], "limits", {"max_steps", "max_no_gain_steps", "max_wall_s"})) {
+      if (k == "max_steps") spec.max_steps = Integer(c, v, "limits.max_steps", 0);
+      if (k == "max_no_gain_steps") {
+        spec.max_no_gain_steps = Integer(c, v, "limits.max_no_gain_steps", 0);
       }
-      if (spec.objects.empty() && world.objects.empty()) {
-        c.Fail(el, "world '" + w.label + "' has no articulated objects", w.line);
+      if (k == "max_wall_s") {
+        spec.max_wall_s = Number(c, v, "limits.max_wall_s");
+        if (spec.max_wall_s < 0) c.Fail("limits.max_wall_s", "must be >= 0", v);
       }
     }
   }
+  if (top.count("observation")) {
+    for (const auto& [k, v] :
+         Entries(c, top["observation"], "observation", {"width_px", "height_px"})) {
+      (k == "width_px" ? spec.obs_width : spec.obs_height) = Integer(c, v, "observation." + k, 1);
+    }
+  }
+  if (top.count("snapshots")) spec.snapshots = Bool(c, top["snapshots"], "snapshots");
+}
+
+// The keys of kind run: planners, seeds, params, grid and the run limits.
+void ReadRunKeys(const Ctx& c, const YAML::Node& root, TopKeys& top, SweepSpec& spec) {
+  ReadPlanners(c, root, top, spec);
+  ReadSeeds(c, top, spec);
+  if (top.count("params")) spec.params = Params(c, top["params"], "params");
+  if (top.count("grid")) ReadGrid(c, top["grid"], spec);
+  ReadRunLimits(c, top, spec);
+}
+
+// The keys of kind utility: objects (all, or a list of names) and the options of
+// `articover utility`.
+void ReadUtilityKeys(const Ctx& c, TopKeys& top, SweepSpec& spec) {
+  if (top.count("objects")) {
+    const YAML::Node o = top["objects"];
+    if (o.IsScalar() && o.Scalar() == "all") {
+    } else if (o.IsSequence() && o.size() > 0) {
+      for (size_t i = 0; i < o.size(); ++i) {
+        spec.objects.push_back(Scalar(c, o[i], "objects[" + std::to_string(i) + "]"));
+      }
+    } else {
+      c.Fail("objects", "expected all or a non-empty list of object names", o);
+    }
+  }
+  if (top.count("utility")) {
+    for (const auto& [k, v] : Entries(c, top["utility"], "utility", kUtilityOptions)) {
+      spec.utility_options.push_back({k, Scalar(c, v, "utility." + k)});
+    }
+  }
+}
+
+// World i of the spec loads (a generated one is written first), every override applies to it
+// with each planner, and a utility sweep's objects are in it.
+void CheckWorld(const Ctx& c, SweepSpec& spec, size_t i, const fs::path& out_dir, TopKeys& top) {
+  SweepWorld& w = spec.worlds[i];
+  const std::string el = "worlds[" + std::to_string(i) + "]";
+  if (w.generated) {
+    try {
+      w.file = WriteGenerated(GenerateKitchen(w.generator_seed), out_dir, w.label);
+    } catch (const InputError& e) {
+      c.Fail(el, std::string("generated world cannot be written: ") + e.what(), w.line);
+    }
+  }
+  World world;
+  try {
+    world = LoadWorld(w.file);
+  } catch (const InputError& e) {
+    c.Fail(el, "world '" + w.file.string() + "' fails to load: " + e.what(), w.line);
+  }
+  auto check = [&](const std::vector<Override>& ov, int line) {
+    try {
+      CheckParameters(ov, world, spec.planners);
+    } catch (const InputError& e) {
+      c.Fail(el, "parameters do not apply to world '" + w.label + "': " + e.what(), line);
+    }
+  };
+  std::vector<Override> fixed = spec.params;
+  fixed.insert(fixed.end(), w.params.begin(), w.params.end());
+  check(fixed, w.line);
+  for (const auto& axis : spec.grid) {
+    for (const auto& v : axis.values) {
+      std::vector<Override> ov = fixed;
+      ov.push_back({axis.key, v});
+      check(ov, axis.line);
+    }
+  }
+  if (spec.kind != "utility") return;
+  for (const auto& name : spec.objects) {
+    if (world.FindObject(name) < 0) {
+      std::string known;
+      for (const auto& o : world.objects) known += (known.empty() ? "" : ", ") + o.name;
+      c.Fail(
+          "objects",
+          "world '" + w.label + "' has no articulated object '" + name + "' (known: " + known + ")",
+          top["objects"]);
+    }
+  }
+  if (spec.objects.empty() && world.objects.empty()) {
+    c.Fail(el, "world '" + w.label + "' has no articulated objects", w.line);
+  }
+}
+
+}  // namespace
+
+SweepSpec LoadSweepSpec(const fs::path& file, const fs::path& out_dir) {
+  const Ctx c{file.string()};
+  const YAML::Node root = ParseSpecFile(file);
+  if (!root.IsMap()) c.Fail("", "a sweep spec is a mapping (name, worlds, planners, ...)", root);
+
+  SweepSpec spec;
+  spec.file = file;
+  spec.name = file.stem().string();
+  TopKeys top;
+  for (const auto& [key, value] : Entries(c, root, "", kTopKeys)) top[key] = value;
+  ReadNameAndKind(c, top, spec);
+  ReadWorlds(c, root, top, fs::absolute(file).parent_path(), spec);
+  if (spec.kind == "utility") {
+    ReadUtilityKeys(c, top, spec);
+  } else {
+    ReadRunKeys(c, root, top, spec);
+  }
+  // Only now that the whole spec parsed: the worlds load, and every override applies to each.
+  for (size_t i = 0; i < spec.worlds.size(); ++i) CheckWorld(c, spec, i, out_dir, top);
   return spec;
 }
 
