@@ -128,7 +128,10 @@ std::string Env::StopReason() {
 
 std::vector<double> Env::Articulation(const std::map<std::string, double>& targets) const {
   std::vector<double> a = impl_->State().articulation;
-  for (const auto& [name, p] : targets) {
+  for (const auto& target : targets) {
+    // A copy, not the structured binding: C++17 lambdas cannot capture bindings.
+    const std::string& name = target.first;
+    const double p = target.second;
     const auto& objs = impl_->world.objects;
     auto it = std::find_if(objs.begin(), objs.end(),
                            [&](const ArticulatedObject& o) { return o.name == name; });
