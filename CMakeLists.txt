@@ -71,6 +71,7 @@ include(cmake/ExternalBaselines.cmake)
 
 include(cmake/EmbedShaders.cmake)
 
+add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(gpu)
 add_subdirectory(planner)

@@ -1,9 +1,9 @@
-# articover_sim: the world model (immutable World, mutable WorldState), its loaders (world YAML,
-# URDF, Collada compat, meshes via assimp) and the Bullet simulation. Bullet is a PRIVATE
+# articover_sim: the world's loaders (world YAML, URDF, Collada compat, meshes via assimp), the
+# seeded world generator and the Bullet simulation of the world model (core/). Bullet is a PRIVATE
 # dependency: no public header includes it.
 file(GLOB ARTICOVER_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(articover_sim STATIC ${ARTICOVER_SIM_SOURCES})
 target_include_directories(articover_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(articover_sim
-  PUBLIC Eigen3::Eigen
-  PRIVATE PkgConfig::BULLET assimp::assimp yaml-cpp tinyxml2::tinyxml2 PNG::PNG Threads::Threads)
+  PUBLIC articover_core
+  PRIVATE PkgConfig::BULLET assimp::assimp yaml-cpp tinyxml2::tinyxml2 Threads::Threads)

@@ -37,7 +37,7 @@
 #include "articover/gpu/context.h"
 #include "articover/gpu/costmap.h"
 #include "articover/gpu/shortest_path.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "gles_bellman_ford.h"
 
 namespace articover::gpu {

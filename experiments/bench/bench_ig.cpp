@@ -28,7 +28,7 @@
 #include "articover/gpu/occupancy.h"
 #include "articover/gpu/panorama.h"
 #include "articover/gpu/utility.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "articover/sim/loader.h"
 
 namespace articover::gpu {

@@ -7,23 +7,15 @@
 #include <string>
 #include <vector>
 
-#include "articover/sim/error.h"
-#include "articover/sim/world.h"
+#include "articover/core/error.h"
+#include "articover/core/numbers.h"
+#include "articover/core/world.h"
 
 namespace articover::cli {
 
-/// A finite double, the whole text consumed.
+/// A finite double, the whole text consumed (InputError naming the option otherwise).
 inline double ParseFinite(const std::string& text, const std::string& option) {
-  size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    throw InputError("", option, "'" + text + "' is not a number");
-  }
-  if (used != text.size()) throw InputError("", option, "'" + text + "' is not a number");
-  if (!std::isfinite(v)) throw InputError("", option, "must be finite, got '" + text + "'");
-  return v;
+  return ParseNumber(text, "", option);
 }
 
 /// "a,b,c" with exactly `count` finite numbers; `what` describes them for the error message.

@@ -10,7 +10,7 @@
 
 #include "articover/experiments/bound.h"
 #include "articover/gpu/context.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "articover/sim/loader.h"
 #include "cli_args.h"
 #include "command.h"

@@ -17,11 +17,11 @@
 #include "articover/experiments/npy.h"
 #include "articover/gpu/context.h"
 #include "articover/gpu/costmap.h"
-#include "articover/gpu/image.h"
+#include "articover/core/image.h"
 #include "articover/gpu/navigation.h"
 #include "articover/gpu/occupancy.h"
 #include "articover/gpu/shortest_path.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "articover/sim/loader.h"
 #include "cli_args.h"
 #include "command.h"
@@ -139,7 +139,7 @@ void Run(const Options& o) {
   experiments::WriteNpy((out / "distance_m.npy").string(), cm.distance.distance_m);
   experiments::WriteNpy((out / "cost.npy").string(), cm.cost);
   if (path_cost) experiments::WriteNpy((out / "path_cost.npy").string(), *path_cost);
-  gpu::Image png(grid.width, grid.height);
+  Image png(grid.width, grid.height);
   for (int y = 0; y < grid.height; ++y) {
     for (int x = 0; x < grid.width; ++x) {
       uint8_t* px = png.pixel(x, grid.height - 1 - y);  // PNG row 0 = the top = max world y
@@ -148,7 +148,7 @@ void Run(const Options& o) {
       px[3] = 255;
     }
   }
-  gpu::WritePng(out / "costmap_nav2.png", png);
+  WritePng(out / "costmap_nav2.png", png);
 
   const BuildInfo build = GetBuildInfo();
   nlohmann::json j;

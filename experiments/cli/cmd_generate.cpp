@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "articover/sim/generator.h"
 #include "articover/sim/loader.h"
 #include "command.h"

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "articover/sim/loader.h"
-#include "articover/sim/world.h"
+#include "articover/core/world.h"
 #include "command.h"
 
 namespace {

@@ -13,12 +13,12 @@
 #include <vector>
 
 #include "articover/gpu/context.h"
-#include "articover/gpu/image.h"
+#include "articover/core/image.h"
 #include "articover/gpu/occupancy.h"
 #include "articover/gpu/panorama.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "articover/sim/loader.h"
-#include "articover/sim/world.h"
+#include "articover/core/world.h"
 #include "cli_args.h"
 #include "command.h"
 
@@ -60,7 +60,7 @@ void Run(const PanoramaArgs& a) {
   articover::gpu::PanoramaRenderer renderer(*ctx, world, grid, params);
   renderer.SetState(state);
   const articover::gpu::Panorama pano = renderer.Render(Eigen::Vector3d(at[0], at[1], at[2]));
-  articover::gpu::WritePng(a.out, articover::gpu::PanoramaImage(pano));
+  articover::WritePng(a.out, articover::gpu::PanoramaImage(pano));
   int64_t counts[4] = {0, 0, 0, 0};
   for (uint8_t c : pano.classes) ++counts[c & 3];
   std::printf("renderer: %s\n", ctx->caps().Describe().c_str());

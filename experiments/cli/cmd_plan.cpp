@@ -23,14 +23,15 @@
 #include "articover/experiments/build_info.h"
 #include "articover/experiments/external_planner.h"
 #include "articover/experiments/npy.h"
+#include "articover/experiments/overrides.h"
 #include "articover/gpu/camera.h"
 #include "articover/gpu/context.h"
-#include "articover/gpu/image.h"
+#include "articover/core/image.h"
 #include "articover/gpu/info_gain.h"
 #include "articover/gpu/scene_renderer.h"
 #include "articover/planner/plan_json.h"
 #include "articover/planner/planner.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "articover/sim/loader.h"
 #include "command.h"
 
@@ -48,6 +49,7 @@ struct PlanOptions {
   bool no_png = false;
   int height_samples = 3, ig_width = 160, ig_height = 120, panorama_width = 256;
   double planner_timeout_s = 600.0;
+  std::vector<std::string> set;  // --set KEY=VALUE, after the flags above (overrides.h)
 };
 
 double Number(const nlohmann::json& j, const std::string& file, const std::string& element) {
@@ -123,14 +125,14 @@ void LoadState(const World& world, const fs::path& path, WorldState* state,
   }
 }
 
-void Blend(gpu::Image& img, int x, int y, const std::array<uint8_t, 3>& c, double a) {
+void Blend(Image& img, int x, int y, const std::array<uint8_t, 3>& c, double a) {
   if (x < 0 || y < 0 || x >= img.width || y >= img.height) return;
   uint8_t* p = img.pixel(x, y);
   for (int k = 0; k < 3; ++k) p[k] = uint8_t(std::lround((1.0 - a) * p[k] + a * c[k]));
   p[3] = 255;
 }
 
-void Line(gpu::Image& img, Eigen::Vector2d a, Eigen::Vector2d b, const std::array<uint8_t, 3>& c) {
+void Line(Image& img, Eigen::Vector2d a, Eigen::Vector2d b, const std::array<uint8_t, 3>& c) {
   const int n = int(std::ceil((b - a).norm())) + 1;
   for (int k = 0; k <= n; ++k) {
     const Eigen::Vector2d p = a + (b - a) * (double(k) / n);
@@ -148,7 +150,7 @@ std::array<uint8_t, 3> ColourMap(double t) {  // blue -> cyan -> yellow -> red
   return {uint8_t(255 * r), uint8_t(255 * g), uint8_t(255 * b)};
 }
 
-gpu::Image PlanImage(gpu::GlContext& ctx, const World& world, const WorldState& state,
+Image PlanImage(gpu::GlContext& ctx, const World& world, const WorldState& state,
                      const CoverageState& coverage, const planner::StepPlan& plan) {
   const double ex = plan.grid_width * plan.grid_resolution_m;
   const double ey = plan.grid_height * plan.grid_resolution_m;
@@ -168,7 +170,7 @@ gpu::Image PlanImage(gpu::GlContext& ctx, const World& world, const WorldState& 
   WorldState shown = state;
   shown.articulation =
       plan.chosen.articulation.empty() ? state.articulation : plan.chosen.articulation;
-  gpu::Image img = renderer.Render(shown, coverage, X_WC, top);
+  Image img = renderer.Render(shown, coverage, X_WC, top);
   auto px = [&](const Vec3& p) { return gpu::ProjectToPixel(X_WC, top, p); };
   // Utility map on the floor.
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
@@ -226,7 +228,7 @@ gpu::Image PlanImage(gpu::GlContext& ctx, const World& world, const WorldState& 
 void Run(const PlanOptions& o) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
-  const World world = LoadWorld(o.world);
+  World world = LoadWorld(o.world);
   experiments::RequireRoiTexels(world);
   WorldState state = WorldState::Initial(world);
   CoverageState coverage = CoverageState::Empty(world);
@@ -240,6 +242,9 @@ void Run(const PlanOptions& o) {
   params.ig_width_px = o.ig_width;
   params.ig_height_px = o.ig_height;
   params.panorama_width_px = o.panorama_width;
+  std::vector<experiments::Override> overrides;
+  for (const std::string& s : o.set) overrides.push_back(experiments::ParseOverride(s));
+  experiments::ApplyOverrides(overrides, world, params);
   params.Validate();
 
   std::unique_ptr<gpu::GlContext> ctx;
@@ -283,7 +288,7 @@ void Run(const PlanOptions& o) {
     if (!f) throw InputError((fs::path(o.out) / "step.json").string(), "", "cannot write");
   }
   if (ctx && !o.no_png) {
-    gpu::WritePng(fs::path(o.out) / "plan.png", PlanImage(*ctx, world, state, coverage, plan));
+    WritePng(fs::path(o.out) / "plan.png", PlanImage(*ctx, world, state, coverage, plan));
   }
   std::string what;
   for (int k : plan.chosen.objects)
@@ -320,6 +325,9 @@ const Registrar kReg{
       sub.add_option("--ig-height", o->ig_height, "Alg. 4 render height")->capture_default_str();
       sub.add_option("--panorama-width", o->panorama_width, "Alg. 5 panorama width")
           ->capture_default_str();
+      sub.add_option("--set", o->set,
+                     "KEY=VALUE: a planner parameter or world cost, as `articover run --set` "
+                     "(applied after the flags above; repeatable)");
       sub.add_flag("--pairs", o->pairs, "also consider pairs of objects");
       sub.add_flag("--handle-detour", o->detour, "travel via the handle pose of the moved object");
       sub.add_flag("--no-png", o->no_png, "skip plan.png");

@@ -11,11 +11,11 @@
 #include <vector>
 
 #include "articover/gpu/context.h"
-#include "articover/gpu/image.h"
+#include "articover/core/image.h"
 #include "articover/gpu/scene_renderer.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "articover/sim/loader.h"
-#include "articover/sim/world.h"
+#include "articover/core/world.h"
 #include "cli_args.h"
 #include "command.h"
 
@@ -57,9 +57,9 @@ void Run(const RenderArgs& a) {
   copt.device_index = a.gpu_device;
   auto ctx = articover::gpu::GlContext::Create(copt);
   articover::gpu::SceneRenderer renderer(*ctx, world);
-  const articover::gpu::Image image = renderer.Render(state, articover::CoverageState::Empty(world),
+  const articover::Image image = renderer.Render(state, articover::CoverageState::Empty(world),
                                                       articover::CameraPose(state), intrinsics);
-  articover::gpu::WritePng(a.out, image);
+  articover::WritePng(a.out, image);
   std::printf("renderer: %s\n", ctx->caps().Describe().c_str());
   std::printf("wrote %s (%dx%d)\n", a.out.c_str(), image.width, image.height);
 }

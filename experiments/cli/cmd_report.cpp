@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "articover/experiments/report.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "command.h"
 
 namespace articover::cli {

@@ -24,7 +24,7 @@
 #include "articover/experiments/overrides.h"
 #include "articover/gpu/context.h"
 #include "articover/planner/planner.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "articover/sim/loader.h"
 #include "command.h"
 

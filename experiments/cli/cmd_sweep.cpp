@@ -13,7 +13,7 @@
 
 #include "articover/experiments/run_log.h"
 #include "articover/experiments/sweep.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "command.h"
 
 namespace articover::cli {

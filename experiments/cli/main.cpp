@@ -7,7 +7,7 @@
 
 #include "articover/experiments/build_info.h"
 #include "articover/planner/planner.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "command.h"
 
 int main(int argc, char** argv) {

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "gl/gl.h"
 
 namespace articover::gpu {

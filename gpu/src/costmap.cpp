@@ -7,7 +7,7 @@
 #include <limits>
 #include <vector>
 
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 
 namespace articover::gpu {
 

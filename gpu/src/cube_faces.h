@@ -7,7 +7,7 @@
 #include <Eigen/Geometry>
 #include <vector>
 
-#include "articover/sim/world.h"
+#include "articover/core/world.h"
 
 namespace articover::gpu::detail {
 

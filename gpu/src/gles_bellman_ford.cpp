@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "articover/gpu/context.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "cpu/cpu_backends.h"
 #include "gl/gl.h"
 

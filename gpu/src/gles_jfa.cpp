@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "articover/gpu/context.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "gl/gl.h"
 
 namespace articover::gpu {

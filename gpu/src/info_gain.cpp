@@ -11,7 +11,7 @@
 
 #include "articover/gpu/camera.h"
 #include "articover/gpu/context.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "gl/gl.h"
 #include "roi_samples.h"
 #include "scene_gpu.h"

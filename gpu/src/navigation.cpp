@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "articover/gpu/context.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "auto_backend.h"
 
 namespace articover::gpu {

@@ -9,7 +9,7 @@
 
 #include "articover/gpu/context.h"
 #include "articover/gpu/occupancy.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "gl/gl.h"
 #include "occupancy.h"
 

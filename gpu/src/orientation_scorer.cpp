@@ -12,7 +12,7 @@
 
 #include "articover/gpu/context.h"
 #include "articover/gpu/panorama.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "cube_faces.h"
 #include "gl/gl.h"
 #include "raycast_bvh.h"

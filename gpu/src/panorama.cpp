@@ -10,7 +10,7 @@
 #include <string>
 
 #include "articover/gpu/context.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "cube_faces.h"
 #include "gl/gl.h"
 #include "scene_gpu.h"

@@ -10,7 +10,7 @@
 #include <numeric>
 #include <vector>
 
-#include "articover/sim/world.h"
+#include "articover/core/world.h"
 
 namespace articover::gpu::detail {
 

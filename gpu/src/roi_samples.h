@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "articover/sim/world.h"
+#include "articover/core/world.h"
 
 namespace articover::gpu::detail {
 

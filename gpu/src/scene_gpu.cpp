@@ -7,7 +7,7 @@
 #include <numeric>
 #include <tuple>
 
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 
 namespace articover::gpu {
 

@@ -34,7 +34,7 @@
 #include <functional>
 #include <vector>
 
-#include "articover/sim/world.h"
+#include "articover/core/world.h"
 #include "gl/gl.h"
 
 namespace articover::gpu {

@@ -3,7 +3,7 @@
 #include <cstring>
 
 #include "articover/gpu/camera.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "gl/gl.h"
 #include "scene_gpu.h"
 

@@ -26,7 +26,7 @@ namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
 bool CellPassable(const gpu::Grid<uint8_t>& nav2, int x, int y) {
-  return nav2.geometry.Contains(x, y) && nav2.at(x, y) < gpu::kInscribedCost;
+  return nav2.geometry.Contains(x, y) && nav2.at(x, y) < kInscribedCost;
 }
 
 bool PointValid(const gpu::Grid<uint8_t>& nav2, const Eigen::Vector2d& p) {

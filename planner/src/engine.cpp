@@ -10,7 +10,7 @@
 
 #include "articover/gpu/shortest_path.h"
 #include "articover/planner/base_path.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "articover/sim/physics.h"
 
 namespace articover::planner::detail {
@@ -57,7 +57,7 @@ gpu::InfoGainParams ObservationModel(const PlannerParams& p) {
 namespace articover::planner::detail {
 
 CostTerms PriceStep(const World& world, uint8_t nav2, double path_m, double articulation_raw) {
-  const gpu::ViewpointCostTerms v = gpu::ViewpointCost(world.costs, nav2, path_m, articulation_raw);
+  const ViewpointCostTerms v = ViewpointCost(world.costs, nav2, path_m, articulation_raw);
   CostTerms c;
   c.inflation = v.inflation;
   c.travel = v.travel;

@@ -38,7 +38,7 @@ struct ConfigMaps {
   std::optional<Pose2> handle_pose;  // detour only
 };
 
-/// Eq. 1 priced in utility units by utility.h's ONE pricing function (gpu::ViewpointCost):
+/// Eq. 1 priced in utility units by utility.h's ONE pricing function (ViewpointCost):
 /// inflation = price * k(v), travel = price * max(0, path_m - k(v)), articulation = sum of c.
 CostTerms PriceStep(const World& world, uint8_t nav2, double path_m, double articulation_raw);
 double GainUtility(const World& world, double ig_texels);

@@ -14,7 +14,7 @@
 
 #include "articover/planner/planner.h"
 #include "articover/sim/collision.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "engine.h"
 
 namespace articover::planner::detail {

@@ -63,37 +63,4 @@ nlohmann::json ToJson(const StepPlan& plan, const World& world) {
           {"timings_ms", timings}};
 }
 
-nlohmann::json ToJson(const PlannerParams& p) {
-  return {{"openings", p.openings},
-          {"consider_pairs", p.consider_pairs},
-          {"pair_candidates", p.pair_candidates},
-          {"include_handle_detour", p.include_handle_detour},
-          {"top_cells", p.top_cells},
-          {"cells_per_config", p.cells_per_config},
-          {"lookahead_horizon", p.lookahead_horizon},
-          {"lookahead_beam", p.lookahead_beam},
-          {"lookahead_stop", p.lookahead_stop},
-          {"opening_tolerance", p.opening_tolerance},
-          {"orientation_search", p.orientation_search},
-          {"orientation_confirm", p.orientation_confirm},
-          {"orientation_face_px", p.orientation_face_px},
-          {"yaw_step_deg", p.yaw_step_deg},
-          {"pitch_step_deg", p.pitch_step_deg},
-          {"random_samples", p.random_samples},
-          {"ompl_time_s", p.ompl_time_s},
-          {"seed", p.seed},
-          {"height_samples", p.height_samples},
-          {"exhaustive_stride_cells", p.exhaustive_stride_cells},
-          {"ig_width_px", p.ig_width_px},
-          {"ig_height_px", p.ig_height_px},
-          {"top_alternatives", p.top_alternatives},
-          {"max_ompl_attempts", p.max_ompl_attempts},
-          {"ig_backend", p.ig_backend},
-          {"ig_mode", p.ig_mode},
-          {"max_incidence_deg", p.max_incidence_deg},
-          {"panorama_width_px", p.panorama_width_px},
-          {"anchor_points_per_edge", p.anchor_points_per_edge},
-          {"stop_on_negative_utility", p.stop_on_negative_utility}};
-}
-
 }  // namespace articover::planner

@@ -11,57 +11,11 @@
 
 #include "articover/planner/planner.h"
 #include "articover/sim/collision.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "articover/sim/physics.h"
 #include "engine_planner.h"
 
 namespace articover::planner {
-
-void PlannerParams::Validate() const {
-  auto bad = [](const std::string& field, const std::string& why) {
-    throw InputError("", "planner." + field, why);
-  };
-  if (openings.empty()) bad("openings", "needs at least one opening p");
-  for (double o : openings) {
-    if (!(o >= 0.0 && o <= 1.0))
-      bad("openings", "every opening must be in [0, 1], got " + std::to_string(o));
-  }
-  if (top_cells < 1) bad("top_cells", "must be >= 1, got " + std::to_string(top_cells));
-  if (!(yaw_step_deg > 0.0 && yaw_step_deg <= 360.0)) bad("yaw_step_deg", "must be in (0, 360]");
-  if (!(pitch_step_deg > 0.0 && pitch_step_deg <= 180.0))
-    bad("pitch_step_deg", "must be in (0, 180]");
-  if (random_samples < 1) bad("random_samples", "must be >= 1");
-  if (!(ompl_time_s > 0.0)) bad("ompl_time_s", "must be > 0");
-  if (height_samples < 1) bad("height_samples", "must be >= 1");
-  if (exhaustive_stride_cells < 1) bad("exhaustive_stride_cells", "must be >= 1");
-  if (ig_width_px < 2 || ig_height_px < 2) bad("ig_width_px", "IG resolution must be >= 2x2");
-  if (top_alternatives < 0) bad("top_alternatives", "must be >= 0");
-  if (max_ompl_attempts < 1) bad("max_ompl_attempts", "must be >= 1");
-  if (panorama_width_px < 4 || panorama_width_px % 4 != 0) {
-    bad("panorama_width_px",
-        "must be a positive multiple of 4, got " + std::to_string(panorama_width_px));
-  }
-  if (anchor_points_per_edge < 1) bad("anchor_points_per_edge", "must be >= 1");
-  if (cells_per_config < 0) bad("cells_per_config", "must be >= 0");
-  if (lookahead_horizon < 1 || lookahead_horizon > 8) bad("lookahead_horizon", "must be in 1..8");
-  if (lookahead_beam < 1 || lookahead_beam > 256) bad("lookahead_beam", "must be in 1..256");
-  if (lookahead_stop != "horizon" && lookahead_stop != "utility") {
-    bad("lookahead_stop", "must be 'horizon' or 'utility', got '" + lookahead_stop + "'");
-  }
-  if (pair_candidates < 2) bad("pair_candidates", "must be >= 2");
-  if (orientation_search != "panorama" && orientation_search != "exhaustive") {
-    bad("orientation_search",
-        "must be 'panorama' or 'exhaustive', got '" + orientation_search + "'");
-  }
-  if (orientation_confirm < 1) bad("orientation_confirm", "must be >= 1");
-  if (orientation_face_px < 0 || orientation_face_px > 4096)
-    bad("orientation_face_px", "must be in [0, 4096] (0: the default)");
-  gpu::ParseIgMode(ig_mode, "planner.ig_mode");
-  if (!(max_incidence_deg > 0.0 && max_incidence_deg <= 90.0))
-    bad("max_incidence_deg", "must be in (0, 90]");
-  if (!(opening_tolerance >= 0.0 && opening_tolerance < 0.5))
-    bad("opening_tolerance", "must be in [0, 0.5)");
-}
 
 namespace {
 

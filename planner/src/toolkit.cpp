@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "articover/gpu/info_gain.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "engine.h"
 
 namespace articover::planner {

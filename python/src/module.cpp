@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "articover/experiments/env.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 
 namespace py = pybind11;
 using articover::experiments::Env;

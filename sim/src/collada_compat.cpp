@@ -8,7 +8,7 @@
 #include <set>
 
 #include "articover/sim/roi_atlas.h"
-#include "image.h"
+#include "articover/core/image.h"
 #include "mesh_import.h"
 
 namespace articover::detail {
@@ -113,7 +113,7 @@ std::vector<double> KeyTimes(const aiNodeAnim* ch) {
 RoiSurface TexturedRoi(const TriangleMesh& mesh, const fs::path& tex, LoadContext& ctx,
                        const std::string& file, const std::string& el) {
   RoiSurface roi;
-  const RgbaImage img = LoadPng(tex, kMaxTextureSide, file, el + ".texture");
+  const Image img = LoadPng(tex, kMaxTextureSide, file, el + ".texture");
   roi.mesh = mesh;
   roi.texture_width = img.width;
   roi.texture_height = img.height;

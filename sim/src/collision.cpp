@@ -6,7 +6,7 @@
 #include <limits>
 #include <map>
 
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "physics_shapes.h"
 
 namespace articover {

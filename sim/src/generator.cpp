@@ -15,7 +15,7 @@
 #include <set>
 #include <sstream>
 
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 
 namespace articover {
 namespace {

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <numbers>
@@ -176,33 +175,6 @@ int64_t CleanMesh(TriangleMesh& mesh, const std::string& file, const std::string
   return dropped;
 }
 
-std::vector<double> ParseDoubles(const char* text, size_t n, const std::string& file,
-                                 const std::string& element) {
-  std::vector<double> v;
-  const char* s = text ? text : "";
-  while (true) {
-    while (*s && std::isspace(static_cast<unsigned char>(*s))) ++s;
-    if (!*s) break;
-    char* end = nullptr;
-    errno = 0;
-    const double d = std::strtod(s, &end);
-    if (end == s || (*end && !std::isspace(static_cast<unsigned char>(*end)))) {
-      throw InputError(file, element, std::string("not a list of numbers: '") + text + "'");
-    }
-    if (!std::isfinite(d)) {
-      throw InputError(file, element, std::string("NaN or infinite value in '") + text + "'");
-    }
-    v.push_back(d);
-    s = end;
-  }
-  if (v.size() != n) {
-    throw InputError(file, element,
-                     "expected " + std::to_string(n) + " numbers, got " + std::to_string(v.size()) +
-                         " in '" + (text ? text : "") + "'");
-  }
-  return v;
-}
-
 std::string Lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
@@ -283,10 +255,6 @@ void CheckWorldInvariants(const World& w) {
   for (const PanoramaAnchor& a : w.panorama_anchors) {
     ARTICOVER_CHECK(a.link >= 0 && a.link < static_cast<int>(w.links.size()));
   }
-}
-
-std::string LineSuffix(int line) {
-  return line > 0 ? " (line " + std::to_string(line) + ")" : std::string();
 }
 
 }  // namespace articover::detail

@@ -5,9 +5,10 @@
 #include <string>
 #include <vector>
 
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
+#include "articover/core/yaml_reader.h"
 #include "articover/sim/loader.h"
-#include "articover/sim/world.h"
+#include "articover/core/world.h"
 
 namespace articover::detail {
 
@@ -48,10 +49,6 @@ std::filesystem::path ResolveResource(const std::string& uri, const std::filesys
 /// Removes zero-area triangles (returns how many), throws on NaN/Inf positions.
 int64_t CleanMesh(TriangleMesh& mesh, const std::string& file, const std::string& element);
 
-/// Parses a whitespace separated list of exactly n finite doubles ("1 2 3").
-std::vector<double> ParseDoubles(const char* text, size_t n, const std::string& file,
-                                 const std::string& element);
-
 /// Lower-case copy.
 std::string Lower(std::string s);
 bool StartsWithNoCase(const std::string& s, const std::string& prefix);
@@ -73,7 +70,6 @@ inline Link NamedLink(std::string name) {
   return l;
 }
 
-/// "(line N)" suffix, or "" when line <= 0.
-std::string LineSuffix(int line);
+
 
 }  // namespace articover::detail

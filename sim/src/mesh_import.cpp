@@ -6,7 +6,7 @@
 
 #include <system_error>
 
-#include "image.h"
+#include "articover/core/image.h"
 #include "primitives.h"
 
 namespace articover::detail {

@@ -17,7 +17,7 @@
 #include <random>
 #include <set>
 
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "physics_shapes.h"
 
 namespace articover {

@@ -7,7 +7,7 @@
 #include <optional>
 #include <vector>
 
-#include "articover/sim/world.h"
+#include "articover/core/world.h"
 
 #ifdef BT_USE_DOUBLE_PRECISION
 #error \

@@ -2,7 +2,7 @@
 // Triangulated primitive shapes (URDF box/cylinder/sphere, YAML ROI boxes and quads). All are
 // centred at the origin of their frame, outward-facing (counter-clockwise seen from outside),
 // with per-vertex normals.
-#include "articover/sim/world.h"
+#include "articover/core/world.h"
 
 namespace articover::detail {
 

@@ -7,6 +7,7 @@
 #include <map>
 #include <set>
 
+#include "articover/core/numbers.h"
 #include "articover/sim/roi_atlas.h"
 #include "mesh_import.h"
 #include "primitives.h"
@@ -41,7 +42,7 @@ struct Reader {
     const char* v = e ? e->Attribute(attr) : nullptr;
     if (!v) return fallback;
     try {
-      return ParseDoubles(v, n, file, element + "." + attr);
+      return ParseBlankSeparated(v ? v : "", n, file, element + "." + attr);
     } catch (const InputError& err) {
       Fail(element + "." + attr, err.problem(), e);
     }

@@ -8,6 +8,7 @@
 #include <optional>
 #include <set>
 
+#include "articover/core/yaml_reader.h"
 #include "articover/sim/roi_atlas.h"
 #include "collada_compat.h"
 #include "mesh_import.h"
@@ -22,181 +23,7 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-int Line(const YAML::Node& n) {
-  const YAML::Mark m = n.Mark();
-  return m.line >= 0 ? m.line + 1 : 0;
-}
-
-std::string Describe(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Null:
-      return "nothing";
-    case YAML::NodeType::Scalar:
-      return "'" + n.Scalar() + "'";
-    case YAML::NodeType::Sequence:
-      return "a list";
-    case YAML::NodeType::Map:
-      return "a mapping";
-    default:
-      return "an undefined value";
-  }
-}
-
-// A YAML mapping read strictly: duplicate keys are rejected up front, every key must be taken
-// by a Get*/Child call before Finish(), which rejects the rest as unknown.
-class Map {
- public:
-  Map(const YAML::Node& node, std::string path, const std::string& file)
-      : node_(node), path_(std::move(path)), file_(file) {
-    if (!node.IsMap()) {
-      Fail(path_, "expected a mapping, got " + Describe(node), node);
-    }
-    for (auto it = node.begin(); it != node.end(); ++it) {
-      if (!it->first.IsScalar()) Fail(path_, "keys must be plain names", it->first);
-      const std::string key = it->first.Scalar();
-      if (values_.count(key)) Fail(Key(key), "duplicate key", it->first);
-      values_.emplace(key, it->second);
-      lines_[key] = Line(it->first);
-      order_.push_back(key);
-    }
-  }
-
-  [[noreturn]] void Fail(const std::string& element, const std::string& problem,
-                         const YAML::Node& at) const {
-    throw InputError(file_, element, problem + LineSuffix(Line(at)));
-  }
-  [[noreturn]] void FailKey(const std::string& key, const std::string& problem) const {
-    auto it = values_.find(key);
-    throw InputError(file_, Key(key),
-                     problem + LineSuffix(it != values_.end() ? Line(it->second) : Line(node_)));
-  }
-
-  std::string Key(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
-  const std::string& path() const { return path_; }
-  const std::string& file() const { return file_; }
-  bool Has(const std::string& key) const { return values_.count(key) > 0; }
-
-  std::optional<YAML::Node> Take(const std::string& key) {
-    auto it = values_.find(key);
-    if (it == values_.end()) return std::nullopt;
-    used_.insert(key);
-    return it->second;
-  }
-
-  double Number(const std::string& key, double fallback) {
-    auto n = Take(key);
-    return n ? ToNumber(*n, Key(key)) : fallback;
-  }
-  std::optional<double> OptNumber(const std::string& key) {
-    auto n = Take(key);
-    if (!n) return std::nullopt;
-    return ToNumber(*n, Key(key));
-  }
-  int Integer(const std::string& key, int fallback) {
-    auto n = Take(key);
-    if (!n) return fallback;
-    if (!n->IsScalar()) Fail(Key(key), "expected an integer, got " + Describe(*n), *n);
-    try {
-      return n->as<int>();
-    } catch (const YAML::Exception&) {
-      Fail(Key(key), "expected an integer, got " + Describe(*n), *n);
-    }
-  }
-  std::string String(const std::string& key, const std::string& fallback) {
-    auto n = Take(key);
-    if (!n) return fallback;
-    if (!n->IsScalar()) Fail(Key(key), "expected a string, got " + Describe(*n), *n);
-    return n->Scalar();
-  }
-  std::string RequiredString(const std::string& key) {
-    if (!Has(key)) Fail(Key(key), "missing required key", node_);
-    const std::string s = String(key, "");
-    if (s.empty()) FailKey(key, "must not be empty");
-    return s;
-  }
-  std::vector<double> Vector(const std::string& key, size_t n, std::vector<double> fallback) {
-    auto v = Take(key);
-    if (!v) return fallback;
-    return ToVector(*v, n, Key(key));
-  }
-  std::vector<std::string> Strings(const std::string& key) {
-    auto v = Take(key);
-    std::vector<std::string> out;
-    if (!v) return out;
-    if (!v->IsSequence()) Fail(Key(key), "expected a list of strings, got " + Describe(*v), *v);
-    for (size_t i = 0; i < v->size(); ++i) {
-      const YAML::Node item = (*v)[i];
-      if (!item.IsScalar()) {
-        Fail(Key(key) + "[" + std::to_string(i) + "]", "expected a string, got " + Describe(item),
-             item);
-      }
-      out.push_back(item.Scalar());
-    }
-    return out;
-  }
-  std::optional<Map> Child(const std::string& key) {
-    auto n = Take(key);
-    if (!n) return std::nullopt;
-    return Map(*n, Key(key), file_);
-  }
-  // A list under `key`; returns the items (each checked by the caller).
-  std::vector<YAML::Node> List(const std::string& key) {
-    auto n = Take(key);
-    std::vector<YAML::Node> out;
-    if (!n) return out;
-    if (n->IsNull()) return out;
-    if (!n->IsSequence()) Fail(Key(key), "expected a list, got " + Describe(*n), *n);
-    for (size_t i = 0; i < n->size(); ++i) out.push_back((*n)[i]);
-    return out;
-  }
-
-  // Rejects unknown keys before any of them is read (used for the top level, so a typo is
-  // reported before a long URDF load).
-  void RejectUnknown(const std::set<std::string>& known) const {
-    for (const std::string& key : order_) {
-      if (!known.count(key))
-        throw InputError(file_, Key(key), "unknown key" + LineSuffix(lines_.at(key)));
-    }
-  }
-
-  void Finish() const {
-    for (const std::string& key : order_) {
-      if (!used_.count(key)) {
-        throw InputError(file_, Key(key), "unknown key" + LineSuffix(lines_.at(key)));
-      }
-    }
-  }
-
-  double ToNumber(const YAML::Node& n, const std::string& element) const {
-    if (!n.IsScalar()) Fail(element, "expected a number, got " + Describe(n), n);
-    double d = 0;
-    try {
-      d = n.as<double>();
-    } catch (const YAML::Exception&) {
-      Fail(element, "expected a number, got " + Describe(n), n);
-    }
-    if (!std::isfinite(d)) Fail(element, "must be finite, got " + Describe(n), n);
-    return d;
-  }
-  std::vector<double> ToVector(const YAML::Node& v, size_t n, const std::string& element) const {
-    if (!v.IsSequence() || v.size() != n) {
-      Fail(element, "expected a list of " + std::to_string(n) + " numbers, got " + Describe(v), v);
-    }
-    std::vector<double> out;
-    for (size_t i = 0; i < n; ++i)
-      out.push_back(ToNumber(v[i], element + "[" + std::to_string(i) + "]"));
-    return out;
-  }
-
- private:
-  YAML::Node node_;
-  std::string path_;
-  const std::string& file_;
-  std::map<std::string, YAML::Node> values_;
-  std::map<std::string, int> lines_;
-  std::vector<std::string> order_;
-  std::set<std::string> used_;
-};
+using Map = StrictYamlMap;
 
 Vec3 ToVec3(const std::vector<double>& v) { return Vec3(v[0], v[1], v[2]); }
 
@@ -486,7 +313,7 @@ World LoadYamlWorld(const fs::path& path, LoadContext& ctx) {
   Loader L{path, path.string(), NormalAbsolute(path).parent_path(), ctx, {}, {}, false};
   const YAML::Node doc = ParseYaml(path);
   if (!doc.IsMap()) {
-    throw InputError(L.file, "yaml", "the world file must be a mapping, got " + Describe(doc));
+    throw InputError(L.file, "yaml", "the world file must be a mapping, got " + DescribeYaml(doc));
   }
   Map top(doc, "", L.file);
   top.RejectUnknown({"name", "urdf", "collada", "package_paths", "floor_z_m", "floor_links", "roi",

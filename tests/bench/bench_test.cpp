@@ -13,7 +13,7 @@
 #include <string>
 
 #include "articover/experiments/bench.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 
 namespace articover::experiments {
 namespace {

@@ -13,7 +13,7 @@
 #include <unistd.h>
 
 #include "../common/gl_suite.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "articover/sim/loader.h"
 
 namespace articover::experiments {

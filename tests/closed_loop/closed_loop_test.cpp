@@ -30,7 +30,7 @@
 #include "articover/gpu/costmap.h"
 #include "articover/gpu/info_gain.h"
 #include "articover/gpu/occupancy.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "articover/sim/loader.h"
 
 namespace articover::experiments {

@@ -11,7 +11,7 @@
 #include <sstream>
 
 #include "articover/experiments/build_info.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 
 namespace articover::experiments {
 namespace {

@@ -19,7 +19,7 @@
 #include "articover/experiments/external_planner.h"
 #include "articover/experiments/run_options.h"
 #include "articover/gpu/navigation.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "articover/sim/loader.h"
 
 namespace articover::experiments {

@@ -14,9 +14,9 @@
 #include <limits>
 #include <thread>
 
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "articover/sim/loader.h"
-#include "articover/sim/world.h"
+#include "articover/core/world.h"
 
 namespace articover {
 namespace {

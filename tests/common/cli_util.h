@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 
 namespace articover::testing {
 

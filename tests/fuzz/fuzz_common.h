@@ -17,7 +17,7 @@
 #include <string>
 #include <system_error>
 
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 
 namespace articover::fuzz {
 

@@ -20,7 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int64_t RedPixels(const gpu::Image& im) {
+int64_t RedPixels(const Image& im) {
   int64_t n = 0;
   for (int y = 0; y < im.height; ++y)
     for (int x = 0; x < im.width; ++x) {

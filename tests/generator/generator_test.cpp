@@ -12,7 +12,7 @@
 #include <sstream>
 #include <string>
 
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "articover/sim/generator.h"
 #include "articover/sim/loader.h"
 

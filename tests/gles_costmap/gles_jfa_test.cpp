@@ -10,7 +10,7 @@
 
 #include "articover/gpu/context.h"
 #include "articover/gpu/costmap.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "cpu/cpu_backends.h"
 #include "gles_jfa.h"
 

@@ -7,7 +7,7 @@
 
 #include <cstdio>
 
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 
 namespace articover::gpu {
 namespace {

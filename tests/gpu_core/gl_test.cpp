@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "articover/gpu/context.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 
 namespace articover::gpu {
 namespace {

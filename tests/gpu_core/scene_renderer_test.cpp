@@ -10,7 +10,7 @@
 #include <filesystem>
 
 #include "articover/gpu/camera.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "scene_gpu.h"
 #include "test_worlds.h"
 

@@ -2,7 +2,7 @@
 // Tiny analytic worlds built in code for the GPU core tests (no loader, no atlas builder).
 #include <cmath>
 
-#include "articover/sim/world.h"
+#include "articover/core/world.h"
 
 namespace articover::test {
 

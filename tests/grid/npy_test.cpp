@@ -13,7 +13,7 @@
 
 #include <unistd.h>
 
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 
 namespace articover::experiments {
 namespace {

@@ -12,7 +12,7 @@
 
 #include "articover/gpu/costmap.h"
 #include "articover/gpu/shortest_path.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "cpu/cpu_backends.h"
 
 namespace articover::gpu {

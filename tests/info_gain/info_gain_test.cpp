@@ -19,7 +19,7 @@
 #include <random>
 
 #include "articover/gpu/context.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "test_worlds.h"
 
 namespace articover::gpu {

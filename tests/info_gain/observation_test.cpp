@@ -12,7 +12,7 @@
 #include "articover/gpu/context.h"
 #include "articover/gpu/info_gain.h"
 #include "articover/gpu/navigation.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "articover/sim/loader.h"
 #include "test_worlds.h"
 

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "articover/sim/roi_atlas.h"
-#include "articover/sim/world.h"
+#include "articover/core/world.h"
 
 namespace articover::testing {
 

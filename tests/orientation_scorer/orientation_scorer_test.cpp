@@ -22,7 +22,7 @@
 #include "../info_gain/test_worlds.h"
 #include "articover/gpu/context.h"
 #include "articover/gpu/panorama.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "articover/sim/loader.h"
 
 namespace articover::gpu {

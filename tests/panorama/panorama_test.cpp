@@ -15,7 +15,7 @@
 #include "../info_gain/test_worlds.h"
 #include "articover/gpu/context.h"
 #include "articover/gpu/occupancy.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 
 namespace articover::gpu {
 namespace {

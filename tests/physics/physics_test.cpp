@@ -6,9 +6,9 @@
 #include <cstdio>
 #include <numbers>
 
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "articover/sim/physics.h"
-#include "articover/sim/world.h"
+#include "articover/core/world.h"
 
 namespace articover {
 namespace {

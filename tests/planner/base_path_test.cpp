@@ -50,7 +50,7 @@ void ExpectDenselyValid(const gpu::Costmap& cm, const std::vector<Eigen::Vector2
       const Eigen::Vector2d p = path[i] + (path[i + 1] - path[i]) * (double(k) / n);
       const Eigen::Vector2i c = g.CellOf(p);
       ASSERT_TRUE(g.Contains(c.x(), c.y()));
-      ASSERT_LT(cm.nav2.at(c.x(), c.y()), gpu::kInscribedCost)
+      ASSERT_LT(cm.nav2.at(c.x(), c.y()), kInscribedCost)
           << "segment " << i << " sample " << k << " at " << p.transpose();
     }
   }
@@ -107,7 +107,7 @@ TEST(BasePath, InvalidStartEscapesToTheNearestPassableCell) {
   const Eigen::Vector2d start(2.75, 0.5);  // inscribed: 0.2 m from the wall
   {
     const Eigen::Vector2i c = cm.nav2.geometry.CellOf(start);
-    ASSERT_EQ(cm.nav2.at(c.x(), c.y()), gpu::kInscribedCost);
+    ASSERT_EQ(cm.nav2.at(c.x(), c.y()), kInscribedCost);
   }
   const BasePath p = PlanBasePath(cm, start, {1.0, 1.0}, Params());
   ASSERT_TRUE(p.solved) << p.status;
@@ -125,7 +125,7 @@ TEST(BasePath, SegmentValidCatchesCornerClips) {
   g.resolution_m = 1.0;
   g.width = g.height = 3;
   gpu::Grid<uint8_t> nav2(g, 0);
-  nav2.at(1, 1) = gpu::kLethalCost;
+  nav2.at(1, 1) = kLethalCost;
   EXPECT_FALSE(SegmentValid(nav2, {0.5, 0.5}, {2.5, 2.5}));  // through the centre
   // y = 1.5 + 0.9 (x - 0.5) dips below y = 2 for x in [1, 1.056): a 0.06-cell corner clip that
   // samples every half cell miss.

@@ -5,7 +5,7 @@
 
 #include "articover/planner/plan_json.h"
 #include "articover/planner/planner.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "planner_worlds.h"
 
 namespace articover::planner {

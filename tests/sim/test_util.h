@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "articover/sim/loader.h"
 
 namespace articover::test {

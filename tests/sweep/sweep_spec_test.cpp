@@ -14,7 +14,7 @@
 #include "articover/experiments/overrides.h"
 #include "articover/experiments/sweep.h"
 #include "articover/planner/planner.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "articover/sim/loader.h"
 
 namespace {

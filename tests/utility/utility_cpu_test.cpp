@@ -8,7 +8,7 @@
 
 #include "articover/gpu/navigation.h"
 #include "articover/gpu/utility.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "test_worlds.h"
 
 namespace articover::gpu {

@@ -9,7 +9,7 @@
 
 #include "articover/gpu/info_gain.h"
 #include "articover/gpu/panorama.h"
-#include "articover/sim/world.h"
+#include "articover/core/world.h"
 
 namespace articover::experiments::bench {
 

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "articover/experiments/bench.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 
 namespace articover::experiments {
 namespace {

@@ -33,7 +33,7 @@
 #include "articover/gpu/shortest_path.h"
 #include "articover/gpu/utility.h"
 #include "articover/planner/planner.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "articover/sim/loader.h"
 #include "bench_internal.h"
 

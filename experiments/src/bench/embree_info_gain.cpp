@@ -7,7 +7,7 @@
 #include <limits>
 #include <thread>
 
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 
 #if defined(ARTICOVER_HAVE_EMBREE)
 #include <embree3/rtcore.h>

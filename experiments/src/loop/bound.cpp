@@ -14,9 +14,9 @@
 #include <unistd.h>
 
 #include "articover/gpu/context.h"
-#include "articover/gpu/image.h"
+#include "articover/core/image.h"
 #include "articover/gpu/navigation.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 
 namespace articover::experiments {
 namespace fs = std::filesystem;
@@ -411,7 +411,7 @@ void WriteBound(const fs::path& dir, const World& world, const Bound& b) {
                     {"total_texels", b.roi_total[r]},
                     {"coverable_texels", b.roi_coverable[r]},
                     {"mask", MaskPath(dir, r).filename().string()}});
-    gpu::Image img(roi.texture_width, roi.texture_height);
+    Image img(roi.texture_width, roi.texture_height);
     for (int j = 0; j < roi.texture_height; ++j) {
       for (int i = 0; i < roi.texture_width; ++i) {
         const size_t k = size_t(j) * roi.texture_width + i;
@@ -421,7 +421,7 @@ void WriteBound(const fs::path& dir, const World& world, const Bound& b) {
         px[3] = 255;
       }
     }
-    gpu::WritePng(MaskPath(dir, r), img);
+    WritePng(MaskPath(dir, r), img);
   }
   json configs = json::array();
   for (const BoundConfiguration& c : b.configurations) {
@@ -484,7 +484,7 @@ Bound ReadBound(const fs::path& dir, const World& world) {
     for (size_t r = 0; r < world.rois.size(); ++r) {
       b.roi_total.push_back(rois[r].at("total_texels").get<int64_t>());
       b.roi_coverable.push_back(rois[r].at("coverable_texels").get<int64_t>());
-      const gpu::Image img = gpu::ReadPng(dir / rois[r].at("mask").get<std::string>());
+      const Image img = ReadPng(dir / rois[r].at("mask").get<std::string>());
       const RoiSurface& roi = world.rois[r];
       if (img.width != roi.texture_width || img.height != roi.texture_height) {
         throw InputError(file.string(), "rois[" + std::to_string(r) + "].mask", "wrong size");

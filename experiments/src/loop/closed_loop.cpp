@@ -19,24 +19,21 @@
 #include "articover/gpu/camera.h"
 #include "articover/gpu/context.h"
 #include "articover/gpu/costmap.h"
-#include "articover/gpu/image.h"
+#include "articover/core/timer.h"
+#include "articover/core/image.h"
 #include "articover/gpu/navigation.h"
 #include "articover/gpu/occupancy.h"
 #include "articover/gpu/scene_renderer.h"
 #include "articover/gpu/shortest_path.h"
 #include "articover/planner/plan_json.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 
 namespace articover::experiments {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
+using Clock = SteadyClock;
 using nlohmann::json;
-
-double MsSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 double WrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 
@@ -153,7 +150,7 @@ std::optional<GridRoute> GridPath(const World& world, const WorldState& state, c
 
 // ---- snapshots ----
 
-void DrawDisc(gpu::Image& img, double cx, double cy, double r, std::array<uint8_t, 3> c) {
+void DrawDisc(Image& img, double cx, double cy, double r, std::array<uint8_t, 3> c) {
   const int x0 = int(std::floor(cx - r)), x1 = int(std::ceil(cx + r));
   const int y0 = int(std::floor(cy - r)), y1 = int(std::ceil(cy + r));
   for (int y = std::max(0, y0); y <= std::min(img.height - 1, y1); ++y) {
@@ -166,7 +163,7 @@ void DrawDisc(gpu::Image& img, double cx, double cy, double r, std::array<uint8_
   }
 }
 
-void DrawLine(gpu::Image& img, Eigen::Vector2d a, Eigen::Vector2d b, double width,
+void DrawLine(Image& img, Eigen::Vector2d a, Eigen::Vector2d b, double width,
               std::array<uint8_t, 3> c) {
   const double len = (b - a).norm();
   const int n = std::max(1, int(std::ceil(len)));
@@ -207,10 +204,10 @@ TopView MakeTopView(const World& world, int width, int height) {
   return v;
 }
 
-gpu::Image RenderTop(gpu::SceneRenderer& renderer, const World& world, const TopView& view,
+Image RenderTop(gpu::SceneRenderer& renderer, const World& world, const TopView& view,
                      const WorldState& state, const CoverageState& coverage,
                      const std::vector<Vec2>& trail) {
-  gpu::Image img = renderer.Render(state, coverage, view.X_WC, view.intrinsics);
+  Image img = renderer.Render(state, coverage, view.X_WC, view.intrinsics);
   auto px = [&](const Vec2& p) {
     return gpu::ProjectToPixel(view.X_WC, view.intrinsics, Vec3(p.x(), p.y(), world.floor_z));
   };
@@ -1069,13 +1066,13 @@ void LoopRun::LogStep(StepRecord& rec, Clock::time_point t_step) {
     char name[64];
     std::snprintf(name, sizeof(name), "step_%03d_camera.png", rec.step);
     const CameraIntrinsics& cam = world_.robot.camera;
-    gpu::WritePng(
+    WritePng(
         out_ / "snapshots" / name,
         renderer_->Render(rec.achieved, result_.coverage, CameraPose(rec.achieved),
                           CameraIntrinsics{cam.fov_h_rad, opt_.snapshot_width_px,
                                            opt_.snapshot_height_px, cam.near_m, cam.far_m}));
     std::snprintf(name, sizeof(name), "step_%03d_top.png", rec.step);
-    gpu::WritePng(out_ / "snapshots" / name,
+    WritePng(out_ / "snapshots" / name,
                   RenderTop(*renderer_, world_, top_, rec.achieved, result_.coverage, trail_));
     rec.snapshot_wall_ms = MsSince(t_snap);
   }
@@ -1468,7 +1465,7 @@ void LoopRun::Finish(const std::string& error) {
   if (files_) {
     WriteMasks();
     if (renderer_) {
-      gpu::WritePng(out_ / "snapshots" / "final_top.png",
+      WritePng(out_ / "snapshots" / "final_top.png",
                     RenderTop(*renderer_, world_, top_, SimState(), result_.coverage, trail_));
     }
   }

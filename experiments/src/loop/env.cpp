@@ -8,7 +8,7 @@
 #include "articover/experiments/overrides.h"
 #include "articover/experiments/run_options.h"
 #include "articover/gpu/context.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "articover/sim/loader.h"
 
 namespace articover::experiments {

@@ -26,7 +26,7 @@
 
 #include "articover/experiments/npy.h"
 #include "articover/planner/toolkit.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 
 extern char** environ;
 

@@ -6,7 +6,7 @@
 #include <sstream>
 #include <type_traits>
 
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 
 namespace articover::experiments {
 namespace {

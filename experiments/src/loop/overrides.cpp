@@ -6,7 +6,10 @@
 #include <sstream>
 
 #include "articover/experiments/run_options.h"
-#include "articover/sim/error.h"
+#include "articover/planner/param_fields.h"
+#include "articover/core/error.h"
+#include "articover/core/numbers.h"
+#include "articover/core/text.h"
 
 namespace articover::experiments {
 namespace {
@@ -21,18 +24,7 @@ struct Target {
 using Setter = std::function<void(const std::string& value, const std::string& element, Target&)>;
 
 double ParseDouble(const std::string& text, const std::string& element) {
-  size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size()) {
-    throw InputError("", element, "'" + text + "' is not a number");
-  }
-  if (!std::isfinite(v)) throw InputError("", element, "must be finite, got '" + text + "'");
-  return v;
+  return ParseNumber(text, "", element);
 }
 
 double NonNegative(const std::string& text, const std::string& element) {
@@ -45,15 +37,6 @@ double Positive(const std::string& text, const std::string& element) {
   const double v = ParseDouble(text, element);
   if (!(v > 0.0)) throw InputError("", element, "must be > 0, got " + text);
   return v;
-}
-
-int ParseInt(const std::string& text, const std::string& element, int min_value) {
-  const double v = ParseDouble(text, element);
-  if (v != std::floor(v) || v < min_value || v > 1e9) {
-    throw InputError("", element,
-                     "must be an integer >= " + std::to_string(min_value) + ", got " + text);
-  }
-  return int(v);
 }
 
 bool ParseBool(const std::string& text, const std::string& element) {
@@ -91,6 +74,96 @@ void ScaleCost(ArticulatedObject& o, double s) {
 struct KeyEntry {
   OverrideKeyInfo info;
   Setter set;
+};
+
+// Sets the PlannerParams field `key` from `text` (param_fields.h): parsed by the field's type
+// and checked by the rule PlannerParams::Validate applies, so `--set` and a sweep spec reject
+// what the planner would.
+struct AssignField {
+  const std::string& key;
+  const std::string& text;
+  const std::string& el;
+
+  bool Is(const char* k) const { return key == k; }
+  void Check(const std::string& problem) const {
+    if (!problem.empty()) throw InputError("", el, problem);
+  }
+  template <class R>
+  void Int(const char* k, int& f, const char*, const R& r) {
+    if (!Is(k)) return;
+    const double v = ParseDouble(text, el);
+    if (v != std::floor(v) || std::abs(v) > 1e9) {
+      throw InputError("", el, "must be an integer, got " + text);
+    }
+    Check(planner::Problem(int(v), r));
+    f = int(v);
+  }
+  template <class R>
+  void Real(const char* k, double& f, const char*, const R& r) {
+    if (!Is(k)) return;
+    const double v = ParseDouble(text, el);
+    Check(planner::Problem(v, r));
+    f = v;
+  }
+  void Flag(const char* k, bool& f, const char*) {
+    if (Is(k)) f = ParseBool(text, el);
+  }
+  void Choice(const char* k, std::string& f, const char*, planner::Choices c) {
+    if (!Is(k)) return;
+    Check(planner::Problem(text, c));
+    f = text;
+  }
+  void Name(const char* k, std::string& f, const char*) {
+    if (!Is(k)) return;
+    if (text.empty()) throw InputError("", el, "must not be empty");
+    f = text;
+  }
+  template <class R>
+  void Reals(const char* k, std::vector<double>& f, const char*, const R& r) {
+    if (!Is(k)) return;
+    std::vector<double> v = ParseList(text, el);
+    for (double x : v) Check(planner::Problem(x, r));
+    f = std::move(v);
+  }
+  void Seed(const char*, uint64_t&, const char*) {}  // the run's --seed, not a `--set` key
+};
+
+// One `--set` entry per PlannerParams field but the seed.
+struct ParamEntries {
+  std::vector<KeyEntry>& e;
+
+  void Add(const char* key, const char* help) {
+    e.push_back({{key, help}, [k = std::string(key)](const std::string& v, const std::string& el,
+                                                     Target& t) {
+                   planner::VisitFields(t.params, AssignField{k, v, el});
+                 }});
+  }
+  template <class F, class... R>
+  void Int(const char* k, const F&, const char* help, const R&...) {
+    Add(k, help);
+  }
+  template <class F, class... R>
+  void Real(const char* k, const F&, const char* help, const R&...) {
+    Add(k, help);
+  }
+  template <class F>
+  void Flag(const char* k, const F&, const char* help) {
+    Add(k, help);
+  }
+  template <class F, class... R>
+  void Choice(const char* k, const F&, const char* help, const R&...) {
+    Add(k, help);
+  }
+  template <class F>
+  void Name(const char* k, const F&, const char* help) {
+    Add(k, help);
+  }
+  template <class F, class... R>
+  void Reals(const char* k, const F&, const char* help, const R&...) {
+    Add(k, help);
+  }
+  template <class F>
+  void Seed(const char*, const F&, const char*) {}
 };
 
 const std::vector<KeyEntry>& Entries() {
@@ -144,100 +217,8 @@ const std::vector<KeyEntry>& Entries() {
                    }
                    t.world.robot.camera.far_m = f;
                  }});
-    auto pp_int = [&](const char* key, const char* help, int planner::PlannerParams::*field,
-                      int min_value) {
-      e.push_back(
-          {{key, help}, [field, min_value](const std::string& v, const std::string& el, Target& t) {
-             t.params.*field = ParseInt(v, el, min_value);
-           }});
-    };
-    auto pp_double = [&](const char* key, const char* help, double planner::PlannerParams::*field) {
-      e.push_back({{key, help}, [field](const std::string& v, const std::string& el, Target& t) {
-                     t.params.*field = Positive(v, el);
-                   }});
-    };
-    auto pp_bool = [&](const char* key, const char* help, bool planner::PlannerParams::*field) {
-      e.push_back({{key, help}, [field](const std::string& v, const std::string& el, Target& t) {
-                     t.params.*field = ParseBool(v, el);
-                   }});
-    };
-    e.push_back({{"openings", "candidate openings p per object, e.g. 0.5,1"},
-                 [](const std::string& v, const std::string& el, Target& t) {
-                   t.params.openings = ParseList(v, el);
-                 }});
-    pp_bool("consider_pairs", "also articulate pairs of objects",
-            &planner::PlannerParams::consider_pairs);
-    pp_bool("include_handle_detour", "add the detour to the handle to the travel cost",
-            &planner::PlannerParams::include_handle_detour);
-    pp_bool("stop_on_negative_utility",
-            "the planner stops on U < 0 (set by the stop rule; must agree with it)",
-            &planner::PlannerParams::stop_on_negative_utility);
-    pp_int("top_cells", "utility-map cells confirmed with Alg. 4",
-           &planner::PlannerParams::top_cells, 1);
-    pp_double("yaw_step_deg", "orientation sampling: yaw step",
-              &planner::PlannerParams::yaw_step_deg);
-    pp_double("pitch_step_deg", "orientation sampling: pitch step",
-              &planner::PlannerParams::pitch_step_deg);
-    pp_int("random_samples", "planner random: best of N", &planner::PlannerParams::random_samples,
-           1);
-    pp_double("ompl_time_s", "OMPL budget per candidate", &planner::PlannerParams::ompl_time_s);
-    pp_int("height_samples", "camera heights sampled", &planner::PlannerParams::height_samples, 1);
-    pp_int("exhaustive_stride_cells", "greedy-exhaustive: every n-th cell",
-           &planner::PlannerParams::exhaustive_stride_cells, 1);
-    pp_int("ig_width_px", "planner's Alg. 4 render width", &planner::PlannerParams::ig_width_px, 1);
-    pp_int("ig_height_px", "planner's Alg. 4 render height", &planner::PlannerParams::ig_height_px,
-           1);
-    pp_int("top_alternatives", "alternatives kept per step",
-           &planner::PlannerParams::top_alternatives, 0);
-    pp_int("max_ompl_attempts", "candidates tried with OMPL",
-           &planner::PlannerParams::max_ompl_attempts, 1);
-    pp_int("panorama_width_px", "Alg. 5 panorama width", &planner::PlannerParams::panorama_width_px,
-           8);
-    pp_int("anchor_points_per_edge", "panorama anchors per opening edge (Alg. 6)",
-           &planner::PlannerParams::anchor_points_per_edge, 1);
-    pp_int("cells_per_config", "best cells of EACH configuration confirmed with Alg. 4",
-           &planner::PlannerParams::cells_per_config, 0);
-    pp_int("pair_candidates", "with consider_pairs: pairs among the best N singles",
-           &planner::PlannerParams::pair_candidates, 2);
-    pp_int("lookahead_horizon", "lookahead: steps per planned sequence",
-           &planner::PlannerParams::lookahead_horizon, 1);
-    pp_int("lookahead_beam", "lookahead: sequences kept per depth",
-           &planner::PlannerParams::lookahead_beam, 1);
-    e.push_back({{"lookahead_stop", "lookahead: horizon (sequence gain below cost) or utility"},
-                 [](const std::string& v, const std::string& el, Target& t) {
-                   if (v != "horizon" && v != "utility")
-                     throw InputError("", el, "must be 'horizon' or 'utility', got '" + v + "'");
-                   t.params.lookahead_stop = v;
-                 }});
-    e.push_back({{"opening_tolerance", "an object this close to an opening counts as at it"},
-                 [](const std::string& v, const std::string& el, Target& t) {
-                   t.params.opening_tolerance = ParseDouble(v, el);
-                 }});
-    e.push_back({{"orientation_search", "panorama (id cubes + top-k Alg. 4) or exhaustive"},
-                 [](const std::string& v, const std::string& el, Target& t) {
-                   if (v != "panorama" && v != "exhaustive")
-                     throw InputError("", el,
-                                      "must be 'panorama' or 'exhaustive', got '" + v + "'");
-                   t.params.orientation_search = v;
-                 }});
-    pp_int("orientation_confirm", "orientations confirmed by Alg. 4 per camera height",
-           &planner::PlannerParams::orientation_confirm, 1);
-    pp_int("orientation_face_px", "id cube face side (0: default)",
-           &planner::PlannerParams::orientation_face_px, 0);
-    e.push_back({{"ig_mode", "observation model: texels (default) or pixels (the paper's)"},
-                 [](const std::string& v, const std::string& el, Target& t) {
-                   gpu::ParseIgMode(v, el);
-                   t.params.ig_mode = v;
-                 }});
-    e.push_back({{"max_incidence_deg", "texels mode: steepest incidence that still observes"},
-                 [](const std::string& v, const std::string& el, Target& t) {
-                   t.params.max_incidence_deg = Positive(v, el);
-                 }});
-    e.push_back({{"ig_backend", "information-gain backend: auto, gles, cpu-raycast, ..."},
-                 [](const std::string& v, const std::string& el, Target& t) {
-                   if (v.empty()) throw InputError("", el, "empty backend name");
-                   t.params.ig_backend = v;
-                 }});
+    const planner::PlannerParams defaults;
+    planner::VisitFields(defaults, ParamEntries{e});
     return e;
   }();
   return entries;
@@ -255,19 +236,6 @@ std::string KnownList() {
   return s;
 }
 
-size_t EditDistance(const std::string& a, const std::string& b) {
-  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j) {
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
-    }
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-
 }  // namespace
 
 const std::vector<OverrideKeyInfo>& OverrideKeys() {
@@ -277,21 +245,6 @@ const std::vector<OverrideKeyInfo>& OverrideKeys() {
     return k;
   }();
   return keys;
-}
-
-std::string DidYouMean(const std::string& word, const std::vector<std::string>& known) {
-  std::string best;
-  size_t best_d = std::string::npos;
-  for (const auto& k : known) {
-    const size_t d = EditDistance(word, k);
-    if (d < best_d) {
-      best_d = d;
-      best = k;
-    }
-  }
-  // Close enough: a third of the word's length (at least 2 edits) away.
-  if (best.empty() || best_d > std::max<size_t>(2, word.size() / 3)) return "";
-  return best;
 }
 
 Override ParseOverride(const std::string& text, const std::string& element) {

@@ -13,7 +13,7 @@
 #include <fstream>
 #include <iterator>
 
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 
 namespace articover::experiments {
 namespace {

@@ -9,7 +9,8 @@
 
 #include "articover/gpu/navigation.h"
 #include "articover/planner/planner.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
+#include "articover/core/numbers.h"
 
 namespace articover::experiments {
 namespace {
@@ -17,17 +18,7 @@ namespace {
 const char* kStopForms = "utility, gain, coverage:F (0 < F <= 1) or budget:C (C > 0)";
 
 // A finite number, the whole text consumed; nullopt otherwise.
-std::optional<double> Number(const std::string& text) {
-  size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
-  if (used != text.size() || !std::isfinite(v)) return std::nullopt;
-  return v;
-}
+std::optional<double> Number(const std::string& text) { return ParseFinite(text); }
 
 // Shortest text that reads back as the same double for the values people type (0.6, 12.5).
 std::string Short(double v) {

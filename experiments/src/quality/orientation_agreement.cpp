@@ -17,18 +17,15 @@
 #include "articover/gpu/info_gain.h"
 #include "articover/gpu/navigation.h"
 #include "articover/gpu/orientation_scorer.h"
-#include "articover/sim/error.h"
+#include "articover/core/timer.h"
+#include "articover/core/error.h"
 
 namespace articover::experiments {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
+using Clock = SteadyClock;
 using nlohmann::json;
-
-double Ms(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double, std::milli>(b - a).count();
-}
 
 // Average ranks (ties share the mean rank).
 std::vector<double> Ranks(const std::vector<double>& v) {
@@ -284,13 +281,13 @@ double AgreementRun::MeasurePosition(int cell, const Vec3& p, Cell& cl) {
   auto t0 = Clock::now();
   const gpu::OrientationResult brute = gpu::BestOrientation(ig_, p, s_);
   auto t1 = Clock::now();
-  brute_ms_.v.push_back(Ms(t0, t1));
+  brute_ms_.v.push_back(MsBetween(t0, t1));
   const gpu::IdCube cube = scorer_.RenderIds(p);
   auto t2 = Clock::now();
   const std::vector<int64_t> est = scorer_.Count(cube, s_);
   auto t3 = Clock::now();
-  render_ms_.v.push_back(Ms(t1, t2));
-  count_ms_.v.push_back(Ms(t2, t3));
+  render_ms_.v.push_back(MsBetween(t1, t2));
+  count_ms_.v.push_back(MsBetween(t2, t3));
   std::vector<double> a(est.begin(), est.end()), b(brute.gains.begin(), brute.gains.end());
   const double r = Spearman(a, b);
   AddRanks(a, b, r);
@@ -315,7 +312,7 @@ double AgreementRun::MeasurePosition(int cell, const Vec3& p, Cell& cl) {
   cl.brute = std::max(cl.brute, brute.gain);
   cl.gains.push_back(brute.gains);
   rows_.push_back(row);
-  return Ms(t0, t1);
+  return MsBetween(t0, t1);
 }
 
 // The rank correlations of one position: r over all orientations, and over those that see
@@ -343,7 +340,7 @@ void AgreementRun::MeasureCellBatch(const Cell& cl) {
   const std::vector<double> yaws = s_.Yaws(), pitches = s_.Pitches();
   auto t0 = Clock::now();
   const std::vector<std::vector<int64_t>> est_cell = scorer_.ScoreBatch(cl.positions, s_);
-  const double score_time = Ms(t0, Clock::now());
+  const double score_time = MsBetween(t0, Clock::now());
   cell_score_ms_.v.push_back(score_time);
   for (size_t ki = 0; ki < o_.top_k.size(); ++ki) {
     PerK& pk = per_k_[ki];
@@ -358,7 +355,7 @@ void AgreementRun::MeasureCellBatch(const Cell& cl) {
     }
     auto t1 = Clock::now();
     const std::vector<int64_t> gains = ig_.EvaluateBatch(poses);
-    const double confirm_time = Ms(t1, Clock::now());
+    const double confirm_time = MsBetween(t1, Clock::now());
     pk.cell_confirm_ms.v.push_back(confirm_time);
     pk.cell_ms.v.push_back(score_time + confirm_time);
     for (size_t c2 = 0; c2 < gains.size(); ++c2) {

@@ -17,23 +17,20 @@
 
 #include "articover/experiments/npy.h"
 #include "articover/gpu/context.h"
-#include "articover/gpu/image.h"
+#include "articover/core/timer.h"
+#include "articover/core/image.h"
 #include "articover/gpu/info_gain.h"
 #include "articover/gpu/navigation.h"
 #include "articover/gpu/utility.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "articover/sim/loader.h"
 
 namespace articover::experiments {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
+using Clock = SteadyClock;
 using nlohmann::json;
-
-double Ms(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double, std::milli>(b - a).count();
-}
 
 // A viridis-like ramp.
 void Colour(double t, uint8_t* px) {
@@ -48,11 +45,11 @@ void Colour(double t, uint8_t* px) {
 
 // Heat map: finite cells coloured on [lo, hi], -inf grey, NaN (not evaluated) takes the value
 // of the evaluated cell of its stride block when that one is finite and the cell reachable.
-gpu::Image HeatMap(const gpu::Grid<float>& u, const gpu::Grid<float>& reach_mask, int stride,
+Image HeatMap(const gpu::Grid<float>& u, const gpu::Grid<float>& reach_mask, int stride,
                    double lo, double hi) {
   const int W = u.width(), H = u.height();
   const int k = std::max(1, 320 / std::max(W, H));  // upscale small grids (k x k per cell)
-  gpu::Image img(W * k, H * k);
+  Image img(W * k, H * k);
   for (int y = 0; y < H; ++y) {
     for (int x = 0; x < W; ++x) {
       uint8_t cell_px[4];
@@ -287,14 +284,14 @@ json Exhaustive(gpu::GlContext& gl, const Estimate& e, const fs::path& out, Colo
   const gpu::Grid<float> truth =
       gpu::ExhaustiveUtility(*ig, e.world, e.maps, e.map.camera_height_m, samples, o.stride,
                              e.map.articulation_cost, &ig_true);
-  timings["exhaustive"] = Ms(t0, Clock::now());
+  timings["exhaustive"] = MsBetween(t0, Clock::now());
   WriteNpy((out / "utility_exhaustive.npy").string(), truth);
   WriteNpy((out / "ig_exhaustive.npy").string(), ig_true);
   scale.Extend(truth);
   const json cj = ComparisonJson(e, truth, ig_true);
   std::ofstream cf(out / "comparison.json");
   cf << cj.dump(2) << "\n";
-  gpu::WritePng(out / "utility_exhaustive.png",
+  WritePng(out / "utility_exhaustive.png",
                 HeatMap(truth, e.map.utility, o.stride, scale.lo, scale.hi));
   return cj;
 }
@@ -326,7 +323,7 @@ std::string WriteUtilityComparison(const UtilityComparisonOptions& o, const std:
   gpu::Navigator nav(gl.get(), world, np);
   e.start = Vec2(world.robot.initial_pose.x, world.robot.initial_pose.y);
   e.maps = nav.Compute(state, e.start, gpu::SourceMode::kSnap);
-  timings["navigation"] = Ms(t0, Clock::now());
+  timings["navigation"] = MsBetween(t0, Clock::now());
 
   gpu::UtilityParams up;
   up.panorama.width_px = o.panorama_width;
@@ -338,7 +335,7 @@ std::string WriteUtilityComparison(const UtilityComparisonOptions& o, const std:
   e.coverage = ScopedCoverage(world, state, anchor_set, o.roi_scope_m, &e.scoped_out);
   t0 = Clock::now();
   e.map = est.EstimateWithAnchors(state, p_prev, e.coverage, e.maps, anchor_set);
-  timings["estimate"] = Ms(t0, Clock::now());
+  timings["estimate"] = MsBetween(t0, Clock::now());
   for (const auto& [k, v] : e.map.timings_ms) timings["estimate/" + k] = v;
 
   const fs::path out = CreateOutDir(out_dir);
@@ -356,7 +353,7 @@ std::string WriteUtilityComparison(const UtilityComparisonOptions& o, const std:
                            {"utility", e.map.utility.data[size_t(best)]}};
   }
   if (o.exhaustive) j["comparison"] = Exhaustive(*gl, e, out, scale, timings);
-  gpu::WritePng(out / "utility_estimated.png",
+  WritePng(out / "utility_estimated.png",
                 HeatMap(e.map.utility, e.map.utility, 1, scale.lo, scale.hi));
   j["colour_scale"] = {scale.lo, scale.hi};
   j["timings_ms"] = timings;

@@ -18,7 +18,8 @@
 #include "articover/experiments/npy.h"
 #include "articover/experiments/run_log.h"
 #include "articover/experiments/run_options.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
+#include "articover/core/numbers.h"
 #include "articover/sim/loader.h"
 #include "json_file.h"
 
@@ -31,13 +32,12 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 json ReadJson(const fs::path& p) { return detail::ReadJsonOrNull(p); }
 
+// A CSV cell: a finite number, or the "inf", "-inf" and "nan" the step log writes for values
+// that are not finite; anything else (an empty cell) is NaN.
 double ToDouble(const std::string& s) {
-  if (s.empty()) return kNaN;
-  try {
-    return std::stod(s);
-  } catch (const std::exception&) {
-    return kNaN;
-  }
+  if (s == "inf") return std::numeric_limits<double>::infinity();
+  if (s == "-inf") return -std::numeric_limits<double>::infinity();
+  return ParseFinite(s).value_or(kNaN);
 }
 
 // Columns of a CSV by name.

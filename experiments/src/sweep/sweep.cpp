@@ -19,7 +19,7 @@
 #include <thread>
 
 #include "articover/experiments/run_log.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "json_file.h"
 
 namespace articover::experiments {

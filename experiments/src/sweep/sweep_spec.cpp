@@ -15,8 +15,11 @@
 #include "articover/experiments/run_options.h"
 #include "articover/experiments/sweep.h"
 #include "articover/planner/planner.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "articover/sim/generator.h"
+#include "articover/core/numbers.h"
+#include "articover/core/text.h"
+#include "articover/core/yaml_reader.h"
 #include "articover/sim/loader.h"
 
 namespace articover::experiments {
@@ -24,85 +27,38 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int Line(const YAML::Node& n) {
-  const YAML::Mark m = n.Mark();
-  return m.line >= 0 ? m.line + 1 : 0;
-}
-
-std::string LineSuffix(int line) {
-  return line > 0 ? " (line " + std::to_string(line) + ")" : std::string();
-}
-
 struct Ctx {
   std::string file;
   [[noreturn]] void Fail(const std::string& element, const std::string& problem,
                          const YAML::Node& at) const {
-    throw InputError(file, element, problem + LineSuffix(Line(at)));
+    throw InputError(file, element, problem + LineSuffix(YamlLine(at)));
   }
   [[noreturn]] void Fail(const std::string& element, const std::string& problem, int line) const {
     throw InputError(file, element, problem + LineSuffix(line));
   }
 };
 
-std::string Describe(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Null:
-      return "nothing";
-    case YAML::NodeType::Scalar:
-      return "'" + n.Scalar() + "'";
-    case YAML::NodeType::Sequence:
-      return "a list";
-    case YAML::NodeType::Map:
-      return "a mapping";
-    default:
-      return "an undefined value";
-  }
-}
-
 // Keys of a mapping in file order, with unknown keys rejected (did-you-mean).
 std::vector<std::pair<std::string, YAML::Node>> Entries(const Ctx& c, const YAML::Node& map,
                                                         const std::string& path,
                                                         const std::vector<std::string>& known) {
-  if (!map.IsMap()) c.Fail(path, "expected a mapping, got " + Describe(map), map);
+  const StrictYamlMap m(map, path, c.file);
+  if (!known.empty()) m.RejectUnknown(known);
   std::vector<std::pair<std::string, YAML::Node>> out;
-  std::set<std::string> seen;
-  for (auto it = map.begin(); it != map.end(); ++it) {
-    const std::string key = it->first.Scalar();
-    const std::string el = path.empty() ? key : path + "." + key;
-    if (!known.empty() && std::find(known.begin(), known.end(), key) == known.end()) {
-      const std::string near = DidYouMean(key, known);
-      std::string list;
-      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-      c.Fail(el,
-             "unknown key '" + key + "'" +
-                 (near.empty() ? std::string() : " (did you mean " + near + "?)") +
-                 "; known: " + list,
-             it->first);
-    }
-    if (!seen.insert(key).second) c.Fail(el, "duplicate key", it->first);
-    out.push_back({key, it->second});
-  }
+  for (const std::string& key : m.keys()) out.push_back({key, m.at(key)});
   return out;
 }
 
 std::string Scalar(const Ctx& c, const YAML::Node& n, const std::string& el) {
-  if (!n.IsScalar()) c.Fail(el, "expected a value, got " + Describe(n), n);
+  if (!n.IsScalar()) c.Fail(el, "expected a value, got " + DescribeYaml(n), n);
   return n.Scalar();
 }
 
 double Number(const Ctx& c, const YAML::Node& n, const std::string& el) {
   const std::string s = Scalar(c, n, el);
-  size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(s, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != s.size() || !std::isfinite(v)) {
-    c.Fail(el, "'" + s + "' is not a finite number", n);
-  }
-  return v;
+  const std::optional<double> v = ParseFinite(s);
+  if (!v) c.Fail(el, "'" + s + "' is not a finite number", n);
+  return *v;
 }
 
 int Integer(const Ctx& c, const YAML::Node& n, const std::string& el, int min_value) {
@@ -144,7 +100,7 @@ std::string OverrideValue(const Ctx& c, const YAML::Node& n, const std::string& 
     for (const auto& v : n) s += (s.empty() ? "" : ",") + Scalar(c, v, el);
     return s;
   }
-  c.Fail(el, "expected a value, got " + Describe(n), n);
+  c.Fail(el, "expected a value, got " + DescribeYaml(n), n);
 }
 
 // A key of params: or grid: is a parameter key (overrides.h) or a run option (run_options.h).
@@ -357,15 +313,15 @@ void ReadGeneratedWorlds(const Ctx& c, const YAML::Node& n, std::map<std::string
     c.Fail(el, "generate: needs exactly one of seed: or seeds:", n);
   }
   if (m.count("seed")) {
-    seeds.push_back({Seed(c, m["seed"], el + ".seed"), Line(m["seed"])});
+    seeds.push_back({Seed(c, m["seed"], el + ".seed"), YamlLine(m["seed"])});
   } else {
     const YAML::Node s = m["seeds"];
     if (!s.IsSequence() || s.size() == 0) {
-      c.Fail(el + ".seeds", "expected a non-empty list of seeds, got " + Describe(s), s);
+      c.Fail(el + ".seeds", "expected a non-empty list of seeds, got " + DescribeYaml(s), s);
     }
     if (m.count("name")) c.Fail(el + ".name", "only with a single seed:", m["name"]);
     for (size_t k = 0; k < s.size(); ++k) {
-      seeds.push_back({Seed(c, s[k], el + ".seeds[" + std::to_string(k) + "]"), Line(s[k])});
+      seeds.push_back({Seed(c, s[k], el + ".seeds[" + std::to_string(k) + "]"), YamlLine(s[k])});
     }
   }
   for (const auto& [seed, line] : seeds) {
@@ -386,7 +342,7 @@ void ReadWorldEntry(const Ctx& c, const YAML::Node& n, const std::string& el, co
                     WorldList& worlds) {
   if (n.IsScalar()) {
     SweepWorld w;
-    w.line = Line(n);
+    w.line = YamlLine(n);
     const fs::path p(n.Scalar());
     w.file = p.is_absolute() ? p : (base / p).lexically_normal();
     w.label = p.stem().string();
@@ -409,7 +365,7 @@ void ReadWorldEntry(const Ctx& c, const YAML::Node& n, const std::string& el, co
   }
   if (m.count("seed") || m.count("seeds")) c.Fail(el + ".seed", "only with generate:", n);
   SweepWorld w;
-  w.line = Line(n);
+  w.line = YamlLine(n);
   const fs::path p(Scalar(c, m["file"], el + ".file"));
   w.file = p.is_absolute() ? p : (base / p).lexically_normal();
   w.label = m.count("name") ? Scalar(c, m["name"], el + ".name") : p.stem().string();
@@ -424,7 +380,7 @@ void ReadWorlds(const Ctx& c, const YAML::Node& root, TopKeys& top, const fs::pa
   }
   const YAML::Node wl = top["worlds"];
   if (!wl.IsSequence() || wl.size() == 0) {
-    c.Fail("worlds", "expected a non-empty list, got " + Describe(wl), wl);
+    c.Fail("worlds", "expected a non-empty list, got " + DescribeYaml(wl), wl);
   }
   WorldList worlds(c, spec);
   for (size_t i = 0; i < wl.size(); ++i) {
@@ -437,7 +393,7 @@ void ReadPlanners(const Ctx& c, const YAML::Node& root, TopKeys& top, SweepSpec&
   if (!top.count("planners")) c.Fail("planners", "missing (a list of planner names)", root);
   const YAML::Node pl = top["planners"];
   if (!pl.IsSequence() || pl.size() == 0) {
-    c.Fail("planners", "expected a non-empty list, got " + Describe(pl), pl);
+    c.Fail("planners", "expected a non-empty list, got " + DescribeYaml(pl), pl);
   }
   const std::vector<std::string> known = planner::PlannerNames();
   for (size_t i = 0; i < pl.size(); ++i) {
@@ -486,7 +442,7 @@ void ReadSeeds(const Ctx& c, TopKeys& top, SweepSpec& spec) {
     const int count = Integer(c, m["count"], "seeds.count", 1);
     for (int i = 0; i < count; ++i) spec.seeds.push_back(first + uint64_t(i));
   } else {
-    c.Fail("seeds", "expected a list of seeds or {first: S, count: N}, got " + Describe(s), s);
+    c.Fail("seeds", "expected a list of seeds or {first: S, count: N}, got " + DescribeYaml(s), s);
   }
   std::set<uint64_t> uniq(spec.seeds.begin(), spec.seeds.end());
   if (uniq.size() != spec.seeds.size()) c.Fail("seeds", "a seed is listed twice", s);
@@ -499,9 +455,9 @@ void ReadGrid(const Ctx& c, const YAML::Node& g, SweepSpec& spec) {
   for (const auto& [key, values] : entries) {
     const std::string el = "grid." + key;
     CheckKey(c, key, el, values);
-    SweepAxis axis{key, {}, Line(values)};
+    SweepAxis axis{key, {}, YamlLine(values)};
     if (!values.IsSequence() || values.size() == 0) {
-      c.Fail(el, "empty grid: expected a non-empty list of values, got " + Describe(values),
+      c.Fail(el, "empty grid: expected a non-empty list of values, got " + DescribeYaml(values),
              values);
     }
     for (size_t i = 0; i < values.size(); ++i) {

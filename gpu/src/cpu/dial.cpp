@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "cpu/cpu_backends.h"
 #include "cpu/padded_grid.h"
 

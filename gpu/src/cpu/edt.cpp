@@ -32,7 +32,7 @@
 
 #include <unistd.h>
 
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "cpu/cpu_backends.h"
 
 // The loops below also get an AVX2 clone, picked at load time by the CPU (GCC's function

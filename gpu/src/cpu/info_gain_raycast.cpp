@@ -9,7 +9,7 @@
 #include <numeric>
 
 #include "articover/gpu/info_gain.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "raycast_bvh.h"
 #include "roi_samples.h"
 

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "articover/gpu/occupancy.h"
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "occupancy.h"
 
 namespace articover::gpu {

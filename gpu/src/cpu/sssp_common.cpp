@@ -4,7 +4,7 @@
 #include <limits>
 #include <string>
 
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "cpu/cpu_backends.h"
 
 namespace articover::gpu::cpu {

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <string>
 
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 
 namespace articover::gpu::cpu {
 

@@ -8,7 +8,7 @@
 #include <set>
 #include <sstream>
 
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 #include "gl/shaders.h"
 
 namespace articover::gpu::gl {

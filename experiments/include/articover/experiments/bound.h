@@ -25,7 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include "articover/gpu/info_gain.h"
-#include "articover/sim/world.h"
+#include "articover/core/world.h"
 
 namespace articover::gpu {
 class GlContext;

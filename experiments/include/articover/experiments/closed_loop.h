@@ -24,7 +24,7 @@
 #include "articover/gpu/info_gain.h"
 #include "articover/planner/planner.h"
 #include "articover/sim/physics.h"
-#include "articover/sim/world.h"
+#include "articover/core/world.h"
 
 namespace articover::gpu {
 class GlContext;

@@ -25,7 +25,7 @@
 #include <vector>
 
 #include "articover/gpu/info_gain.h"
-#include "articover/sim/world.h"
+#include "articover/core/world.h"
 
 namespace articover::experiments {
 

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "articover/planner/planner.h"
-#include "articover/sim/world.h"
+#include "articover/core/world.h"
 
 namespace articover::gpu {
 class GlContext;

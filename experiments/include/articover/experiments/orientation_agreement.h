@@ -17,7 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "articover/sim/world.h"
+#include "articover/core/world.h"
 
 namespace articover::experiments {
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "articover/planner/planner.h"
-#include "articover/sim/world.h"
+#include "articover/core/world.h"
 
 namespace articover::experiments {
 
@@ -38,8 +38,5 @@ void CheckOverrideKey(const std::string& key, const std::string& element = "--se
 /// object kind of the world. PlannerParams::Validate is left to the caller.
 void ApplyOverrides(const std::vector<Override>& overrides, World& world,
                     planner::PlannerParams& params, const std::string& element = "--set");
-
-/// The known word closest to `word` (edit distance), or "" when none is reasonably close.
-std::string DidYouMean(const std::string& word, const std::vector<std::string>& known);
 
 }  // namespace articover::experiments

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "articover/sim/physics.h"
-#include "articover/sim/world.h"
+#include "articover/core/world.h"
 
 namespace articover::experiments {
 

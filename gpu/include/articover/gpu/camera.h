@@ -11,7 +11,7 @@
 #include <cmath>
 #include <optional>
 
-#include "articover/sim/world.h"
+#include "articover/core/world.h"
 
 namespace articover::gpu {
 

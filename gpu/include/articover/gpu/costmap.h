@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "articover/core/pricing.h"
 #include "articover/gpu/grid.h"
 
 namespace articover::gpu {
@@ -32,9 +33,6 @@ struct InflationParams {
   double cost_scaling_factor = 10.0;
 };
 
-constexpr uint8_t kLethalCost = 254;
-constexpr uint8_t kInscribedCost = 253;
-constexpr uint8_t kMaxFreeCost = 252;
 
 /// Result of a distance transform: per cell the Euclidean distance (metres, cell centres) to
 /// the nearest obstacle cell and that cell's index (-1 where there is no obstacle at all;

@@ -20,7 +20,7 @@
 #include "articover/gpu/grid.h"
 #include "articover/gpu/occupancy.h"
 #include "articover/gpu/shortest_path.h"
-#include "articover/sim/world.h"
+#include "articover/core/world.h"
 
 namespace articover::gpu {
 

@@ -30,7 +30,7 @@
 #include <memory>
 
 #include "articover/gpu/grid.h"
-#include "articover/sim/world.h"
+#include "articover/core/world.h"
 
 namespace articover::gpu {
 

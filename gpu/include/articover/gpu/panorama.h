@@ -28,8 +28,8 @@
 #include <vector>
 
 #include "articover/gpu/grid.h"
-#include "articover/gpu/image.h"
-#include "articover/sim/world.h"
+#include "articover/core/image.h"
+#include "articover/core/world.h"
 
 namespace articover::gpu {
 

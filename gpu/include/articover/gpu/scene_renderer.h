@@ -9,8 +9,8 @@
 #include <string>
 
 #include "articover/gpu/context.h"
-#include "articover/gpu/image.h"
-#include "articover/sim/world.h"
+#include "articover/core/image.h"
+#include "articover/core/world.h"
 
 namespace articover::gpu {
 

@@ -1,6 +1,6 @@
 #pragma once
-// Alg. 6: the utility map estimated from spherical panoramas (paper Sec. IV-E, Fig. 3-4), the
-// Eq. 1 viewpoint cost shared with the planner, and the exhaustive ground truth (Alg. 4 at every
+// Alg. 6: the utility map estimated from spherical panoramas (paper Sec. IV-E, Fig. 3-4), priced
+// by Eq. 1 (core/pricing.h, shared with the planner), and the exhaustive ground truth (Alg. 4 at every
 // reachable cell). Rules and their reasons: docs/utility.md.
 //
 // Per anchor (a panorama centre at an opening edge of an articulated object):
@@ -38,7 +38,8 @@
 #include "articover/gpu/info_gain.h"
 #include "articover/gpu/navigation.h"
 #include "articover/gpu/panorama.h"
-#include "articover/sim/world.h"
+#include "articover/core/pricing.h"
+#include "articover/core/world.h"
 
 namespace articover::gpu {
 
@@ -46,38 +47,6 @@ class GlContext;
 
 /// Cell gains of PanoramaIntegrator::CellGains are fractions in units of 1 / kUtilityGainOne.
 constexpr int32_t kUtilityGainOne = 65536;
-
-// ------------------------------------------------------------------------------------------
-// Eq. 1 pricing (ONE definition; the planner uses it too)
-// ------------------------------------------------------------------------------------------
-
-/// The cost terms of Eq. 1 in utility units. With price = costs.travel_cost_per_m and the
-/// viewpoint cell's metres-equivalent inflation cost k = inflation_weight * nav2 / 252 (the
-/// same cell_cost the shortest-path weights add when a path enters the cell):
-///   inflation    = price * k
-///   travel       = price * max(0, path_m - k)   (path_m: PathField metres-equivalent, which
-///                                                already contains k for every cell but the
-///                                                source; subtracting it avoids counting the
-///                                                viewpoint cell twice)
-///   articulation = sum of c(p_prev, p_new) over moved objects (ArticulationCost)
-/// so inflation + travel = price * path_m for every cell except the source (where it is
-/// price * k). nav2 >= 253 or path_m = +inf: the viewpoint is infeasible (total() = +inf).
-struct ViewpointCostTerms {
-  double inflation = 0.0;
-  double travel = 0.0;
-  double articulation = 0.0;
-  double total() const { return inflation + travel + articulation; }
-};
-
-ViewpointCostTerms ViewpointCost(const CostParams& costs, uint8_t nav2, double path_m,
-                                 double articulation_cost);
-
-/// U = alpha * gain_per_texel * ig_texels - beta * cost.total() (Eq. 2 with Eq. 1).
-double ViewpointUtility(const CostParams& costs, double ig_texels, const ViewpointCostTerms& cost);
-
-/// c(p_prev, p_new) summed over the objects whose p changes (World::objects[i].cost).
-double ArticulationCostBetween(const World& world, const std::vector<double>& p_prev,
-                               const std::vector<double>& p_new);
 
 // ------------------------------------------------------------------------------------------
 // Anchors

@@ -23,7 +23,7 @@
 #include <Eigen/Core>
 
 #include "articover/gpu/info_gain.h"
-#include "articover/sim/world.h"
+#include "articover/core/world.h"
 
 namespace articover::gpu {
 class GlContext;

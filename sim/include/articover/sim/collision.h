@@ -40,7 +40,7 @@
 #include <utility>
 #include <vector>
 
-#include "articover/sim/world.h"
+#include "articover/core/world.h"
 
 namespace articover {
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "articover/sim/world.h"
+#include "articover/core/world.h"
 
 namespace articover {
 

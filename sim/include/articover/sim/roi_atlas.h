@@ -14,7 +14,7 @@
 //    never mixes two charts.
 #include <cstdint>
 
-#include "articover/sim/world.h"
+#include "articover/core/world.h"
 
 namespace articover {
 

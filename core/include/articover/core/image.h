@@ -5,9 +5,12 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
 #include <vector>
 
-namespace articover::gpu {
+namespace articover {
 
 struct Image {
   int width = 0;
@@ -34,4 +37,15 @@ void WritePng(const std::filesystem::path& path, const Image& image);
 /// articover::InputError(path, "", why) if it is missing or not a PNG.
 Image ReadPng(const std::filesystem::path& path);
 
-}  // namespace articover::gpu
+/// Width and height from a PNG header; nullopt if the data is not a readable PNG.
+std::optional<std::pair<int, int>> PngSize(const std::filesystem::path& path);
+std::optional<std::pair<int, int>> PngSize(const void* data, size_t size);
+
+/// Decodes a texture PNG (any colour type) to RGBA8. Throws InputError(file, element, ...) when
+/// it cannot be decoded or a side exceeds max_side.
+Image LoadPng(const std::filesystem::path& path, int max_side, const std::string& file,
+              const std::string& element);
+Image LoadPng(const void* data, size_t size, int max_side, const std::string& file,
+              const std::string& element);
+
+}  // namespace articover

@@ -1,10 +1,10 @@
-#include "articover/sim/world.h"
+#include "articover/core/world.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "articover/sim/error.h"
+#include "articover/core/error.h"
 
 namespace articover {
 

@@ -1,0 +1,113 @@
+#include <gtest/gtest.h>
+
+#include <set>
+#include <string>
+
+#include "articover/core/error.h"
+#include "articover/experiments/overrides.h"
+#include "articover/planner/param_fields.h"
+#include "articover/planner/plan_json.h"
+
+using namespace articover;
+using planner::PlannerParams;
+
+namespace {
+
+// Collects every field's key and the kind of visit it got.
+struct Keys {
+  std::set<std::string> all, settable;
+  template <class F, class... R>
+  void Int(const char* k, const F&, const char*, const R&...) { Both(k); }
+  template <class F, class... R>
+  void Real(const char* k, const F&, const char*, const R&...) { Both(k); }
+  template <class F>
+  void Flag(const char* k, const F&, const char*) { Both(k); }
+  template <class F, class... R>
+  void Choice(const char* k, const F&, const char*, const R&...) { Both(k); }
+  template <class F>
+  void Name(const char* k, const F&, const char*) { Both(k); }
+  template <class F, class... R>
+  void Reals(const char* k, const F&, const char*, const R&...) { Both(k); }
+  template <class F>
+  void Seed(const char* k, const F&, const char*) { all.insert(k); }
+  void Both(const char* k) {
+    all.insert(k);
+    settable.insert(k);
+  }
+};
+
+// Whether `--set key=value` is accepted, and whether Validate accepts the same value set
+// directly must agree; returns the --set verdict.
+bool SetAccepts(const std::string& key, const std::string& value) {
+  World w;
+  PlannerParams p;
+  try {
+    experiments::ApplyOverrides({{key, value}}, w, p);
+  } catch (const InputError&) {
+    return false;
+  }
+  p.Validate();  // what --set accepted, Validate accepts
+  return true;
+}
+
+}  // namespace
+
+TEST(ParamFields, ManifestAndSetKeysComeFromTheOneTable) {
+  Keys k;
+  const PlannerParams defaults;
+  planner::VisitFields(defaults, k);
+  std::set<std::string> json_keys;
+  for (const auto& [key, value] : planner::ToJson(defaults).items()) json_keys.insert(key);
+  EXPECT_EQ(json_keys, k.all);
+  std::set<std::string> override_keys;
+  for (const auto& info : experiments::OverrideKeys()) override_keys.insert(info.key);
+  for (const std::string& key : k.settable) EXPECT_TRUE(override_keys.count(key)) << key;
+  EXPECT_FALSE(override_keys.count("seed"));  // the run's --seed
+  EXPECT_NO_THROW(defaults.Validate());
+}
+
+TEST(ParamFields, SetAndValidateRejectTheSameValues) {
+  struct Case {
+    const char* key;
+    const char* value;
+    bool ok;
+  };
+  for (const Case& c : std::initializer_list<Case>{{"lookahead_horizon", "8", true},
+                                                   {"lookahead_horizon", "9", false},
+                                                   {"lookahead_horizon", "2.5", false},
+                                                   {"panorama_width_px", "256", true},
+                                                   {"panorama_width_px", "6", false},
+                                                   {"ig_width_px", "1", false},
+                                                   {"yaw_step_deg", "0", false},
+                                                   {"yaw_step_deg", "360", true},
+                                                   {"opening_tolerance", "0.5", false},
+                                                   {"opening_tolerance", "0", true},
+                                                   {"openings", "0.5,1", true},
+                                                   {"openings", "0.5,1.5", false},
+                                                   {"ig_mode", "pixels", true},
+                                                   {"ig_mode", "voxels", false},
+                                                   {"orientation_search", "exhaustive", true},
+                                                   {"lookahead_stop", "never", false},
+                                                   {"ig_backend", "", false},
+                                                   {"consider_pairs", "yes", true},
+                                                   {"consider_pairs", "maybe", false}}) {
+    EXPECT_EQ(SetAccepts(c.key, c.value), c.ok) << c.key << "=" << c.value;
+  }
+}
+
+TEST(ParamFields, ValidateNamesTheField) {
+  PlannerParams p;
+  p.lookahead_beam = 0;
+  try {
+    p.Validate();
+    FAIL() << "accepted lookahead_beam = 0";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "planner.lookahead_beam: must be an integer in 1..256, got 0");
+  }
+  p = PlannerParams{};
+  p.openings = {};
+  EXPECT_THROW(p.Validate(), InputError);
+  p = PlannerParams{};
+  p.max_incidence_deg = 90.5;
+  EXPECT_THROW(p.Validate(), InputError);
+}
