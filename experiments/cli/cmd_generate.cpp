@@ -1,13 +1,18 @@
 // articover generate KIND --seed S --out DIR: writes a generated world (DIR/KIND.urdf and
 // DIR/KIND.yaml), loads it back and checks it, and prints what it contains. KIND: kitchen.
+// articover generate KIND --canonical --out DIR: writes the shipped world KIND (the files under
+// worlds/KIND/, byte for byte), checks its model and loads it back. KIND: cupboard, kitchen,
+// office, compat_cupboard.
 #include <cctype>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <map>
 #include <memory>
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "articover/sim/error.h"
 #include "articover/sim/generator.h"
@@ -23,6 +28,8 @@ struct GenerateArgs {
   std::string seed = "0";
   std::string out;
   bool verbose = false;
+  bool canonical = false;
+  bool seed_given = false;
 };
 
 // A seed is any integer that fits 64 bits: 0 .. 2^64-1, or a negative number down to -2^63,
@@ -51,12 +58,51 @@ uint64_t ParseSeed(const std::string& text) {
   return v;
 }
 
-void Run(const GenerateArgs& a) {
-  if (a.kind != "kitchen") {
-    throw InputError("", "kind", "unknown world kind '" + a.kind + "' (known: kitchen)");
+std::string Joined(const std::vector<std::string>& v, const std::string& sep) {
+  std::string all;
+  for (const auto& p : v) all += (all.empty() ? "" : sep) + p;
+  return all;
+}
+
+// The shipped world KIND: written, its model checked, the written world loaded back.
+void RunCanonical(const GenerateArgs& a) {
+  const std::vector<articover::WorldFile> files = articover::GenerateCanonicalWorld(a.kind);
+  articover::WriteWorldFiles(files, a.out);
+  for (const auto& f : files) std::printf("wrote %s/%s\n", a.out.c_str(), f.name.c_str());
+  const std::vector<std::string> problems = articover::CheckCanonicalWorld(a.kind);
+  if (!problems.empty()) {
+    throw std::runtime_error("shipped world " + a.kind +
+                             " fails its checks: " + Joined(problems, "; "));
   }
-  const uint64_t seed = ParseSeed(a.seed);
+  const std::filesystem::path first = std::filesystem::path(a.out) / files.front().name;
+  const articover::World world = articover::LoadWorld(first);
+  std::printf("loaded %s: %zu links, %zu articulated objects, %zu ROIs\n", first.string().c_str(),
+              world.links.size(), world.objects.size(), world.rois.size());
+  std::printf(
+      "checks passed: closed parts clear, every object opens fully on its own, required "
+      "blocking pairs block, start pose free\n");
+}
+
+void Run(const GenerateArgs& a) {
   if (a.out.empty()) throw InputError("", "--out", "empty directory name");
+  if (a.canonical) {
+    if (a.seed_given) {
+      throw InputError("", "--canonical",
+                       "cannot be combined with --seed: the shipped worlds are fixed (drop "
+                       "--seed, or drop --canonical for a seeded kitchen)");
+    }
+    RunCanonical(a);
+    return;
+  }
+  if (a.kind != "kitchen") {
+    throw InputError("", "kind",
+                     "unknown seeded world kind '" + a.kind +
+                         "' (known: kitchen; the shipped worlds " +
+                         Joined(articover::CanonicalWorlds(), ", ") + " need --canonical)");
+  }
+  if (!a.seed_given)
+    throw InputError("", "--seed", "required (or --canonical for a shipped world)");
+  const uint64_t seed = ParseSeed(a.seed);
   const articover::GeneratedWorld g = articover::GenerateKitchen(seed);
   articover::WriteGeneratedWorld(g, a.out);
   const std::filesystem::path yaml = std::filesystem::path(a.out) / (g.kind + ".yaml");
@@ -103,9 +149,7 @@ void Run(const GenerateArgs& a) {
   std::printf("robot start (%.2f, %.2f), yaw %.0f deg\n", g.initial_pose.x, g.initial_pose.y,
               g.initial_pose.yaw * 180.0 / std::numbers::pi);
   if (!problems.empty()) {
-    std::string all;
-    for (const auto& p : problems) all += (all.empty() ? "" : "; ") + p;
-    throw std::runtime_error("generated world fails its checks: " + all);
+    throw std::runtime_error("generated world fails its checks: " + Joined(problems, "; "));
   }
   std::printf(
       "checks passed: loads, every ROI has texels, start pose free, closed parts clear, "
@@ -113,17 +157,27 @@ void Run(const GenerateArgs& a) {
 }
 
 const articover::cli::Registrar kReg{
-    "generate", "write a seeded random world (kitchen) as URDF + world YAML", [](CLI::App& sub) {
+    "generate",
+    "write a seeded random world (kitchen) or a shipped world (--canonical) as URDF + world YAML",
+    [](CLI::App& sub) {
       auto a = std::make_shared<GenerateArgs>();
-      sub.add_option("kind", a->kind, "what to generate: kitchen")->required();
-      sub.add_option("--seed", a->seed,
-                     "random seed: an integer that fits 64 bits (negative: modulo 2^64); "
-                     "same seed, same bytes")
+      sub.add_option("kind", a->kind,
+                     "what to generate: kitchen (seeded); with --canonical: cupboard, kitchen, "
+                     "office or compat_cupboard")
           ->required();
+      CLI::Option* seed = sub.add_option(
+          "--seed", a->seed,
+          "random seed: an integer that fits 64 bits (negative: modulo 2^64); same seed, same "
+          "bytes; required unless --canonical");
+      sub.add_flag("--canonical", a->canonical,
+                   "write the shipped world KIND, byte for byte the files under worlds/KIND/");
       sub.add_option("--out", a->out, "output directory (created; KIND.urdf and KIND.yaml)")
           ->required();
       sub.add_flag("--verbose", a->verbose, "also print why rejected layouts were rejected");
-      sub.callback([a] { Run(*a); });
+      sub.callback([a, seed] {
+        a->seed_given = seed->count() > 0;
+        Run(*a);
+      });
     }};
 
 }  // namespace

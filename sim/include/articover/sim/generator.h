@@ -1,12 +1,14 @@
 #pragma once
-// Seeded generator of kitchen worlds (`articover generate kitchen --seed S --out DIR`).
+// The world builder: the shipped worlds (`articover generate KIND --canonical --out DIR`, the
+// files under worlds/) and seeded kitchens (`articover generate kitchen --seed S --out DIR`).
 //
-// The furniture is built with the construction rules of scripts/gen_worlds.py (inset doors and
-// drawer fronts with 2 mm gaps, stop strips behind every gap so closed ROIs are hidden, hinges at
-// the outer front corner so doors swing outwards, drawers along -y, sliding doors between a jamb
-// and tracks with a cleat); the generator varies the layout (single row, L-shape, galley), the
-// room size, the run lengths, the modules and their sizes, which containers hold ROIs, the
-// plain-view ROIs, the table and chairs and the robot's initial pose.
+// Both are built with the same furniture construction rules (sim/src/generator/furniture.h:
+// inset doors and drawer fronts with 2 mm gaps, stop strips behind every gap so closed ROIs are
+// hidden, hinges at the outer front corner so doors swing outwards, drawers along -y, sliding
+// doors between a jamb and tracks with a cleat) and the same URDF/YAML writers. The seeded
+// generator varies the layout (single row, L-shape, galley), the room size, the run lengths, the
+// modules and their sizes, which containers hold ROIs, the plain-view ROIs, the table and chairs
+// and the robot's initial pose.
 //
 // Determinism: the same seed gives byte-identical files on every platform (std::mt19937_64 with
 // an explicit uniform mapping, fixed-precision formatting, no libm calls on written values).
@@ -50,13 +52,37 @@ struct GeneratedWorld {
 /// are rejected and the next attempt (a deterministic function of seed and attempt) is tried.
 GeneratedWorld GenerateKitchen(uint64_t seed);
 
-/// The geometric checks of scripts/gen_worlds.py the generator runs on its own model: returns
-/// one line per problem (empty = passed). Exposed so tests can run them on a result.
+/// The geometric checks the generator runs on its own model (closed parts clear, each object
+/// opens fully on its own and outwards, the start pose free, enough objects, kinds and container
+/// ROIs): returns one line per problem (empty = passed). Exposed so tests can run them.
 std::vector<std::string> CheckGeneratedKitchen(uint64_t seed, int attempt);
 
 /// Writes DIR/kitchen.urdf and DIR/kitchen.yaml (creating DIR). Throws InputError when DIR
 /// cannot be created or written.
 void WriteGeneratedWorld(const GeneratedWorld& g, const std::filesystem::path& dir);
+
+/// One file of a world: its name in the output directory and its bytes.
+struct WorldFile {
+  std::string name;
+  std::string bytes;
+};
+
+/// The shipped worlds, each a folder of worlds/: cupboard, kitchen, office, compat_cupboard.
+const std::vector<std::string>& CanonicalWorlds();
+
+/// The generated files of a shipped world, byte for byte those under worlds/KIND/ (compat_cupboard:
+/// cupboard.dae and target.png; its README.md is written by hand). Throws InputError for a kind
+/// that is not in CanonicalWorlds().
+std::vector<WorldFile> GenerateCanonicalWorld(const std::string& kind);
+
+/// The geometric checks of CheckGeneratedKitchen that apply to a shipped world (closed parts
+/// clear, each object opens fully on its own and outwards, the required blocking pairs block, the
+/// start pose free) on its model; compat_cupboard is the cupboard's. One line per problem.
+std::vector<std::string> CheckCanonicalWorld(const std::string& kind);
+
+/// Writes the files into DIR (creating it). Throws InputError when DIR cannot be created or a
+/// file cannot be written.
+void WriteWorldFiles(const std::vector<WorldFile>& files, const std::filesystem::path& dir);
 
 /// Checks a loaded generated world: every ROI has texels, the initial pose is free of obstacles
 /// (footprint circle vs obstacle bounds in the robot's height band), >= 10 objects of >= 3 kinds
