@@ -10,3 +10,5 @@ articover_add_test(NAME generator_gl_test SOURCES generator_gl_test.cpp LIBS art
 articover_add_test(NAME canonical_worlds_test SOURCES canonical_worlds_test.cpp LIBS articover_sim)
 target_compile_definitions(canonical_worlds_test PRIVATE ARTICOVER_BIN="$<TARGET_FILE:articover>")
 add_dependencies(canonical_worlds_test articover)
+# The visibility check's own test reaches the builder's internal headers.
+target_include_directories(canonical_worlds_test PRIVATE ${PROJECT_SOURCE_DIR}/sim/src)

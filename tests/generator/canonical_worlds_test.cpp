@@ -16,6 +16,8 @@
 
 #include "articover/sim/error.h"
 #include "articover/sim/generator.h"
+#include "generator/canonical.h"
+#include "generator/checks.h"
 
 namespace articover {
 namespace {
@@ -112,6 +114,22 @@ TEST(CanonicalWorldsTest, ModelsPassTheGeometricChecks) {
   for (const auto& kind : CanonicalWorlds()) {
     for (const auto& p : CheckCanonicalWorld(kind)) ADD_FAILURE() << kind << ": " << p;
   }
+}
+
+// Without a stop strip (or the sliding door's cleat) rays leave through the gaps.
+TEST(CanonicalWorldsTest, VisibilityCheckCatchesAMissingStopStripOrCleat) {
+  auto drop = [](gen::Model& m, const std::string& link, const std::string& shape) {
+    auto& shapes = m.L(link).shapes;
+    shapes.erase(std::remove_if(shapes.begin(), shapes.end(),
+                                [&](const gen::Shape& s) { return s.name == shape; }),
+                 shapes.end());
+  };
+  gen::Model kitchen = gen::BuildCanonicalKitchen();
+  drop(kitchen, "base_a", "s0_stop_l");
+  EXPECT_FALSE(gen::CheckVisibility(kitchen).empty());
+  gen::Model cupboard = gen::BuildCanonicalCupboard();
+  drop(cupboard, "sliding_door", "cleat");
+  EXPECT_FALSE(gen::CheckVisibility(cupboard).empty());
 }
 
 TEST(CanonicalWorldsTest, FirstDifferenceNamesTheFileAndLine) {

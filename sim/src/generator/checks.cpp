@@ -24,7 +24,9 @@ Eigen::Isometry3d JointOrigin(const MJoint& j) {
   return X;
 }
 
-std::vector<Eigen::Isometry3d> LinkPoses(const Model& m, const std::map<std::string, double>& p) {
+}  // namespace
+
+std::vector<Eigen::Isometry3d> LinkPosesOf(const Model& m, const std::map<std::string, double>& p) {
   std::vector<Eigen::Isometry3d> pose(m.links.size(), Eigen::Isometry3d::Identity());
   std::map<std::string, double> q;
   for (const auto& o : m.objects) {
@@ -43,6 +45,8 @@ std::vector<Eigen::Isometry3d> LinkPoses(const Model& m, const std::map<std::str
   }
   return pose;
 }
+
+namespace {
 
 bool AabbOverlap(const Obb& a, const Obb& b, double margin) {
   for (int k = 0; k < 3; ++k)
@@ -148,7 +152,7 @@ bool Blocks(const Model& m, const std::string& a, const std::string& b) {
 }  // namespace
 
 std::vector<Obb> WorldBoxes(const Model& m, const std::map<std::string, double>& p, int only_link) {
-  const std::vector<Eigen::Isometry3d> pose = LinkPoses(m, p);
+  const std::vector<Eigen::Isometry3d> pose = LinkPosesOf(m, p);
   std::vector<Obb> out;
   for (size_t li = 0; li < m.links.size(); ++li) {
     if (only_link >= 0 && int(li) != only_link) continue;

@@ -30,7 +30,17 @@ std::vector<Obb> WorldBoxes(const Model& m, const std::map<std::string, double>&
 /// Distance in the floor plane from (x, y) to the nearest obstacle box in the robot's height band.
 double FootprintClearance(const std::vector<Obb>& boxes, double x, double y);
 
+/// The world pose of every link with the objects at p (object name -> p in [0,1]).
+std::vector<Eigen::Isometry3d> LinkPosesOf(const Model& m, const std::map<std::string, double>& p);
+
 /// One line per problem; empty = passed.
 std::vector<std::string> CheckGeometry(const Model& m);
+
+/// Ray-cast visibility (visibility.cpp): ROIs in closed containers are hidden from every
+/// feasible camera position (0.3 m grid, base 0.3 m from obstacles, within far_m) and from rays
+/// through the gaps around their container's fronts; opened, at least half of their samples are
+/// seen; plain-view ROIs too; opening one object reveals no ROI of another compartment of the
+/// same carcass. One line per problem.
+std::vector<std::string> CheckVisibility(const Model& m);
 
 }  // namespace articover::gen

@@ -117,7 +117,7 @@ constexpr const char* kXyz =
     "<param name=\"X\" type=\"float\"/><param name=\"Y\" type=\"float\"/><param name=\"Z\" "
     "type=\"float\"/>";
 
-constexpr const char* kAuthoringTool = "articover scripts/gen_worlds.py";
+constexpr const char* kAuthoringTool = "articover generate";
 
 void Geometry(std::ostringstream& o, const std::string& gid, const Mesh& m,
               const std::string& material) {

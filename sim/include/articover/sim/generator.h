@@ -75,9 +75,11 @@ const std::vector<std::string>& CanonicalWorlds();
 /// that is not in CanonicalWorlds().
 std::vector<WorldFile> GenerateCanonicalWorld(const std::string& kind);
 
-/// The geometric checks of CheckGeneratedKitchen that apply to a shipped world (closed parts
-/// clear, each object opens fully on its own and outwards, the required blocking pairs block, the
-/// start pose free) on its model; compat_cupboard is the cupboard's. One line per problem.
+/// The geometric checks of a shipped world's model (compat_cupboard: the cupboard's): closed
+/// parts clear, each object opens fully on its own and outwards, the required blocking pairs
+/// block, the start pose free, and ray-cast visibility (ROIs in closed containers hidden from
+/// every feasible camera position and through the gaps, visible once opened; plain-view ROIs
+/// visible; opening one compartment reveals no other's ROI). One line per problem.
 std::vector<std::string> CheckCanonicalWorld(const std::string& kind);
 
 /// Writes the files into DIR (creating it). Throws InputError when DIR cannot be created or a
