@@ -99,7 +99,10 @@ Mesh LinkMesh(const Model& m, const std::string& link, const V3& offset) {
 
 std::string Join(const std::vector<V3>& v) {
   std::string s;
-  for (size_t i = 0; i < v.size(); ++i) s += (i ? " " : "") + Fv(v[i]);
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (i) s += ' ';
+    s += Fv(v[i]);
+  }
   return s;
 }
 
@@ -129,7 +132,8 @@ void Geometry(std::ostringstream& o, const std::string& gid, const Mesh& m,
   if (uv) {
     std::string t;
     for (size_t i = 0; i < m.uv.size(); ++i)
-      t += (i ? " " : "") + Fmt(m.uv[i][0]) + " " + Fmt(m.uv[i][1]);
+      if (i) t += ' ';
+    t += Fmt(m.uv[i][0]) + ' ' + Fmt(m.uv[i][1]);
     Source(o, in, gid + "-map", t, m.uv.size(), 2,
            "<param name=\"S\" type=\"float\"/><param name=\"T\" type=\"float\"/>");
   }

@@ -18,7 +18,10 @@ std::string Fmt(double v) {
 
 std::string Fv(const std::vector<double>& v) {
   std::string s;
-  for (size_t i = 0; i < v.size(); ++i) s += (i ? " " : "") + Fmt(v[i]);
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (i) s += ' ';
+    s += Fmt(v[i]);
+  }
   return s;
 }
 
@@ -31,7 +34,10 @@ std::string Yf(double v) {
 
 std::string Yv(const std::vector<double>& v) {
   std::string s = "[";
-  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + Yf(v[i]);
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (i) s += ", ";
+    s += Yf(v[i]);
+  }
   return s + "]";
 }
 

@@ -211,7 +211,7 @@ void Cabinet(Model& m, const std::string& name, V3 xyz, double yaw_deg, double W
     if (k < n - 1)
       m.Box(name, "divider_" + std::to_string(k), {in.xl, 0.0, zt}, {in.xr, D - TB, zt + T}, c);
     z = zt + T;
-    const std::string pre = "s" + std::to_string(k) + "_";
+    const std::string pre = std::string("s") + std::to_string(k) + "_";
     if (s.type == "door" || s.type == "double" || s.type == "dishwasher") {
       AddClosedSection(m, in, s, pre, n == 1 ? "" : pre, zb, zt);
     } else if (s.type == "drawer") {
