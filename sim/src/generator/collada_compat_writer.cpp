@@ -131,9 +131,10 @@ void Geometry(std::ostringstream& o, const std::string& gid, const Mesh& m,
   const bool uv = !m.uv.empty();
   if (uv) {
     std::string t;
-    for (size_t i = 0; i < m.uv.size(); ++i)
+    for (size_t i = 0; i < m.uv.size(); ++i) {
       if (i) t += ' ';
-    t += Fmt(m.uv[i][0]) + ' ' + Fmt(m.uv[i][1]);
+      t += Fmt(m.uv[i][0]) + ' ' + Fmt(m.uv[i][1]);
+    }
     Source(o, in, gid + "-map", t, m.uv.size(), 2,
            "<param name=\"S\" type=\"float\"/><param name=\"T\" type=\"float\"/>");
   }
