@@ -3,9 +3,9 @@
 #include <png.h>
 
 #include <cerrno>
-#include <fstream>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <memory>
 #include <string>
 
@@ -112,7 +112,6 @@ Image ReadPng(const std::filesystem::path& path) {
 
 // ---- Textures: size checks and decoding through libpng's simplified API ----
 
-
 namespace {
 
 std::optional<std::pair<int, int>> SizeFromHeader(const uint8_t* d, size_t n) {
@@ -128,8 +127,8 @@ std::optional<std::pair<int, int>> SizeFromHeader(const uint8_t* d, size_t n) {
   return std::make_pair(static_cast<int>(w), static_cast<int>(h));
 }
 
-Image Finish(png_image& image, const std::string& file, const std::string& element,
-                 int max_side, bool ok_begin) {
+Image Finish(png_image& image, const std::string& file, const std::string& element, int max_side,
+             bool ok_begin) {
   if (!ok_begin) {
     const std::string msg = image.message;
     png_image_free(&image);
@@ -170,7 +169,7 @@ std::optional<std::pair<int, int>> PngSize(const void* data, size_t size) {
 }
 
 Image LoadPng(const std::filesystem::path& path, int max_side, const std::string& file,
-                  const std::string& element) {
+              const std::string& element) {
   png_image image;
   std::memset(&image, 0, sizeof(image));
   image.version = PNG_IMAGE_VERSION;
@@ -179,7 +178,7 @@ Image LoadPng(const std::filesystem::path& path, int max_side, const std::string
 }
 
 Image LoadPng(const void* data, size_t size, int max_side, const std::string& file,
-                  const std::string& element) {
+              const std::string& element) {
   png_image image;
   std::memset(&image, 0, sizeof(image));
   image.version = PNG_IMAGE_VERSION;

@@ -11,7 +11,9 @@ namespace articover {
 
 namespace {
 
-bool IsBlank(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v'; }
+bool IsBlank(char c) {
+  return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v';
+}
 
 // The number at the start of `text` (std::from_chars: no locale), with the characters it used;
 // a leading '+' is accepted as strtod accepts it.

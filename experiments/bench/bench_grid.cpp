@@ -33,11 +33,11 @@
 #include <string>
 #include <vector>
 
+#include "articover/core/error.h"
 #include "articover/experiments/bench.h"
 #include "articover/gpu/context.h"
 #include "articover/gpu/costmap.h"
 #include "articover/gpu/shortest_path.h"
-#include "articover/core/error.h"
 #include "gles_bellman_ford.h"
 
 namespace articover::gpu {

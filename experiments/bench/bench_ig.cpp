@@ -22,13 +22,13 @@
 #include <memory>
 #include <string>
 
+#include "articover/core/error.h"
 #include "articover/gpu/context.h"
 #include "articover/gpu/grid.h"
 #include "articover/gpu/info_gain.h"
 #include "articover/gpu/occupancy.h"
 #include "articover/gpu/panorama.h"
 #include "articover/gpu/utility.h"
-#include "articover/core/error.h"
 #include "articover/sim/loader.h"
 
 namespace articover::gpu {

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "articover/experiments/bench.h"
 #include "articover/core/error.h"
+#include "articover/experiments/bench.h"
 #include "command.h"
 
 namespace articover::cli {

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "articover/core/error.h"
 #include "articover/experiments/bound.h"
 #include "articover/gpu/context.h"
-#include "articover/core/error.h"
 #include "articover/sim/loader.h"
 #include "cli_args.h"
 #include "command.h"

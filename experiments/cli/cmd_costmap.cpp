@@ -13,15 +13,15 @@
 #include <string>
 #include <vector>
 
+#include "articover/core/error.h"
+#include "articover/core/image.h"
 #include "articover/experiments/build_info.h"
 #include "articover/experiments/npy.h"
 #include "articover/gpu/context.h"
 #include "articover/gpu/costmap.h"
-#include "articover/core/image.h"
 #include "articover/gpu/navigation.h"
 #include "articover/gpu/occupancy.h"
 #include "articover/gpu/shortest_path.h"
-#include "articover/core/error.h"
 #include "articover/sim/loader.h"
 #include "cli_args.h"
 #include "command.h"

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "articover/sim/loader.h"
 #include "articover/core/world.h"
+#include "articover/sim/loader.h"
 #include "command.h"
 
 namespace {

@@ -12,13 +12,13 @@
 #include <string>
 #include <vector>
 
-#include "articover/gpu/context.h"
+#include "articover/core/error.h"
 #include "articover/core/image.h"
+#include "articover/core/world.h"
+#include "articover/gpu/context.h"
 #include "articover/gpu/occupancy.h"
 #include "articover/gpu/panorama.h"
-#include "articover/core/error.h"
 #include "articover/sim/loader.h"
-#include "articover/core/world.h"
 #include "cli_args.h"
 #include "command.h"
 

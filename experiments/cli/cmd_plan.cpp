@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include "articover/core/error.h"
+#include "articover/core/image.h"
 #include "articover/experiments/bound.h"
 #include "articover/experiments/build_info.h"
 #include "articover/experiments/external_planner.h"
@@ -26,12 +28,10 @@
 #include "articover/experiments/overrides.h"
 #include "articover/gpu/camera.h"
 #include "articover/gpu/context.h"
-#include "articover/core/image.h"
 #include "articover/gpu/info_gain.h"
 #include "articover/gpu/scene_renderer.h"
 #include "articover/planner/plan_json.h"
 #include "articover/planner/planner.h"
-#include "articover/core/error.h"
 #include "articover/sim/loader.h"
 #include "command.h"
 
@@ -151,7 +151,7 @@ std::array<uint8_t, 3> ColourMap(double t) {  // blue -> cyan -> yellow -> red
 }
 
 Image PlanImage(gpu::GlContext& ctx, const World& world, const WorldState& state,
-                     const CoverageState& coverage, const planner::StepPlan& plan) {
+                const CoverageState& coverage, const planner::StepPlan& plan) {
   const double ex = plan.grid_width * plan.grid_resolution_m;
   const double ey = plan.grid_height * plan.grid_resolution_m;
   const Vec2 centre = plan.grid_origin_m + 0.5 * Vec2(ex, ey);

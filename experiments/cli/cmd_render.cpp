@@ -10,12 +10,12 @@
 #include <string>
 #include <vector>
 
-#include "articover/gpu/context.h"
-#include "articover/core/image.h"
-#include "articover/gpu/scene_renderer.h"
 #include "articover/core/error.h"
-#include "articover/sim/loader.h"
+#include "articover/core/image.h"
 #include "articover/core/world.h"
+#include "articover/gpu/context.h"
+#include "articover/gpu/scene_renderer.h"
+#include "articover/sim/loader.h"
 #include "cli_args.h"
 #include "command.h"
 
@@ -58,7 +58,7 @@ void Run(const RenderArgs& a) {
   auto ctx = articover::gpu::GlContext::Create(copt);
   articover::gpu::SceneRenderer renderer(*ctx, world);
   const articover::Image image = renderer.Render(state, articover::CoverageState::Empty(world),
-                                                      articover::CameraPose(state), intrinsics);
+                                                 articover::CameraPose(state), intrinsics);
   articover::WritePng(a.out, image);
   std::printf("renderer: %s\n", ctx->caps().Describe().c_str());
   std::printf("wrote %s (%dx%d)\n", a.out.c_str(), image.width, image.height);

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "articover/experiments/report.h"
 #include "articover/core/error.h"
+#include "articover/experiments/report.h"
 #include "command.h"
 
 namespace articover::cli {

@@ -18,13 +18,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "articover/core/error.h"
 #include "articover/experiments/bound.h"
 #include "articover/experiments/closed_loop.h"
 #include "articover/experiments/external_planner.h"
 #include "articover/experiments/overrides.h"
 #include "articover/gpu/context.h"
 #include "articover/planner/planner.h"
-#include "articover/core/error.h"
 #include "articover/sim/loader.h"
 #include "command.h"
 

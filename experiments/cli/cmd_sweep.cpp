@@ -11,9 +11,9 @@
 #include <string>
 #include <thread>
 
+#include "articover/core/error.h"
 #include "articover/experiments/run_log.h"
 #include "articover/experiments/sweep.h"
-#include "articover/core/error.h"
 #include "command.h"
 
 namespace articover::cli {

@@ -5,9 +5,9 @@
 #include <cstdio>
 #include <exception>
 
+#include "articover/core/error.h"
 #include "articover/experiments/build_info.h"
 #include "articover/planner/planner.h"
-#include "articover/core/error.h"
 #include "command.h"
 
 int main(int argc, char** argv) {

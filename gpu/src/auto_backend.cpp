@@ -11,10 +11,10 @@
 #include <random>
 #include <tuple>
 
+#include "articover/core/error.h"
 #include "articover/gpu/context.h"
 #include "articover/gpu/costmap.h"
 #include "articover/gpu/shortest_path.h"
-#include "articover/core/error.h"
 
 namespace articover::gpu {
 namespace {

@@ -3,9 +3,9 @@
 #include <memory>
 #include <string>
 
+#include "articover/core/error.h"
 #include "articover/gpu/costmap.h"
 #include "articover/gpu/shortest_path.h"
-#include "articover/core/error.h"
 #include "cpu/cpu_backends.h"
 #include "gles_bellman_ford.h"
 #include "gles_jfa.h"

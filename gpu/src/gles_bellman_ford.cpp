@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "articover/gpu/context.h"
 #include "articover/core/error.h"
+#include "articover/gpu/context.h"
 #include "cpu/cpu_backends.h"
 #include "gl/gl.h"
 

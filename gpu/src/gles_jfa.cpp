@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "articover/gpu/context.h"
 #include "articover/core/error.h"
+#include "articover/gpu/context.h"
 #include "gl/gl.h"
 
 namespace articover::gpu {

@@ -9,9 +9,9 @@
 #include <numbers>
 #include <string>
 
+#include "articover/core/error.h"
 #include "articover/gpu/camera.h"
 #include "articover/gpu/context.h"
-#include "articover/core/error.h"
 #include "gl/gl.h"
 #include "roi_samples.h"
 #include "scene_gpu.h"

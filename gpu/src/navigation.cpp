@@ -5,8 +5,8 @@
 #include <cmath>
 #include <limits>
 
-#include "articover/gpu/context.h"
 #include "articover/core/error.h"
+#include "articover/gpu/context.h"
 #include "auto_backend.h"
 
 namespace articover::gpu {

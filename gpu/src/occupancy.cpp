@@ -7,9 +7,9 @@
 #include <tuple>
 #include <vector>
 
+#include "articover/core/error.h"
 #include "articover/gpu/context.h"
 #include "articover/gpu/occupancy.h"
-#include "articover/core/error.h"
 #include "gl/gl.h"
 #include "occupancy.h"
 

@@ -10,9 +10,9 @@
 #include <numeric>
 #include <string>
 
+#include "articover/core/error.h"
 #include "articover/gpu/context.h"
 #include "articover/gpu/panorama.h"
-#include "articover/core/error.h"
 #include "cube_faces.h"
 #include "gl/gl.h"
 #include "raycast_bvh.h"

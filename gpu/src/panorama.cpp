@@ -9,8 +9,8 @@
 #include <numbers>
 #include <string>
 
-#include "articover/gpu/context.h"
 #include "articover/core/error.h"
+#include "articover/gpu/context.h"
 #include "cube_faces.h"
 #include "gl/gl.h"
 #include "scene_gpu.h"

@@ -2,8 +2,8 @@
 
 #include <cstring>
 
-#include "articover/gpu/camera.h"
 #include "articover/core/error.h"
+#include "articover/gpu/camera.h"
 #include "gl/gl.h"
 #include "scene_gpu.h"
 

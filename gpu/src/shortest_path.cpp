@@ -7,8 +7,8 @@
 #include <limits>
 #include <string>
 
-#include "articover/gpu/costmap.h"
 #include "articover/core/error.h"
+#include "articover/gpu/costmap.h"
 #include "cpu/cpu_backends.h"
 
 namespace articover::gpu {

@@ -13,8 +13,8 @@
 #include <numeric>
 #include <tuple>
 
-#include "articover/gpu/context.h"
 #include "articover/core/error.h"
+#include "articover/gpu/context.h"
 #include "cpu/utility_cpu.h"
 #include "gl/gl.h"
 

@@ -8,9 +8,9 @@
 #include <numbers>
 #include <numeric>
 
+#include "articover/core/error.h"
 #include "articover/gpu/shortest_path.h"
 #include "articover/planner/base_path.h"
-#include "articover/core/error.h"
 #include "articover/sim/physics.h"
 
 namespace articover::planner::detail {

@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "articover/core/error.h"
 #include "articover/planner/planner.h"
 #include "articover/sim/collision.h"
-#include "articover/core/error.h"
 #include "engine.h"
 
 namespace articover::planner::detail {

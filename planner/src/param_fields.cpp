@@ -64,9 +64,9 @@ struct JsonWriter {
 std::string Problem(int v, const IntRange& r) {
   const bool in = v >= r.lo && v <= r.hi && (r.multiple_of <= 1 || v % r.multiple_of == 0);
   if (in) return "";
-  std::string want = r.hi == INT_MAX ? "an integer >= " + std::to_string(r.lo)
-                                     : "an integer in " + std::to_string(r.lo) + ".." +
-                                           std::to_string(r.hi);
+  std::string want = r.hi == INT_MAX
+                         ? "an integer >= " + std::to_string(r.lo)
+                         : "an integer in " + std::to_string(r.lo) + ".." + std::to_string(r.hi);
   if (r.multiple_of > 1) want += ", a multiple of " + std::to_string(r.multiple_of);
   return "must be " + want + ", got " + std::to_string(v);
 }

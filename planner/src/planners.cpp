@@ -9,9 +9,9 @@
 #include <random>
 #include <set>
 
+#include "articover/core/error.h"
 #include "articover/planner/planner.h"
 #include "articover/sim/collision.h"
-#include "articover/core/error.h"
 #include "articover/sim/physics.h"
 #include "engine_planner.h"
 

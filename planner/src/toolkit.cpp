@@ -5,8 +5,8 @@
 #include <cmath>
 #include <limits>
 
-#include "articover/gpu/info_gain.h"
 #include "articover/core/error.h"
+#include "articover/gpu/info_gain.h"
 #include "engine.h"
 
 namespace articover::planner {

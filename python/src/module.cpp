@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "articover/experiments/env.h"
 #include "articover/core/error.h"
+#include "articover/experiments/env.h"
 
 namespace py = pybind11;
 using articover::experiments::Env;

@@ -7,8 +7,8 @@
 #include <map>
 #include <set>
 
-#include "articover/sim/roi_atlas.h"
 #include "articover/core/image.h"
+#include "articover/sim/roi_atlas.h"
 #include "mesh_import.h"
 
 namespace articover::detail {

@@ -6,9 +6,9 @@
 #include <vector>
 
 #include "articover/core/error.h"
+#include "articover/core/world.h"
 #include "articover/core/yaml_reader.h"
 #include "articover/sim/loader.h"
-#include "articover/core/world.h"
 
 namespace articover::detail {
 
@@ -69,7 +69,5 @@ inline Link NamedLink(std::string name) {
   l.name = std::move(name);
   return l;
 }
-
-
 
 }  // namespace articover::detail

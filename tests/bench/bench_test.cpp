@@ -12,8 +12,8 @@
 #include <sstream>
 #include <string>
 
-#include "articover/experiments/bench.h"
 #include "articover/core/error.h"
+#include "articover/experiments/bench.h"
 
 namespace articover::experiments {
 namespace {

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "../common/cli_util.h"
+#include "articover/core/error.h"
 #include "articover/experiments/closed_loop.h"
 #include "articover/experiments/npy.h"
 #include "articover/experiments/run_log.h"
@@ -30,7 +31,6 @@
 #include "articover/gpu/costmap.h"
 #include "articover/gpu/info_gain.h"
 #include "articover/gpu/occupancy.h"
-#include "articover/core/error.h"
 #include "articover/sim/loader.h"
 
 namespace articover::experiments {

@@ -10,8 +10,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "articover/experiments/build_info.h"
 #include "articover/core/error.h"
+#include "articover/experiments/build_info.h"
 
 namespace articover::experiments {
 namespace {

@@ -16,10 +16,10 @@
 #include <string>
 
 #include "../common/cli_util.h"
+#include "articover/core/error.h"
 #include "articover/experiments/external_planner.h"
 #include "articover/experiments/run_options.h"
 #include "articover/gpu/navigation.h"
-#include "articover/core/error.h"
 #include "articover/sim/loader.h"
 
 namespace articover::experiments {

@@ -15,8 +15,8 @@
 #include <thread>
 
 #include "articover/core/error.h"
-#include "articover/sim/loader.h"
 #include "articover/core/world.h"
+#include "articover/sim/loader.h"
 
 namespace articover {
 namespace {

@@ -31,8 +31,8 @@ TEST(Numbers, AcceptsWholeFiniteNumbersOnly) {
   EXPECT_EQ(ParseFinite("1e-3"), 1e-3);
   ASSERT_TRUE(ParseFinite("1e-400").has_value());  // underflow reads as (nearly) zero
   EXPECT_LT(*ParseFinite("1e-400"), 1e-300);
-  for (const char* bad : {"", " ", "abc", "1.5x", "1,5", "inf", "-inf", "nan", "1e999", "+-1",
-                          "++1", "2 "}) {
+  for (const char* bad :
+       {"", " ", "abc", "1.5x", "1,5", "inf", "-inf", "nan", "1e999", "+-1", "++1", "2 "}) {
     EXPECT_FALSE(ParseFinite(bad).has_value()) << "'" << bad << "'";
   }
 }
@@ -47,14 +47,17 @@ TEST(Numbers, ErrorsNameTheElementAndTheText) {
 TEST(Numbers, BlankSeparatedListsHaveTheirCount) {
   EXPECT_EQ(ParseBlankSeparated(" 1 2\t3 ", 3, "a.urdf", "origin.xyz"),
             (std::vector<double>{1, 2, 3}));
-  EXPECT_NE(ErrorOf([] { ParseBlankSeparated("1 2", 3, "a.urdf", "origin.xyz"); })
-                .find("expected 3 numbers, got 2"),
+  EXPECT_NE(ErrorOf([] {
+              ParseBlankSeparated("1 2", 3, "a.urdf", "origin.xyz");
+            }).find("expected 3 numbers, got 2"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([] { ParseBlankSeparated("1 x 3", 3, "a.urdf", "origin.xyz"); })
-                .find("not a list of numbers"),
+  EXPECT_NE(ErrorOf([] {
+              ParseBlankSeparated("1 x 3", 3, "a.urdf", "origin.xyz");
+            }).find("not a list of numbers"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([] { ParseBlankSeparated("1 nan 3", 3, "a.urdf", "origin.xyz"); })
-                .find("NaN or infinite"),
+  EXPECT_NE(ErrorOf([] {
+              ParseBlankSeparated("1 nan 3", 3, "a.urdf", "origin.xyz");
+            }).find("NaN or infinite"),
             std::string::npos);
 }
 
@@ -71,7 +74,9 @@ TEST(StrictYaml, DuplicateAndUnknownKeysAreErrorsWithLines) {
             "f.yaml: a: duplicate key (line 3)");
   const YAML::Node typo = YAML::Load("alpha: 1\nbta: 2\n");
   const StrictYamlMap m(typo, "costs", "f.yaml");
-  EXPECT_EQ(ErrorOf([&] { m.RejectUnknown({"alpha", "beta"}); }),
+  EXPECT_EQ(ErrorOf([&] {
+              m.RejectUnknown({"alpha", "beta"});
+            }),
             "f.yaml: costs.bta: unknown key 'bta' (did you mean beta?); known: alpha, beta "
             "(line 2)");
   EXPECT_EQ(m.keys(), (std::vector<std::string>{"alpha", "bta"}));

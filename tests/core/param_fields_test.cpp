@@ -17,19 +17,33 @@ namespace {
 struct Keys {
   std::set<std::string> all, settable;
   template <class F, class... R>
-  void Int(const char* k, const F&, const char*, const R&...) { Both(k); }
+  void Int(const char* k, const F&, const char*, const R&...) {
+    Both(k);
+  }
   template <class F, class... R>
-  void Real(const char* k, const F&, const char*, const R&...) { Both(k); }
+  void Real(const char* k, const F&, const char*, const R&...) {
+    Both(k);
+  }
   template <class F>
-  void Flag(const char* k, const F&, const char*) { Both(k); }
+  void Flag(const char* k, const F&, const char*) {
+    Both(k);
+  }
   template <class F, class... R>
-  void Choice(const char* k, const F&, const char*, const R&...) { Both(k); }
+  void Choice(const char* k, const F&, const char*, const R&...) {
+    Both(k);
+  }
   template <class F>
-  void Name(const char* k, const F&, const char*) { Both(k); }
+  void Name(const char* k, const F&, const char*) {
+    Both(k);
+  }
   template <class F, class... R>
-  void Reals(const char* k, const F&, const char*, const R&...) { Both(k); }
+  void Reals(const char* k, const F&, const char*, const R&...) {
+    Both(k);
+  }
   template <class F>
-  void Seed(const char* k, const F&, const char*) { all.insert(k); }
+  void Seed(const char* k, const F&, const char*) {
+    all.insert(k);
+  }
   void Both(const char* k) {
     all.insert(k);
     settable.insert(k);
@@ -57,7 +71,8 @@ TEST(ParamFields, ManifestAndSetKeysComeFromTheOneTable) {
   const PlannerParams defaults;
   planner::VisitFields(defaults, k);
   std::set<std::string> json_keys;
-  for (const auto& [key, value] : planner::ToJson(defaults).items()) json_keys.insert(key);
+  const nlohmann::json manifest = planner::ToJson(defaults);
+  for (const auto& [key, value] : manifest.items()) json_keys.insert(key);
   EXPECT_EQ(json_keys, k.all);
   std::set<std::string> override_keys;
   for (const auto& info : experiments::OverrideKeys()) override_keys.insert(info.key);

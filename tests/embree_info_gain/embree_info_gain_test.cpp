@@ -11,8 +11,8 @@
 
 #include "../common/gl_suite.h"
 #include "../info_gain/test_worlds.h"
-#include "articover/gpu/context.h"
 #include "articover/core/error.h"
+#include "articover/gpu/context.h"
 #include "articover/sim/loader.h"
 
 namespace articover::experiments {

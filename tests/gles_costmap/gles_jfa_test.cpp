@@ -8,9 +8,9 @@
 #include <random>
 #include <string>
 
+#include "articover/core/error.h"
 #include "articover/gpu/context.h"
 #include "articover/gpu/costmap.h"
-#include "articover/core/error.h"
 #include "cpu/cpu_backends.h"
 #include "gles_jfa.h"
 

@@ -9,10 +9,10 @@
 #include <random>
 #include <string>
 
+#include "articover/core/error.h"
 #include "articover/gpu/context.h"
 #include "articover/gpu/costmap.h"
 #include "articover/gpu/occupancy.h"
-#include "articover/core/error.h"
 #include "articover/sim/loader.h"
 #include "cpu/cpu_backends.h"
 

@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "articover/core/error.h"
 #include "articover/gpu/context.h"
 #include "articover/gpu/costmap.h"
 #include "articover/gpu/shortest_path.h"
-#include "articover/core/error.h"
 #include "cpu/cpu_backends.h"
 #include "gles_bellman_ford.h"
 

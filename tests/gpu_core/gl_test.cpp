@@ -6,8 +6,8 @@
 
 #include <cmath>
 
-#include "articover/gpu/context.h"
 #include "articover/core/error.h"
+#include "articover/gpu/context.h"
 
 namespace articover::gpu {
 namespace {

@@ -9,8 +9,8 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "articover/gpu/camera.h"
 #include "articover/core/error.h"
+#include "articover/gpu/camera.h"
 #include "scene_gpu.h"
 #include "test_worlds.h"
 

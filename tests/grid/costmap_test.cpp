@@ -6,9 +6,9 @@
 #include <limits>
 #include <random>
 
+#include "articover/core/error.h"
 #include "articover/gpu/costmap.h"
 #include "articover/gpu/shortest_path.h"
-#include "articover/core/error.h"
 #include "cpu/cpu_backends.h"
 
 namespace articover::gpu {

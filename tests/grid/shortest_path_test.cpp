@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "articover/core/error.h"
 #include "articover/gpu/costmap.h"
 #include "articover/gpu/shortest_path.h"
-#include "articover/core/error.h"
 #include "cpu/cpu_backends.h"
 
 namespace articover::gpu {

@@ -18,8 +18,8 @@
 #include <cstdio>
 #include <random>
 
-#include "articover/gpu/context.h"
 #include "articover/core/error.h"
+#include "articover/gpu/context.h"
 #include "test_worlds.h"
 
 namespace articover::gpu {

@@ -9,10 +9,10 @@
 #include <random>
 
 #include "../common/gl_suite.h"
+#include "articover/core/error.h"
 #include "articover/gpu/context.h"
 #include "articover/gpu/info_gain.h"
 #include "articover/gpu/navigation.h"
-#include "articover/core/error.h"
 #include "articover/sim/loader.h"
 #include "test_worlds.h"
 

@@ -3,8 +3,8 @@
 #include <Eigen/Geometry>
 #include <string>
 
-#include "articover/sim/roi_atlas.h"
 #include "articover/core/world.h"
+#include "articover/sim/roi_atlas.h"
 
 namespace articover::testing {
 

@@ -20,9 +20,9 @@
 #include <set>
 
 #include "../info_gain/test_worlds.h"
+#include "articover/core/error.h"
 #include "articover/gpu/context.h"
 #include "articover/gpu/panorama.h"
-#include "articover/core/error.h"
 #include "articover/sim/loader.h"
 
 namespace articover::gpu {

@@ -13,9 +13,9 @@
 #include <optional>
 
 #include "../info_gain/test_worlds.h"
+#include "articover/core/error.h"
 #include "articover/gpu/context.h"
 #include "articover/gpu/occupancy.h"
-#include "articover/core/error.h"
 
 namespace articover::gpu {
 namespace {

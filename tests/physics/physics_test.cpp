@@ -7,8 +7,8 @@
 #include <numbers>
 
 #include "articover/core/error.h"
-#include "articover/sim/physics.h"
 #include "articover/core/world.h"
+#include "articover/sim/physics.h"
 
 namespace articover {
 namespace {

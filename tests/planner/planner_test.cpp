@@ -3,9 +3,9 @@
 
 #include <set>
 
+#include "articover/core/error.h"
 #include "articover/planner/plan_json.h"
 #include "articover/planner/planner.h"
-#include "articover/core/error.h"
 #include "planner_worlds.h"
 
 namespace articover::planner {

@@ -11,10 +11,10 @@
 #include <set>
 
 #include "../common/cli_util.h"
+#include "articover/core/error.h"
 #include "articover/experiments/overrides.h"
 #include "articover/experiments/sweep.h"
 #include "articover/planner/planner.h"
-#include "articover/core/error.h"
 #include "articover/sim/loader.h"
 
 namespace {

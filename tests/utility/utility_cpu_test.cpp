@@ -6,9 +6,9 @@
 #include <cmath>
 #include <limits>
 
+#include "articover/core/error.h"
 #include "articover/gpu/navigation.h"
 #include "articover/gpu/utility.h"
-#include "articover/core/error.h"
 #include "test_worlds.h"
 
 namespace articover::gpu {

@@ -10,12 +10,12 @@
 #include <string>
 
 #include "../common/gl_suite.h"
+#include "articover/core/error.h"
 #include "articover/gpu/context.h"
 #include "articover/gpu/navigation.h"
 #include "articover/gpu/occupancy.h"
 #include "articover/gpu/panorama.h"
 #include "articover/gpu/utility.h"
-#include "articover/core/error.h"
 #include "articover/sim/loader.h"
 #include "test_worlds.h"
 

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "articover/core/world.h"
 #include "articover/gpu/info_gain.h"
 #include "articover/gpu/panorama.h"
-#include "articover/core/world.h"
 
 namespace articover::experiments::bench {
 

@@ -20,6 +20,7 @@
 #include <thread>
 #include <vector>
 
+#include "articover/core/error.h"
 #include "articover/experiments/bench.h"
 #include "articover/experiments/build_info.h"
 #include "articover/experiments/closed_loop.h"
@@ -33,7 +34,6 @@
 #include "articover/gpu/shortest_path.h"
 #include "articover/gpu/utility.h"
 #include "articover/planner/planner.h"
-#include "articover/core/error.h"
 #include "articover/sim/loader.h"
 #include "bench_internal.h"
 

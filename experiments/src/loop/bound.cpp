@@ -13,10 +13,10 @@
 
 #include <unistd.h>
 
-#include "articover/gpu/context.h"
-#include "articover/core/image.h"
-#include "articover/gpu/navigation.h"
 #include "articover/core/error.h"
+#include "articover/core/image.h"
+#include "articover/gpu/context.h"
+#include "articover/gpu/navigation.h"
 
 namespace articover::experiments {
 namespace fs = std::filesystem;

@@ -13,20 +13,20 @@
 #include <numbers>
 #include <optional>
 
+#include "articover/core/error.h"
+#include "articover/core/image.h"
+#include "articover/core/timer.h"
 #include "articover/experiments/build_info.h"
 #include "articover/experiments/npy.h"
 #include "articover/experiments/run_log.h"
 #include "articover/gpu/camera.h"
 #include "articover/gpu/context.h"
 #include "articover/gpu/costmap.h"
-#include "articover/core/timer.h"
-#include "articover/core/image.h"
 #include "articover/gpu/navigation.h"
 #include "articover/gpu/occupancy.h"
 #include "articover/gpu/scene_renderer.h"
 #include "articover/gpu/shortest_path.h"
 #include "articover/planner/plan_json.h"
-#include "articover/core/error.h"
 
 namespace articover::experiments {
 namespace {
@@ -205,8 +205,8 @@ TopView MakeTopView(const World& world, int width, int height) {
 }
 
 Image RenderTop(gpu::SceneRenderer& renderer, const World& world, const TopView& view,
-                     const WorldState& state, const CoverageState& coverage,
-                     const std::vector<Vec2>& trail) {
+                const WorldState& state, const CoverageState& coverage,
+                const std::vector<Vec2>& trail) {
   Image img = renderer.Render(state, coverage, view.X_WC, view.intrinsics);
   auto px = [&](const Vec2& p) {
     return gpu::ProjectToPixel(view.X_WC, view.intrinsics, Vec3(p.x(), p.y(), world.floor_z));
@@ -1066,14 +1066,13 @@ void LoopRun::LogStep(StepRecord& rec, Clock::time_point t_step) {
     char name[64];
     std::snprintf(name, sizeof(name), "step_%03d_camera.png", rec.step);
     const CameraIntrinsics& cam = world_.robot.camera;
-    WritePng(
-        out_ / "snapshots" / name,
-        renderer_->Render(rec.achieved, result_.coverage, CameraPose(rec.achieved),
-                          CameraIntrinsics{cam.fov_h_rad, opt_.snapshot_width_px,
-                                           opt_.snapshot_height_px, cam.near_m, cam.far_m}));
+    WritePng(out_ / "snapshots" / name,
+             renderer_->Render(rec.achieved, result_.coverage, CameraPose(rec.achieved),
+                               CameraIntrinsics{cam.fov_h_rad, opt_.snapshot_width_px,
+                                                opt_.snapshot_height_px, cam.near_m, cam.far_m}));
     std::snprintf(name, sizeof(name), "step_%03d_top.png", rec.step);
     WritePng(out_ / "snapshots" / name,
-                  RenderTop(*renderer_, world_, top_, rec.achieved, result_.coverage, trail_));
+             RenderTop(*renderer_, world_, top_, rec.achieved, result_.coverage, trail_));
     rec.snapshot_wall_ms = MsSince(t_snap);
   }
   rec.step_wall_ms = MsSince(t_step);
@@ -1466,7 +1465,7 @@ void LoopRun::Finish(const std::string& error) {
     WriteMasks();
     if (renderer_) {
       WritePng(out_ / "snapshots" / "final_top.png",
-                    RenderTop(*renderer_, world_, top_, SimState(), result_.coverage, trail_));
+               RenderTop(*renderer_, world_, top_, SimState(), result_.coverage, trail_));
     }
   }
   result_.wall_s = std::chrono::duration<double>(Clock::now() - t_start_).count();

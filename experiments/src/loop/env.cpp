@@ -4,11 +4,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "articover/core/error.h"
 #include "articover/experiments/bound.h"
 #include "articover/experiments/overrides.h"
 #include "articover/experiments/run_options.h"
 #include "articover/gpu/context.h"
-#include "articover/core/error.h"
 #include "articover/sim/loader.h"
 
 namespace articover::experiments {

@@ -24,9 +24,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "articover/core/error.h"
 #include "articover/experiments/npy.h"
 #include "articover/planner/toolkit.h"
-#include "articover/core/error.h"
 
 extern char** environ;
 

@@ -5,11 +5,11 @@
 #include <functional>
 #include <sstream>
 
-#include "articover/experiments/run_options.h"
-#include "articover/planner/param_fields.h"
 #include "articover/core/error.h"
 #include "articover/core/numbers.h"
 #include "articover/core/text.h"
+#include "articover/experiments/run_options.h"
+#include "articover/planner/param_fields.h"
 
 namespace articover::experiments {
 namespace {
@@ -133,8 +133,8 @@ struct ParamEntries {
   std::vector<KeyEntry>& e;
 
   void Add(const char* key, const char* help) {
-    e.push_back({{key, help}, [k = std::string(key)](const std::string& v, const std::string& el,
-                                                     Target& t) {
+    e.push_back({{key, help},
+                 [k = std::string(key)](const std::string& v, const std::string& el, Target& t) {
                    planner::VisitFields(t.params, AssignField{k, v, el});
                  }});
   }

@@ -7,10 +7,10 @@
 #include <optional>
 #include <random>
 
-#include "articover/gpu/navigation.h"
-#include "articover/planner/planner.h"
 #include "articover/core/error.h"
 #include "articover/core/numbers.h"
+#include "articover/gpu/navigation.h"
+#include "articover/planner/planner.h"
 
 namespace articover::experiments {
 namespace {

@@ -13,12 +13,12 @@
 #include <numbers>
 #include <random>
 
+#include "articover/core/error.h"
+#include "articover/core/timer.h"
 #include "articover/gpu/context.h"
 #include "articover/gpu/info_gain.h"
 #include "articover/gpu/navigation.h"
 #include "articover/gpu/orientation_scorer.h"
-#include "articover/core/timer.h"
-#include "articover/core/error.h"
 
 namespace articover::experiments {
 namespace {

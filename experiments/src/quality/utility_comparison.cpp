@@ -15,14 +15,14 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "articover/core/error.h"
+#include "articover/core/image.h"
+#include "articover/core/timer.h"
 #include "articover/experiments/npy.h"
 #include "articover/gpu/context.h"
-#include "articover/core/timer.h"
-#include "articover/core/image.h"
 #include "articover/gpu/info_gain.h"
 #include "articover/gpu/navigation.h"
 #include "articover/gpu/utility.h"
-#include "articover/core/error.h"
 #include "articover/sim/loader.h"
 
 namespace articover::experiments {
@@ -45,8 +45,8 @@ void Colour(double t, uint8_t* px) {
 
 // Heat map: finite cells coloured on [lo, hi], -inf grey, NaN (not evaluated) takes the value
 // of the evaluated cell of its stride block when that one is finite and the cell reachable.
-Image HeatMap(const gpu::Grid<float>& u, const gpu::Grid<float>& reach_mask, int stride,
-                   double lo, double hi) {
+Image HeatMap(const gpu::Grid<float>& u, const gpu::Grid<float>& reach_mask, int stride, double lo,
+              double hi) {
   const int W = u.width(), H = u.height();
   const int k = std::max(1, 320 / std::max(W, H));  // upscale small grids (k x k per cell)
   Image img(W * k, H * k);
@@ -292,7 +292,7 @@ json Exhaustive(gpu::GlContext& gl, const Estimate& e, const fs::path& out, Colo
   std::ofstream cf(out / "comparison.json");
   cf << cj.dump(2) << "\n";
   WritePng(out / "utility_exhaustive.png",
-                HeatMap(truth, e.map.utility, o.stride, scale.lo, scale.hi));
+           HeatMap(truth, e.map.utility, o.stride, scale.lo, scale.hi));
   return cj;
 }
 
@@ -354,7 +354,7 @@ std::string WriteUtilityComparison(const UtilityComparisonOptions& o, const std:
   }
   if (o.exhaustive) j["comparison"] = Exhaustive(*gl, e, out, scale, timings);
   WritePng(out / "utility_estimated.png",
-                HeatMap(e.map.utility, e.map.utility, 1, scale.lo, scale.hi));
+           HeatMap(e.map.utility, e.map.utility, 1, scale.lo, scale.hi));
   j["colour_scale"] = {scale.lo, scale.hi};
   j["timings_ms"] = timings;
   std::ofstream f(out / "utility.json");

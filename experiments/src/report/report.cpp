@@ -15,11 +15,11 @@
 #include <set>
 #include <sstream>
 
+#include "articover/core/error.h"
+#include "articover/core/numbers.h"
 #include "articover/experiments/npy.h"
 #include "articover/experiments/run_log.h"
 #include "articover/experiments/run_options.h"
-#include "articover/core/error.h"
-#include "articover/core/numbers.h"
 #include "articover/sim/loader.h"
 #include "json_file.h"
 

@@ -18,8 +18,8 @@
 #include <sstream>
 #include <thread>
 
-#include "articover/experiments/run_log.h"
 #include "articover/core/error.h"
+#include "articover/experiments/run_log.h"
 #include "json_file.h"
 
 namespace articover::experiments {

@@ -11,15 +11,15 @@
 #include <set>
 #include <system_error>
 
+#include "articover/core/error.h"
+#include "articover/core/numbers.h"
+#include "articover/core/text.h"
+#include "articover/core/yaml_reader.h"
 #include "articover/experiments/external_planner.h"
 #include "articover/experiments/run_options.h"
 #include "articover/experiments/sweep.h"
 #include "articover/planner/planner.h"
-#include "articover/core/error.h"
 #include "articover/sim/generator.h"
-#include "articover/core/numbers.h"
-#include "articover/core/text.h"
-#include "articover/core/yaml_reader.h"
 #include "articover/sim/loader.h"
 
 namespace articover::experiments {

@@ -8,8 +8,8 @@
 #include <limits>
 #include <numeric>
 
-#include "articover/gpu/info_gain.h"
 #include "articover/core/error.h"
+#include "articover/gpu/info_gain.h"
 #include "raycast_bvh.h"
 #include "roi_samples.h"
 

@@ -4,8 +4,8 @@
 #include <limits>
 #include <string>
 
-#include "articover/gpu/occupancy.h"
 #include "articover/core/error.h"
+#include "articover/gpu/occupancy.h"
 #include "occupancy.h"
 
 namespace articover::gpu {

@@ -15,10 +15,9 @@ constexpr uint8_t kLethalCost = 254;
 constexpr uint8_t kInscribedCost = 253;
 constexpr uint8_t kMaxFreeCost = 252;
 
-
 /// The cost terms of Eq. 1 in utility units. With price = costs.travel_cost_per_m and the
-/// viewpoint cell's metres-equivalent inflation cost k = inflation_weight * nav2 / kMaxFreeCost (the
-/// same cell_cost the shortest-path weights add when a path enters the cell):
+/// viewpoint cell's metres-equivalent inflation cost k = inflation_weight * nav2 / kMaxFreeCost
+/// (the same cell_cost the shortest-path weights add when a path enters the cell):
 ///   inflation    = price * k
 ///   travel       = price * max(0, path_m - k)   (path_m: PathField metres-equivalent, which
 ///                                                already contains k for every cell but the

@@ -48,8 +48,9 @@ class StrictYamlMap {
   }
   [[noreturn]] void FailKey(const std::string& key, const std::string& problem) const {
     auto it = values_.find(key);
-    throw InputError(file_, Key(key),
-                     problem + LineSuffix(it != values_.end() ? YamlLine(it->second) : YamlLine(node_)));
+    throw InputError(
+        file_, Key(key),
+        problem + LineSuffix(it != values_.end() ? YamlLine(it->second) : YamlLine(node_)));
   }
 
   std::string Key(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
@@ -108,8 +109,8 @@ class StrictYamlMap {
     for (size_t i = 0; i < v->size(); ++i) {
       const YAML::Node item = (*v)[i];
       if (!item.IsScalar()) {
-        Fail(Key(key) + "[" + std::to_string(i) + "]", "expected a string, got " + DescribeYaml(item),
-             item);
+        Fail(Key(key) + "[" + std::to_string(i) + "]",
+             "expected a string, got " + DescribeYaml(item), item);
       }
       out.push_back(item.Scalar());
     }
@@ -151,7 +152,8 @@ class StrictYamlMap {
   double ToNumber(const YAML::Node& n, const std::string& element) const;
   std::vector<double> ToVector(const YAML::Node& v, size_t n, const std::string& element) const {
     if (!v.IsSequence() || v.size() != n) {
-      Fail(element, "expected a list of " + std::to_string(n) + " numbers, got " + DescribeYaml(v), v);
+      Fail(element, "expected a list of " + std::to_string(n) + " numbers, got " + DescribeYaml(v),
+           v);
     }
     std::vector<double> out;
     for (size_t i = 0; i < n; ++i)

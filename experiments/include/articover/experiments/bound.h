@@ -24,8 +24,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "articover/gpu/info_gain.h"
 #include "articover/core/world.h"
+#include "articover/gpu/info_gain.h"
 
 namespace articover::gpu {
 class GlContext;

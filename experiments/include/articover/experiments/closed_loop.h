@@ -20,11 +20,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "articover/core/world.h"
 #include "articover/experiments/run_options.h"
 #include "articover/gpu/info_gain.h"
 #include "articover/planner/planner.h"
 #include "articover/sim/physics.h"
-#include "articover/core/world.h"
 
 namespace articover::gpu {
 class GlContext;

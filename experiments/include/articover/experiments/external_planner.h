@@ -14,8 +14,8 @@
 #include <utility>
 #include <vector>
 
-#include "articover/planner/planner.h"
 #include "articover/core/world.h"
+#include "articover/planner/planner.h"
 
 namespace articover::gpu {
 class GlContext;

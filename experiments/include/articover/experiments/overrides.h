@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "articover/planner/planner.h"
 #include "articover/core/world.h"
+#include "articover/planner/planner.h"
 
 namespace articover::experiments {
 

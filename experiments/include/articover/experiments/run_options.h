@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "articover/sim/physics.h"
 #include "articover/core/world.h"
+#include "articover/sim/physics.h"
 
 namespace articover::experiments {
 

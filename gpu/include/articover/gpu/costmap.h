@@ -33,7 +33,6 @@ struct InflationParams {
   double cost_scaling_factor = 10.0;
 };
 
-
 /// Result of a distance transform: per cell the Euclidean distance (metres, cell centres) to
 /// the nearest obstacle cell and that cell's index (-1 where there is no obstacle at all;
 /// distance is then +inf).

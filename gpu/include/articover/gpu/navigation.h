@@ -16,11 +16,11 @@
 #include <utility>
 #include <vector>
 
+#include "articover/core/world.h"
 #include "articover/gpu/costmap.h"
 #include "articover/gpu/grid.h"
 #include "articover/gpu/occupancy.h"
 #include "articover/gpu/shortest_path.h"
-#include "articover/core/world.h"
 
 namespace articover::gpu {
 

@@ -29,8 +29,8 @@
 //  the only expected differences.
 #include <memory>
 
-#include "articover/gpu/grid.h"
 #include "articover/core/world.h"
+#include "articover/gpu/grid.h"
 
 namespace articover::gpu {
 

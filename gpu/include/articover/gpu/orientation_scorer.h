@@ -33,8 +33,8 @@
 #include <string>
 #include <vector>
 
-#include "articover/gpu/info_gain.h"
 #include "articover/core/world.h"
+#include "articover/gpu/info_gain.h"
 
 namespace articover::gpu {
 

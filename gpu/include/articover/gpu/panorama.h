@@ -27,9 +27,9 @@
 #include <memory>
 #include <vector>
 
-#include "articover/gpu/grid.h"
 #include "articover/core/image.h"
 #include "articover/core/world.h"
+#include "articover/gpu/grid.h"
 
 namespace articover::gpu {
 

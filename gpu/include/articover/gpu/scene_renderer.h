@@ -8,9 +8,9 @@
 #include <memory>
 #include <string>
 
-#include "articover/gpu/context.h"
 #include "articover/core/image.h"
 #include "articover/core/world.h"
+#include "articover/gpu/context.h"
 
 namespace articover::gpu {
 

@@ -1,7 +1,7 @@
 #pragma once
 // Alg. 6: the utility map estimated from spherical panoramas (paper Sec. IV-E, Fig. 3-4), priced
-// by Eq. 1 (core/pricing.h, shared with the planner), and the exhaustive ground truth (Alg. 4 at every
-// reachable cell). Rules and their reasons: docs/utility.md.
+// by Eq. 1 (core/pricing.h, shared with the planner), and the exhaustive ground truth (Alg. 4 at
+// every reachable cell). Rules and their reasons: docs/utility.md.
 //
 // Per anchor (a panorama centre at an opening edge of an articulated object):
 //  1. Alg. 5 panorama (PanoramaRenderer) of the TESTED state (object at p_new) and coverage.
@@ -34,12 +34,12 @@
 #include <utility>
 #include <vector>
 
+#include "articover/core/pricing.h"
+#include "articover/core/world.h"
 #include "articover/gpu/grid.h"
 #include "articover/gpu/info_gain.h"
 #include "articover/gpu/navigation.h"
 #include "articover/gpu/panorama.h"
-#include "articover/core/pricing.h"
-#include "articover/core/world.h"
 
 namespace articover::gpu {
 

@@ -56,7 +56,8 @@ void VisitFields(P& p, V&& v) {
   v.Int("lookahead_beam", p.lookahead_beam, "lookahead: sequences kept per depth",
         IntRange{1, 256});
   v.Choice("lookahead_stop", p.lookahead_stop,
-           "lookahead: horizon (sequence gain below cost) or utility", Choices{"horizon", "utility"});
+           "lookahead: horizon (sequence gain below cost) or utility",
+           Choices{"horizon", "utility"});
   v.Real("opening_tolerance", p.opening_tolerance,
          "an object this close to an opening counts as at it", RealRange{0.0, 0.5, false, true});
   v.Choice("orientation_search", p.orientation_search,
@@ -74,8 +75,8 @@ void VisitFields(P& p, V&& v) {
          RealRange{0.0, std::numeric_limits<double>::infinity(), true, false});
   v.Seed("seed", p.seed, "the planner's seed (the run's --seed)");
   v.Int("height_samples", p.height_samples, "camera heights sampled", IntRange{1});
-  v.Int("exhaustive_stride_cells", p.exhaustive_stride_cells,
-        "greedy-exhaustive: every n-th cell", IntRange{1});
+  v.Int("exhaustive_stride_cells", p.exhaustive_stride_cells, "greedy-exhaustive: every n-th cell",
+        IntRange{1});
   v.Int("ig_width_px", p.ig_width_px, "planner's Alg. 4 render width", IntRange{2});
   v.Int("ig_height_px", p.ig_height_px, "planner's Alg. 4 render height", IntRange{2});
   v.Int("top_alternatives", p.top_alternatives, "alternatives kept per step", IntRange{0});
@@ -85,8 +86,7 @@ void VisitFields(P& p, V&& v) {
            Choices{"texels", "pixels"});
   v.Real("max_incidence_deg", p.max_incidence_deg,
          "texels mode: steepest incidence that still observes", RealRange{0.0, 90.0, true, false});
-  v.Int("panorama_width_px", p.panorama_width_px, "Alg. 5 panorama width",
-        IntRange{4, INT_MAX, 4});
+  v.Int("panorama_width_px", p.panorama_width_px, "Alg. 5 panorama width", IntRange{4, INT_MAX, 4});
   v.Int("anchor_points_per_edge", p.anchor_points_per_edge,
         "panorama anchors per opening edge (Alg. 6)", IntRange{1});
   v.Flag("stop_on_negative_utility", p.stop_on_negative_utility,

@@ -22,8 +22,8 @@
 
 #include <Eigen/Core>
 
-#include "articover/gpu/info_gain.h"
 #include "articover/core/world.h"
+#include "articover/gpu/info_gain.h"
 
 namespace articover::gpu {
 class GlContext;
