@@ -8,6 +8,7 @@
 #include <optional>
 #include <set>
 
+#include "articover/core/fields.h"
 #include "articover/core/yaml_reader.h"
 #include "articover/sim/roi_atlas.h"
 #include "collada_compat.h"
@@ -44,6 +45,17 @@ int LinkByName(const World& w, Map& m, const std::string& key, const std::string
   }
   return link;
 }
+
+// Reads `costs:` by the CostParams field table (core/fields.h): keys, defaults and ranges are
+// the ones `--set` and the manifest use.
+struct CostReader {
+  Map& m;
+  void Real(const char* key, double& f, const char*, const RealRange& r) {
+    f = m.Number(key, f);
+    const std::string problem = Problem(f, r);
+    if (!problem.empty()) m.FailKey(key, problem);
+  }
+};
 
 struct Loader {
   fs::path path;
@@ -405,15 +417,7 @@ World LoadYamlWorld(const fs::path& path, LoadContext& ctx) {
   }
 
   if (auto c = top.Child("costs")) {
-    CostParams& k = w.costs;
-    for (auto [key, field] : {std::pair{"alpha", &k.alpha},
-                              {"gain_per_texel", &k.gain_per_texel},
-                              {"beta", &k.beta},
-                              {"travel_cost_per_m", &k.travel_cost_per_m},
-                              {"inflation_weight", &k.inflation_weight}}) {
-      *field = c->Number(key, *field);
-      RequireNonNegative(*c, key, *field);
-    }
+    VisitFields(w.costs, CostReader{*c});
     c->Finish();
   }
 

@@ -126,3 +126,28 @@ TEST(ParamFields, ValidateNamesTheField) {
   p.max_incidence_deg = 90.5;
   EXPECT_THROW(p.Validate(), InputError);
 }
+
+namespace {
+
+struct CostKeys {
+  std::set<std::string> keys;
+  void Real(const char* k, const double&, const char*, const RealRange&) { keys.insert(k); }
+};
+
+}  // namespace
+
+TEST(ParamFields, CostKeysAreTheManifestsAndSetAcceptsOnlyTheirRange) {
+  CostKeys k;
+  const CostParams defaults;
+  VisitFields(defaults, k);
+  const nlohmann::json j = planner::ToJson(defaults);
+  std::set<std::string> json_keys;
+  for (const auto& [key, value] : j.items()) json_keys.insert(key);
+  EXPECT_EQ(json_keys, k.keys);
+  World w;
+  PlannerParams p;
+  experiments::ApplyOverrides({{"beta", "0.5"}, {"travel_cost_per_m", "0"}}, w, p);
+  EXPECT_EQ(w.costs.beta, 0.5);
+  EXPECT_EQ(w.costs.travel_cost_per_m, 0.0);
+  EXPECT_THROW(experiments::ApplyOverrides({{"alpha", "-1"}}, w, p), InputError);
+}

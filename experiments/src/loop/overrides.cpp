@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "articover/core/error.h"
+#include "articover/core/fields.h"
 #include "articover/core/numbers.h"
 #include "articover/core/text.h"
 #include "articover/experiments/run_options.h"
@@ -76,6 +77,31 @@ struct KeyEntry {
   Setter set;
 };
 
+// Sets the CostParams field `key` (core/fields.h) of the world from `text`.
+struct AssignCost {
+  const std::string& key;
+  const std::string& text;
+  const std::string& el;
+  void Real(const char* k, double& f, const char*, const RealRange& r) {
+    if (key != k) return;
+    const double v = ParseDouble(text, el);
+    const std::string problem = Problem(v, r);
+    if (!problem.empty()) throw InputError("", el, problem);
+    f = v;
+  }
+};
+
+// One `--set` entry per CostParams field.
+struct CostEntries {
+  std::vector<KeyEntry>& e;
+  void Real(const char* key, const double&, const char* help, const RealRange&) {
+    e.push_back({{key, help},
+                 [k = std::string(key)](const std::string& v, const std::string& el, Target& t) {
+                   VisitFields(t.world.costs, AssignCost{k, v, el});
+                 }});
+  }
+};
+
 // Sets the PlannerParams field `key` from `text` (param_fields.h): parsed by the field's type
 // and checked by the rule PlannerParams::Validate applies, so `--set` and a sweep spec reject
 // what the planner would.
@@ -95,22 +121,22 @@ struct AssignField {
     if (v != std::floor(v) || std::abs(v) > 1e9) {
       throw InputError("", el, "must be an integer, got " + text);
     }
-    Check(planner::Problem(int(v), r));
+    Check(Problem(int(v), r));
     f = int(v);
   }
   template <class R>
   void Real(const char* k, double& f, const char*, const R& r) {
     if (!Is(k)) return;
     const double v = ParseDouble(text, el);
-    Check(planner::Problem(v, r));
+    Check(Problem(v, r));
     f = v;
   }
   void Flag(const char* k, bool& f, const char*) {
     if (Is(k)) f = ParseBool(text, el);
   }
-  void Choice(const char* k, std::string& f, const char*, planner::Choices c) {
+  void Choice(const char* k, std::string& f, const char*, Choices c) {
     if (!Is(k)) return;
-    Check(planner::Problem(text, c));
+    Check(Problem(text, c));
     f = text;
   }
   void Name(const char* k, std::string& f, const char*) {
@@ -122,7 +148,7 @@ struct AssignField {
   void Reals(const char* k, std::vector<double>& f, const char*, const R& r) {
     if (!Is(k)) return;
     std::vector<double> v = ParseList(text, el);
-    for (double x : v) Check(planner::Problem(x, r));
+    for (double x : v) Check(Problem(x, r));
     f = std::move(v);
   }
   void Seed(const char*, uint64_t&, const char*) {}  // the run's --seed, not a `--set` key
@@ -169,20 +195,8 @@ struct ParamEntries {
 const std::vector<KeyEntry>& Entries() {
   static const std::vector<KeyEntry> entries = [] {
     std::vector<KeyEntry> e;
-    auto world_double = [&](const char* key, const char* help, double CostParams::*field) {
-      e.push_back({{key, help}, [field](const std::string& v, const std::string& el, Target& t) {
-                     t.world.costs.*field = NonNegative(v, el);
-                   }});
-    };
-    world_double("alpha", "weight of the information gain in Eq. 2 (world costs.alpha)",
-                 &CostParams::alpha);
-    world_double("beta", "weight of the cost in Eq. 2 (world costs.beta)", &CostParams::beta);
-    world_double("gain_per_texel", "utility per newly seen ROI texel (costs.gain_per_texel)",
-                 &CostParams::gain_per_texel);
-    world_double("travel_cost_per_m", "travel cost per metre (costs.travel_cost_per_m)",
-                 &CostParams::travel_cost_per_m);
-    world_double("inflation_weight", "weight of the inflation cost (costs.inflation_weight)",
-                 &CostParams::inflation_weight);
+    const CostParams cost_defaults;
+    VisitFields(cost_defaults, CostEntries{e});
     e.push_back({{"articulation_cost_scale",
                   "multiplies the articulation cost (fixed and per_unit) of every object"},
                  [](const std::string& v, const std::string& el, Target& t) {

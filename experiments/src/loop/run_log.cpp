@@ -14,6 +14,7 @@
 #include <iterator>
 
 #include "articover/core/error.h"
+#include "articover/planner/plan_json.h"
 
 namespace articover::experiments {
 namespace {
@@ -254,11 +255,7 @@ nlohmann::json WorldSummaryJson(const World& w) {
   j["name"] = w.name;
   j["source"] = w.source.string();
   j["floor_z"] = w.floor_z;
-  j["costs"] = {{"alpha", w.costs.alpha},
-                {"gain_per_texel", w.costs.gain_per_texel},
-                {"beta", w.costs.beta},
-                {"travel_cost_per_m", w.costs.travel_cost_per_m},
-                {"inflation_weight", w.costs.inflation_weight}};
+  j["costs"] = planner::ToJson(w.costs);
   j["grid"] = {{"resolution_m", w.grid.resolution_m},
                {"inscribed_radius_m", w.grid.inscribed_radius_m},
                {"inflation_radius_m", w.grid.inflation_radius_m},

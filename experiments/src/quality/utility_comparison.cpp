@@ -23,6 +23,7 @@
 #include "articover/gpu/info_gain.h"
 #include "articover/gpu/navigation.h"
 #include "articover/gpu/utility.h"
+#include "articover/planner/plan_json.h"
 #include "articover/sim/loader.h"
 
 namespace articover::experiments {
@@ -180,12 +181,8 @@ json UtilityJson(const Estimate& e, const std::string& renderer) {
   j["start"] = {{"from_m", {e.start.x(), e.start.y()}},
                 {"cell", {maps.source_cell.x(), maps.source_cell.y()}},
                 {"snap_note", maps.snap_note}};
-  j["costs"] = {{"alpha", world.costs.alpha},
-                {"beta", world.costs.beta},
-                {"gain_per_texel", world.costs.gain_per_texel},
-                {"travel_cost_per_m", world.costs.travel_cost_per_m},
-                {"inflation_weight", world.costs.inflation_weight},
-                {"articulation_cost", e.map.articulation_cost}};
+  j["costs"] = planner::ToJson(world.costs);
+  j["costs"]["articulation_cost"] = e.map.articulation_cost;
   j["roi_scope_m"] = o.roi_scope_m;
   j["rois_scoped_out"] = e.scoped_out;
   j["panorama_width_px"] = o.panorama_width;

@@ -3,35 +3,14 @@
 // manifest (ToJson), PlannerParams::Validate and the `--set` / sweep keys are all driven by
 // VisitFields, so a new parameter cannot be left out of one of them or validated two ways.
 #include <climits>
-#include <initializer_list>
+#include <concepts>
 #include <limits>
-#include <string>
+#include <type_traits>
 
+#include "articover/core/fields.h"
 #include "articover/planner/planner.h"
 
 namespace articover::planner {
-
-/// Integers lo..hi (inclusive), multiples of `multiple_of`.
-struct IntRange {
-  int lo = 0;
-  int hi = INT_MAX;
-  int multiple_of = 1;
-};
-
-/// Reals between lo and hi; an open end excludes its bound.
-struct RealRange {
-  double lo = 0.0;
-  double hi = std::numeric_limits<double>::infinity();
-  bool lo_open = false;
-  bool hi_open = false;
-};
-
-using Choices = std::initializer_list<const char*>;
-
-/// "" when the value is allowed, otherwise what is wrong ("must be in 1..8, got 9").
-std::string Problem(int v, const IntRange& r);
-std::string Problem(double v, const RealRange& r);
-std::string Problem(const std::string& v, Choices choices);
 
 /// Calls the visitor once per field, in manifest order:
 ///   v.Int(key, field, help, IntRange)       v.Real(key, field, help, RealRange)
@@ -41,6 +20,7 @@ std::string Problem(const std::string& v, Choices choices);
 ///   v.Seed(key, field, help)  (set by the run's --seed, not by `--set`)
 /// P is PlannerParams or const PlannerParams; the visitor's members take the field as F&.
 template <class P, class V>
+requires std::same_as<std::remove_const_t<P>, PlannerParams>
 void VisitFields(P& p, V&& v) {
   v.Reals("openings", p.openings, "candidate openings p per object, e.g. 0.5,1", RealRange{0, 1});
   v.Flag("consider_pairs", p.consider_pairs, "also articulate pairs of objects");
