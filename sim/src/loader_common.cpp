@@ -195,8 +195,8 @@ ReachableSurface DefaultReachable(const World& world) {
   return r;
 }
 
-void AddObjectsForMovableJoints(World& world) {
-  for (size_t j = 0; j < world.joints.size(); ++j) {
+void AddObjectsForMovableJoints(World& world, size_t first_joint) {
+  for (size_t j = first_joint; j < world.joints.size(); ++j) {
     const Joint& joint = world.joints[j];
     ArticulatedObject o;
     o.name = joint.name;

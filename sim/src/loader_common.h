@@ -6,9 +6,9 @@
 #include <vector>
 
 #include "articover/core/error.h"
+#include "articover/core/world.h"
 #include "articover/core/yaml_reader.h"
 #include "articover/sim/loader.h"
-#include "articover/core/world.h"
 
 namespace articover::detail {
 
@@ -25,6 +25,9 @@ struct LoadContext {
   std::vector<std::filesystem::path> package_roots;
   int64_t triangles_total = 0;
   LoadReport* report = nullptr;
+  /// Set while reading a Y-up composition object: mesh files keep the axes they are written in
+  /// (no glTF/Collada Y-up to Z-up turn), as the whole object is turned at its root instead.
+  bool keep_mesh_axes = false;
 
   /// Counts triangles against kMaxTotalTriangles; throws InputError naming file and element.
   void AddTriangles(int64_t n, const std::string& file, const std::string& element);
@@ -57,9 +60,9 @@ bool StartsWithNoCase(const std::string& s, const std::string& prefix);
 /// floor-plane bounding box of all geometry grown by 0.5 m at 1.4 m, the grid's inscribed
 /// radius from the robot footprint.
 ReachableSurface DefaultReachable(const World& world);
-/// One articulated object per non-fixed joint (closed = lower, open = upper; continuous joints
-/// 0 .. pi), p0 = 0, default cost.
-void AddObjectsForMovableJoints(World& world);
+/// One articulated object per non-fixed joint from `first_joint` on (closed = lower, open =
+/// upper; continuous joints 0 .. pi), p0 = 0, default cost.
+void AddObjectsForMovableJoints(World& world, size_t first_joint = 0);
 /// Checks the structural invariants every loader guarantees (indices in range, a tree).
 void CheckWorldInvariants(const World& world);
 
@@ -69,7 +72,5 @@ inline Link NamedLink(std::string name) {
   l.name = std::move(name);
   return l;
 }
-
-
 
 }  // namespace articover::detail

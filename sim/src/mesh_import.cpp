@@ -170,7 +170,7 @@ std::vector<TriangleMesh> ImportMeshFile(const fs::path& path, const Eigen::Affi
   Assimp::Importer importer;
   const aiScene* scene = ReadScene(importer, path, file, element);
   std::vector<TriangleMesh> out;
-  const Eigen::Affine3d X_LS = X_LM * SceneToZUp(path);
+  const Eigen::Affine3d X_LS = ctx.keep_mesh_axes ? X_LM : Eigen::Affine3d(X_LM * SceneToZUp(path));
   // Iterative walk (deep hostile hierarchies must not overflow the stack).
   std::vector<std::pair<const aiNode*, Eigen::Affine3d>> stack{
       {scene->mRootNode, X_LS * ToEigen(scene->mRootNode->mTransformation)}};

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "articover/core/numbers.h"
@@ -37,15 +38,79 @@ struct Reader {
     return v;
   }
 
+  // Leniencies accepted so far, by kind: the first occurrence's message and how many there were.
+  // Reported once per kind (a model writes scale="1, 1, 1" on every mesh).
+  mutable std::map<std::string, std::pair<std::string, int>> lenient;
+
+  void Lenient(const std::string& kind, const std::string& element, const std::string& what,
+               const XMLElement* at) const {
+    auto [it, inserted] = lenient.try_emplace(kind);
+    if (inserted)
+      it->second.first =
+          file + ": " + element + ": " + what + LineSuffix(at ? at->GetLineNum() : 0);
+    ++it->second.second;
+  }
+
+  void ReportLeniencies() const {
+    for (const auto& [kind, first] : lenient) {
+      const int more = first.second - 1;
+      ctx.Warn(first.first + (more > 0 ? " (and " + std::to_string(more) + " more like it)" : ""));
+    }
+  }
+
   std::vector<double> Numbers(const XMLElement* e, const char* attr, size_t n,
                               const std::string& element, std::vector<double> fallback) const {
     const char* v = e ? e->Attribute(attr) : nullptr;
     if (!v) return fallback;
+    const std::string el = element + "." + attr;
+    std::vector<double> out;
     try {
-      return ParseBlankSeparated(v ? v : "", n, file, element + "." + attr);
+      const std::string text = v;
+      if (text.find(',') == std::string::npos) {
+        out = ParseBlankSeparated(text, n, file, el);
+      } else {
+        out = ParseCommaSeparated(text, n, el);
+        Lenient("comma", el,
+                "comma-separated numbers '" + text + "' accepted (URDF separates by blanks)", e);
+      }
     } catch (const InputError& err) {
-      Fail(element + "." + attr, err.problem(), e);
+      Fail(el, err.problem(), e);
     }
+    for (double& x : out) {
+      if (x == 0.0 && std::signbit(x)) {
+        // -0.0 would print and hash differently from 0 downstream.
+        x = 0.0;
+        Lenient("negative_zero", el, "'-0' read as 0", e);
+      }
+    }
+    return out;
+  }
+
+  // "1, 2, 3" (Habitat, SolidWorks exports): every comma separates exactly two numbers, so
+  // "1,,2" or a decimal comma ("0,5 0,5 0,5") stays an error.
+  std::vector<double> ParseCommaSeparated(const std::string& text, size_t n,
+                                          const std::string& el) const {
+    std::vector<double> out;
+    size_t start = 0;
+    while (true) {
+      const size_t comma = text.find(',', start);
+      std::string piece =
+          text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+      const size_t b = piece.find_first_not_of(" \t\r\n");
+      const size_t t = piece.find_last_not_of(" \t\r\n");
+      piece = b == std::string::npos ? "" : piece.substr(b, t - b + 1);
+      const std::optional<double> d = ParseFinite(piece);
+      if (!d) throw InputError(file, el, "not a list of numbers: '" + text + "'");
+      out.push_back(*d);
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+    if (out.size() != n) {
+      throw InputError(file, el,
+                       "expected " + std::to_string(n) + " numbers, got " +
+                           std::to_string(out.size()) + " in '" + text + "'");
+    }
+    return out;
   }
 
   double Number(const XMLElement* e, const char* attr, const std::string& element,
@@ -171,7 +236,7 @@ const XMLElement* RobotElement(const tinyxml2::XMLDocument& doc, const std::stri
 class UrdfReader {
  public:
   UrdfReader(const fs::path& path, const fs::path& dir, LoadContext& ctx)
-      : path_(path), r_{path.string(), dir, ctx, {}} {}
+      : path_(path), r_{path.string(), dir, ctx, {}, {}} {}
 
   UrdfModel Read(const XMLElement* robot) {
     World& w = model_.world;
@@ -184,9 +249,11 @@ class UrdfReader {
          j = j->NextSiblingElement("joint")) {
       raw_joints_.push_back(ReadJoint(j));
     }
+    NoteJointsBeforeLinks(robot);
     OrderLinks(Root());
     ReadInertials();
     for (const std::string& lname : order_) ReadLinkGeometry(lname);
+    r_.ReportLeniencies();
     return std::move(model_);
   }
 
@@ -234,12 +301,15 @@ class UrdfReader {
     joint.type = JointTypeOf(type, el, j);
     ReadJointLinks(rj, el);
     joint.X_PJ = r_.Origin(j, el);
+    const XMLElement* axis = j->FirstChildElement("axis");
+    const std::vector<double> a = r_.Numbers(axis, "xyz", 3, el + ".axis", {1, 0, 0});
+    const Vec3 v(a[0], a[1], a[2]);
     if (joint.type != JointType::kFixed) {
-      const XMLElement* axis = j->FirstChildElement("axis");
-      const std::vector<double> a = r_.Numbers(axis, "xyz", 3, el + ".axis", {1, 0, 0});
-      const Vec3 v(a[0], a[1], a[2]);
       if (v.norm() < 1e-9) r_.Fail(el + ".axis.xyz", "axis must not be zero", axis ? axis : j);
       joint.axis = v.normalized();
+    } else if (v.norm() < 1e-9) {
+      // A fixed joint never uses its axis; exporters write the zero vector there.
+      r_.Lenient("fixed_zero_axis", el + ".axis.xyz", "zero axis on a fixed joint ignored", axis);
     }
     ReadJointLimits(joint, type, el, j);
     if (j->FirstChildElement("mimic")) {
@@ -294,6 +364,12 @@ class UrdfReader {
     if (limit) {
       joint.effort = r_.Number(limit, "effort", el + ".limit", 0.0);
       joint.velocity = r_.Number(limit, "velocity", el + ".limit", 0.0);
+      // The URDF specification requires both; many public models leave them out, and planning
+      // never needs them.
+      if (!limit->Attribute("effort") || !limit->Attribute("velocity")) {
+        r_.Lenient("limit_effort_velocity", el + ".limit",
+                   "<limit> without effort or velocity accepted (taken as not given)", limit);
+      }
     }
     if (joint.type == JointType::kRevolute || joint.type == JointType::kPrismatic) {
       if (!limit) r_.Fail(el, "a " + type + " joint needs <limit lower=... upper=...>", j);
@@ -309,6 +385,27 @@ class UrdfReader {
     } else if (joint.type == JointType::kContinuous) {
       joint.lower = -std::numeric_limits<double>::infinity();
       joint.upper = std::numeric_limits<double>::infinity();
+    }
+  }
+
+  // Links are read before joints whatever the order (as urdfdom does); a joint written before
+  // a link it names is accepted with a warning, since stricter readers reject it.
+  void NoteJointsBeforeLinks(const XMLElement* robot) const {
+    std::map<std::string, int> link_pos;
+    std::map<const XMLElement*, int> joint_pos;
+    int pos = 0;
+    for (const XMLElement* c = robot->FirstChildElement(); c; c = c->NextSiblingElement(), ++pos) {
+      const std::string tag = c->Name();
+      if (tag == "link" && c->Attribute("name")) link_pos.emplace(c->Attribute("name"), pos);
+      if (tag == "joint") joint_pos[c] = pos;
+    }
+    for (const RawJoint& rj : raw_joints_) {
+      const int jp = joint_pos[rj.e];
+      const std::string& later = link_pos[rj.parent] > jp ? rj.parent : rj.child;
+      if (link_pos[later] > jp) {
+        r_.Lenient("joint_before_link", Indexed("joint", rj.joint.name),
+                   "written before its link '" + later + "'; accepted", rj.e);
+      }
     }
   }
 
@@ -506,6 +603,12 @@ class UrdfReader {
     const std::string fn = r_.RequiredAttr(s, "filename", gel);
     const fs::path mesh_path =
         ResolveResource(fn, r_.dir, r_.ctx, r_.file, gel + ".filename", s->GetLineNum());
+    const std::string ext = fs::path(fn).extension().string();
+    if (ext != Lower(ext)) {
+      // assimp picks its importer by the lower-cased extension; Windows exporters write .OBJ.
+      r_.Lenient("upper_case_extension", gel + ".filename",
+                 "upper-case mesh extension '" + ext + "' accepted", s);
+    }
     const std::vector<double> scale = r_.Numbers(s, "scale", 3, gel, {1, 1, 1});
     for (double x : scale) {
       if (x == 0.0) r_.Fail(gel + ".scale", "scale must not be zero", s);

@@ -11,6 +11,7 @@
 #include "articover/core/yaml_reader.h"
 #include "articover/sim/roi_atlas.h"
 #include "collada_compat.h"
+#include "compose.h"
 #include "mesh_import.h"
 #include "primitives.h"
 #include "urdf.h"
@@ -316,8 +317,9 @@ World LoadYamlWorld(const fs::path& path, LoadContext& ctx) {
     throw InputError(L.file, "yaml", "the world file must be a mapping, got " + DescribeYaml(doc));
   }
   Map top(doc, "", L.file);
-  top.RejectUnknown({"name", "urdf", "collada", "package_paths", "floor_z_m", "floor_links", "roi",
-                     "articulations", "reachable", "robot", "panorama_anchors", "costs", "grid"});
+  top.RejectUnknown({"name", "urdf", "collada", "objects", "room", "package_paths", "floor_z_m",
+                     "floor_links", "roi", "articulations", "reachable", "robot",
+                     "panorama_anchors", "costs", "grid"});
   AddRoot(ctx.allowed_roots, L.dir);
   for (const std::string& p : top.Strings("package_paths")) {
     fs::path pp = p;
@@ -339,7 +341,7 @@ World LoadYamlWorld(const fs::path& path, LoadContext& ctx) {
   if (top.Has("urdf")) {
     const fs::path up = scene_path("urdf");
     L.urdf = ReadUrdf(up, ctx);
-    L.world = L.urdf->world;
+    L.world = std::move(L.urdf->world);  // the shapes stay, indexed into L.world
   } else if (top.Has("collada")) {
     L.world = LoadColladaCompat(scene_path("collada"), ctx);
     L.from_collada = true;
@@ -350,6 +352,11 @@ World LoadYamlWorld(const fs::path& path, LoadContext& ctx) {
   w.source = path;
   w.name = top.String("name", path.stem().string());
   w.floor_z = top.Number("floor_z_m", 0.0);
+  Composition composition;
+  if (top.Has("objects") || top.Has("room")) {
+    if (!L.urdf) L.urdf.emplace();
+    composition = Compose(top, w, L.urdf->shapes, L.dir, ctx);
+  }
   for (const std::string& name : top.Strings("floor_links")) {
     const int link = LinkByName(w, top, "floor_links", name);
     for (Geometry& g : w.geometries) {
@@ -377,13 +384,16 @@ World LoadYamlWorld(const fs::path& path, LoadContext& ctx) {
   if (top.Has("articulations")) {
     w.objects.clear();
     L.ReadArticulations(top.List("articulations"), "articulations");
-  } else if (!L.from_collada) {
-    AddObjectsForMovableJoints(w);
+  } else {
+    // A Collada scene brings its own objects; placed objects add one per movable joint.
+    AddObjectsForMovableJoints(w, L.from_collada ? composition.first_joint : 0);
   }
 
   if (top.Has("reachable")) {
     w.reachable.clear();
     L.ReadReachable(top.List("reachable"), "reachable");
+  } else if (w.reachable.empty() && !composition.empty()) {
+    w.reachable.push_back(ComposedReachable(w, composition));
   }
   if (w.reachable.empty()) {
     throw InputError(L.file, "reachable", "the world needs at least one reachable surface");

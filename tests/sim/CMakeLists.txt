@@ -6,3 +6,7 @@ articover_add_test(NAME sim_collada_compat_test SOURCES collada_compat_test.cpp 
 articover_add_test(NAME sim_bad_inputs_test SOURCES bad_inputs_test.cpp LIBS articover_sim)
 target_compile_definitions(sim_bad_inputs_test PRIVATE ARTICOVER_BIN="$<TARGET_FILE:articover>")
 add_dependencies(sim_bad_inputs_test articover)
+articover_add_test(NAME sim_compose_test SOURCES compose_test.cpp LIBS articover_sim)
+articover_add_test(NAME sim_lenient_test SOURCES lenient_test.cpp LIBS articover_sim)
+target_compile_definitions(sim_lenient_test PRIVATE ARTICOVER_BIN="$<TARGET_FILE:articover>")
+add_dependencies(sim_lenient_test articover)
