@@ -21,7 +21,10 @@ void LoadContext::AddTriangles(int64_t n, const std::string& file, const std::st
 }
 
 void LoadContext::Warn(std::string message) const {
-  if (report) report->warnings.push_back(std::move(message));
+  if (!report) return;
+  // A file placed several times in a composition says the same thing each time.
+  std::vector<std::string>& w = report->warnings;
+  if (std::find(w.begin(), w.end(), message) == w.end()) w.push_back(std::move(message));
 }
 
 fs::path NormalAbsolute(const fs::path& p) {

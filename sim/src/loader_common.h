@@ -31,6 +31,7 @@ struct LoadContext {
 
   /// Counts triangles against kMaxTotalTriangles; throws InputError naming file and element.
   void AddTriangles(int64_t n, const std::string& file, const std::string& element);
+  /// Records a warning for `articover info` (once: a repeated identical line is dropped).
   void Warn(std::string message) const;
 };
 
