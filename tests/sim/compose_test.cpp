@@ -223,5 +223,35 @@ TEST(ComposeTest, RoomAddsFloorAndWalls) {
                    {"objects[", "extends outside the room"});
 }
 
+TEST(ComposeTest, YUpObjectKeepsItsMeshAxes) {
+  // A Y-up URDF with a Y-up Collada mesh 1 m tall along its y: both turn once, at the root.
+  TempDir dir;
+  dir.Write(
+      "obj/tall.DAE",
+      test::Collada("Y_UP", test::ColladaGeometry("t", {0, 0, 0, 0.2, 0, 0, 0, 1, 0.1}, {0, 1, 2}),
+                    "<node id=\"t\" name=\"t\"><instance_geometry url=\"#t\"/></node>"));
+  dir.Write("obj/tall.urdf", Urdf("<link name=\"base\"><visual name=\"roi_face\"><geometry>"
+                                  "<mesh filename=\"tall.DAE\"/></geometry></visual></link>"));
+  const World w = LoadWorld(dir.Write(
+      "s.yaml", "objects:\n  - {name: t, urdf: obj/tall.urdf, up_axis: y, xyz_m: [1, 2]}\n"));
+  const AlignedBox3 b = w.Bounds();
+  EXPECT_NEAR(b.min().z(), 0.0, 1e-6);
+  EXPECT_NEAR(b.max().z(), 1.0, 1e-6);
+  EXPECT_NEAR(b.min().y(), 2.0 - 0.1, 1e-6);  // the mesh's +z is the world's -y
+  EXPECT_NEAR(b.max().x(), 1.2, 1e-6);
+  bool upper = false;
+  for (const std::string& m : w.load_report.warnings) upper |= m.find("'.DAE'") != m.npos;
+  EXPECT_TRUE(upper);
+}
+
+TEST(ComposeTest, MutatedCompositionsNeverCrash) {
+  Scene scene;
+  const std::string text = "objects:\n" + std::string(kThree) +
+                           "room: {size_m: [6.0, 6.0], wall_height_m: 2.5}\n"
+                           "roi:\n  surfaces:\n    - {name: s, link: a/shelf, box: {size_m: "
+                           "[0.5, 0.3, 0.0]}}\n";
+  test::LoadMutants(scene.dir, "mutant.yaml", text, 150, 7);
+}
+
 }  // namespace
 }  // namespace articover
