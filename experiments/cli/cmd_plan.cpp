@@ -30,6 +30,7 @@
 #include "articover/gpu/context.h"
 #include "articover/gpu/info_gain.h"
 #include "articover/gpu/scene_renderer.h"
+#include "articover/gpu/start_repair.h"
 #include "articover/planner/plan_json.h"
 #include "articover/planner/planner.h"
 #include "articover/sim/loader.h"
@@ -246,6 +247,11 @@ void Run(const PlanOptions& o) {
   for (const std::string& s : o.set) overrides.push_back(experiments::ParseOverride(s));
   experiments::ApplyOverrides(overrides, world, params);
   params.Validate();
+  // The start of a run is repaired as `articover run` repairs it; a saved mid-run state is
+  // planned from as it is (the planner snaps a robot that physics left on an inscribed cell).
+  std::optional<gpu::StartRepair> repair;
+  if (o.state.empty()) repair = gpu::RepairStart(world, state);
+  if (repair) std::fprintf(stderr, "%s\n", repair->Line().c_str());
 
   std::unique_ptr<gpu::GlContext> ctx;
   std::string renderer;
@@ -274,6 +280,11 @@ void Run(const PlanOptions& o) {
   j["world"] = world.name;
   j["world_file"] = o.world;
   j["state_file"] = o.state;
+  if (repair) {
+    j["start_repair"] = {{"from", {repair->from_m.x(), repair->from_m.y()}},
+                         {"to", {repair->to_m.x(), repair->to_m.y()}},
+                         {"reason", repair->reason}};
+  }
   j["params"] = planner::ToJson(params);
   j["renderer"] = renderer;
   j["setup_ms"] = std::chrono::duration<double, std::milli>(t1 - t0).count();

@@ -361,7 +361,13 @@ World LoadColladaCompat(const fs::path& path, LoadContext& ctx) {
   AddRoot(ctx.allowed_roots, NormalAbsolute(path).parent_path());
   Assimp::Importer importer;
   const aiScene* scene = ReadScene(importer, path, path.string(), "scene");
-  return CompatSceneReader(path, ctx, scene).Read();
+  World w = CompatSceneReader(path, ctx, scene).Read();
+  // A scene with a 'Plane' keeps the original's start; one without gets the default floor and
+  // the default start in front of its largest object.
+  if (w.reachable.size() == 1 && w.reachable[0].name == "default_floor_area") {
+    w.robot.initial_pose = DefaultStart(w);
+  }
+  return w;
 }
 
 World LoadBareMesh(const fs::path& path, LoadContext& ctx) {
@@ -380,6 +386,7 @@ World LoadBareMesh(const fs::path& path, LoadContext& ctx) {
   }
   w.reachable.push_back(DefaultReachable(w));
   w.grid.inscribed_radius_m = w.robot.footprint_radius_m;
+  w.robot.initial_pose = DefaultStart(w);
   return w;
 }
 

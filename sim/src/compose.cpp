@@ -376,13 +376,8 @@ Composition Compose(StrictYamlMap& top, World& world, std::vector<UrdfShape>& sh
 }
 
 ReachableSurface ComposedReachable(const World& world, const Composition& composition) {
-  ReachableSurface r = DefaultReachable(world);
-  if (composition.room) {
-    r.region = *composition.room;
-  } else {
-    // DefaultReachable grows the bounds by 0.5 m; a composed scene needs room to drive around.
-    r.region = AlignedBox2(r.region.min() - Vec2(1.0, 1.0), r.region.max() + Vec2(1.0, 1.0));
-  }
+  ReachableSurface r = DefaultReachable(world);  // grown by kDefaultFloorMarginM
+  if (composition.room) r.region = *composition.room;
   return r;
 }
 

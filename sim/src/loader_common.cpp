@@ -193,7 +193,8 @@ ReachableSurface DefaultReachable(const World& world) {
   r.kind = ReachableSurface::Kind::kPlane;
   AlignedBox3 b = world.Bounds();
   if (b.isEmpty()) b = AlignedBox3(Vec3::Zero(), Vec3::Zero());
-  r.region = AlignedBox2(b.min().head<2>() - Vec2(0.5, 0.5), b.max().head<2>() + Vec2(0.5, 0.5));
+  const Vec2 margin(kDefaultFloorMarginM, kDefaultFloorMarginM);
+  r.region = AlignedBox2(b.min().head<2>() - margin, b.max().head<2>() + margin);
   r.z_min = r.z_max = 1.4;
   return r;
 }

@@ -57,10 +57,19 @@ int64_t CleanMesh(TriangleMesh& mesh, const std::string& file, const std::string
 std::string Lower(std::string s);
 bool StartsWithNoCase(const std::string& s, const std::string& prefix);
 
-/// Defaults shared by bare URDF, bare Collada and bare mesh worlds: the reachable plane over the
-/// floor-plane bounding box of all geometry grown by 0.5 m at 1.4 m, the grid's inscribed
-/// radius from the robot footprint.
+/// How far the default reachable floor reaches beyond the geometry: room to drive around an
+/// object (footprint diameter plus the inflation radius, with margin) and to stand back far
+/// enough to see it whole.
+inline constexpr double kDefaultFloorMarginM = 1.5;
+/// Defaults shared by bare URDF, bare Collada and bare mesh worlds and by compositions without
+/// a room: the reachable plane over the floor-plane bounding box of all geometry grown by
+/// kDefaultFloorMarginM, the camera at 1.4 m.
 ReachableSurface DefaultReachable(const World& world);
+/// The default start of a world that names none (default_start.cpp): in front of the largest
+/// articulated object, on the side its moving part opens towards, facing it, far enough back
+/// that the camera's horizontal field of view spans the object's width, clamped into the
+/// reachable plane. Without articulated objects it faces the whole geometry from -y.
+Pose2 DefaultStart(const World& world);
 /// One articulated object per non-fixed joint from `first_joint` on (closed = lower, open =
 /// upper; continuous joints 0 .. pi), p0 = 0, default cost.
 void AddObjectsForMovableJoints(World& world, size_t first_joint = 0);

@@ -670,6 +670,7 @@ World BareUrdfWorld(UrdfModel model, LoadContext& ctx) {
   AddObjectsForMovableJoints(w);
   w.reachable.push_back(DefaultReachable(w));
   w.grid.inscribed_radius_m = w.robot.footprint_radius_m;
+  w.robot.initial_pose = DefaultStart(w);
   return w;
 }
 

@@ -66,6 +66,7 @@ struct Loader {
   World world;
   std::optional<UrdfModel> urdf;
   bool from_collada = false;
+  bool start_given = false;  // robot.initial_pose was in the file
 
   void ReadRois(Map& roi, double texels_per_m) {
     std::vector<YAML::Node> surfaces = roi.List("surfaces");
@@ -274,6 +275,7 @@ struct Loader {
       m.FailKey("height_band_m", "the first height must not exceed the second");
     r.height_band_min_m = band[0], r.height_band_max_m = band[1];
     if (auto p = m.Child("initial_pose")) {
+      start_given = true;
       r.initial_pose.x = p->Number("x_m", 0.0);
       r.initial_pose.y = p->Number("y_m", 0.0);
       r.initial_pose.yaw = p->Number("yaw_deg", 0.0) * kDeg;
@@ -446,6 +448,8 @@ World LoadYamlWorld(const fs::path& path, LoadContext& ctx) {
     RequireNonNegative(*g, "cost_scaling_factor", p.cost_scaling_factor);
     g->Finish();
   }
+  // A composition places objects anywhere: (0, 0) may well be inside one.
+  if (!composition.empty() && !L.start_given) w.robot.initial_pose = DefaultStart(w);
   top.Finish();
   return w;
 }

@@ -104,11 +104,11 @@ TEST(UrdfTest, PrimitiveMeshCountsBoundsAndOrigins) {
   for (size_t i = 0; i < box.positions.size(); ++i) {
     EXPECT_GT((box.positions[i] - Vec3f(1, 0, 0)).dot(box.normals[i]), 0.0f);
   }
-  // Bare defaults: the reachable plane is the x-y bounds grown by 0.5 m at 1.4 m.
+  // Bare defaults: the reachable plane is the x-y bounds grown by 1.5 m at 1.4 m.
   ASSERT_EQ(w.reachable.size(), 1u);
   const AlignedBox3 b = w.Bounds();
-  EXPECT_NEAR(w.reachable[0].region.min().x(), b.min().x() - 0.5, 1e-9);
-  EXPECT_NEAR(w.reachable[0].region.max().y(), b.max().y() + 0.5, 1e-9);
+  EXPECT_NEAR(w.reachable[0].region.min().x(), b.min().x() - 1.5, 1e-9);
+  EXPECT_NEAR(w.reachable[0].region.max().y(), b.max().y() + 1.5, 1e-9);
   EXPECT_DOUBLE_EQ(w.reachable[0].z_min, 1.4);
   EXPECT_TRUE(w.rois.empty());
 }

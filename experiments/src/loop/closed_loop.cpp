@@ -26,6 +26,7 @@
 #include "articover/gpu/occupancy.h"
 #include "articover/gpu/scene_renderer.h"
 #include "articover/gpu/shortest_path.h"
+#include "articover/gpu/start_repair.h"
 #include "articover/planner/plan_json.h"
 
 namespace articover::experiments {
@@ -886,6 +887,7 @@ class LoopRun {
   const fs::path out_;
   ResumeLog resume_;
   json manifest_;
+  std::optional<gpu::StartRepair> start_repair_;  // set when the start was moved
   DurableAppender csv_, jsonl_, timings_;
   ClosedLoopResult result_;
   // The step at which each ROI texel was first observed (0 = the initial view), -1 = never (or
@@ -921,6 +923,8 @@ LoopRun::LoopRun(const World& world, gpu::GlContext& gl, planner::Planner* plann
   sim_params_.Validate();
   start_state_ = WorldState::Initial(world);
   if (opt.variation == "start") start_state_.base = DrawStartPose(world, opt.seed);
+  // Once, before the run: a start inside an obstacle would leave no reachable viewpoint.
+  start_repair_ = gpu::RepairStart(world, start_state_);
   obs_ = ObservationParams(world, opt);
   result_.coverage = CoverageState::Empty(world);
   if (opt.resume && !files_) throw InputError("", "--resume", "needs the run's folder (--out)");
@@ -961,6 +965,12 @@ void LoopRun::StartManifest() {
   m["manipulation"] = ToJson(opt_.manipulation);
   m["observation"] = ObservationJson(obs_);
   m["loop"] = LoopJson(opt_, world_, start_state_);
+  if (start_repair_) {
+    const gpu::StartRepair& r = *start_repair_;
+    m["start_repair"] = {{"from", {r.from_m.x(), r.from_m.y()}},
+                         {"to", {r.to_m.x(), r.to_m.y()}},
+                         {"reason", r.reason}};
+  }
   m["build"] = {
       {"version", bi.version}, {"git_revision", bi.git_revision}, {"build_type", bi.build_type}};
   m["host"] = bi.host;
@@ -1479,6 +1489,10 @@ void LoopRun::Begin() {
   if (files_) {
     StartManifest();
     OpenLogs();
+  }
+  if (start_repair_ && opt_.progress && opt_.progress_stream) {
+    std::fprintf(opt_.progress_stream, "%s\n", start_repair_->Line().c_str());
+    std::fflush(opt_.progress_stream);
   }
   try {
     StartSimulation();

@@ -10,6 +10,7 @@
 #include "articover/core/error.h"
 #include "articover/core/numbers.h"
 #include "articover/gpu/navigation.h"
+#include "articover/gpu/start_repair.h"
 #include "articover/planner/planner.h"
 
 namespace articover::experiments {
@@ -91,7 +92,8 @@ Pose2 DrawStartPose(const World& world, uint64_t seed) {
   np.distance_backend = "cpu-edt";
   np.path_backend = "cpu-dial";
   gpu::Navigator nav(nullptr, world, np);
-  const WorldState initial = WorldState::Initial(world);
+  WorldState initial = WorldState::Initial(world);
+  gpu::RepairStart(world, initial);  // draw among the cells reachable from the repaired start
   const gpu::NavigationMaps m =
       nav.Compute(initial, Vec2(initial.base.x, initial.base.y), gpu::SourceMode::kSnap);
   const gpu::GridGeometry& g = m.geometry;

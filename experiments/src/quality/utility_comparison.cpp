@@ -13,6 +13,7 @@
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <vector>
 
 #include "articover/core/error.h"
@@ -22,6 +23,7 @@
 #include "articover/gpu/context.h"
 #include "articover/gpu/info_gain.h"
 #include "articover/gpu/navigation.h"
+#include "articover/gpu/start_repair.h"
 #include "articover/gpu/utility.h"
 #include "articover/planner/plan_json.h"
 #include "articover/sim/loader.h"
@@ -145,6 +147,7 @@ struct Estimate {
   const WorldState& state;
   int object = -1;
   Vec2 start;
+  std::optional<gpu::StartRepair> repair;  // how the world's start was moved, if it was
   gpu::NavigationMaps maps;
   CoverageState coverage;
   int scoped_out = 0;
@@ -180,7 +183,8 @@ json UtilityJson(const Estimate& e, const std::string& renderer) {
                {"height", maps.geometry.height}};
   j["start"] = {{"from_m", {e.start.x(), e.start.y()}},
                 {"cell", {maps.source_cell.x(), maps.source_cell.y()}},
-                {"snap_note", maps.snap_note}};
+                {"snap_note", maps.snap_note},
+                {"repair", e.repair ? json(e.repair->Line()) : json(nullptr)}};
   j["costs"] = planner::ToJson(world.costs);
   j["costs"]["articulation_cost"] = e.map.articulation_cost;
   j["roi_scope_m"] = o.roi_scope_m;
@@ -307,8 +311,11 @@ std::string WriteUtilityComparison(const UtilityComparisonOptions& o, const std:
   const World world = LoadWorld(o.world_file);
   RequireRoiTexels(world);
   WorldState state = WorldState::Initial(world);
+  const std::optional<gpu::StartRepair> repair = gpu::RepairStart(world, state);
+  if (repair) std::fprintf(stderr, "%s\n", repair->Line().c_str());
   const std::vector<double> p_prev = state.articulation;
   Estimate e(o, world, state);
+  e.repair = repair;
   e.object = ObjectUnderTest(world, o, state);
   if (o.stride < 1) throw InputError("", "--stride", "must be >= 1");
   const gpu::IntegralMethod method = ParseMethod(o.method);
@@ -318,7 +325,7 @@ std::string WriteUtilityComparison(const UtilityComparisonOptions& o, const std:
   gpu::NavigationParams np;
   np.resolution_m = o.resolution_m;
   gpu::Navigator nav(gl.get(), world, np);
-  e.start = Vec2(world.robot.initial_pose.x, world.robot.initial_pose.y);
+  e.start = Vec2(state.base.x, state.base.y);
   e.maps = nav.Compute(state, e.start, gpu::SourceMode::kSnap);
   timings["navigation"] = MsBetween(t0, Clock::now());
 
