@@ -139,7 +139,11 @@ Pose2 DefaultStart(const World& w) {
   for (const ReachableSurface& s : w.reachable) {
     if (s.kind != ReachableSurface::Kind::kPlane || s.region.isEmpty()) continue;
     const Vec2 lo = s.region.min() + Vec2(r, r), hi = s.region.max() - Vec2(r, r);
-    p = (lo.array() <= hi.array()).all() ? p.cwiseMax(lo).cwiseMin(hi) : s.region.center();
+    if ((lo.array() <= hi.array()).all()) {
+      p = p.cwiseMax(lo).cwiseMin(hi).eval();
+    } else {
+      p = s.region.center();
+    }
     break;
   }
   pose.x = p.x(), pose.y = p.y();

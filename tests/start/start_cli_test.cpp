@@ -36,14 +36,17 @@ std::vector<std::string> RunArgs(const fs::path& world, const fs::path& out, int
 TEST(StartCli, BareCabinetRunOpensTheDoorAndCoversSomething) {
   const fs::path dir = FreshDir("start_cli_bare");
   WriteText(dir / "cabinet.urdf", test::CabinetUrdf());
-  ASSERT_EQ(Cli(RunArgs(dir / "cabinet.urdf", dir / "run", 4), dir, "cli"), 0)
-      << Slurp(dir / "cli.err");
+  // --stop gain: at the default costs the small shelf's gain is below the door's opening cost,
+  // so the default utility rule would stop before the first step.
+  std::vector<std::string> args = RunArgs(dir / "cabinet.urdf", dir / "run", 4);
+  args.insert(args.end() - 2, {"--stop", "gain"});
+  ASSERT_EQ(Cli(args, dir, "cli"), 0) << Slurp(dir / "cli.err");
   const json m = json::parse(Slurp(dir / "run" / "manifest.json"));
   EXPECT_FALSE(m.contains("start_repair")) << m.dump(2);
   EXPECT_GT(m.at("final").at("coverage").get<double>(), 0.0) << Slurp(dir / "cli.err");
   // The door was opened on the way (the shelf is invisible behind the closed door).
-  EXPECT_NE(Slurp(dir / "cli.err").find("opened door_hinge"), std::string::npos)
-      << Slurp(dir / "cli.err");
+  const std::string log = Slurp(dir / "cli.err") + Slurp(dir / "cli.out");
+  EXPECT_NE(log.find("opened door_hinge"), std::string::npos) << log;
 }
 
 TEST(StartCli, StartInsideTheCabinetIsRepairedAndSaidSo) {

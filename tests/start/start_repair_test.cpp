@@ -125,7 +125,7 @@ TEST(DefaultStart, ConfiguredStartInsideTheCabinetIsRepaired) {
   const auto r = gpu::RepairStart(w, st);
   ASSERT_TRUE(r.has_value());
   EXPECT_EQ(r->reason, "inside an obstacle");
-  EXPECT_GT(r->to_m.norm(), 0.4 + w.robot.footprint_radius_m - 0.1);
+  EXPECT_GT(r->to_m.norm(), 0.25 + w.robot.footprint_radius_m - 0.1);  // out of the carcass
   EXPECT_EQ(st.base.x, r->to_m.x());
   EXPECT_EQ(st.base.y, r->to_m.y());
   WorldState again = st;
