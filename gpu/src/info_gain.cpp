@@ -98,6 +98,46 @@ IgMode ParseIgMode(const std::string& name, const std::string& element) {
 
 int64_t InfoGainEvaluator::Evaluate(const Iso3& X_WC) { return EvaluateBatch({X_WC}).front(); }
 
+namespace {
+
+void CheckStateBatch(size_t states, const std::vector<int>& state_of, size_t poses) {
+  if (state_of.size() != poses) {
+    throw InputError(
+        "", "EvaluateBatchInStates",
+        std::to_string(state_of.size()) + " state indices for " + std::to_string(poses) + " poses");
+  }
+  for (int s : state_of) {
+    if (s < 0 || size_t(s) >= states) {
+      throw InputError(
+          "", "EvaluateBatchInStates",
+          "state index " + std::to_string(s) + " outside [0, " + std::to_string(states) + ")");
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<int64_t> InfoGainEvaluator::EvaluateBatchInStates(
+    const std::vector<const WorldState*>& states, const std::vector<int>& state_of,
+    const std::vector<Iso3>& X_WC) {
+  CheckStateBatch(states.size(), state_of, X_WC.size());
+  std::vector<int64_t> out(X_WC.size(), 0);
+  for (size_t s = 0; s < states.size(); ++s) {
+    std::vector<Iso3> poses;
+    std::vector<size_t> at;
+    for (size_t k = 0; k < X_WC.size(); ++k) {
+      if (size_t(state_of[k]) != s) continue;
+      poses.push_back(X_WC[k]);
+      at.push_back(k);
+    }
+    SetState(*states[s]);
+    if (poses.empty()) continue;
+    const std::vector<int64_t> g = EvaluateBatch(poses);
+    for (size_t k = 0; k < at.size(); ++k) out[at[k]] = g[k];
+  }
+  return out;
+}
+
 std::unique_ptr<InfoGainEvaluator> MakeInfoGain(const std::string& backend, GlContext* ctx,
                                                 const World& world, const InfoGainParams& params) {
   if (backend == "gles") {
@@ -457,7 +497,11 @@ struct InfoGain::Impl {
     gl::Check("gpu/info_gain/init_texels");
   }
 
-  std::vector<int64_t> Run(const std::vector<Iso3>& poses, bool commit) {
+  // `links`, when given: pose k is rendered with link poses (*links)[(*link_of)[k]], and X_WL
+  // is left at the last of them.
+  std::vector<int64_t> Run(const std::vector<Iso3>& poses, bool commit,
+                           const std::vector<std::vector<Iso3>>* links = nullptr,
+                           const std::vector<int>* link_of = nullptr) {
     std::vector<int64_t> out(poses.size(), 0);
     if (poses.empty()) return out;
     EnsureCounters(poses.size());
@@ -478,6 +522,9 @@ struct InfoGain::Impl {
       }
       glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, state.id());
       glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, counters.id());
+      if (links && (k == 0 || (*link_of)[k] != (*link_of)[k - 1])) {
+        X_WL = (*links)[size_t((*link_of)[k])];
+      }
       Render(poses[k], bit, uint32_t(k));
     }
     if (commit) glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
@@ -574,6 +621,17 @@ CoverageState InfoGain::Coverage() const { return impl_->Coverage(); }
 
 std::vector<int64_t> InfoGain::EvaluateBatch(const std::vector<Iso3>& X_WC) {
   return impl_->Run(X_WC, false);
+}
+
+std::vector<int64_t> InfoGain::EvaluateBatchInStates(const std::vector<const WorldState*>& states,
+                                                     const std::vector<int>& state_of,
+                                                     const std::vector<Iso3>& X_WC) {
+  CheckStateBatch(states.size(), state_of, X_WC.size());
+  std::vector<std::vector<Iso3>> links;
+  for (const WorldState* s : states) links.push_back(LinkPoses(*impl_->world, *s));
+  std::vector<int64_t> out = impl_->Run(X_WC, false, &links, &state_of);
+  if (!links.empty()) impl_->X_WL = links.back();
+  return out;
 }
 
 int64_t InfoGain::Commit(const Iso3& X_WC) { return impl_->Run({X_WC}, true).front(); }

@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <numeric>
@@ -24,6 +25,11 @@ namespace {
 
 using detail::FaceBasis;
 FaceBasis Basis(int face) { return detail::CubeFaceBasis(face); }
+
+using Clock = std::chrono::steady_clock;
+double MsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
 
 void CheckSamples(const OrientationSamples& s) {
   if (s.yaw_samples < 1 || s.pitch_samples < 1) {
@@ -334,13 +340,20 @@ std::vector<int64_t> OrientationScorer::Score(const Vec3& position_W,
 }
 
 std::vector<std::vector<int64_t>> OrientationScorer::ScoreBatch(
-    const std::vector<Vec3>& positions_W, const OrientationSamples& samples) {
+    const std::vector<Vec3>& positions_W, const OrientationSamples& samples,
+    ConfirmTimings* timings) {
   CheckSamples(samples);
   std::vector<std::vector<int64_t>> out;
   if (positions_W.empty()) return out;
   for (const Vec3& p : positions_W) {
+    const auto t0 = Clock::now();
     RenderIdsInto(p, &scratch_);
+    const auto t1 = Clock::now();
     out.push_back(Count(scratch_, samples));
+    if (timings) {
+      timings->id_cubes_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
+      timings->count_ms += MsSince(t1);
+    }
   }
   return out;
 }
@@ -378,29 +391,28 @@ std::vector<int> TopOrientations(const std::vector<int64_t>& estimates, int k) {
   return idx;
 }
 
-std::vector<ConfirmedOrientation> ConfirmTopOrientations(OrientationScorer& scorer,
-                                                         InfoGainEvaluator& ig,
-                                                         const std::vector<Vec3>& positions_W,
-                                                         const OrientationSamples& samples, int k) {
-  CheckSamples(samples);
-  if (k < 1) throw InputError("", "top-k", "k must be >= 1, got " + std::to_string(k));
-  std::vector<ConfirmedOrientation> out(positions_W.size());
-  if (positions_W.empty()) return out;
+namespace {
+
+// The top k of every position's estimates, as camera poses appended to *poses.
+void AppendTopPoses(const Vec3& position_W, const std::vector<int64_t>& estimates,
+                    const OrientationSamples& samples, int k, ConfirmedOrientation* c,
+                    std::vector<Iso3>* poses) {
   const std::vector<double> yaws = samples.Yaws(), pitches = samples.Pitches();
-  const std::vector<std::vector<int64_t>> est = scorer.ScoreBatch(positions_W, samples);
-  std::vector<Iso3> poses;
-  for (size_t p = 0; p < positions_W.size(); ++p) {
-    out[p].estimates = est[p];
-    out[p].confirmed = TopOrientations(est[p], k);
-    for (int s : out[p].confirmed) {
-      poses.push_back(CameraPoseYawPitch(positions_W[p], yaws[size_t(s) / pitches.size()],
-                                         pitches[size_t(s) % pitches.size()]));
-    }
+  c->estimates = estimates;
+  c->confirmed = TopOrientations(c->estimates, k);
+  for (int s : c->confirmed) {
+    poses->push_back(CameraPoseYawPitch(position_W, yaws[size_t(s) / pitches.size()],
+                                        pitches[size_t(s) % pitches.size()]));
   }
-  const std::vector<int64_t> gains = ig.EvaluateBatch(poses);
+}
+
+// Each position's confirmed gains and best sample, from the gains of the poses AppendTopPoses
+// made, in the same order.
+void TakeConfirmedGains(const std::vector<Iso3>& poses, const std::vector<int64_t>& gains,
+                        const OrientationSamples& samples, std::vector<ConfirmedOrientation>* out) {
+  const std::vector<double> yaws = samples.Yaws(), pitches = samples.Pitches();
   size_t g = 0;
-  for (size_t p = 0; p < positions_W.size(); ++p) {
-    ConfirmedOrientation& c = out[p];
+  for (ConfirmedOrientation& c : *out) {
     int64_t best = -1;
     for (int s : c.confirmed) {
       const int64_t v = gains[g];
@@ -415,6 +427,63 @@ std::vector<ConfirmedOrientation> ConfirmTopOrientations(OrientationScorer& scor
       ++g;
     }
   }
+}
+
+void CheckTopK(int k) {
+  if (k < 1) throw InputError("", "top-k", "k must be >= 1, got " + std::to_string(k));
+}
+
+}  // namespace
+
+std::vector<ConfirmedOrientation> ConfirmTopOrientations(OrientationScorer& scorer,
+                                                         InfoGainEvaluator& ig,
+                                                         const std::vector<Vec3>& positions_W,
+                                                         const OrientationSamples& samples, int k,
+                                                         ConfirmTimings* timings) {
+  CheckSamples(samples);
+  CheckTopK(k);
+  std::vector<ConfirmedOrientation> out(positions_W.size());
+  if (positions_W.empty()) return out;
+  ConfirmTimings local;
+  ConfirmTimings& t = timings ? *timings : local;
+  const std::vector<std::vector<int64_t>> est = scorer.ScoreBatch(positions_W, samples, &t);
+  std::vector<Iso3> poses;
+  for (size_t p = 0; p < positions_W.size(); ++p) {
+    AppendTopPoses(positions_W[p], est[p], samples, k, &out[p], &poses);
+  }
+  const auto t0 = Clock::now();
+  const std::vector<int64_t> gains = ig.EvaluateBatch(poses);
+  t.confirm_ms += MsSince(t0);
+  TakeConfirmedGains(poses, gains, samples, &out);
+  return out;
+}
+
+std::vector<ConfirmedOrientation> ConfirmTopOrientationsInStates(
+    OrientationScorer& scorer, InfoGainEvaluator& ig, const std::vector<StatePositions>& groups,
+    const OrientationSamples& samples, int k, ConfirmTimings* timings) {
+  CheckSamples(samples);
+  CheckTopK(k);
+  ConfirmTimings local;
+  ConfirmTimings& t = timings ? *timings : local;
+  std::vector<ConfirmedOrientation> out;
+  std::vector<const WorldState*> states;
+  std::vector<int> state_of;
+  std::vector<Iso3> poses;
+  for (const StatePositions& group : groups) {
+    ARTICOVER_CHECK(group.state != nullptr);
+    scorer.SetState(*group.state);
+    const std::vector<std::vector<int64_t>> est = scorer.ScoreBatch(group.positions_W, samples, &t);
+    for (size_t p = 0; p < group.positions_W.size(); ++p) {
+      out.emplace_back();
+      AppendTopPoses(group.positions_W[p], est[p], samples, k, &out.back(), &poses);
+    }
+    state_of.resize(poses.size(), int(states.size()));
+    states.push_back(group.state);
+  }
+  const auto t0 = Clock::now();
+  const std::vector<int64_t> gains = ig.EvaluateBatchInStates(states, state_of, poses);
+  t.confirm_ms += MsSince(t0);
+  TakeConfirmedGains(poses, gains, samples, &out);
   return out;
 }
 

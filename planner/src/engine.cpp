@@ -381,34 +381,42 @@ std::vector<Candidate> Engine::ConfirmMany(const std::vector<std::pair<ConfigMap
   const std::vector<double> heights = Heights();
   // Items per configuration, configurations in the order they first appear.
   std::vector<ConfigMaps*> order;
-  std::map<ConfigMaps*, std::vector<size_t>> groups;
+  std::map<ConfigMaps*, std::vector<size_t>> groups_of;
   for (size_t i = 0; i < items.size(); ++i) {
-    if (!groups.count(items[i].first)) order.push_back(items[i].first);
-    groups[items[i].first].push_back(i);
+    if (!groups_of.count(items[i].first)) order.push_back(items[i].first);
+    groups_of[items[i].first].push_back(i);
   }
+  // Every configuration's cells scored in its state, then all their confirmations in one
+  // Alg. 4 batch across the configurations' states.
+  std::vector<gpu::StatePositions> groups;
   for (ConfigMaps* m : order) {
-    SetIgState(*ig_, *m, nullptr);
-    if (scorer_state_ != m->state.articulation) {
-      scorer_->SetState(m->state);
-      scorer_state_ = m->state.articulation;
-    }
-    std::vector<Vec3> positions;
-    for (size_t i : groups[m]) {
+    gpu::StatePositions group;
+    group.state = &m->state;
+    for (size_t i : groups_of[m]) {
       const int cell = items[i].second;
       const Vec2 p = g.CellCenter(cell % g.width, cell / g.width);
-      for (double z : heights) positions.emplace_back(p.x(), p.y(), z);
+      for (double z : heights) group.positions_W.emplace_back(p.x(), p.y(), z);
     }
-    const std::vector<gpu::ConfirmedOrientation> r =
-        gpu::ConfirmTopOrientations(*scorer_, *ig_, positions, s, params_.orientation_confirm);
-    size_t q = 0;
-    for (size_t i : groups[m]) {
+    groups.push_back(std::move(group));
+  }
+  gpu::ConfirmTimings parts;
+  const std::vector<gpu::ConfirmedOrientation> r = gpu::ConfirmTopOrientationsInStates(
+      *scorer_, *ig_, groups, s, params_.orientation_confirm, &parts);
+  if (!order.empty()) {
+    // Both are left in the last configuration's state.
+    scorer_state_ = order.back()->state.articulation;
+    ig_state_ = order.back()->state.articulation;
+  }
+  size_t q = 0;
+  for (ConfigMaps* m : order) {
+    for (size_t i : groups_of[m]) {
       Candidate best = MakeCandidate(*m, items[i].second);
       int64_t best_gain = -1;
       for (size_t h = 0; h < heights.size(); ++h, ++q) {
         plan_->ig_renders += int(r[q].confirmed.size());
         if (r[q].best.gain > best_gain) {
           best_gain = r[q].best.gain;
-          best.camera_height_m = positions[q].z();
+          best.camera_height_m = heights[h];
           best.camera_yaw_rad = r[q].best.yaw_rad;
           best.camera_pitch_rad = r[q].best.pitch_rad;
         }
@@ -419,6 +427,9 @@ std::vector<Candidate> Engine::ConfirmMany(const std::vector<std::pair<ConfigMap
     }
   }
   AddTiming("plan/orientation", Ms(t0));
+  AddTiming("plan/orientation/id_cubes", parts.id_cubes_ms);
+  AddTiming("plan/orientation/count", parts.count_ms);
+  AddTiming("plan/orientation/confirm", parts.confirm_ms);
   return out;
 }
 

@@ -187,6 +187,43 @@ TEST_F(InfoGainTest, ArticulatedOccluderAndPartialCoverage) {
   }
 }
 
+// One batch over poses in two articulation states (the GLES backend renders them in one batch,
+// the CPU oracle through the default that sets each state in turn) equals each state's own
+// EvaluateBatch, interleaved states and more than one sub-batch of 31 included.
+TEST_F(InfoGainTest, BatchInStatesEqualsEachStatesBatch) {
+  World w = QuadWorld();
+  const int slider = AddSlider(w, "slider", Vec3::UnitY(), 2.0);
+  AddObstacle(w, Box(Vec3(1.0, 0.0, -1.0), Vec3(1.2, 1.0, 1.0)), slider);
+  WorldState closed = WorldState::Initial(w), open = closed;
+  open.articulation[0] = 1.0;
+  std::vector<Iso3> poses;
+  std::vector<int> state_of;
+  for (int k = 0; k < 40; ++k) {
+    poses.push_back(At(Vec3(0.0, 0.02 * (k % 7) - 0.06, 0.0)));
+    state_of.push_back((k / 3) % 2);
+  }
+  for (const std::string backend : {"gles", "cpu-raycast"}) {
+    SCOPED_TRACE(backend);
+    auto ig = MakeInfoGain(backend, ctx_, w, Params640());
+    const std::vector<int64_t> both = ig->EvaluateBatchInStates({&closed, &open}, state_of, poses);
+    ASSERT_EQ(both.size(), poses.size());
+    // Left in the last state: the open slider hides nothing.
+    EXPECT_EQ(ig->Evaluate(At(Vec3::Zero())), 10000);
+    for (int s = 0; s < 2; ++s) {
+      ig->SetState(s == 0 ? closed : open);
+      const std::vector<int64_t> one = ig->EvaluateBatch(poses);
+      for (size_t k = 0; k < poses.size(); ++k) {
+        if (state_of[k] == s) {
+          EXPECT_EQ(both[k], one[k]) << "pose " << k;
+        }
+      }
+    }
+    EXPECT_EQ(both[3], 10000);  // open, straight at the quad
+    EXPECT_THROW(ig->EvaluateBatchInStates({&closed}, state_of, poses), InputError);
+    EXPECT_THROW(ig->EvaluateBatchInStates({&closed, &open}, {0}, poses), InputError);
+  }
+}
+
 TEST_F(InfoGainTest, BadCoverageShapeIsInputError) {
   World w = QuadWorld();
   InfoGain ig(*ctx_, w, Params640());

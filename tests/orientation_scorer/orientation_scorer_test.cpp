@@ -361,5 +361,47 @@ TEST_F(OrientationScorerTest, TopKConfirmedMatchesBruteForceOnTheCupboard) {
   }
 }
 
+// Positions in several articulation states confirmed in one Alg. 4 batch give what each
+// state's own ConfirmTopOrientations gives: the same estimates, samples, gains and best pose.
+TEST_F(OrientationScorerTest, ConfirmInStatesEqualsConfirmPerState) {
+  World w = LoadWorld(std::string(ARTICOVER_SOURCE_DIR) + "/worlds/kitchen/kitchen.yaml");
+  const WorldState closed = WorldState::Initial(w);
+  WorldState open = closed;
+  open.articulation[size_t(w.FindObject("drawer_a2"))] = 1.0;
+  open.articulation[size_t(w.FindObject("upper_b_door"))] = 1.0;
+  InfoGainParams p;
+  p.width_px = 160;
+  p.height_px = 120;
+  InfoGain ig(*ctx_, w, p);
+  PanoramaOrientationScorer scorer(*ctx_, w, p, Face(96));
+  const OrientationSamples s = OrientationSamples::ForRobot(w.robot);
+  const std::vector<StatePositions> groups = {{&closed, {Vec3(2.0, 1.5, 1.2), Vec3(1.3, 1.0, 1.6)}},
+                                              {&open, {Vec3(2.0, 1.5, 1.2), Vec3(1.3, 1.0, 1.6)}},
+                                              {&closed, {Vec3(1.3, 2.4, 1.4)}}};
+  const std::vector<ConfirmedOrientation> all =
+      ConfirmTopOrientationsInStates(scorer, ig, groups, s, 3);
+  ASSERT_EQ(all.size(), 5u);
+  size_t q = 0;
+  int64_t sum = 0;
+  for (const StatePositions& g : groups) {
+    scorer.SetState(*g.state);
+    ig.SetState(*g.state);
+    for (const ConfirmedOrientation& one :
+         ConfirmTopOrientations(scorer, ig, g.positions_W, s, 3)) {
+      const ConfirmedOrientation& c = all[q++];
+      EXPECT_EQ(c.estimates, one.estimates);
+      EXPECT_EQ(c.confirmed, one.confirmed);
+      EXPECT_EQ(c.confirmed_gains, one.confirmed_gains);
+      EXPECT_EQ(c.best.gain, one.best.gain);
+      EXPECT_EQ(c.best.yaw_rad, one.best.yaw_rad);
+      EXPECT_EQ(c.best.pitch_rad, one.best.pitch_rad);
+      sum += c.best.gain;
+    }
+  }
+  EXPECT_GT(sum, 0);
+  // The open objects change what one of the same positions sees.
+  EXPECT_TRUE(all[0].estimates != all[2].estimates || all[1].estimates != all[3].estimates);
+}
+
 }  // namespace
 }  // namespace articover::gpu

@@ -84,6 +84,14 @@ class InfoGainEvaluator {
   virtual int64_t Evaluate(const Iso3& X_WC);
   /// IG of each pose, each against the current coverage (poses do not affect each other).
   virtual std::vector<int64_t> EvaluateBatch(const std::vector<Iso3>& X_WC) = 0;
+  /// IG of poses in several articulation states: pose k in *states[state_of[k]], each against
+  /// the current coverage, as EvaluateBatch. Leaves the evaluator in states.back() (none given:
+  /// unchanged). The default sets each state and evaluates its poses in turn; the GLES backend
+  /// evaluates them all in one batch (one synchronisation instead of one per state). Throws
+  /// InputError for a state_of entry out of range or sizes that differ.
+  virtual std::vector<int64_t> EvaluateBatchInStates(const std::vector<const WorldState*>& states,
+                                                     const std::vector<int>& state_of,
+                                                     const std::vector<Iso3>& X_WC);
   /// Marks the texels visible from X_WC observed and returns how many were newly observed.
   virtual int64_t Commit(const Iso3& X_WC) = 0;
 };
@@ -119,6 +127,9 @@ class InfoGain final : public InfoGainEvaluator {
   void SetCoverage(const CoverageState& coverage) override;
   CoverageState Coverage() const override;
   std::vector<int64_t> EvaluateBatch(const std::vector<Iso3>& X_WC) override;
+  std::vector<int64_t> EvaluateBatchInStates(const std::vector<const WorldState*>& states,
+                                             const std::vector<int>& state_of,
+                                             const std::vector<Iso3>& X_WC) override;
   int64_t Commit(const Iso3& X_WC) override;
 
  private:

@@ -114,6 +114,14 @@ class OrientationCounter {
   std::unique_ptr<Impl> impl_;
 };
 
+/// Wall time of the parts of ScoreBatch and ConfirmTopOrientations, added to (not reset), so that
+/// callers can sum them over calls.
+struct ConfirmTimings {
+  double id_cubes_ms = 0.0;  // RenderIdsInto of every position (render and readback)
+  double count_ms = 0.0;     // the counting step of every cube
+  double confirm_ms = 0.0;   // the one EvaluateBatch of the top k
+};
+
 /// The scorer interface: state, coverage, id cubes and estimates.
 class OrientationScorer {
  public:
@@ -142,9 +150,11 @@ class OrientationScorer {
   }
   /// Estimated IG of every (yaw, pitch) sample at position_W (OrientationResult::gains order).
   std::vector<int64_t> Score(const Vec3& position_W, const OrientationSamples& samples);
-  /// Score for several positions (e.g. the camera heights of one cell).
+  /// Score for several positions (e.g. the camera heights of one cell); `timings`, when given,
+  /// gets the id cubes' and the counting's wall times added.
   std::vector<std::vector<int64_t>> ScoreBatch(const std::vector<Vec3>& positions_W,
-                                               const OrientationSamples& samples);
+                                               const OrientationSamples& samples,
+                                               ConfirmTimings* timings = nullptr);
 
  protected:
   OrientationScorer(const World& world, const InfoGainParams& params,
@@ -223,10 +233,27 @@ struct ConfirmedOrientation {
 /// For each position: scores every sample (one ScoreBatch), then evaluates the top k of every
 /// position with `ig` in ONE EvaluateBatch (k * positions renders instead of yaw x pitch x
 /// positions). `scorer` and `ig` must hold the same state and coverage. Throws InputError for
-/// bad samples or k < 1.
+/// bad samples or k < 1. `timings`, when given, gets the parts' wall times added.
 std::vector<ConfirmedOrientation> ConfirmTopOrientations(OrientationScorer& scorer,
                                                          InfoGainEvaluator& ig,
                                                          const std::vector<Vec3>& positions_W,
-                                                         const OrientationSamples& samples, int k);
+                                                         const OrientationSamples& samples, int k,
+                                                         ConfirmTimings* timings = nullptr);
+
+/// Positions to score in one articulation state (ConfirmTopOrientationsInStates).
+struct StatePositions {
+  const WorldState* state = nullptr;
+  std::vector<Vec3> positions_W;
+};
+
+/// ConfirmTopOrientations over positions in several articulation states: per group the scorer
+/// is set to the group's state and scores its positions, then the top k of every position of
+/// every group are evaluated with `ig` in ONE EvaluateBatchInStates (one synchronisation for
+/// all the groups instead of one per group). The result lists the groups' positions in order,
+/// each as ConfirmTopOrientations would give it in that state. Leaves `scorer` and `ig` in the
+/// last group's state. Both must hold the same coverage.
+std::vector<ConfirmedOrientation> ConfirmTopOrientationsInStates(
+    OrientationScorer& scorer, InfoGainEvaluator& ig, const std::vector<StatePositions>& groups,
+    const OrientationSamples& samples, int k, ConfirmTimings* timings = nullptr);
 
 }  // namespace articover::gpu
