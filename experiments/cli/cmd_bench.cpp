@@ -7,6 +7,7 @@
 // markers replaces only the generated section (docs/performance.md is regenerated that way);
 // --from-json re-renders a stored report without measuring.
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -68,6 +69,12 @@ void Run(const BenchArgs& a) {
   o.source_dir = a.source_dir;
   o.seed = a.seed;
   o.gpu_device = a.gpu_device;
+  {
+    // Section "process" times this same executable as child processes.
+    std::error_code ec;
+    const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+    if (!ec) o.executable = self.string();
+  }
   o.Validate();
   const experiments::BenchReport r = experiments::RunBench(o);
   const std::string md = experiments::BenchMarkdown(r.json);
@@ -97,7 +104,8 @@ const Registrar kReg{
                      "the other; the report pools them and gives each round's range (default 1)");
       sub.add_option("--sizes", a->sizes, "size sets: paper, default (tiny: smoke tests)")
           ->delimiter(',');
-      sub.add_option("--only", a->only, "comma list of alg1..alg6, nbv, run (default: all)");
+      sub.add_option("--only", a->only,
+                     "comma list of alg1..alg6, nbv, run, process (default: all)");
       sub.add_option("--nbv-steps", a->nbv_steps, "planned steps timed per world (default 3)");
       sub.add_flag("--no-closed-loop", a->no_closed_loop, "skip the full kitchen run");
       sub.add_option("--seed", a->seed, "seed of the synthetic maps, planner and simulation")

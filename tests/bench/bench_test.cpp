@@ -282,6 +282,49 @@ TEST(BenchTest, MarkdownSectionReplacesOnlyBetweenMarkers) {
   fs::remove_all(dir);
 }
 
+// The targets judge the mean over ALL plan calls of the closed-loop run in every round (with
+// the max shown) and every run of the whole `plan` process; the time to the first step is
+// reported without a limit. A synthetic report: no timing is measured here.
+TEST(BenchTest, TargetsJudgeAllStepsEveryRoundAndThePlanProcess) {
+  const auto stats = [](double mean, double max, int n) {
+    return json{{"n", n}, {"mean_ms", mean}, {"sd_ms", 1.0}, {"min_ms", 1.0}, {"max_ms", max}};
+  };
+  json r;
+  r["algorithms"] = json::array();
+  r["closed_loop"] = {
+      {"world", "kitchen"},
+      {"wall_s", 9.0},
+      {"planned_steps", 7},
+      {"status", "finished"},
+      {"stop_reason", "utility below zero"},
+      {"coverage", 0.5},
+      {"sim_time_s", 90.0},
+      {"plan_wall_all_steps", stats(450.0, 900.0, 24)},
+      {"rounds", {stats(420.0, 800.0, 8), stats(480.0, 900.0, 8), stats(450.0, 850.0, 8)}}};
+  r["processes"] = {{"plan", stats(800.0, 950.0, 3)},
+                    {"plan_command", "articover plan K"},
+                    {"run_first_step", stats(1200.0, 1300.0, 3)},
+                    {"run_command", "articover run K --max-steps 1"}};
+  std::string md = BenchMarkdown(r);
+  for (const char* s :
+       {"| NBV step on the kitchen, mean over all plan calls of the closed-loop run, < 0.5 s in "
+        "every round | 450.0 ± 1.00 ms (n 24, max 900.0 ms); 3 of 3 rounds within (420.0-480.0 "
+        "ms) | yes |",
+        "| a whole `articover plan` process on the kitchen < 1 s, every run | 800.0 ± 1.00 ms (n "
+        "3, max 950.0 ms) | yes |",
+        "| time to the first step of `articover run` on the kitchen (reported) | 1200 ± 1.00 ms (n "
+        "3, max 1300 ms) | – |",
+        "#### Whole processes", "(time to the first step)"}) {
+    EXPECT_NE(md.find(s), std::string::npos) << s << "\n" << md;
+  }
+  // One round over the limit, one run of the process over 1 s: both not met.
+  r["closed_loop"]["rounds"][1] = stats(510.0, 900.0, 8);
+  r["processes"]["plan"] = stats(800.0, 1010.0, 3);
+  md = BenchMarkdown(r);
+  EXPECT_NE(md.find("2 of 3 rounds within (420.0-510.0 ms) | **no** |"), std::string::npos) << md;
+  EXPECT_NE(md.find("(n 3, max 1010 ms) | **no** |"), std::string::npos) << md;
+}
+
 TEST(BenchTest, BadOptionsAreInputErrors) {
   BenchOptions o = Tiny();
   o.sizes = {"huge"};
@@ -289,6 +332,8 @@ TEST(BenchTest, BadOptionsAreInputErrors) {
   o = Tiny();
   o.only = "alg7";
   EXPECT_THROW(o.Validate(), InputError);
+  o.only = "nbv,process";
+  EXPECT_NO_THROW(o.Validate());
   o = Tiny();
   o.frames = 0;
   EXPECT_THROW(o.Validate(), InputError);

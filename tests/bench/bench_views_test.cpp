@@ -111,5 +111,13 @@ TEST(BenchViewsTest, RasterBoundMeasuresOnTheContext) {
   EXPECT_EQ(quick.runs, 3);  // no budget: min_runs
 }
 
+// Section "process" times whole child processes: the wall time of one that succeeds, an error
+// naming the command for one that fails or cannot be started.
+TEST(BenchViewsTest, ChildProcessIsTimedAndItsFailureReported) {
+  EXPECT_GE(TimeChildProcess("/bin/sh", {"-c", "exit 0"}), 0.0);
+  EXPECT_THROW(TimeChildProcess("/bin/sh", {"-c", "exit 3"}), std::runtime_error);
+  EXPECT_THROW(TimeChildProcess("/nonexistent/articover", {"plan"}), std::runtime_error);
+}
+
 }  // namespace
 }  // namespace articover::experiments::bench

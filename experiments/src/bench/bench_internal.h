@@ -13,6 +13,10 @@
 
 namespace articover::experiments::bench {
 
+/// Wall time in ms of `exe args...` run as a child process, stdin, stdout and stderr on
+/// /dev/null. Throws std::runtime_error when it cannot be started or does not exit with 0.
+double TimeChildProcess(const std::string& exe, const std::vector<std::string>& args);
+
 /// A GL_TIME_ELAPSED_EXT query (GL_EXT_disjoint_timer_query). Without the extension every
 /// result is empty. Begin/End must not nest, and no other time-elapsed query may be active
 /// in between (the algorithms timed run none: gles-jfa's own timer is off unless asked for).

@@ -401,6 +401,39 @@ void NbvSection(std::ostream& md, const json& report) {
   md << "\n";
 }
 
+// "mean ± sd ms (n, max M ms)" of a StatsJson object.
+std::string MeanSdMax(const json& s) {
+  if (!s.is_object()) return "–";
+  return MeanSd(s) + " ms (n " + std::to_string(s["n"].get<int>()) + ", max " +
+         Num(s["max_ms"].get<double>()) + " ms)";
+}
+
+// Whether every round's (or the only) mean is under limit_ms; a row's "rounds" as RoundsText.
+bool EveryRoundUnder(const json& row, const json& pooled, double limit_ms) {
+  if (row.contains("rounds") && row["rounds"].is_array() && row["rounds"].size() >= 2) {
+    for (const auto& r : row["rounds"]) {
+      if (!r.is_object() || r["mean_ms"].get<double>() >= limit_ms) return false;
+    }
+    return true;
+  }
+  return pooled.is_object() && pooled["mean_ms"].get<double>() < limit_ms;
+}
+
+// Whole `articover` processes (section "process").
+void ProcessSection(std::ostream& md, const json& report) {
+  if (!report.contains("processes")) return;
+  const json& p = report["processes"];
+  md << "#### Whole processes (kitchen, as started from the command line)\n\n";
+  if (p.contains("skipped")) {
+    md << "Skipped: " << p["skipped"].get<std::string>() << "\n\n";
+    return;
+  }
+  md << "| process | wall |\n|---|---|\n";
+  md << "| `" << p["plan_command"].get<std::string>() << "` | " << MeanSdMax(p["plan"]) << " |\n";
+  md << "| `" << p["run_command"].get<std::string>() << "` (time to the first step) | "
+     << MeanSdMax(p["run_first_step"]) << " |\n\n";
+}
+
 void ClosedLoopSection(std::ostream& md, const json& report) {
   if (!report.contains("closed_loop")) return;
   const json& r = report["closed_loop"];
@@ -412,12 +445,12 @@ void ClosedLoopSection(std::ostream& md, const json& report) {
   char buf[512];
   std::snprintf(buf, sizeof(buf),
                 "| world | wall s | planned steps | stop | coverage | simulated s | NBV step "
-                "ms (all steps) |\n|---|---|---|---|---|---|---|\n| %s | %.1f | %d | %s (%s) | "
+                "(all plan calls) |\n|---|---|---|---|---|---|---|\n| %s | %.1f | %d | %s (%s) | "
                 "%.3f | %.1f | %s |\n\n",
                 r["world"].get<std::string>().c_str(), r["wall_s"].get<double>(),
                 r["planned_steps"].get<int>(), r["status"].get<std::string>().c_str(),
                 r["stop_reason"].get<std::string>().c_str(), r["coverage"].get<double>(),
-                r["sim_time_s"].get<double>(), MeanSd(r["plan_wall_all_steps"]).c_str());
+                r["sim_time_s"].get<double>(), MeanSdMax(r["plan_wall_all_steps"]).c_str());
   md << buf;
 }
 
@@ -477,9 +510,27 @@ void Targets(std::ostream& md, const json& report) {
     for (const auto& w : report["nbv"]) {
       if (w["world"] != "kitchen" || !w["plan_wall"].is_object()) continue;
       const double ms = w["plan_wall"]["mean_ms"].get<double>();
-      md << "| NBV step on the kitchen < 1 s | " << MeanSd(w["plan_wall"]) << " ms"
+      const int rounds = w.contains("rounds") ? int(w["rounds"].size()) : 1;
+      md << "| NBV step on the kitchen, first " << w["steps_timed"].get<int>() / std::max(1, rounds)
+         << " plan calls, < 1 s | " << MeanSd(w["plan_wall"]) << " ms"
          << RoundsText(w, "mean_ms", 1000.0, " ms") << " | " << Yes(ms < 1000.0) << " |\n";
     }
+  }
+  if (report.contains("closed_loop") && report["closed_loop"].contains("plan_wall_all_steps")) {
+    const json& r = report["closed_loop"];
+    md << "| NBV step on the kitchen, mean over all plan calls of the closed-loop run, < 0.5 s"
+       << (r.contains("rounds") ? " in every round" : "") << " | "
+       << MeanSdMax(r["plan_wall_all_steps"]) << RoundsText(r, "mean_ms", 500.0, " ms") << " | "
+       << Yes(EveryRoundUnder(r, r["plan_wall_all_steps"], 500.0)) << " |\n";
+  }
+  if (report.contains("processes") && report["processes"].contains("plan")) {
+    const json& p = report["processes"];
+    // Each run of the process is judged: a user waits for every one.
+    const bool all = p["plan"]["max_ms"].get<double>() < 1000.0;
+    md << "| a whole `articover plan` process on the kitchen < 1 s, every run | "
+       << MeanSdMax(p["plan"]) << " | " << Yes(all) << " |\n";
+    md << "| time to the first step of `articover run` on the kitchen (reported) | "
+       << MeanSdMax(p["run_first_step"]) << " | – |\n";
   }
   if (report.contains("closed_loop") && report["closed_loop"].contains("wall_s")) {
     const double s_wall = report["closed_loop"]["wall_s"].get<double>();
@@ -507,6 +558,7 @@ std::string BenchMarkdown(const json& report) {
   AlgorithmSections(md, report);
   NbvSection(md, report);
   ClosedLoopSection(md, report);
+  ProcessSection(md, report);
   Targets(md, report);
   if (report.contains("memory")) {
     const json& mem = report["memory"];

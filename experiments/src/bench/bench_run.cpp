@@ -68,8 +68,8 @@ json CalibrationJson(const bench::Calibration& c) {
 }
 namespace fs = std::filesystem;
 
-const std::set<std::string> kSections = {"alg1", "alg2", "alg3", "alg4",
-                                         "alg5", "alg6", "nbv",  "run"};
+const std::set<std::string> kSections = {"alg1", "alg2", "alg3", "alg4",   "alg5",
+                                         "alg6", "nbv",  "run",  "process"};
 const std::set<std::string> kSizeSets = {"paper", "default", "tiny"};
 // Passes of each kind in the calibrations before and after every GLES case (the fastest kept).
 constexpr int kLocalCalibrationReps = 5;
@@ -335,7 +335,10 @@ class Runner {
   }
 
   json Machine();
+  ClosedLoopResult TimedRun(const World& world, const std::string& path, int max_steps,
+                            std::vector<TimedPlanner::Call>* calls, double* wall_s);
   void Nbv(json* report);
+  void Processes(json* report);
   // What every case of one size set shares.
   struct SetCases {
     SetCases(const SizeSet& set, const World& kitchen)
@@ -1096,6 +1099,99 @@ void Runner::UtilityCase(const SetCases& c, const std::string& integrator,
   }
 }
 
+// The closed-loop run's record: its outcome and the wall time of every plan call (its steps
+// and the stop plan).
+json ClosedLoopJson(const World& world, const std::string& wpath, uint64_t seed, double wall_s,
+                    const ClosedLoopResult& res, const std::vector<TimedPlanner::Call>& calls) {
+  std::vector<double> all;
+  for (const auto& c : calls) all.push_back(c.ms);
+  int planned = 0;
+  for (const StepRecord& step : res.steps) planned += step.initial ? 0 : 1;
+  json run;
+  run["world"] = world.name;
+  run["world_file"] = wpath;
+  run["planner"] = "greedy-panorama";
+  run["seed"] = seed;
+  run["wall_s"] = wall_s;
+  run["loop_wall_s"] = res.wall_s;
+  run["planned_steps"] = planned;
+  run["plan_calls"] = calls.size();
+  run["status"] = res.status;
+  run["stop_reason"] = res.stop_reason;
+  run["coverage"] = res.coverage_fraction;
+  run["sim_time_s"] = res.sim_time_s;
+  run["plan_wall_all_steps"] = StatsJson(all);
+  run["peak_rss_mib_after_run"] = PeakRssMiB();
+  return run;
+}
+
+// The NBV section's record of one world: the pooled plan calls, their stage means, the rounds.
+json NbvWorldJson(const World& world, const std::string& wpath, const BenchOptions& o,
+                  const std::vector<TimedPlanner::Call>& calls, const json& round_stats, int runs) {
+  std::vector<double> plan_ms;
+  std::vector<std::string> order;
+  std::map<std::string, std::vector<double>> stages;
+  int stops = 0;
+  for (const auto& c : calls) {
+    plan_ms.push_back(c.ms);
+    stops += c.stop;
+    std::map<std::string, double> sum;
+    for (const auto& [stage, ms] : c.timings_ms) {
+      // Per-object utility maps are summed into one line.
+      const std::string key =
+          stage.rfind("plan/utility/", 0) == 0 ? "plan/utility/* (sum over objects)" : stage;
+      if (std::find(order.begin(), order.end(), key) == order.end()) order.push_back(key);
+      sum[key] += ms;
+    }
+    for (const auto& [k, v] : sum) stages[k].push_back(v);
+  }
+  json w;
+  w["world"] = world.name;
+  w["world_file"] = wpath;
+  w["planner"] = "greedy-panorama";
+  w["steps_timed"] = calls.size();
+  w["stop_plans"] = stops;
+  w["runs"] = runs;
+  w["plan_wall"] = StatsJson(plan_ms);
+  if (o.rounds > 1) w["rounds"] = round_stats;
+  json st = json::array();
+  for (const std::string& k : order) {
+    // Stages missing from some calls (a stop plan skips OMPL) average over the calls that
+    // have them.
+    const json s = StatsJson(stages[k]);
+    st.push_back({{"stage", k}, {"mean_ms", s["mean_ms"]}, {"sd_ms", s["sd_ms"]}});
+  }
+  w["stages"] = st;
+  w["note"] = "wall time of the first Planner::Plan calls of " + std::to_string(runs) +
+              " closed-loop run(s)" +
+              (o.rounds > 1 ? " in " + std::to_string(o.rounds) + " rounds" : std::string()) +
+              ", seed " + std::to_string(o.seed) + "; " + std::to_string(stops) +
+              " of them the planner's stop plan";
+  return w;
+}
+
+// One closed-loop run of greedy-panorama (seed o_.seed) with a fresh planner, at most
+// max_steps steps; its plan calls appended to *calls.
+ClosedLoopResult Runner::TimedRun(const World& world, const std::string& path, int max_steps,
+                                  std::vector<TimedPlanner::Call>* calls, double* wall_s) {
+  planner::PlannerParams pp;
+  pp.seed = o_.seed;
+  TimedPlanner planner(planner::MakePlanner("greedy-panorama", world, ctx_.get(), pp));
+  ClosedLoopOptions opt;
+  opt.max_steps = max_steps;
+  opt.progress = false;
+  opt.seed = o_.seed;
+  opt.sim.noise_seed = o_.seed;
+  opt.world_path = path;
+  opt.planner_name = "greedy-panorama";
+  opt.planner_params = pp;
+  const auto t0 = Clock::now();
+  ClosedLoopResult res = RunClosedLoop(world, *ctx_, planner, opt);
+  *wall_s = MsSince(t0) * 1e-3;
+  calls->insert(calls->end(), planner.calls.begin(), planner.calls.end());
+  return res;
+}
+
 void Runner::Nbv(json* report) {
   if (!ctx_) {
     throw EnvironmentError(
@@ -1120,117 +1216,102 @@ void Runner::Nbv(json* report) {
     const World world = LoadWorld(path);
     // The first nbv_steps Plan calls of closed-loop runs (seeded: every run repeats the same
     // steps). A world whose run stops earlier (the cupboard: one step, then the stop plan) is
-    // run again with a fresh planner until enough calls are timed, at most 3 runs.
-    // With o_.rounds > 1 that is repeated per round (the closed loop only in the first), the
-    // calls of all rounds pooled and each round's mean kept.
-    std::vector<TimedPlanner::Call> calls;
-    json round_stats = json::array();
+    // run again with a fresh planner until enough calls are timed, at most 3 runs. With
+    // o_.rounds > 1 that is repeated per round, the calls of all rounds pooled and each round's
+    // mean kept. On the kitchen with the closed loop wanted, each round's first run goes to
+    // the planner's stop: its calls are the all-steps figure, pooled over the rounds.
+    std::vector<TimedPlanner::Call> calls, all_steps;
+    json round_stats = json::array(), loop_rounds = json::array();
     int runs = 0;
-    // Without "nbv" only the closed loop is wanted: one round.
-    const int rounds = want_nbv ? o_.rounds : 1;
-    for (int round = 0; round < rounds; ++round) {
+    for (int round = 0; round < o_.rounds; ++round) {
       std::vector<TimedPlanner::Call> round_calls;
       for (int round_runs = 0;
            round_runs < 3 && (round_runs == 0 || int(round_calls.size()) < o_.nbv_steps);
            ++round_runs, ++runs) {
-        planner::PlannerParams pp;
-        pp.seed = o_.seed;
-        TimedPlanner planner(planner::MakePlanner("greedy-panorama", world, ctx_.get(), pp));
-        ClosedLoopOptions opt;
-        const bool this_full = full && runs == 0;  // the first run of the first round
-        opt.max_steps = this_full ? o_.closed_loop_max_steps : o_.nbv_steps;
-        opt.progress = false;
-        opt.seed = o_.seed;
-        opt.sim.noise_seed = o_.seed;
-        opt.world_path = path;
-        opt.planner_name = "greedy-panorama";
-        opt.planner_params = pp;
+        const bool this_full = full && round_runs == 0;
+        const int max_steps = this_full ? o_.closed_loop_max_steps : o_.nbv_steps;
         Log("closed loop on %s (%s, %d steps at most)...", world.name.c_str(),
-            this_full ? "to the planner's stop" : "NBV steps", opt.max_steps);
-        const auto t0 = Clock::now();
-        const ClosedLoopResult res = RunClosedLoop(world, *ctx_, planner, opt);
-        const double wall_s = MsSince(t0) * 1e-3;
-        for (size_t i = 0; i < planner.calls.size() && int(round_calls.size()) < o_.nbv_steps;
-             ++i) {
-          round_calls.push_back(planner.calls[i]);
+            this_full ? "to the planner's stop" : "NBV steps", max_steps);
+        std::vector<TimedPlanner::Call> run_calls;
+        double wall_s = 0.0;
+        const ClosedLoopResult res = TimedRun(world, path, max_steps, &run_calls, &wall_s);
+        for (size_t i = 0; i < run_calls.size() && int(round_calls.size()) < o_.nbv_steps; ++i) {
+          round_calls.push_back(run_calls[i]);
         }
-        if (this_full) {
-          std::vector<double> all;
-          for (const auto& c : planner.calls) all.push_back(c.ms);
-          int planned = 0;
-          for (const StepRecord& step : res.steps) planned += step.initial ? 0 : 1;
-          json run;
-          run["world"] = world.name;
-          run["world_file"] = wpath;
-          run["planner"] = "greedy-panorama";
-          run["seed"] = o_.seed;
-          run["wall_s"] = wall_s;
-          run["loop_wall_s"] = res.wall_s;
-          run["planned_steps"] = planned;
-          run["plan_calls"] = planner.calls.size();
-          run["status"] = res.status;
-          run["stop_reason"] = res.stop_reason;
-          run["coverage"] = res.coverage_fraction;
-          run["sim_time_s"] = res.sim_time_s;
-          run["plan_wall_all_steps"] = StatsJson(all);
-          run["peak_rss_mib_after_run"] = PeakRssMiB();
-          (*report)["closed_loop"] = run;
-          Log("closed loop on %s: %.1f s wall, %d steps, %s, coverage %.2f", world.name.c_str(),
-              wall_s, planned, res.stop_reason.c_str(), res.coverage_fraction);
-        }
+        if (!this_full) continue;
+        const json run = ClosedLoopJson(world, wpath, o_.seed, wall_s, res, run_calls);
+        loop_rounds.push_back(run["plan_wall_all_steps"]);
+        all_steps.insert(all_steps.end(), run_calls.begin(), run_calls.end());
+        if (round == 0) (*report)["closed_loop"] = run;
+        Log("closed loop on %s: %.1f s wall, %d steps, %s, coverage %.2f, NBV step %.0f ms mean "
+            "over all %zu plan calls",
+            world.name.c_str(), wall_s, run["planned_steps"].get<int>(), res.stop_reason.c_str(),
+            res.coverage_fraction, run["plan_wall_all_steps"]["mean_ms"].get<double>(),
+            run_calls.size());
       }
       std::vector<double> round_ms;
       for (const auto& c : round_calls) round_ms.push_back(c.ms);
       round_stats.push_back(StatsJson(round_ms));
       calls.insert(calls.end(), round_calls.begin(), round_calls.end());
+      if (!want_nbv && !full) break;
     }
-    std::vector<double> plan_ms;
-    std::vector<std::string> order;
-    std::map<std::string, std::vector<double>> stages;
-    int stops = 0;
-    for (const auto& c : calls) {
-      plan_ms.push_back(c.ms);
-      stops += c.stop;
-      std::map<std::string, double> sum;
-      for (const auto& [stage, ms] : c.timings_ms) {
-        // Per-object utility maps are summed into one line.
-        const std::string key =
-            stage.rfind("plan/utility/", 0) == 0 ? "plan/utility/* (sum over objects)" : stage;
-        if (std::find(order.begin(), order.end(), key) == order.end()) order.push_back(key);
-        sum[key] += ms;
-      }
-      for (const auto& [k, v] : sum) stages[k].push_back(v);
+    if (full && o_.rounds > 1) {
+      std::vector<double> ms;
+      for (const auto& c : all_steps) ms.push_back(c.ms);
+      (*report)["closed_loop"]["plan_wall_all_steps"] = StatsJson(ms);
+      (*report)["closed_loop"]["rounds"] = loop_rounds;
     }
-    json w;
-    w["world"] = world.name;
-    w["world_file"] = wpath;
-    w["planner"] = "greedy-panorama";
-    w["steps_timed"] = calls.size();
-    w["stop_plans"] = stops;
-    w["runs"] = runs;
-    w["plan_wall"] = StatsJson(plan_ms);
-    if (o_.rounds > 1) w["rounds"] = round_stats;
-    json st = json::array();
-    for (const std::string& k : order) {
-      // Stages missing from some calls (a stop plan skips OMPL) average over the calls that
-      // have them.
-      const json s = StatsJson(stages[k]);
-      st.push_back({{"stage", k}, {"mean_ms", s["mean_ms"]}, {"sd_ms", s["sd_ms"]}});
-    }
-    w["stages"] = st;
-    w["note"] = "wall time of the first Planner::Plan calls of " + std::to_string(runs) +
-                " closed-loop run(s)" +
-                (o_.rounds > 1 ? " in " + std::to_string(o_.rounds) + " rounds" : std::string()) +
-                ", seed " + std::to_string(o_.seed) + "; " + std::to_string(stops) +
-                " of them the planner's stop plan";
+    const json w = NbvWorldJson(world, wpath, o_, calls, round_stats, runs);
     if (want_nbv) nbv.push_back(w);
     Log("NBV step on %s: %.0f ms mean over %zu plan calls", world.name.c_str(),
-        plan_ms.empty() ? 0.0 : w["plan_wall"]["mean_ms"].get<double>(), plan_ms.size());
+        calls.empty() ? 0.0 : w["plan_wall"]["mean_ms"].get<double>(), calls.size());
   }
   if (want_nbv) (*report)["nbv"] = nbv;
   if (o_.Selected("run") && !o_.closed_loop) {
     (*report)["closed_loop"] = {{"skipped", "--quick (or closed_loop off)"}};
   }
+}
+
+// Whole processes as a user starts them: `articover plan` on the kitchen (start-up, context,
+// world load, the first plan, step.json) and `articover run --max-steps 1` (the same, the
+// initial observation, the first step executed and logged: the time to the first step), once
+// per round each, the bound not computed.
+void Runner::Processes(json* report) {
+  json p;
+  if (o_.executable.empty()) {
+    (*report)["processes"] = {{"skipped", "no articover executable given"}};
+    return;
+  }
+  const std::string kitchen = Resolve(o_.kitchen);
+  const std::string seed = std::to_string(o_.seed);
+  std::vector<double> plan_ms, first_step_ms;
+  std::error_code ec;
+  for (int round = 0; round < o_.rounds; ++round) {
+    std::string tmpl = (fs::temp_directory_path() / "articover-bench-XXXXXX").string();
+    if (::mkdtemp(tmpl.data()) == nullptr) {
+      throw EnvironmentError("articover bench: cannot create a temporary directory");
+    }
+    const fs::path dir = tmpl;
+    Log("process: articover plan %s...", kitchen.c_str());
+    plan_ms.push_back(bench::TimeChildProcess(
+        o_.executable,
+        {"plan", kitchen, "--no-png", "--seed", seed, "--out", (dir / "plan").string()}));
+    Log("process: articover run %s --max-steps 1...", kitchen.c_str());
+    first_step_ms.push_back(bench::TimeChildProcess(
+        o_.executable, {"run", kitchen, "--max-steps", "1", "--no-bound", "--quiet", "--seed", seed,
+                        "--out", (dir / "run").string()}));
+    fs::remove_all(dir, ec);
+    Log("process: plan %.0f ms, run to the first step %.0f ms", plan_ms.back(),
+        first_step_ms.back());
+  }
+  p["world_file"] = o_.kitchen;
+  p["plan"] = StatsJson(plan_ms);
+  p["plan_command"] = "articover plan " + o_.kitchen + " --no-png --seed " + seed + " --out DIR";
+  p["run_first_step"] = StatsJson(first_step_ms);
+  p["run_command"] = "articover run " + o_.kitchen + " --max-steps 1 --no-bound --quiet --seed " +
+                     seed + " --out DIR";
+  p["runs"] = o_.rounds;
+  (*report)["processes"] = p;
 }
 
 BenchReport Runner::Run() {
@@ -1264,6 +1345,7 @@ BenchReport Runner::Run() {
   // (ru_maxrss only grows; the 1280x960 and 1024^2 buffers of Alg. 4-5 come later).
   if (o_.Selected("nbv") || o_.Selected("run")) Nbv(&report);
   report["memory"]["peak_rss_mib_after_nbv_and_run"] = PeakRssMiB();
+  if (o_.Selected("process")) Processes(&report);
   bool any_alg = false;
   for (int a = 1; a <= 6; ++a) any_alg |= o_.Selected("alg" + std::to_string(a));
   if (any_alg) {
@@ -1332,7 +1414,8 @@ void BenchOptions::Validate() const {
   }
   for (const std::string& s : SplitComma(only)) {
     if (!kSections.count(s)) {
-      throw InputError("", "--only", "unknown section '" + s + "' (known: alg1..alg6, nbv, run)");
+      throw InputError("", "--only",
+                       "unknown section '" + s + "' (known: alg1..alg6, nbv, run, process)");
     }
   }
 }

@@ -38,8 +38,8 @@ struct BenchOptions {
   /// a shared machine's drift shows as a range instead of a single lucky or unlucky run.
   int rounds = 1;
   std::vector<std::string> sizes = {"paper", "default"};  // "paper", "default", "tiny"
-  /// "" = everything; else one of "alg1".."alg6", "nbv", "run" (the closed loop), or a
-  /// comma list of those.
+  /// "" = everything; else one of "alg1".."alg6", "nbv", "run" (the closed loop), "process"
+  /// (whole `articover plan` and `articover run` processes), or a comma list of those.
   std::string only;
   bool closed_loop = true;  // the full kitchen run (--quick turns it off)
   int nbv_steps = 3;        // planned steps per world for the NBV step statistics
@@ -50,12 +50,15 @@ struct BenchOptions {
   std::string source_dir = ".";  // relative world paths are resolved against this
   uint64_t seed = 1;
   int gpu_device = -1;  // EGL device index (ContextOptions::device_index); -1 = first that works
+  /// The `articover` executable that section "process" times as child processes (`plan` and
+  /// `run --max-steps 1` on the kitchen, once per round); empty: the section is skipped.
+  std::string executable;
   std::FILE* progress = stderr;  // one line per case; nullptr = silent
   /// --quick: 3 frames, 1 warm-up, 2 s per case, 2 NBV steps, no closed loop.
   void ApplyQuick();
   /// Throws InputError naming the option.
   void Validate() const;
-  /// True if `what` ("alg1".."alg6", "nbv", "run") is selected by `only`.
+  /// True if `what` ("alg1".."alg6", "nbv", "run", "process") is selected by `only`.
   bool Selected(const std::string& what) const;
 };
 
