@@ -1,7 +1,8 @@
 // Alg. 4 in texels mode (gpu/src/info_gain.cpp, docs/observation.md), shared by the compute
 // pass (ig_texels.comp) and, where compute shaders are unavailable, a vertex pass over points
-// with rasterisation discarded (ig_texels.vert): one invocation per texel sample of one ROI
-// (u_first .. u_first + u_count - 1), after the depth pre-pass of the view.
+// with rasterisation discarded (ig_texels.vert), after the depth pre-pass of the view: one
+// invocation per texel sample, of every ROI in view in one compute dispatch, of one ROI
+// (u_first .. u_first + u_count - 1) per vertex pass.
 // A texel counts when its centre is in the frustum and in range, its surface faces the camera
 // at an incidence below the limit, and the depth buffer shows nothing in front of the texel's
 // tangent plane along the ray of the pixel the centre falls in (by more than the tolerance).
@@ -31,9 +32,9 @@ uniform uint u_bit;   // this evaluation's bit (1 << k, k < 31), or 0x80000000 f
 uniform uint u_slot;  // counter index of this evaluation
 const uint kBlocked = 0x80000000u;
 
-bool Visible(Sample s) {
-  vec3 p = (u_model_view * vec4(s.p_L, 1.0)).xyz;
-  vec3 n = normalize(mat3(u_model_view) * s.n_L);
+bool Visible(Sample s, mat4 model_view) {
+  vec3 p = (model_view * vec4(s.p_L, 1.0)).xyz;
+  vec3 n = normalize(mat3(model_view) * s.n_L);
   float dist = length(p);
   if (dist > u_far_m) return false;
   if (dot(n, -p) <= u_cos_max_incidence * dist) return false;
@@ -57,11 +58,17 @@ bool Visible(Sample s) {
 }
 
 
-void TestAndMark(uint i) {
-  if (i >= u_count) return;
-  Sample s = samples[u_first + i];
+// Sample k of the samples buffer, in the link frame that model_view takes to the eye frame.
+void TestAndMarkSample(uint k, mat4 model_view) {
+  Sample s = samples[k];
   if ((state[s.index] & (kBlocked | u_bit)) != 0u) return;
-  if (!Visible(s)) return;
+  if (!Visible(s, model_view)) return;
   uint previous = atomicOr(state[s.index], u_bit);
   if ((previous & (kBlocked | u_bit)) == 0u) atomicAdd(counter[u_slot], 1u);
+}
+
+// Invocation i of one ROI's pass (u_first, u_count, u_model_view).
+void TestAndMark(uint i) {
+  if (i >= u_count) return;
+  TestAndMarkSample(u_first + i, u_model_view);
 }

@@ -29,12 +29,70 @@ std::string Num(double v) {
   return buf;
 }
 
-// One ROI's texel samples in the samples buffer, with its bounding sphere (link frame).
+// A run of samples of one ROI (link frame): its bounding sphere and the cone of its normals.
+struct SampleBlock {
+  uint32_t first = 0, count = 0;
+  Vec3 centre_L = Vec3::Zero();
+  double radius = 0.0;
+  Vec3 axis_L = Vec3::UnitX();  // unit mean normal
+  double spread_rad = 0.0;      // every normal within this angle of axis_L
+};
+
+// One ROI's texel samples in the samples buffer, with its bounding sphere (link frame) and its
+// samples in blocks (kBlockTexels^2 texel tiles: neighbours on the surface).
 struct RoiRange {
   uint32_t first = 0, count = 0;
   int link = 0;
   Vec3 centre_L = Vec3::Zero();
   double radius = 0.0;
+  std::vector<SampleBlock> blocks;
+};
+
+constexpr int kBlockTexels = 8;  // side of a block's texel tile
+
+// The texel tile (kBlockTexels^2 texels, row-major tiles) of texel j * W + i of `roi`.
+int TileOf(const RoiSurface& roi, int32_t texel) {
+  const int w = std::max(1, roi.texture_width);
+  return (texel / w / kBlockTexels) * ((w + kBlockTexels - 1) / kBlockTexels) +
+         (texel % w) / kBlockTexels;
+}
+
+// Samples reordered tile by tile (the order of the samples changes no count: each is tested on
+// its own and counted by its texel index).
+void OrderByTiles(const RoiSurface& roi, std::vector<detail::TexelSample>* samples) {
+  std::stable_sort(samples->begin(), samples->end(),
+                   [&](const detail::TexelSample& a, const detail::TexelSample& b) {
+                     return TileOf(roi, a.texel) < TileOf(roi, b.texel);
+                   });
+}
+
+// The bounds of samples [first, first + count) of `all` (tile-ordered, one tile).
+SampleBlock BoundBlock(const std::vector<detail::TexelSample>& all, uint32_t first, uint32_t count,
+                       uint32_t buffer_first) {
+  SampleBlock b;
+  b.first = buffer_first;
+  b.count = count;
+  Vec3 lo = all[first].p_L, hi = lo, n = Vec3::Zero();
+  for (uint32_t k = first; k < first + count; ++k) {
+    lo = lo.cwiseMin(all[k].p_L);
+    hi = hi.cwiseMax(all[k].p_L);
+    n += all[k].n_L;
+  }
+  b.centre_L = 0.5 * (lo + hi);
+  double cos_min = 1.0;
+  b.axis_L = n.norm() > 1e-9 ? Vec3(n.normalized()) : Vec3::UnitX();
+  for (uint32_t k = first; k < first + count; ++k) {
+    b.radius = std::max(b.radius, (all[k].p_L - b.centre_L).norm());
+    cos_min = std::min(cos_min, all[k].n_L.normalized().dot(b.axis_L));
+  }
+  b.spread_rad = n.norm() > 1e-9 ? std::acos(std::clamp(cos_min, -1.0, 1.0)) : std::numbers::pi;
+  return b;
+}
+
+// The std430 layout of shaders/ig_texels.comp's Range.
+struct GpuRange {
+  float model_view[16];  // column-major
+  uint32_t first, count, start, pad;
 };
 
 // The std430 layout of shaders/ig_texels.comp's Sample.
@@ -231,9 +289,13 @@ struct InfoGain::Impl {
   gl::Texture depth_texture;  // texels mode: read by the texel pass
   gl::Buffer samples;         // texels mode: GpuSample per ROI texel, ROI after ROI
   std::vector<RoiRange> ranges;
+  gl::Buffer range_buffer;  // texels mode, compute: GpuRange per ROI in the view
+  size_t range_capacity = 0;
+  std::vector<GpuRange> range_scratch;
   double tan_half_h = 0.0, tan_half_v = 0.0;
-  gl::Buffer state;     // uint per global texel (see ig_roi.frag)
-  gl::Buffer counters;  // uint per batch slot
+  double max_incidence_rad = 0.0;  // texels mode: the incidence limit
+  gl::Buffer state;                // uint per global texel (see ig_roi.frag)
+  gl::Buffer counters;             // uint per batch slot
   size_t counter_capacity = 0;
   std::vector<uint32_t> roi_offset;  // first global texel of each ROI
   size_t total_texels = 0;
@@ -406,8 +468,101 @@ struct InfoGain::Impl {
     return true;
   }
 
-  // Texels mode: one dispatch per ROI whose bounding sphere meets the view.
+  // False only when no sample of block b can pass the texel test (ig_texels.glsl) in the view
+  // X_CL (link -> camera frame, +X forward): its sphere beyond the range, behind the near plane
+  // or outside a side plane, or every normal turned too far from every direction to the eye
+  // for the incidence limit. Margins keep float rounding in the shader from passing a sample
+  // this rejects.
+  bool BlockMayBeSeen(const Iso3& X_CL, const SampleBlock& b) const {
+    constexpr double kMarginM = 1e-3, kMarginRad = 1e-3;
+    const Vec3 c = X_CL * b.centre_L;
+    const double r = b.radius + kMarginM;
+    if (!SphereInView(c, r)) return false;
+    const double d = c.norm();
+    if (d <= r) return true;  // the eye inside the sphere: every direction possible
+    // Angle between the normal axis and the direction to the eye, less what the normals and
+    // the directions from the sphere's points can deviate from those axes.
+    const Vec3 axis = X_CL.linear() * b.axis_L;
+    const double to_eye = std::acos(std::clamp(axis.dot(-c) / d, -1.0, 1.0));
+    const double best = to_eye - b.spread_rad - std::asin(std::min(1.0, r / d)) - kMarginRad;
+    return best <= max_incidence_rad;
+  }
+
+  // Texels mode with compute shaders: the sample blocks that may be seen (BlockMayBeSeen) of
+  // every ROI whose bounding sphere meets the view, consecutive blocks merged into ranges, all
+  // in one dispatch (several only past 65535 work groups).
+  void CountTexelsCompute(const Iso3& X_WC, uint32_t bit, uint32_t slot) {
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);  // the depth texture is read, not rendered to
+    const Iso3 X_CW = X_WC.inverse(Eigen::Isometry);
+    const Eigen::Matrix4d view = ViewMatrix(X_WC);
+    std::vector<GpuRange>& in_view = range_scratch;
+    in_view.clear();
+    uint32_t total = 0;
+    for (const RoiRange& r : ranges) {
+      const Iso3& X = X_WL[size_t(r.link)];
+      if (r.count == 0 || !SphereInView(X_CW * (X * r.centre_L), r.radius)) continue;
+      GpuRange g{};
+      const Eigen::Matrix4f mv = (view * X.matrix()).cast<float>();
+      std::memcpy(g.model_view, mv.data(), sizeof(g.model_view));
+      const Iso3 X_CL = X_CW * X;
+      // Consecutive blocks that may hold a visible sample make one range.
+      g.count = 0;
+      for (const SampleBlock& b : r.blocks) {
+        if (params.cull_sample_blocks && !BlockMayBeSeen(X_CL, b)) continue;
+        if (g.count > 0 && g.first + g.count == b.first) {
+          g.count += b.count;
+          continue;
+        }
+        if (g.count > 0) {
+          g.start = total;
+          total += g.count;
+          in_view.push_back(g);
+        }
+        g.first = b.first;
+        g.count = b.count;
+      }
+      if (g.count > 0) {
+        g.start = total;
+        total += g.count;
+        in_view.push_back(g);
+      }
+    }
+    if (in_view.empty()) return;
+    const size_t bytes = in_view.size() * sizeof(GpuRange);
+    if (bytes > range_capacity) {
+      range_capacity = std::max<size_t>(bytes, 64 * sizeof(GpuRange));
+      range_buffer = gl::Buffer::Create(GL_SHADER_STORAGE_BUFFER, GLsizeiptr(range_capacity),
+                                        nullptr, GL_DYNAMIC_DRAW);
+    }
+    glBindBuffer(GL_SHADER_STORAGE_BUFFER, range_buffer.id());
+    glBufferSubData(GL_SHADER_STORAGE_BUFFER, 0, GLsizeiptr(bytes), in_view.data());
+    glBindBuffer(GL_SHADER_STORAGE_BUFFER, 0);
+    texel_program.Use();
+    texel_program.Set("u_bit", unsigned(bit));
+    texel_program.Set("u_slot", unsigned(slot));
+    texel_program.Set("u_ranges", unsigned(in_view.size()));
+    texel_program.Set("u_total", unsigned(total));
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, depth_texture.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, samples.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, range_buffer.id());
+    const uint32_t per_dispatch = 65535u * 64u;
+    for (uint32_t base = 0; base < total; base += per_dispatch) {
+      const uint32_t n = std::min(per_dispatch, total - base);
+      texel_program.Set("u_base", unsigned(base));
+      glDispatchCompute(GLuint((n + 63) / 64), 1, 1);
+    }
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, 0);
+    glBindTexture(GL_TEXTURE_2D, 0);
+  }
+
+  // Texels mode without compute shaders: one point pass per ROI whose bounding sphere meets
+  // the view.
   void CountTexels(const Iso3& X_WC, uint32_t bit, uint32_t slot) {
+    if (texel_compute) {
+      CountTexelsCompute(X_WC, bit, slot);
+      return;
+    }
     glBindFramebuffer(GL_FRAMEBUFFER, 0);  // the depth texture is read, not rendered to
     const Iso3 X_CW = X_WC.inverse(Eigen::Isometry);
     const Eigen::Matrix4d view = ViewMatrix(X_WC);
@@ -421,25 +576,14 @@ struct InfoGain::Impl {
       const Iso3& X = X_WL[size_t(r.link)];
       if (r.count == 0 || !SphereInView(X_CW * (X * r.centre_L), r.radius)) continue;
       texel_program.Set("u_model_view", Eigen::Matrix4f((view * X.matrix()).cast<float>()));
-      if (!texel_compute) {
-        texel_program.Set("u_first", unsigned(r.first));
-        texel_program.Set("u_count", unsigned(r.count));
-        glBindFramebuffer(GL_FRAMEBUFFER, points_fbo.id());
-        glEnable(GL_RASTERIZER_DISCARD);
-        glBindVertexArray(points_vao.id());
-        glDrawArrays(GL_POINTS, 0, GLsizei(r.count));
-        glBindVertexArray(0);
-        glDisable(GL_RASTERIZER_DISCARD);
-        continue;
-      }
-      // Work groups of 64: at most 65535 per dispatch, so large ROIs take several.
-      const uint32_t per_dispatch = 65535u * 64u;
-      for (uint32_t first = 0; first < r.count; first += per_dispatch) {
-        const uint32_t n = std::min(per_dispatch, r.count - first);
-        texel_program.Set("u_first", unsigned(r.first + first));
-        texel_program.Set("u_count", unsigned(n));
-        glDispatchCompute(GLuint((n + 63) / 64), 1, 1);
-      }
+      texel_program.Set("u_first", unsigned(r.first));
+      texel_program.Set("u_count", unsigned(r.count));
+      glBindFramebuffer(GL_FRAMEBUFFER, points_fbo.id());
+      glEnable(GL_RASTERIZER_DISCARD);
+      glBindVertexArray(points_vao.id());
+      glDrawArrays(GL_POINTS, 0, GLsizei(r.count));
+      glBindVertexArray(0);
+      glDisable(GL_RASTERIZER_DISCARD);
     }
     glBindTexture(GL_TEXTURE_2D, 0);
   }
@@ -457,7 +601,16 @@ struct InfoGain::Impl {
         range.centre_L = box.center();
         range.radius = 0.5 * box.diagonal().norm() + 1e-6;
       }
-      for (const detail::TexelSample& t : detail::SampleRoi(roi)) {
+      std::vector<detail::TexelSample> roi_samples = detail::SampleRoi(roi);
+      OrderByTiles(roi, &roi_samples);
+      for (uint32_t k = 0; k < uint32_t(roi_samples.size());) {
+        const int tile = TileOf(roi, roi_samples[k].texel);
+        uint32_t e = k + 1;
+        while (e < roi_samples.size() && TileOf(roi, roi_samples[e].texel) == tile) ++e;
+        range.blocks.push_back(BoundBlock(roi_samples, k, e - k, uint32_t(all.size()) + k));
+        k = e;
+      }
+      for (const detail::TexelSample& t : roi_samples) {
         GpuSample g{};
         for (int k = 0; k < 3; ++k) g.p[k] = float(t.p_L[k]), g.n[k] = float(t.n_L[k]);
         g.index = roi_offset[r] + uint32_t(t.texel);
@@ -587,6 +740,7 @@ InfoGain::InfoGain(GlContext& ctx, const World& world, const InfoGainParams& par
   m.roi_program = gl::Program::Build({"ig_roi.vert", "ig_roi.frag"});
   m.tan_half_h = std::tan(0.5 * m.params.fov_h_rad);
   m.tan_half_v = std::tan(0.5 * m.params.fov_v_rad);
+  m.max_incidence_rad = m.params.max_incidence_deg * std::numbers::pi / 180.0;
   m.fbo = gl::Framebuffer::Create();
   if (texels) {
     m.depth_texture =

@@ -20,6 +20,7 @@
 
 #include "articover/gpu/context.h"
 #include "articover/sim/error.h"
+#include "articover/sim/loader.h"
 #include "test_worlds.h"
 
 namespace articover::gpu {
@@ -374,6 +375,38 @@ TEST_F(InfoGainTest, TexelsModeMatchesRaycastOracleInAClutteredRoom) {
     std::printf("[ info     ] texels mode %dx%d: oracle %ld, gles %ld\n", wp, hp, long(sum_c),
                 long(sum_g));
   }
+}
+
+// The culling of sample blocks never drops a texel that counts: on the kitchen, from random
+// poses (near surfaces and far, level and steep, doors open), every count equals the count
+// with every sample of each ROI in view tested.
+TEST_F(InfoGainTest, CulledSampleBlocksGiveTheSameCounts) {
+  const World w = LoadWorld(std::string(ARTICOVER_SOURCE_DIR) + "/worlds/kitchen/kitchen.yaml");
+  WorldState state = WorldState::Initial(w);
+  state.articulation[size_t(w.FindObject("pantry_door"))] = 1.0;
+  state.articulation[size_t(w.FindObject("drawer_a2"))] = 1.0;
+  InfoGainParams p;
+  p.width_px = 160;
+  p.height_px = 120;
+  InfoGain culled(*ctx_, w, p);
+  p.cull_sample_blocks = false;
+  InfoGain all(*ctx_, w, p);
+  culled.SetState(state);
+  all.SetState(state);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> x(0.2, 3.6), y(0.2, 3.6), z(0.3, 2.0), a(-M_PI, M_PI),
+      pitch(-1.4, 1.4);
+  std::vector<Iso3> poses;
+  for (int k = 0; k < 300; ++k) {
+    poses.push_back(CameraPoseYawPitch(Vec3(x(rng), y(rng), z(rng)), a(rng), pitch(rng)));
+  }
+  const std::vector<int64_t> c = culled.EvaluateBatch(poses), e = all.EvaluateBatch(poses);
+  int64_t sum = 0;
+  for (size_t k = 0; k < poses.size(); ++k) {
+    EXPECT_EQ(c[k], e[k]) << "pose " << k;
+    sum += e[k];
+  }
+  EXPECT_GT(sum, 10000);
 }
 
 TEST_F(InfoGainTest, BatchEqualsIndividualEvaluations) {
