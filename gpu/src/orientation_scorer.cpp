@@ -489,6 +489,22 @@ std::vector<ConfirmedOrientation> ConfirmTopOrientationsInStates(
 
 // ---- GLES id cube ----------------------------------------------------------------------------
 
+namespace {
+
+// Per ROI: some texel in its mask is not observed.
+std::vector<bool> LiveRois(const World& world, const CoverageState& coverage) {
+  std::vector<bool> live(world.rois.size(), false);
+  for (size_t r = 0; r < world.rois.size(); ++r) {
+    const RoiSurface& roi = world.rois[r];
+    for (size_t k = 0; k < roi.texel_mask.size() && !live[r]; ++k) {
+      live[r] = roi.texel_mask[k] && !coverage.observed[r][k];
+    }
+  }
+  return live;
+}
+
+}  // namespace
+
 struct PanoramaOrientationScorer::Impl {
   const World* world = nullptr;
   InfoGainParams params;
@@ -510,6 +526,9 @@ struct PanoramaOrientationScorer::Impl {
   // World-frame bounding boxes at X_WL, for culling draws per face: per depth chunk of the
   // scene (SceneGpu::DepthChunkBoxes) and per ROI.
   std::vector<AlignedBox3> geometry_box_W, roi_box_W;
+  // Per ROI: whether it has a texel that is in its mask and not observed (one that can hold an
+  // id). A face that no such ROI may cover holds no id at all.
+  std::vector<bool> roi_live;
 
   void SetPoses(std::vector<Iso3> poses) {
     X_WL = std::move(poses);
@@ -560,6 +579,15 @@ struct PanoramaOrientationScorer::Impl {
 
   // Renders face `face` around c and reads it into out (n * n ids, row j = t).
   void RenderFace(int face, const Vec3& c, uint32_t* out) {
+    bool any_live = false;
+    for (size_t r = 0; r < roi_box_W.size() && !any_live; ++r) {
+      any_live = roi_live[r] && MayCover(face, c, roi_box_W[r]);
+    }
+    if (!any_live) {
+      // Every pixel would be kNone: no ROI with an id to write reaches this face.
+      std::fill(out, out + size_t(n) * n, IdCube::kNone);
+      return;
+    }
     glViewport(0, 0, n, n);
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     glDepthMask(GL_TRUE);
@@ -633,6 +661,7 @@ PanoramaOrientationScorer::PanoramaOrientationScorer(GlContext& ctx, const World
   m.depth_program = gl::Program::Build({"ig_depth.vert", "ig_depth.frag"});
   m.id_program = gl::Program::Build({"pano_scene.vert", "oscore_ids.frag"});
   m.SetPoses(LinkPoses(world, WorldState::Initial(world)));
+  m.roi_live = LiveRois(world, CoverageState::Empty(world));
   m.CreateTarget();
   gl::Check("gpu/orientation_scorer/init");
 }
@@ -646,6 +675,7 @@ void PanoramaOrientationScorer::SetState(const WorldState& state) {
 void PanoramaOrientationScorer::SetCoverage(const CoverageState& coverage) {
   coverage.CheckShape(world_);
   impl_->scene->UploadCoverage(coverage);
+  impl_->roi_live = LiveRois(world_, coverage);
 }
 
 std::vector<IdCube> PanoramaOrientationScorer::RenderIds(const std::vector<Vec3>& positions_W) {

@@ -334,6 +334,47 @@ TEST_F(OrientationScorerTest, GlIdCubeMatchesRaycastIdCubeOnTheKitchen) {
   }
 }
 
+// Faces that no ROI with an unobserved texel can reach are filled without rendering: with
+// most ROIs fully observed the GL cube still agrees with the ray-cast cube, and with everything
+// observed it holds no id at all.
+TEST_F(OrientationScorerTest, GlIdCubeMatchesRaycastWithMostRoisObserved) {
+  World w = LoadWorld(std::string(ARTICOVER_SOURCE_DIR) + "/worlds/kitchen/kitchen.yaml");
+  WorldState state = WorldState::Initial(w);  // the ROIs lie inside the furniture: open two
+  state.articulation[size_t(w.FindObject("drawer_a2"))] = 1.0;
+  state.articulation[size_t(w.FindObject("upper_b_door"))] = 1.0;
+  InfoGainParams p;
+  p.width_px = 160;
+  p.height_px = 120;
+  PanoramaOrientationScorer gl(*ctx_, w, p, Face(96));
+  PanoramaOrientationScorerRaycast cpu(w, p, Face(96));
+  gl.SetState(state);
+  cpu.SetState(state);
+  const Vec3 at(1.3, 1.0, 1.6);
+  // Coverage with only the ROIs in `live` unobserved.
+  auto only = [&](const std::vector<size_t>& live) {
+    CoverageState c = CoverageState::Empty(w);
+    for (size_t r = 0; r < w.rois.size(); ++r) {
+      if (std::find(live.begin(), live.end(), r) == live.end()) {
+        std::fill(c.observed[r].begin(), c.observed[r].end(), 1);
+      }
+    }
+    return c;
+  };
+  // The ROIs seen from `at`; every other one of them stays unobserved.
+  std::vector<size_t> seen, live;
+  for (size_t r = 0; r < w.rois.size(); ++r) {
+    gl.SetCoverage(only({r}));
+    if (gl.RenderIds(at).Valid() > 0) seen.push_back(r);
+  }
+  ASSERT_GE(seen.size(), 2u);
+  for (size_t k = 0; k < seen.size(); k += 2) live.push_back(seen[k]);
+  gl.SetCoverage(only(live));
+  cpu.SetCoverage(only(live));
+  ExpectCubesAgree(gl.RenderIds(at), cpu.RenderIds(at), 0.01);
+  gl.SetCoverage(only({}));
+  EXPECT_EQ(gl.RenderIds(at).Valid(), 0);
+}
+
 TEST_F(OrientationScorerTest, TopKConfirmedMatchesBruteForceOnTheCupboard) {
   WorldState state;
   const World w = CupboardOpen(&state);
