@@ -36,6 +36,7 @@ struct SampleBlock {
   double radius = 0.0;
   Vec3 axis_L = Vec3::UnitX();  // unit mean normal
   double spread_rad = 0.0;      // every normal within this angle of axis_L
+  bool live = true;             // some sample's texel was unobserved at the last SetCoverage
 };
 
 // One ROI's texel samples in the samples buffer, with its bounding sphere (link frame) and its
@@ -292,6 +293,7 @@ struct InfoGain::Impl {
   gl::Buffer range_buffer;  // texels mode, compute: GpuRange per ROI in the view
   size_t range_capacity = 0;
   std::vector<GpuRange> range_scratch;
+  std::vector<uint32_t> sample_texel;  // texels mode: the global texel of each buffer sample
   double tan_half_h = 0.0, tan_half_v = 0.0;
   double max_incidence_rad = 0.0;  // texels mode: the incidence limit
   gl::Buffer state;                // uint per global texel (see ig_roi.frag)
@@ -335,6 +337,16 @@ struct InfoGain::Impl {
       const RoiSurface& roi = world->rois[r];
       for (size_t k = 0; k < roi.texel_mask.size(); ++k) {
         if (roi.texel_mask[k] && !coverage.observed[r][k]) s[roi_offset[r] + k] = 0;
+      }
+    }
+    // A block whose texels are all blocked cannot count; commits after this only block more,
+    // so the flags stay on the safe side until the next upload.
+    for (RoiRange& range : ranges) {
+      for (SampleBlock& b : range.blocks) {
+        b.live = false;
+        for (uint32_t k = b.first; k < b.first + b.count && !b.live; ++k) {
+          b.live = s[sample_texel[k]] == 0;
+        }
       }
     }
     if (s.empty()) s.push_back(kBlocked);  // a buffer of size 0 cannot be bound
@@ -508,7 +520,7 @@ struct InfoGain::Impl {
       // Consecutive blocks that may hold a visible sample make one range.
       g.count = 0;
       for (const SampleBlock& b : r.blocks) {
-        if (params.cull_sample_blocks && !BlockMayBeSeen(X_CL, b)) continue;
+        if (params.cull_sample_blocks && (!b.live || !BlockMayBeSeen(X_CL, b))) continue;
         if (g.count > 0 && g.first + g.count == b.first) {
           g.count += b.count;
           continue;
@@ -615,6 +627,7 @@ struct InfoGain::Impl {
         for (int k = 0; k < 3; ++k) g.p[k] = float(t.p_L[k]), g.n[k] = float(t.n_L[k]);
         g.index = roi_offset[r] + uint32_t(t.texel);
         all.push_back(g);
+        sample_texel.push_back(g.index);
       }
       range.count = uint32_t(all.size()) - range.first;
       ranges.push_back(range);

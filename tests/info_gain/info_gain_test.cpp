@@ -407,6 +407,25 @@ TEST_F(InfoGainTest, CulledSampleBlocksGiveTheSameCounts) {
     sum += e[k];
   }
   EXPECT_GT(sum, 10000);
+  // Partly observed (blocks with every texel observed are skipped): every third ROI entirely,
+  // the others in a pattern of rows and single texels.
+  CoverageState cov = CoverageState::Empty(w);
+  for (size_t r = 0; r < w.rois.size(); ++r) {
+    for (size_t k = 0; k < cov.observed[r].size(); ++k) {
+      const int width = std::max(1, w.rois[r].texture_width);
+      cov.observed[r][k] = r % 3 == 0 || (int(k) / width) % 16 < 9 || k % 7 == 0;
+    }
+  }
+  culled.SetCoverage(cov);
+  all.SetCoverage(cov);
+  const std::vector<int64_t> c2 = culled.EvaluateBatch(poses), e2 = all.EvaluateBatch(poses);
+  int64_t sum2 = 0;
+  for (size_t k = 0; k < poses.size(); ++k) {
+    EXPECT_EQ(c2[k], e2[k]) << "pose " << k << ", partly observed";
+    sum2 += e2[k];
+  }
+  EXPECT_GT(sum2, 1000);
+  EXPECT_LT(sum2, sum);
 }
 
 TEST_F(InfoGainTest, BatchEqualsIndividualEvaluations) {
