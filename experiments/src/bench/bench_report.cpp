@@ -198,9 +198,13 @@ void MachineLines(std::ostream& md, const json& report) {
      << " warm-up, at most " << Str(o, "budget_s")
      << " s per case (at least 2 frames); every GL frame between two glFinish calls\n";
   if (o.contains("rounds") && o["rounds"].get<int>() > 1) {
+    // Reports of older binaries ran the closed loop in the first round only.
+    const bool loop_rounds =
+        report.contains("closed_loop") && report["closed_loop"].contains("rounds");
     md << "- Rounds: " << Str(o, "rounds")
        << ", one after the other: every case and the NBV steps were measured in each (the "
-          "closed loop once); a row pools the frames of all rounds (mean ± sd), its floor and "
+       << (loop_rounds ? "closed loop too" : "closed loop once")
+       << "); a row pools the frames of all rounds (mean ± sd), its floor and "
           "ratios are "
           "the medians of the rounds' (each round's mean over the floor priced around it), and "
           "the targets say in how many rounds a value was within its limit, with the range of "

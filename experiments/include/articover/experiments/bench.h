@@ -32,8 +32,8 @@ struct BenchOptions {
   int frames = 10;        // timed frames per case (fewer if budget_s runs out, at least 2)
   int warmup = 2;         // untimed frames before
   double budget_s = 8.0;  // per case: stop timing once this much wall time passed (>= 2 frames)
-  /// Times every case and the NBV steps are measured, one round after the other (the closed
-  /// loop runs once). With more than one, a row pools the frames of all rounds, prices its
+  /// Times every case, the NBV steps, the closed loop and the processes are measured, one
+  /// round after the other. With more than one, a row pools the frames of all rounds, prices its
   /// floor at the cheapest of the rounds' prices and keeps each round's numbers ("rounds"), so
   /// a shared machine's drift shows as a range instead of a single lucky or unlucky run.
   int rounds = 1;
