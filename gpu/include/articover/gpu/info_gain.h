@@ -60,10 +60,10 @@ struct InfoGainParams {
   double max_incidence_deg = 75.0;  // texels mode: steeper views of a surface observe nothing
   double occlusion_abs_m = 0.002;   // occlusion tolerance: a surface within abs + rel * distance
   double occlusion_rel = 0.002;     //   in front of a texel centre does not hide it
-  /// GLES texels mode: skip the blocks of samples (8 x 8 texel tiles) that cannot count: every
-  /// texel observed (at the last SetCoverage), or no view test passable (bounding sphere outside
-  /// the frustum or the range, normals beyond the incidence limit). The counts are the same
-  /// either way; false tests every sample of an ROI in view (the reference the culling is
+  /// GLES texels mode (compute pass): skip the blocks of samples (8 x 8 texel tiles) that cannot
+  /// count: every texel observed (at the last SetCoverage), or no view test passable (bounding
+  /// sphere outside the frustum or the range, normals beyond the incidence limit). The counts are
+  /// the same either way; false tests every sample of an ROI in view (the reference the culling is
   /// tested against).
   bool cull_sample_blocks = true;
 
