@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <numeric>
@@ -24,6 +25,11 @@ namespace {
 
 using detail::FaceBasis;
 FaceBasis Basis(int face) { return detail::CubeFaceBasis(face); }
+
+using Clock = std::chrono::steady_clock;
+double MsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
 
 void CheckSamples(const OrientationSamples& s) {
   if (s.yaw_samples < 1 || s.pitch_samples < 1) {
@@ -334,13 +340,20 @@ std::vector<int64_t> OrientationScorer::Score(const Vec3& position_W,
 }
 
 std::vector<std::vector<int64_t>> OrientationScorer::ScoreBatch(
-    const std::vector<Vec3>& positions_W, const OrientationSamples& samples) {
+    const std::vector<Vec3>& positions_W, const OrientationSamples& samples,
+    ConfirmTimings* timings) {
   CheckSamples(samples);
   std::vector<std::vector<int64_t>> out;
   if (positions_W.empty()) return out;
   for (const Vec3& p : positions_W) {
+    const auto t0 = Clock::now();
     RenderIdsInto(p, &scratch_);
+    const auto t1 = Clock::now();
     out.push_back(Count(scratch_, samples));
+    if (timings) {
+      timings->id_cubes_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
+      timings->count_ms += MsSince(t1);
+    }
   }
   return out;
 }
@@ -378,29 +391,28 @@ std::vector<int> TopOrientations(const std::vector<int64_t>& estimates, int k) {
   return idx;
 }
 
-std::vector<ConfirmedOrientation> ConfirmTopOrientations(OrientationScorer& scorer,
-                                                         InfoGainEvaluator& ig,
-                                                         const std::vector<Vec3>& positions_W,
-                                                         const OrientationSamples& samples, int k) {
-  CheckSamples(samples);
-  if (k < 1) throw InputError("", "top-k", "k must be >= 1, got " + std::to_string(k));
-  std::vector<ConfirmedOrientation> out(positions_W.size());
-  if (positions_W.empty()) return out;
+namespace {
+
+// The top k of every position's estimates, as camera poses appended to *poses.
+void AppendTopPoses(const Vec3& position_W, const std::vector<int64_t>& estimates,
+                    const OrientationSamples& samples, int k, ConfirmedOrientation* c,
+                    std::vector<Iso3>* poses) {
   const std::vector<double> yaws = samples.Yaws(), pitches = samples.Pitches();
-  const std::vector<std::vector<int64_t>> est = scorer.ScoreBatch(positions_W, samples);
-  std::vector<Iso3> poses;
-  for (size_t p = 0; p < positions_W.size(); ++p) {
-    out[p].estimates = est[p];
-    out[p].confirmed = TopOrientations(est[p], k);
-    for (int s : out[p].confirmed) {
-      poses.push_back(CameraPoseYawPitch(positions_W[p], yaws[size_t(s) / pitches.size()],
-                                         pitches[size_t(s) % pitches.size()]));
-    }
+  c->estimates = estimates;
+  c->confirmed = TopOrientations(c->estimates, k);
+  for (int s : c->confirmed) {
+    poses->push_back(CameraPoseYawPitch(position_W, yaws[size_t(s) / pitches.size()],
+                                        pitches[size_t(s) % pitches.size()]));
   }
-  const std::vector<int64_t> gains = ig.EvaluateBatch(poses);
+}
+
+// Each position's confirmed gains and best sample, from the gains of the poses AppendTopPoses
+// made, in the same order.
+void TakeConfirmedGains(const std::vector<Iso3>& poses, const std::vector<int64_t>& gains,
+                        const OrientationSamples& samples, std::vector<ConfirmedOrientation>* out) {
+  const std::vector<double> yaws = samples.Yaws(), pitches = samples.Pitches();
   size_t g = 0;
-  for (size_t p = 0; p < positions_W.size(); ++p) {
-    ConfirmedOrientation& c = out[p];
+  for (ConfirmedOrientation& c : *out) {
     int64_t best = -1;
     for (int s : c.confirmed) {
       const int64_t v = gains[g];
@@ -415,10 +427,83 @@ std::vector<ConfirmedOrientation> ConfirmTopOrientations(OrientationScorer& scor
       ++g;
     }
   }
+}
+
+void CheckTopK(int k) {
+  if (k < 1) throw InputError("", "top-k", "k must be >= 1, got " + std::to_string(k));
+}
+
+}  // namespace
+
+std::vector<ConfirmedOrientation> ConfirmTopOrientations(OrientationScorer& scorer,
+                                                         InfoGainEvaluator& ig,
+                                                         const std::vector<Vec3>& positions_W,
+                                                         const OrientationSamples& samples, int k,
+                                                         ConfirmTimings* timings) {
+  CheckSamples(samples);
+  CheckTopK(k);
+  std::vector<ConfirmedOrientation> out(positions_W.size());
+  if (positions_W.empty()) return out;
+  ConfirmTimings local;
+  ConfirmTimings& t = timings ? *timings : local;
+  const std::vector<std::vector<int64_t>> est = scorer.ScoreBatch(positions_W, samples, &t);
+  std::vector<Iso3> poses;
+  for (size_t p = 0; p < positions_W.size(); ++p) {
+    AppendTopPoses(positions_W[p], est[p], samples, k, &out[p], &poses);
+  }
+  const auto t0 = Clock::now();
+  const std::vector<int64_t> gains = ig.EvaluateBatch(poses);
+  t.confirm_ms += MsSince(t0);
+  TakeConfirmedGains(poses, gains, samples, &out);
+  return out;
+}
+
+std::vector<ConfirmedOrientation> ConfirmTopOrientationsInStates(
+    OrientationScorer& scorer, InfoGainEvaluator& ig, const std::vector<StatePositions>& groups,
+    const OrientationSamples& samples, int k, ConfirmTimings* timings) {
+  CheckSamples(samples);
+  CheckTopK(k);
+  ConfirmTimings local;
+  ConfirmTimings& t = timings ? *timings : local;
+  std::vector<ConfirmedOrientation> out;
+  std::vector<const WorldState*> states;
+  std::vector<int> state_of;
+  std::vector<Iso3> poses;
+  for (const StatePositions& group : groups) {
+    ARTICOVER_CHECK(group.state != nullptr);
+    scorer.SetState(*group.state);
+    const std::vector<std::vector<int64_t>> est = scorer.ScoreBatch(group.positions_W, samples, &t);
+    for (size_t p = 0; p < group.positions_W.size(); ++p) {
+      out.emplace_back();
+      AppendTopPoses(group.positions_W[p], est[p], samples, k, &out.back(), &poses);
+    }
+    state_of.resize(poses.size(), int(states.size()));
+    states.push_back(group.state);
+  }
+  const auto t0 = Clock::now();
+  const std::vector<int64_t> gains = ig.EvaluateBatchInStates(states, state_of, poses);
+  t.confirm_ms += MsSince(t0);
+  TakeConfirmedGains(poses, gains, samples, &out);
   return out;
 }
 
 // ---- GLES id cube ----------------------------------------------------------------------------
+
+namespace {
+
+// Per ROI: some texel in its mask is not observed.
+std::vector<bool> LiveRois(const World& world, const CoverageState& coverage) {
+  std::vector<bool> live(world.rois.size(), false);
+  for (size_t r = 0; r < world.rois.size(); ++r) {
+    const RoiSurface& roi = world.rois[r];
+    for (size_t k = 0; k < roi.texel_mask.size() && !live[r]; ++k) {
+      live[r] = roi.texel_mask[k] && !coverage.observed[r][k];
+    }
+  }
+  return live;
+}
+
+}  // namespace
 
 struct PanoramaOrientationScorer::Impl {
   const World* world = nullptr;
@@ -441,6 +526,9 @@ struct PanoramaOrientationScorer::Impl {
   // World-frame bounding boxes at X_WL, for culling draws per face: per depth chunk of the
   // scene (SceneGpu::DepthChunkBoxes) and per ROI.
   std::vector<AlignedBox3> geometry_box_W, roi_box_W;
+  // Per ROI: whether it has a texel that is in its mask and not observed (one that can hold an
+  // id). A face that no such ROI may cover holds no id at all.
+  std::vector<bool> roi_live;
 
   void SetPoses(std::vector<Iso3> poses) {
     X_WL = std::move(poses);
@@ -491,6 +579,15 @@ struct PanoramaOrientationScorer::Impl {
 
   // Renders face `face` around c and reads it into out (n * n ids, row j = t).
   void RenderFace(int face, const Vec3& c, uint32_t* out) {
+    bool any_live = false;
+    for (size_t r = 0; r < roi_box_W.size() && !any_live; ++r) {
+      any_live = roi_live[r] && MayCover(face, c, roi_box_W[r]);
+    }
+    if (!any_live) {
+      // Every pixel would be kNone: no ROI with an id to write reaches this face.
+      std::fill(out, out + size_t(n) * n, IdCube::kNone);
+      return;
+    }
     glViewport(0, 0, n, n);
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     glDepthMask(GL_TRUE);
@@ -564,6 +661,7 @@ PanoramaOrientationScorer::PanoramaOrientationScorer(GlContext& ctx, const World
   m.depth_program = gl::Program::Build({"ig_depth.vert", "ig_depth.frag"});
   m.id_program = gl::Program::Build({"pano_scene.vert", "oscore_ids.frag"});
   m.SetPoses(LinkPoses(world, WorldState::Initial(world)));
+  m.roi_live = LiveRois(world, CoverageState::Empty(world));
   m.CreateTarget();
   gl::Check("gpu/orientation_scorer/init");
 }
@@ -577,6 +675,7 @@ void PanoramaOrientationScorer::SetState(const WorldState& state) {
 void PanoramaOrientationScorer::SetCoverage(const CoverageState& coverage) {
   coverage.CheckShape(world_);
   impl_->scene->UploadCoverage(coverage);
+  impl_->roi_live = LiveRois(world_, coverage);
 }
 
 std::vector<IdCube> PanoramaOrientationScorer::RenderIds(const std::vector<Vec3>& positions_W) {

@@ -20,6 +20,7 @@
 
 #include "articover/core/error.h"
 #include "articover/gpu/context.h"
+#include "articover/sim/loader.h"
 #include "test_worlds.h"
 
 namespace articover::gpu {
@@ -187,6 +188,43 @@ TEST_F(InfoGainTest, ArticulatedOccluderAndPartialCoverage) {
   }
 }
 
+// One batch over poses in two articulation states (the GLES backend renders them in one batch,
+// the CPU oracle through the default that sets each state in turn) equals each state's own
+// EvaluateBatch, interleaved states and more than one sub-batch of 31 included.
+TEST_F(InfoGainTest, BatchInStatesEqualsEachStatesBatch) {
+  World w = QuadWorld();
+  const int slider = AddSlider(w, "slider", Vec3::UnitY(), 2.0);
+  AddObstacle(w, Box(Vec3(1.0, 0.0, -1.0), Vec3(1.2, 1.0, 1.0)), slider);
+  WorldState closed = WorldState::Initial(w), open = closed;
+  open.articulation[0] = 1.0;
+  std::vector<Iso3> poses;
+  std::vector<int> state_of;
+  for (int k = 0; k < 40; ++k) {
+    poses.push_back(At(Vec3(0.0, 0.02 * (k % 7) - 0.06, 0.0)));
+    state_of.push_back((k / 3) % 2);
+  }
+  for (const std::string backend : {"gles", "cpu-raycast"}) {
+    SCOPED_TRACE(backend);
+    auto ig = MakeInfoGain(backend, ctx_, w, Params640());
+    const std::vector<int64_t> both = ig->EvaluateBatchInStates({&closed, &open}, state_of, poses);
+    ASSERT_EQ(both.size(), poses.size());
+    // Left in the last state: the open slider hides nothing.
+    EXPECT_EQ(ig->Evaluate(At(Vec3::Zero())), 10000);
+    for (int s = 0; s < 2; ++s) {
+      ig->SetState(s == 0 ? closed : open);
+      const std::vector<int64_t> one = ig->EvaluateBatch(poses);
+      for (size_t k = 0; k < poses.size(); ++k) {
+        if (state_of[k] == s) {
+          EXPECT_EQ(both[k], one[k]) << "pose " << k;
+        }
+      }
+    }
+    EXPECT_EQ(both[3], 10000);  // open, straight at the quad
+    EXPECT_THROW(ig->EvaluateBatchInStates({&closed}, state_of, poses), InputError);
+    EXPECT_THROW(ig->EvaluateBatchInStates({&closed, &open}, {0}, poses), InputError);
+  }
+}
+
 TEST_F(InfoGainTest, BadCoverageShapeIsInputError) {
   World w = QuadWorld();
   InfoGain ig(*ctx_, w, Params640());
@@ -337,6 +375,57 @@ TEST_F(InfoGainTest, TexelsModeMatchesRaycastOracleInAClutteredRoom) {
     std::printf("[ info     ] texels mode %dx%d: oracle %ld, gles %ld\n", wp, hp, long(sum_c),
                 long(sum_g));
   }
+}
+
+// The culling of sample blocks never drops a texel that counts: on the kitchen, from random
+// poses (near surfaces and far, level and steep, doors open), every count equals the count
+// with every sample of each ROI in view tested.
+TEST_F(InfoGainTest, CulledSampleBlocksGiveTheSameCounts) {
+  const World w = LoadWorld(std::string(ARTICOVER_SOURCE_DIR) + "/worlds/kitchen/kitchen.yaml");
+  WorldState state = WorldState::Initial(w);
+  state.articulation[size_t(w.FindObject("pantry_door"))] = 1.0;
+  state.articulation[size_t(w.FindObject("drawer_a2"))] = 1.0;
+  InfoGainParams p;
+  p.width_px = 160;
+  p.height_px = 120;
+  InfoGain culled(*ctx_, w, p);
+  p.cull_sample_blocks = false;
+  InfoGain all(*ctx_, w, p);
+  culled.SetState(state);
+  all.SetState(state);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> x(0.2, 3.6), y(0.2, 3.6), z(0.3, 2.0), a(-M_PI, M_PI),
+      pitch(-1.4, 1.4);
+  std::vector<Iso3> poses;
+  for (int k = 0; k < 300; ++k) {
+    poses.push_back(CameraPoseYawPitch(Vec3(x(rng), y(rng), z(rng)), a(rng), pitch(rng)));
+  }
+  const std::vector<int64_t> c = culled.EvaluateBatch(poses), e = all.EvaluateBatch(poses);
+  int64_t sum = 0;
+  for (size_t k = 0; k < poses.size(); ++k) {
+    EXPECT_EQ(c[k], e[k]) << "pose " << k;
+    sum += e[k];
+  }
+  EXPECT_GT(sum, 10000);
+  // Partly observed (blocks with every texel observed are skipped): every third ROI entirely,
+  // the others in a pattern of rows and single texels.
+  CoverageState cov = CoverageState::Empty(w);
+  for (size_t r = 0; r < w.rois.size(); ++r) {
+    for (size_t k = 0; k < cov.observed[r].size(); ++k) {
+      const int width = std::max(1, w.rois[r].texture_width);
+      cov.observed[r][k] = r % 3 == 0 || (int(k) / width) % 16 < 9 || k % 7 == 0;
+    }
+  }
+  culled.SetCoverage(cov);
+  all.SetCoverage(cov);
+  const std::vector<int64_t> c2 = culled.EvaluateBatch(poses), e2 = all.EvaluateBatch(poses);
+  int64_t sum2 = 0;
+  for (size_t k = 0; k < poses.size(); ++k) {
+    EXPECT_EQ(c2[k], e2[k]) << "pose " << k << ", partly observed";
+    sum2 += e2[k];
+  }
+  EXPECT_GT(sum2, 1000);
+  EXPECT_LT(sum2, sum);
 }
 
 TEST_F(InfoGainTest, BatchEqualsIndividualEvaluations) {

@@ -334,6 +334,47 @@ TEST_F(OrientationScorerTest, GlIdCubeMatchesRaycastIdCubeOnTheKitchen) {
   }
 }
 
+// Faces that no ROI with an unobserved texel can reach are filled without rendering: with
+// most ROIs fully observed the GL cube still agrees with the ray-cast cube, and with everything
+// observed it holds no id at all.
+TEST_F(OrientationScorerTest, GlIdCubeMatchesRaycastWithMostRoisObserved) {
+  World w = LoadWorld(std::string(ARTICOVER_SOURCE_DIR) + "/worlds/kitchen/kitchen.yaml");
+  WorldState state = WorldState::Initial(w);  // the ROIs lie inside the furniture: open two
+  state.articulation[size_t(w.FindObject("drawer_a2"))] = 1.0;
+  state.articulation[size_t(w.FindObject("upper_b_door"))] = 1.0;
+  InfoGainParams p;
+  p.width_px = 160;
+  p.height_px = 120;
+  PanoramaOrientationScorer gl(*ctx_, w, p, Face(96));
+  PanoramaOrientationScorerRaycast cpu(w, p, Face(96));
+  gl.SetState(state);
+  cpu.SetState(state);
+  const Vec3 at(1.3, 1.0, 1.6);
+  // Coverage with only the ROIs in `live` unobserved.
+  auto only = [&](const std::vector<size_t>& live) {
+    CoverageState c = CoverageState::Empty(w);
+    for (size_t r = 0; r < w.rois.size(); ++r) {
+      if (std::find(live.begin(), live.end(), r) == live.end()) {
+        std::fill(c.observed[r].begin(), c.observed[r].end(), 1);
+      }
+    }
+    return c;
+  };
+  // The ROIs seen from `at`; every other one of them stays unobserved.
+  std::vector<size_t> seen, live;
+  for (size_t r = 0; r < w.rois.size(); ++r) {
+    gl.SetCoverage(only({r}));
+    if (gl.RenderIds(at).Valid() > 0) seen.push_back(r);
+  }
+  ASSERT_GE(seen.size(), 2u);
+  for (size_t k = 0; k < seen.size(); k += 2) live.push_back(seen[k]);
+  gl.SetCoverage(only(live));
+  cpu.SetCoverage(only(live));
+  ExpectCubesAgree(gl.RenderIds(at), cpu.RenderIds(at), 0.01);
+  gl.SetCoverage(only({}));
+  EXPECT_EQ(gl.RenderIds(at).Valid(), 0);
+}
+
 TEST_F(OrientationScorerTest, TopKConfirmedMatchesBruteForceOnTheCupboard) {
   WorldState state;
   const World w = CupboardOpen(&state);
@@ -359,6 +400,48 @@ TEST_F(OrientationScorerTest, TopKConfirmedMatchesBruteForceOnTheCupboard) {
     std::printf("position %zu: brute %lld, top-3 %lld\n", k, (long long)brute.gain,
                 (long long)top3[k].best.gain);
   }
+}
+
+// Positions in several articulation states confirmed in one Alg. 4 batch give what each
+// state's own ConfirmTopOrientations gives: the same estimates, samples, gains and best pose.
+TEST_F(OrientationScorerTest, ConfirmInStatesEqualsConfirmPerState) {
+  World w = LoadWorld(std::string(ARTICOVER_SOURCE_DIR) + "/worlds/kitchen/kitchen.yaml");
+  const WorldState closed = WorldState::Initial(w);
+  WorldState open = closed;
+  open.articulation[size_t(w.FindObject("drawer_a2"))] = 1.0;
+  open.articulation[size_t(w.FindObject("upper_b_door"))] = 1.0;
+  InfoGainParams p;
+  p.width_px = 160;
+  p.height_px = 120;
+  InfoGain ig(*ctx_, w, p);
+  PanoramaOrientationScorer scorer(*ctx_, w, p, Face(96));
+  const OrientationSamples s = OrientationSamples::ForRobot(w.robot);
+  const std::vector<StatePositions> groups = {{&closed, {Vec3(2.0, 1.5, 1.2), Vec3(1.3, 1.0, 1.6)}},
+                                              {&open, {Vec3(2.0, 1.5, 1.2), Vec3(1.3, 1.0, 1.6)}},
+                                              {&closed, {Vec3(1.3, 2.4, 1.4)}}};
+  const std::vector<ConfirmedOrientation> all =
+      ConfirmTopOrientationsInStates(scorer, ig, groups, s, 3);
+  ASSERT_EQ(all.size(), 5u);
+  size_t q = 0;
+  int64_t sum = 0;
+  for (const StatePositions& g : groups) {
+    scorer.SetState(*g.state);
+    ig.SetState(*g.state);
+    for (const ConfirmedOrientation& one :
+         ConfirmTopOrientations(scorer, ig, g.positions_W, s, 3)) {
+      const ConfirmedOrientation& c = all[q++];
+      EXPECT_EQ(c.estimates, one.estimates);
+      EXPECT_EQ(c.confirmed, one.confirmed);
+      EXPECT_EQ(c.confirmed_gains, one.confirmed_gains);
+      EXPECT_EQ(c.best.gain, one.best.gain);
+      EXPECT_EQ(c.best.yaw_rad, one.best.yaw_rad);
+      EXPECT_EQ(c.best.pitch_rad, one.best.pitch_rad);
+      sum += c.best.gain;
+    }
+  }
+  EXPECT_GT(sum, 0);
+  // The open objects change what one of the same positions sees.
+  EXPECT_TRUE(all[0].estimates != all[2].estimates || all[1].estimates != all[3].estimates);
 }
 
 }  // namespace

@@ -60,6 +60,12 @@ struct InfoGainParams {
   double max_incidence_deg = 75.0;  // texels mode: steeper views of a surface observe nothing
   double occlusion_abs_m = 0.002;   // occlusion tolerance: a surface within abs + rel * distance
   double occlusion_rel = 0.002;     //   in front of a texel centre does not hide it
+  /// GLES texels mode (compute pass): skip the blocks of samples (8 x 8 texel tiles) that cannot
+  /// count: every texel observed (at the last SetCoverage), or no view test passable (bounding
+  /// sphere outside the frustum or the range, normals beyond the incidence limit). The counts are
+  /// the same either way; false tests every sample of an ROI in view (the reference the culling is
+  /// tested against).
+  bool cull_sample_blocks = true;
 
   /// A copy with every zero filled in from `world`. Throws InputError naming the bad field
   /// (width_px/height_px < 1, FOVs outside (0, pi), near_m <= 0, far_m <= near_m,
@@ -84,6 +90,14 @@ class InfoGainEvaluator {
   virtual int64_t Evaluate(const Iso3& X_WC);
   /// IG of each pose, each against the current coverage (poses do not affect each other).
   virtual std::vector<int64_t> EvaluateBatch(const std::vector<Iso3>& X_WC) = 0;
+  /// IG of poses in several articulation states: pose k in *states[state_of[k]], each against
+  /// the current coverage, as EvaluateBatch. Leaves the evaluator in states.back() (none given:
+  /// unchanged). The default sets each state and evaluates its poses in turn; the GLES backend
+  /// evaluates them all in one batch (one synchronisation instead of one per state). Throws
+  /// InputError for a state_of entry out of range or sizes that differ.
+  virtual std::vector<int64_t> EvaluateBatchInStates(const std::vector<const WorldState*>& states,
+                                                     const std::vector<int>& state_of,
+                                                     const std::vector<Iso3>& X_WC);
   /// Marks the texels visible from X_WC observed and returns how many were newly observed.
   virtual int64_t Commit(const Iso3& X_WC) = 0;
 };
@@ -119,6 +133,9 @@ class InfoGain final : public InfoGainEvaluator {
   void SetCoverage(const CoverageState& coverage) override;
   CoverageState Coverage() const override;
   std::vector<int64_t> EvaluateBatch(const std::vector<Iso3>& X_WC) override;
+  std::vector<int64_t> EvaluateBatchInStates(const std::vector<const WorldState*>& states,
+                                             const std::vector<int>& state_of,
+                                             const std::vector<Iso3>& X_WC) override;
   int64_t Commit(const Iso3& X_WC) override;
 
  private:
