@@ -90,7 +90,9 @@ TEST(CanonicalWorldsTest, RegeneratedFilesEqualTheShippedOnes) {
     // every shipped file but the hand-written README.md comes from the generator
     for (const auto& e : fs::directory_iterator(kWorlds / kind)) {
       const std::string name = e.path().filename().string();
-      if (name != "README.md") EXPECT_EQ(generated.count(name), 1u) << name << " is not generated";
+      if (name != "README.md") {
+        EXPECT_EQ(generated.count(name), 1u) << name << " is not generated";
+      }
     }
   }
   fs::remove_all(d);
