@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/cli_util.h"
 #include "articover/core/error.h"
 #include "articover/sim/generator.h"
 #include "generator/canonical.h"
@@ -31,13 +32,6 @@ fs::path TempDir(const std::string& name) {
                      ("articover_canonical_test_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(d);
   return d;
-}
-
-std::string ReadFile(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
 }
 
 int RunCli(const std::string& args) {
@@ -58,7 +52,7 @@ std::string Shown(const std::string& line) {
 // Empty when equal; else which file and its first differing line, shipped and generated.
 std::string FirstDifference(const fs::path& shipped, const std::string& got) {
   if (!fs::exists(shipped)) return shipped.string() + " is generated but not shipped";
-  const std::string want = ReadFile(shipped);
+  const std::string want = testing::Slurp(shipped);
   if (want == got) return "";
   std::istringstream a(want), b(got);
   std::string la, lb;
@@ -84,7 +78,7 @@ TEST(CanonicalWorldsTest, RegeneratedFilesEqualTheShippedOnes) {
     for (const auto& f : files) {
       generated.insert(f.name);
       const std::string diff =
-          FirstDifference(kWorlds / kind / f.name, ReadFile(d / kind / f.name));
+          FirstDifference(kWorlds / kind / f.name, testing::Slurp(d / kind / f.name));
       EXPECT_EQ(diff, "") << diff;
     }
     // every shipped file but the hand-written README.md comes from the generator
@@ -105,7 +99,7 @@ TEST(CanonicalWorldsTest, CommandLineWritesTheShippedFiles) {
     ASSERT_EQ(RunCli("generate " + kind + " --canonical --out " + (d / kind).string()), 0);
     for (const auto& f : GenerateCanonicalWorld(kind)) {
       const std::string diff =
-          FirstDifference(kWorlds / kind / f.name, ReadFile(d / kind / f.name));
+          FirstDifference(kWorlds / kind / f.name, testing::Slurp(d / kind / f.name));
       EXPECT_EQ(diff, "") << diff;
     }
   }
