@@ -86,22 +86,7 @@ Section Dishwasher() {
 
 // Proud of the counter by 10 cm, hinged on the drawer side, opens to 115 degrees.
 Section FridgeDoor() {
-  Section s;
-  s.type = "door";
-  s.name = "fridge_door";
-  s.Td = 0.035;
-  s.door.hinge = "left";
-  s.door.mass = 8.0;
-  s.door.cost = kFridgeCost;
-  s.door.kind = "fridge_door";
-  s.door.upper = 2.0;
-  s.door.handle = "middle";
-  s.door.handle_len = 0.5;
-  s.door.handle_depth = 0.04;
-  s.door.mat = "appliance";
-  s.shelves = {0.42, 0.82, 1.22};
-  s.shelf_t = 0.006;
-  s.shelf_mat = "glass";
+  Section s = FridgeDoorSection("left");
   s.stops_mat = "carcass";
   return s;
 }

@@ -185,6 +185,26 @@ Roi SurfaceRoi(const std::string& name, const std::string& link, double x0, doub
       name, link, {(x0 + x1) / 2, (y0 + y1) / 2, z}, {x1 - x0, y1 - y0, 0.0}, std::move(reveal)};
 }
 
+Section FridgeDoorSection(const std::string& hinge) {
+  Section s;
+  s.type = "door";
+  s.name = "fridge_door";
+  s.Td = 0.035;
+  s.door.hinge = hinge;
+  s.door.mass = 8.0;
+  s.door.cost = kFridgeCost;
+  s.door.kind = "fridge_door";
+  s.door.upper = 2.0;
+  s.door.handle = "middle";
+  s.door.handle_len = 0.5;
+  s.door.handle_depth = 0.04;
+  s.door.mat = "appliance";
+  s.shelves = {0.42, 0.82, 1.22};
+  s.shelf_t = 0.006;
+  s.shelf_mat = "glass";
+  return s;
+}
+
 void Cabinet(Model& m, const std::string& name, V3 xyz, double yaw_deg, double W, double D,
              double H, double z0, const std::vector<Section>& sections, double Tc, bool plinth,
              const std::string& c) {

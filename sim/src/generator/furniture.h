@@ -45,6 +45,10 @@ struct Section {
   double depth = 0.45, travel = 0.45, mass = 4.0;
 };
 
+/// The fridge's door section (glass shelves, a long handle in the middle, 115 degrees) hinged
+/// on `hinge` ("left" or "right"); the shipped kitchen and the seeded ones share it.
+Section FridgeDoorSection(const std::string& hinge);
+
 /// A carcass with stacked sections; its link hangs off the world at xyz, turned by yaw_deg.
 void Cabinet(Model& m, const std::string& name, V3 xyz, double yaw_deg, double W, double D,
              double H, double z0, const std::vector<Section>& sections, double Tc = T,

@@ -467,22 +467,7 @@ class KitchenBuilder {
     Model& m = sc_.m;
     const size_t roi0 = m.rois.size(), obj0 = m.objects.size();
     const double cx = fridge_west_ ? fw_ / 2 : n1_ + fw_ / 2;
-    Section sec;
-    sec.type = "door";
-    sec.name = "fridge_door";
-    sec.Td = 0.035;
-    sec.door.hinge = fridge_west_ ? "right" : "left";
-    sec.door.mass = 8.0;
-    sec.door.cost = kFridgeCost;
-    sec.door.kind = "fridge_door";
-    sec.door.upper = 2.0;
-    sec.door.handle = "middle";
-    sec.door.handle_len = 0.5;
-    sec.door.handle_depth = 0.04;
-    sec.door.mat = "appliance";
-    sec.shelves = {0.42, 0.82, 1.22};
-    sec.shelf_t = 0.006;
-    sec.shelf_mat = "glass";
+    Section sec = FridgeDoorSection(fridge_west_ ? "right" : "left");
     sec.roi = fridge_roi_;
     Cabinet(m, "fridge", {cx, ry_ - 0.7, 0.0}, 0.0, fw_, 0.7, fh_, 0.02, {sec}, 0.04, false,
             "appliance");
