@@ -7,7 +7,7 @@ PKGS=(
   libbullet-dev libassimp-dev libeigen3-dev libompl-dev
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
-  libpng-dev libtinyxml2-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
+  libpng-dev zlib1g-dev libtinyxml2-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev glslang-tools clang-format
   libopencv-imgproc-dev libembree-dev
   python3 python3-dev python3-numpy python3-matplotlib pybind11-dev
