@@ -49,4 +49,13 @@ std::string Problem(const std::string& v, Choices choices) {
   return "must be one of " + list + ", got '" + v + "'";
 }
 
+GridProblem CheckGrid(const GridParams& g) {
+  if (g.inflation_radius_m < g.inscribed_radius_m) {
+    return {"inflation_radius_m", "must not be smaller than inscribed_radius_m (" +
+                                      Short(g.inscribed_radius_m) + "), got " +
+                                      Short(g.inflation_radius_m)};
+  }
+  return {};
+}
+
 }  // namespace articover

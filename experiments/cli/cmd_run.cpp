@@ -23,6 +23,7 @@
 #include "articover/experiments/closed_loop.h"
 #include "articover/experiments/external_planner.h"
 #include "articover/experiments/overrides.h"
+#include "articover/experiments/run_options.h"
 #include "articover/gpu/context.h"
 #include "articover/planner/planner.h"
 #include "articover/sim/loader.h"
@@ -308,8 +309,7 @@ const Registrar kReg{
                      "python:MODULE:CLASS (docs/external-planners.md)")
           ->capture_default_str();
       sub.add_option("--planner-timeout-s", a->planner_timeout_s,
-                     "an external planner's time for each answer; past it the run ends "
-                     "planner_failed")
+                     experiments::RunOptionHelp("planner_timeout_s"))
           ->capture_default_str();
       sub.add_option("--seed", a->seed, "seed of the planner (and of simulation noise)")
           ->capture_default_str();
@@ -319,16 +319,10 @@ const Registrar kReg{
                      "stop after this many consecutive steps that observed nothing new (0 = off)")
           ->capture_default_str();
       sub.add_option("--min-gain-fraction", a->min_gain_fraction,
-                     "a step observing fewer new texels than this fraction of the coverable "
-                     "(else total ROI) texels counts as no gain for --max-no-gain-steps")
+                     experiments::RunOptionHelp("min_gain_fraction"))
           ->capture_default_str();
-      sub.add_option("--stop", a->stop,
-                     "stop rule: utility (U < 0; default of greedy-panorama, greedy-exhaustive, "
-                     "static), gain (only when nothing is gained; default of random, "
-                     "open-all-first), coverage:F, budget:C (docs/closed_loop.md)");
-      sub.add_option("--variation", a->variation,
-                     "what the seed varies: none, start (the start pose), noise (actuation and "
-                     "pose noise)")
+      sub.add_option("--stop", a->stop, experiments::RunOptionHelp("stop"));
+      sub.add_option("--variation", a->variation, experiments::RunOptionHelp("variation"))
           ->capture_default_str();
       sub.add_option("--max-wall-s", a->max_wall_s,
                      "stop before planning once this many wall-clock seconds passed (0 = none)")

@@ -14,6 +14,7 @@
 #include <tuple>
 
 #include "articover/core/error.h"
+#include "articover/core/field_visitors.h"
 #include "articover/gpu/context.h"
 #include "cpu/utility_cpu.h"
 #include "gl/gl.h"
@@ -349,18 +350,7 @@ void AttachWorldAnchors(const std::vector<UtilityAnchor>& world_anchors,
 // Anchors
 // ------------------------------------------------------------------------------------------
 
-void AnchorOptions::Validate() const {
-  if (!(front_offset_m >= 0.0) || !std::isfinite(front_offset_m)) {
-    throw InputError("", "anchors.front_offset_m", "must be >= 0, got " + Num(front_offset_m));
-  }
-  if (!(edge_inset_m >= 0.0) || !std::isfinite(edge_inset_m)) {
-    throw InputError("", "anchors.edge_inset_m", "must be >= 0, got " + Num(edge_inset_m));
-  }
-  if (points_per_edge < 1 || points_per_edge > 16) {
-    throw InputError("", "anchors.points_per_edge",
-                     "must be in [1, 16], got " + std::to_string(points_per_edge));
-  }
-}
+void AnchorOptions::Validate() const { VisitFields(*this, FieldValidator{"anchors."}); }
 
 AnchorSet MakeUtilityAnchors(const World& world, const WorldState& state, int object,
                              const AnchorOptions& o) {

@@ -47,9 +47,9 @@ int LinkByName(const World& w, Map& m, const std::string& key, const std::string
   return link;
 }
 
-// Reads `costs:` by the CostParams field table (core/fields.h): keys, defaults and ranges are
-// the ones `--set` and the manifest use.
-struct CostReader {
+// Reads a section (`costs:`, `grid:`) by its struct's field table (core/fields.h): keys,
+// defaults and ranges are the ones `--set` and the manifest use.
+struct FieldReader {
   Map& m;
   void Real(const char* key, double& f, const char*, const RealRange& r) {
     f = m.Number(key, f);
@@ -429,23 +429,15 @@ World LoadYamlWorld(const fs::path& path, LoadContext& ctx) {
   }
 
   if (auto c = top.Child("costs")) {
-    VisitFields(w.costs, CostReader{*c});
+    VisitFields(w.costs, FieldReader{*c});
     c->Finish();
   }
 
   w.grid.inscribed_radius_m = w.robot.footprint_radius_m;
   if (auto g = top.Child("grid")) {
-    GridParams& p = w.grid;
-    p.resolution_m = g->Number("resolution_m", p.resolution_m);
-    RequirePositive(*g, "resolution_m", p.resolution_m);
-    p.inscribed_radius_m = g->Number("inscribed_radius_m", p.inscribed_radius_m);
-    RequireNonNegative(*g, "inscribed_radius_m", p.inscribed_radius_m);
-    p.inflation_radius_m = g->Number("inflation_radius_m", p.inflation_radius_m);
-    if (p.inflation_radius_m < p.inscribed_radius_m) {
-      g->FailKey("inflation_radius_m", "must not be smaller than inscribed_radius_m");
-    }
-    p.cost_scaling_factor = g->Number("cost_scaling_factor", p.cost_scaling_factor);
-    RequireNonNegative(*g, "cost_scaling_factor", p.cost_scaling_factor);
+    VisitFields(w.grid, FieldReader{*g});
+    const GridProblem p = CheckGrid(w.grid);
+    if (!p.problem.empty()) g->FailKey(p.key, p.problem);
     g->Finish();
   }
   // A composition places objects anywhere: (0, 0) may well be inside one.

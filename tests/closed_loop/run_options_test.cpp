@@ -118,6 +118,18 @@ TEST(RunOptions, KeysAndValuesOfSweeps) {
   EXPECT_THROW(CheckRunOption("min_gain_fraction", "1", "params.min_gain_fraction"), InputError);
   EXPECT_THROW(CheckRunOption("min_gain_fraction", "-0.1", "params.min_gain_fraction"), InputError);
   EXPECT_THROW(CheckRunOption("stop", "coverage:2", "params.stop"), InputError);
+  // One table gives the keys, the checks and the help of `articover run`'s options.
+  for (const std::string& k : RunOptionKeys()) EXPECT_FALSE(RunOptionHelp(k).empty()) << k;
+  EXPECT_NE(RunOptionHelp("stop").find("coverage:F"), std::string::npos);
+  EXPECT_THROW(RunOptionHelp("alpha"), std::logic_error);
+  // A spec's timeout and --planner-timeout-s are judged by one rule, in one wording.
+  try {
+    CheckRunOption("planner_timeout_s", "-1", "params.planner_timeout_s");
+    ADD_FAILURE() << "accepted a negative timeout";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "params.planner_timeout_s: must be a finite number of seconds > 0, got -1");
+  }
 }
 
 TEST(RunOptions, BadValuesStopTheRunBeforeItStarts) {

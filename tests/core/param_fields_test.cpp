@@ -4,7 +4,9 @@
 #include <string>
 
 #include "articover/core/error.h"
+#include "articover/core/field_visitors.h"
 #include "articover/experiments/overrides.h"
+#include "articover/gpu/utility.h"
 #include "articover/planner/param_fields.h"
 #include "articover/planner/plan_json.h"
 
@@ -150,4 +152,59 @@ TEST(ParamFields, CostKeysAreTheManifestsAndSetAcceptsOnlyTheirRange) {
   EXPECT_EQ(w.costs.beta, 0.5);
   EXPECT_EQ(w.costs.travel_cost_per_m, 0.0);
   EXPECT_THROW(experiments::ApplyOverrides({{"alpha", "-1"}}, w, p), InputError);
+}
+
+TEST(ParamFields, GridKeysAreTheManifestsAndSetTakesThemWithAPrefix) {
+  CostKeys k;  // GridParams' fields are reals too
+  const GridParams defaults;
+  VisitFields(defaults, k);
+  std::set<std::string> json_keys;
+  const nlohmann::json manifest = FieldsJson(defaults);
+  for (const auto& [key, value] : manifest.items()) json_keys.insert(key);
+  EXPECT_EQ(json_keys, k.keys);
+  std::set<std::string> override_keys;
+  for (const auto& info : experiments::OverrideKeys()) override_keys.insert(info.key);
+  for (const std::string& key : k.keys) EXPECT_TRUE(override_keys.count("grid_" + key)) << key;
+
+  World w;
+  PlannerParams p;
+  // Both radii in one go, through a state (inscribed 0.6 > inflation 0.55) the rule rejects.
+  experiments::ApplyOverrides({{"grid_inscribed_radius_m", "0.6"},
+                               {"grid_inflation_radius_m", "0.8"},
+                               {"grid_resolution_m", "0.1"}},
+                              w, p);
+  EXPECT_EQ(w.grid.inscribed_radius_m, 0.6);
+  EXPECT_EQ(w.grid.inflation_radius_m, 0.8);
+  EXPECT_EQ(w.grid.resolution_m, 0.1);
+  try {
+    experiments::ApplyOverrides({{"grid_inflation_radius_m", "0.5"}}, w, p);
+    FAIL() << "accepted an inflation radius below the inscribed radius";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.element(), "--set grid_inflation_radius_m");
+    EXPECT_NE(e.problem().find("inscribed_radius_m"), std::string::npos) << e.problem();
+  }
+  EXPECT_THROW(experiments::ApplyOverrides({{"grid_resolution_m", "2"}}, w, p), InputError);
+  EXPECT_THROW(experiments::ApplyOverrides({{"inflation_radius_m", "1"}}, w, p), InputError);
+}
+
+TEST(ParamFields, AnchorOptionsValidateByTheirTableAndAgreeWithThePlanner) {
+  gpu::AnchorOptions a;
+  EXPECT_NO_THROW(a.Validate());
+  const nlohmann::json j = FieldsJson(a);
+  EXPECT_EQ(j.at("points_per_edge"), 3);
+  EXPECT_EQ(j.at("world_anchors"), true);
+  a.points_per_edge = 17;
+  try {
+    a.Validate();
+    FAIL() << "accepted 17 points per edge";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "anchors.points_per_edge: must be an integer in 1..16, got 17");
+  }
+  a = gpu::AnchorOptions{};
+  a.edge_inset_m = -0.01;
+  EXPECT_THROW(a.Validate(), InputError);
+  // The planner's anchor_points_per_edge is the same field: what one rejects, the other does.
+  EXPECT_TRUE(SetAccepts("anchor_points_per_edge", "16"));
+  EXPECT_FALSE(SetAccepts("anchor_points_per_edge", "17"));
 }

@@ -185,7 +185,8 @@ TEST(YamlWorldTest, SemanticErrorsNameTheElement) {
        "no link named"},
       {"robot:\n  camera: {fov_h_deg: 200}\n", "robot.camera.fov_h_deg", "(0, 180)"},
       {"robot:\n  camera: {near_m: 1, far_m: 0.5}\n", "robot.camera.far_m", "greater than near_m"},
-      {"grid: {resolution_m: 0}\n", "grid.resolution_m", "positive"},
+      {"grid: {resolution_m: 0}\n", "grid.resolution_m", "[0.005, 1]"},
+      {"grid: {inflation_radius_m: 0.2}\n", "grid.inflation_radius_m", "inscribed_radius_m"},
       {"floor_links: [ghost]\n", "floor_links", "no link named"},
   };
   for (size_t i = 0; i < cases.size(); ++i) {

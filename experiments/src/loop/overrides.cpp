@@ -16,6 +16,7 @@ namespace articover::experiments {
 namespace {
 
 constexpr const char* kCostScalePrefix = "articulation_cost_scale.";
+constexpr const char* kGridPrefix = "grid_";
 
 struct Target {
   World& world;
@@ -77,8 +78,9 @@ struct KeyEntry {
   Setter set;
 };
 
-// Sets the CostParams field `key` (core/fields.h) of the world from `text`.
-struct AssignCost {
+// Sets the real field `key` of a struct with a field table (core/fields.h: CostParams,
+// GridParams) from `text`.
+struct AssignReal {
   const std::string& key;
   const std::string& text;
   const std::string& el;
@@ -91,13 +93,25 @@ struct AssignCost {
   }
 };
 
-// One `--set` entry per CostParams field.
+// One `--set` entry per CostParams field, under its own key.
 struct CostEntries {
   std::vector<KeyEntry>& e;
   void Real(const char* key, const double&, const char* help, const RealRange&) {
     e.push_back({{key, help},
                  [k = std::string(key)](const std::string& v, const std::string& el, Target& t) {
-                   VisitFields(t.world.costs, AssignCost{k, v, el});
+                   VisitFields(t.world.costs, AssignReal{k, v, el});
+                 }});
+  }
+};
+
+// One `--set` entry per GridParams field, as grid_KEY (the rule between the fields is checked
+// once all overrides are applied: setting both radii may pass through a state that breaks it).
+struct GridEntries {
+  std::vector<KeyEntry>& e;
+  void Real(const char* key, const double&, const char* help, const RealRange&) {
+    e.push_back({{std::string(kGridPrefix) + key, help},
+                 [k = std::string(key)](const std::string& v, const std::string& el, Target& t) {
+                   VisitFields(t.world.grid, AssignReal{k, v, el});
                  }});
   }
 };
@@ -207,22 +221,8 @@ const std::vector<KeyEntry>& Entries() {
                   "multiplies the articulation cost of the objects of kind NAME (door, drawer, "
                   "sliding_door, ...) or of the object named NAME"},
                  nullptr});  // handled specially (world-dependent suffix)
-    e.push_back({{"grid_resolution_m", "navigation grid cell size (world grid.resolution_m)"},
-                 [](const std::string& v, const std::string& el, Target& t) {
-                   const double r = Positive(v, el);
-                   if (r < 0.005 || r > 1.0) {
-                     throw InputError("", el, "must be in [0.005, 1] m, got " + v);
-                   }
-                   t.world.grid.resolution_m = r;
-                 }});
-    e.push_back({{"inflation_radius_m", "costmap inflation radius (grid.inflation_radius_m)"},
-                 [](const std::string& v, const std::string& el, Target& t) {
-                   t.world.grid.inflation_radius_m = NonNegative(v, el);
-                 }});
-    e.push_back({{"cost_scaling_factor", "costmap decay (grid.cost_scaling_factor)"},
-                 [](const std::string& v, const std::string& el, Target& t) {
-                   t.world.grid.cost_scaling_factor = NonNegative(v, el);
-                 }});
+    const GridParams grid_defaults;
+    VisitFields(grid_defaults, GridEntries{e});
     e.push_back({{"far_m", "sensing range: the camera's far plane (robot camera far_m)"},
                  [](const std::string& v, const std::string& el, Target& t) {
                    const double f = Positive(v, el);
@@ -331,6 +331,11 @@ void ApplyOverrides(const std::vector<Override>& overrides, World& world,
       if (!e.file().empty()) throw;
       throw InputError(world.source.string(), e.element(), e.problem());
     }
+  }
+  const GridProblem grid = CheckGrid(world.grid);
+  if (!grid.problem.empty()) {
+    const std::string el = (element.empty() ? "" : element + " ") + kGridPrefix + grid.key;
+    throw InputError(world.source.string(), el, grid.problem);
   }
 }
 

@@ -14,6 +14,7 @@
 #include <iterator>
 
 #include "articover/core/error.h"
+#include "articover/core/field_visitors.h"
 #include "articover/planner/plan_json.h"
 
 namespace articover::experiments {
@@ -256,10 +257,7 @@ nlohmann::json WorldSummaryJson(const World& w) {
   j["source"] = w.source.string();
   j["floor_z"] = w.floor_z;
   j["costs"] = planner::ToJson(w.costs);
-  j["grid"] = {{"resolution_m", w.grid.resolution_m},
-               {"inscribed_radius_m", w.grid.inscribed_radius_m},
-               {"inflation_radius_m", w.grid.inflation_radius_m},
-               {"cost_scaling_factor", w.grid.cost_scaling_factor}};
+  j["grid"] = FieldsJson(w.grid);
   const Robot& r = w.robot;
   j["robot"] = {{"footprint_radius_m", r.footprint_radius_m},
                 {"camera",

@@ -6,9 +6,11 @@
 #include <numbers>
 #include <optional>
 #include <random>
+#include <stdexcept>
 
 #include "articover/core/error.h"
 #include "articover/core/numbers.h"
+#include "articover/experiments/external_planner.h"
 #include "articover/gpu/navigation.h"
 #include "articover/gpu/start_repair.h"
 #include "articover/planner/planner.h"
@@ -130,16 +132,66 @@ SimulationParams WithNoise(SimulationParams params, uint64_t seed) {
   return params;
 }
 
+namespace {
+
+// The run options of a sweep spec, each once: its key, its help (the `articover run` option's)
+// and the check of its value; keys, flags, checks and help text are all read from here.
+struct RunOptionEntry {
+  const char* key;
+  const char* help;
+  void (*check)(const std::string& value, const std::string& element);
+};
+
+double FiniteOrThrow(const std::string& value, const std::string& element) {
+  const std::optional<double> v = Number(value);
+  if (!v) throw InputError("", element, "'" + value + "' is not a finite number");
+  return *v;
+}
+
+const std::vector<RunOptionEntry>& RunOptionTable() {
+  static const std::vector<RunOptionEntry> table = {
+      {"stop",
+       "stop rule: utility (U < 0; default of greedy-panorama, greedy-exhaustive, static), gain "
+       "(only when nothing is gained; default of random, open-all-first), coverage:F, budget:C "
+       "(docs/closed_loop.md)",
+       [](const std::string& v, const std::string& el) { ParseStopRule(v, el); }},
+      {"variation",
+       "what the seed varies: none, start (the start pose), noise (actuation and pose noise)",
+       [](const std::string& v, const std::string& el) { CheckVariation(v, el); }},
+      {"min_gain_fraction",
+       "a step observing fewer new texels than this fraction of the coverable (else total ROI) "
+       "texels counts as no gain for --max-no-gain-steps",
+       [](const std::string& v, const std::string& el) {
+         CheckMinGainFraction(FiniteOrThrow(v, el), el);
+       }},
+      {"planner_timeout_s",
+       "an external planner's time for each answer; past it the run ends planner_failed",
+       [](const std::string& v, const std::string& el) {
+         CheckPlannerTimeout(FiniteOrThrow(v, el), el);
+       }},
+  };
+  return table;
+}
+
+const RunOptionEntry* FindRunOption(const std::string& key) {
+  for (const RunOptionEntry& e : RunOptionTable()) {
+    if (key == e.key) return &e;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
 const std::vector<std::string>& RunOptionKeys() {
-  static const std::vector<std::string> keys = {"stop", "variation", "min_gain_fraction",
-                                                "planner_timeout_s"};
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> k;
+    for (const RunOptionEntry& e : RunOptionTable()) k.push_back(e.key);
+    return k;
+  }();
   return keys;
 }
 
-bool IsRunOptionKey(const std::string& key) {
-  const auto& k = RunOptionKeys();
-  return std::find(k.begin(), k.end(), key) != k.end();
-}
+bool IsRunOptionKey(const std::string& key) { return FindRunOption(key) != nullptr; }
 
 std::string RunOptionFlag(const std::string& key) {
   std::string flag = "--" + key;
@@ -147,23 +199,16 @@ std::string RunOptionFlag(const std::string& key) {
   return flag;
 }
 
+std::string RunOptionHelp(const std::string& key) {
+  const RunOptionEntry* e = FindRunOption(key);
+  if (!e) throw std::logic_error("RunOptionHelp: '" + key + "' is not a run option");
+  return e->help;
+}
+
 void CheckRunOption(const std::string& key, const std::string& value, const std::string& element) {
-  if (key == "stop") {
-    ParseStopRule(value, element);
-  } else if (key == "variation") {
-    CheckVariation(value, element);
-  } else if (key == "min_gain_fraction") {
-    const std::optional<double> v = Number(value);
-    if (!v) throw InputError("", element, "'" + value + "' is not a finite number");
-    CheckMinGainFraction(*v, element);
-  } else if (key == "planner_timeout_s") {
-    const std::optional<double> v = Number(value);
-    if (!v || !(*v > 0.0)) {
-      throw InputError("", element, "'" + value + "' is not a number of seconds > 0");
-    }
-  } else {
-    throw InputError("", element, "'" + key + "' is not a run option");
-  }
+  const RunOptionEntry* e = FindRunOption(key);
+  if (!e) throw InputError("", element, "'" + key + "' is not a run option");
+  e->check(value, element);
 }
 
 void CheckMinGainFraction(double fraction, const std::string& option) {

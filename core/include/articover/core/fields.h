@@ -2,8 +2,9 @@
 // Field tables: a parameter struct lists each field once with its key, meaning and valid values
 // (VisitFields), and its manifest JSON, its validation, its file reader and its `--set` keys are
 // visitors of that one list, so they cannot disagree. The valid-value descriptions and their
-// one wording of "what is wrong" are here; the tables are next to their structs (CostParams
-// below, PlannerParams in planner/param_fields.h).
+// one wording of "what is wrong" are here; the tables are next to their structs (CostParams and
+// GridParams below, PlannerParams in planner/param_fields.h, AnchorOptions in gpu/utility.h).
+// The visitors every table shares (validation, JSON) are in core/field_visitors.h.
 #include <climits>
 #include <concepts>
 #include <initializer_list>
@@ -52,5 +53,30 @@ void VisitFields(C& c, V&& v) {
   v.Real("inflation_weight", c.inflation_weight,
          "weight of the inflation cost (costs.inflation_weight)", non_negative);
 }
+
+/// GridParams (world file `grid:`, `--set grid_KEY`): v.Real(key, field, help, RealRange). The
+/// one rule between fields is CheckGrid's.
+template <class G, class V>
+requires std::same_as<std::remove_const_t<G>, GridParams>
+void VisitFields(G& g, V&& v) {
+  const RealRange non_negative{0.0, std::numeric_limits<double>::infinity()};
+  // Below 5 mm the grids of a room outgrow memory; above 1 m a doorway is no longer a cell.
+  v.Real("resolution_m", g.resolution_m, "navigation grid cell size (world grid.resolution_m)",
+         RealRange{0.005, 1.0});
+  v.Real("inscribed_radius_m", g.inscribed_radius_m,
+         "costmap inscribed radius (grid.inscribed_radius_m; default: the robot footprint)",
+         non_negative);
+  v.Real("inflation_radius_m", g.inflation_radius_m,
+         "costmap inflation radius (grid.inflation_radius_m)", non_negative);
+  v.Real("cost_scaling_factor", g.cost_scaling_factor, "costmap decay (grid.cost_scaling_factor)",
+         non_negative);
+}
+
+/// The rule between GridParams fields: "" or what is wrong, naming the key it blames.
+struct GridProblem {
+  std::string key;
+  std::string problem;
+};
+GridProblem CheckGrid(const GridParams& g);
 
 }  // namespace articover

@@ -56,6 +56,8 @@ const std::vector<std::string>& RunOptionKeys();
 bool IsRunOptionKey(const std::string& key);
 /// The `articover run` option of a run-option key ("--stop", ...).
 std::string RunOptionFlag(const std::string& key);
+/// The help text of that option (std::logic_error for a key that is not a run option).
+std::string RunOptionHelp(const std::string& key);
 /// Validates a run option's value: InputError("", element, ...) when it is not one.
 void CheckRunOption(const std::string& key, const std::string& value, const std::string& element);
 /// --min-gain-fraction: a finite number in [0, 1).

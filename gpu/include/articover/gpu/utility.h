@@ -34,6 +34,7 @@
 #include <utility>
 #include <vector>
 
+#include "articover/core/fields.h"
 #include "articover/core/pricing.h"
 #include "articover/core/world.h"
 #include "articover/gpu/grid.h"
@@ -68,8 +69,27 @@ struct AnchorOptions {
   int points_per_edge = 3;       // heights at (k + 1) / (n + 1) of the opening's height
   bool inside_opening = false;   // also one windowed anchor inside each opening
   bool world_anchors = true;     // also World::panorama_anchors (posed with their link)
-  void Validate() const;         // InputError naming the field
+  void Validate() const;         // InputError naming the field as anchors.KEY
 };
+
+/// Anchors per opening edge: more than 16 adds panoramas, not information (they overlap).
+inline constexpr IntRange kAnchorPointsPerEdge{1, 16};
+
+/// AnchorOptions' field table (core/fields.h): Validate and the JSON of the utility command's
+/// parameters are its visitors.
+template <class A, class V>
+requires std::same_as<std::remove_const_t<A>, AnchorOptions>
+void VisitFields(A& a, V&& v) {
+  const RealRange non_negative{0.0, std::numeric_limits<double>::infinity()};
+  v.Real("front_offset_m", a.front_offset_m, "in front of the opening plane (outward)",
+         non_negative);
+  v.Real("edge_inset_m", a.edge_inset_m, "from the edge towards the opening's centre",
+         non_negative);
+  v.Int("points_per_edge", a.points_per_edge, "panorama anchors per opening edge",
+        kAnchorPointsPerEdge);
+  v.Flag("inside_opening", a.inside_opening, "also one windowed anchor inside each opening");
+  v.Flag("world_anchors", a.world_anchors, "also the world's panorama_anchors");
+}
 
 struct AnchorSet {
   std::vector<UtilityAnchor> anchors;

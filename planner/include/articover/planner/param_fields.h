@@ -8,6 +8,7 @@
 #include <type_traits>
 
 #include "articover/core/fields.h"
+#include "articover/gpu/utility.h"
 #include "articover/planner/planner.h"
 
 namespace articover::planner {
@@ -68,7 +69,7 @@ void VisitFields(P& p, V&& v) {
          "texels mode: steepest incidence that still observes", RealRange{0.0, 90.0, true, false});
   v.Int("panorama_width_px", p.panorama_width_px, "Alg. 5 panorama width", IntRange{4, INT_MAX, 4});
   v.Int("anchor_points_per_edge", p.anchor_points_per_edge,
-        "panorama anchors per opening edge (Alg. 6)", IntRange{1});
+        "panorama anchors per opening edge (Alg. 6)", gpu::kAnchorPointsPerEdge);
   v.Flag("stop_on_negative_utility", p.stop_on_negative_utility,
          "the planner stops on U < 0 (set by the stop rule; must agree with it)");
 }
