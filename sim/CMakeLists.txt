@@ -5,6 +5,7 @@
 file(GLOB ARTICOVER_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/generator/*.cpp)
 add_library(articover_sim STATIC ${ARTICOVER_SIM_SOURCES})
+articover_precompile_headers(articover_sim)
 target_include_directories(articover_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(articover_sim
   PUBLIC articover_core
