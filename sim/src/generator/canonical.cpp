@@ -24,47 +24,9 @@ void SetStart(Model& m, double x, double y, double yaw_deg) {
   m.start_yaw_deg = yaw_deg;
 }
 
-Section Door(const std::string& name, const std::string& hinge, double upper = 1.6) {
-  Section s;
-  s.type = "door";
-  s.name = name;
-  s.shelves = {0.32};
-  s.door.hinge = hinge;
-  s.door.upper = upper;
-  return s;
-}
-
-Section Drawer(const std::string& name, double h, double mass, double depth = 0.45) {
-  Section s;
-  s.type = "drawer";
-  s.name = name;
-  s.h = h;
-  s.mass = mass;
-  s.depth = depth;
-  s.travel = depth;
-  return s;
-}
-
-Section DoubleDoor(const std::string& left, const std::string& right, double mass,
-                   const std::string& handle) {
-  Section s;
-  s.type = "double";
-  s.name = left;
-  s.name_r = right;
-  s.door.mass = mass;
-  s.door.handle = handle;
-  return s;
-}
-
-Section Panel() {
-  Section s;
-  s.type = "panel";
-  return s;
-}
-
 // A wall cabinet's door: one shelf without an ROI, the ROI on the bottom only.
 Section UpperDoor(const std::string& name, const std::string& hinge, double upper = 1.6) {
-  Section s = Door(name, hinge, upper);
+  Section s = DoorSection(name, hinge, upper);
   s.shelves = {0.33};
   s.shelf_roi = false;
   s.door.mass = 3.5;
@@ -95,22 +57,23 @@ Section FridgeDoor() {
 void KitchenBaseCabinets(Model& m, double RY) {
   const double zb = 0.1, Hb = 0.77, Db = 0.6;  // plinth, carcass height, depth (top at 0.87)
   const double fy = RY - Db;                   // front plane of the back row
-  Section corner = Panel();
+  Section corner = PanelSection();
   corner.roi = false;
   Cabinet(m, "base_corner", {0.325, fy, 0.0}, 0.0, 0.65, Db, Hb, zb, {corner});
-  Cabinet(m, "base_a", {0.95, fy, 0.0}, 0.0, 0.6, Db, Hb, zb, {Door("base_a_door", "left")});
+  Cabinet(m, "base_a", {0.95, fy, 0.0}, 0.0, 0.6, Db, Hb, zb, {DoorSection("base_a_door", "left")});
   Cabinet(m, "sink", {1.55, fy, 0.0}, 0.0, 0.6, Db, Hb, zb,
-          {DoubleDoor("sink_door_l", "sink_door_r", 3.0, "top")});
+          {DoubleDoorSection("sink_door_l", "sink_door_r", 3.0, "top")});
   Cabinet(m, "dishwasher", {2.15, fy, 0.0}, 0.0, 0.6, Db, Hb, zb, {Dishwasher()}, T, true, "steel");
   Cabinet(m, "drawers_a", {2.75, fy, 0.0}, 0.0, 0.6, Db, Hb, zb,
-          {Drawer("drawer_a3", 0.0, 4.0), Drawer("drawer_a2", 0.22, 3.5),
-           Drawer("drawer_a1", 0.16, 2.5)});  // numbered from the top
+          {DrawerSection("drawer_a3", 0.0, 4.0), DrawerSection("drawer_a2", 0.22, 3.5),
+           DrawerSection("drawer_a1", 0.16, 2.5)});  // numbered from the top
   Cabinet(m, "fridge", {3.4, RY - 0.7, 0.0}, 0.0, 0.7, 0.7, 1.85, 0.02, {FridgeDoor()}, 0.04, false,
           "appliance");
   // corner doors stop at 89 degrees: past 90 they would hit the neighbouring carcass front
-  Cabinet(m, "base_b", {Db, 3.1, 0.0}, 90.0, 0.6, Db, Hb, zb, {Door("base_b_door", "right", 1.55)});
+  Cabinet(m, "base_b", {Db, 3.1, 0.0}, 90.0, 0.6, Db, Hb, zb,
+          {DoorSection("base_b_door", "right", 1.55)});
   Cabinet(m, "drawers_b", {Db, 2.5, 0.0}, 90.0, 0.6, Db, Hb, zb,
-          {Drawer("drawer_b2", 0.0, 4.0), Drawer("drawer_b1", 0.3, 3.5)});
+          {DrawerSection("drawer_b2", 0.0, 4.0), DrawerSection("drawer_b1", 0.3, 3.5)});
   // countertops (a plain-view ROI on the back one)
   m.AddLink("countertop", "world");
   m.Box("countertop", "back", {0.0, fy - 0.02, zb + Hb}, {3.05, RY, zb + Hb + 0.03}, "counter");
@@ -124,7 +87,7 @@ void KitchenBaseCabinets(Model& m, double RY) {
 void KitchenWallCabinets(Model& m, double RY) {
   const double zu = 1.40, Hu = 0.7, Du = 0.35;
   const double fu = RY - Du;
-  Cabinet(m, "upper_corner", {0.2, fu, 0.0}, 0.0, 0.4, Du, Hu, zu, {Panel()}, T, false);
+  Cabinet(m, "upper_corner", {0.2, fu, 0.0}, 0.0, 0.4, Du, Hu, zu, {PanelSection()}, T, false);
   Cabinet(m, "upper_a", {0.7, fu, 0.0}, 0.0, 0.6, Du, Hu, zu, {UpperDoor("upper_a_door", "left")},
           T, false);
   Cabinet(m, "upper_b", {1.3, fu, 0.0}, 0.0, 0.6, Du, Hu, zu, {UpperDoor("upper_b_door", "right")},
@@ -147,11 +110,12 @@ void OfficeDesk(Model& m, double RY) {
   m.Box("desk", "monitor_foot", {-0.1, 0.4, 0.75}, {0.1, 0.55, 0.76}, "dark");
   m.rois.push_back({"desk_top", "desk", {0.0, 0.22, 0.75 + ROI_LIFT}, {1.3, 0.36, 0.0}, {}});
   Cabinet(m, "pedestal", {1.49, RY - 0.7, 0.0}, 0.0, 0.42, 0.6, 0.7, 0.02,
-          {Drawer("desk_drawer_2", 0.0, 3.5), Drawer("desk_drawer_1", 0.14, 2.0)});
+          {DrawerSection("desk_drawer_2", 0.0, 3.5), DrawerSection("desk_drawer_1", 0.14, 2.0)});
   // filing cabinet (3 drawers) next to the desk
   Cabinet(m, "filing", {2.35, RY - 0.6, 0.0}, 0.0, 0.45, 0.6, 1.02, 0.03,
-          {Drawer("filing_drawer_3", 0.0, 4.5, 0.5), Drawer("filing_drawer_2", 0.0, 4.0, 0.5),
-           Drawer("filing_drawer_1", 0.0, 3.5, 0.5)},
+          {DrawerSection("filing_drawer_3", 0.0, 4.5, 0.5),
+           DrawerSection("filing_drawer_2", 0.0, 4.0, 0.5),
+           DrawerSection("filing_drawer_1", 0.0, 3.5, 0.5)},
           T, true, "steel");
 }
 
@@ -210,7 +174,7 @@ Model BuildCanonicalOffice() {
   FloorAndWalls(m, 0.0, 0.0, RX, RY, {{'S', 2.9, 3.8}});
   OfficeDesk(m, RY);
   // wardrobe against the west wall, two hinged doors, shelf at 1.0 m
-  Section wardrobe = DoubleDoor("wardrobe_door_l", "wardrobe_door_r", 6.0, "middle");
+  Section wardrobe = DoubleDoorSection("wardrobe_door_l", "wardrobe_door_r", 6.0, "middle");
   wardrobe.shelves = {0.95};
   Cabinet(m, "wardrobe", {0.6, 1.1, 0.0}, 90.0, 1.0, 0.6, 2.0, 0.04, {wardrobe});
   m.Cyl("wardrobe", "rail", {0.0, 0.3, 1.8}, 0.012, 0.92, "steel",
@@ -235,9 +199,9 @@ Model BuildCanonicalOffice() {
 namespace {
 
 // The header comments of a shipped world's files.
-std::string Header(const std::string& kind) {
-  return "Generated by `articover generate " + kind +
-         " --canonical` (sim/src/generator/canonical.cpp); regenerate, do not edit.";
+std::string Header(const std::string& kind, const std::string& source = "canonical.cpp") {
+  return "Generated by `articover generate " + kind + " --canonical` (sim/src/generator/" + source +
+         "); regenerate, do not edit.";
 }
 std::string ColladaHeader() {
   return "Generated by `articover generate compat_cupboard --canonical`";

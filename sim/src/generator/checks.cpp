@@ -6,25 +6,9 @@
 #include <set>
 
 #include "format.h"
+#include "frames.h"
 
 namespace articover::gen {
-namespace {
-
-Eigen::Matrix3d RotRpy(const V3& rpy) {
-  return (Eigen::AngleAxisd(rpy[2], Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(rpy[1], Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(rpy[0], Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
-}
-
-Eigen::Isometry3d JointOrigin(const MJoint& j) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = Eigen::Vector3d(j.xyz[0], j.xyz[1], j.xyz[2]);
-  X.linear() = RotRpy(j.rpy);
-  return X;
-}
-
-}  // namespace
 
 std::vector<Eigen::Isometry3d> LinkPosesOf(const Model& m, const std::map<std::string, double>& p) {
   std::vector<Eigen::Isometry3d> pose(m.links.size(), Eigen::Isometry3d::Identity());
@@ -160,7 +144,7 @@ std::vector<Obb> WorldBoxes(const Model& m, const std::map<std::string, double>&
       Obb b;
       b.c = pose[li] * Eigen::Vector3d(s.center[0], s.center[1], s.center[2]);
       b.ax = pose[li].linear();
-      if (s.rpy != V3{}) b.ax = b.ax * RotRpy(s.rpy);
+      if (s.rpy != V3{}) b.ax = b.ax * RpyMatrix(s.rpy);
       b.h = Eigen::Vector3d(s.size[0], s.size[1], s.size[2]) * 0.5;
       const Eigen::Vector3d ext = b.ax.cwiseAbs() * b.h;
       b.lo = b.c - ext;

@@ -185,6 +185,44 @@ Roi SurfaceRoi(const std::string& name, const std::string& link, double x0, doub
       name, link, {(x0 + x1) / 2, (y0 + y1) / 2, z}, {x1 - x0, y1 - y0, 0.0}, std::move(reveal)};
 }
 
+Section DoorSection(const std::string& name, const std::string& hinge, double upper) {
+  Section s;
+  s.type = "door";
+  s.name = name;
+  s.shelves = {0.32};
+  s.door.hinge = hinge;
+  s.door.upper = upper;
+  return s;
+}
+
+Section DrawerSection(const std::string& name, double h, double mass, double depth) {
+  Section s;
+  s.type = "drawer";
+  s.name = name;
+  s.h = h;
+  s.mass = mass;
+  s.depth = depth;
+  s.travel = depth;
+  return s;
+}
+
+Section DoubleDoorSection(const std::string& left, const std::string& right, double mass,
+                          const std::string& handle) {
+  Section s;
+  s.type = "double";
+  s.name = left;
+  s.name_r = right;
+  s.door.mass = mass;
+  s.door.handle = handle;
+  return s;
+}
+
+Section PanelSection() {
+  Section s;
+  s.type = "panel";
+  return s;
+}
+
 Section FridgeDoorSection(const std::string& hinge) {
   Section s;
   s.type = "door";

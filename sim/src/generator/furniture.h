@@ -45,6 +45,19 @@ struct Section {
   double depth = 0.45, travel = 0.45, mass = 4.0;
 };
 
+/// A hinged door section with one shelf 0.32 m above the opening bottom.
+Section DoorSection(const std::string& name, const std::string& hinge, double upper = 1.6);
+
+/// A drawer section of opening height h (0: share the rest) and full extension (travel = depth).
+Section DrawerSection(const std::string& name, double h, double mass, double depth = 0.45);
+
+/// Two doors hinged at the outer edges, meeting in the middle.
+Section DoubleDoorSection(const std::string& left, const std::string& right, double mass,
+                          const std::string& handle);
+
+/// A fixed front (a blind corner).
+Section PanelSection();
+
 /// The fridge's door section (glass shelves, a long handle in the middle, 115 degrees) hinged
 /// on `hinge` ("left" or "right"); the shipped kitchen and the seeded ones share it.
 Section FridgeDoorSection(const std::string& hinge);

@@ -11,8 +11,6 @@
 namespace articover::gen {
 namespace {
 
-using M3 = std::array<std::array<double, 3>, 3>;
-
 M3 RotRpy(const V3& rpy) {
   const double cr = std::cos(rpy[0]), sr = std::sin(rpy[0]), cp = std::cos(rpy[1]),
                sp = std::sin(rpy[1]), cy = std::cos(rpy[2]), sy = std::sin(rpy[2]);
@@ -56,8 +54,9 @@ V3 ShapeMoments(const Shape& s, double mi) {
   return {mi * (3 * r * r + L * L) / 12, mi * (3 * r * r + L * L) / 12, mi * r * r / 2};
 }
 
-// Mass (the link's, else from the density), centre of mass and inertia tensor about it: the
-// shapes' volumes share the mass, moved to the centre of mass with the parallel-axis theorem.
+}  // namespace
+
+// The shapes' volumes share the mass, moved to the centre of mass with the parallel-axis theorem.
 void Inertial(const MLink& link, double& M, V3& com, M3& I) {
   double vol = 0;
   for (const auto& s : link.shapes) vol += Volume(s);
@@ -77,6 +76,8 @@ void Inertial(const MLink& link, double& M, V3& com, M3& I) {
       for (int b = 0; b < 3; ++b) I[a][b] += Il[a][b] + mi * ((a == b ? dd : 0.0) - dv[a] * dv[b]);
   }
 }
+
+namespace {
 
 void WriteLink(std::ostringstream& o, const MLink& link) {
   o << "  <link name=\"" << link.name << "\">\n";
@@ -133,7 +134,10 @@ void WriteRoisAndObjects(std::ostringstream& o, const Model& m) {
   }
 }
 
-void WriteReachableAndRobot(std::ostringstream& o, const Model& m) {
+}  // namespace
+
+std::string ReachableAndRobotYaml(const Model& m) {
+  std::ostringstream o;
   o << "\nreachable:\n";
   for (const auto& r : m.reachable) {
     o << "  - name: " << r.name
@@ -157,9 +161,19 @@ void WriteReachableAndRobot(std::ostringstream& o, const Model& m) {
       o << "  - {name: " << a.name << ", link: " << a.link << ", position_m: " << Yv(a.position)
         << "}\n";
   }
+  return o.str();
 }
 
-}  // namespace
+std::string CostsAndGridYaml(const std::vector<std::string>& gain_comment) {
+  std::ostringstream o;
+  o << "\n";
+  for (const auto& line : gain_comment) o << line << "\n";
+  o << "costs:\n  alpha: 1.0\n  gain_per_texel: 1.0e-3\n  beta: 1.0\n"
+    << "  travel_cost_per_m: 0.1\n  inflation_weight: 1.0\n\n"
+    << "grid:\n  resolution_m: 0.05\n  inscribed_radius_m: 0.3\n  inflation_radius_m: 0.55\n"
+    << "  cost_scaling_factor: 10.0\n";
+  return o.str();
+}
 
 std::string WriteUrdf(const Model& m, const std::string& header) {
   std::ostringstream o;
@@ -189,13 +203,7 @@ std::string WriteYaml(const Model& m, const YamlText& text) {
   o << "name: " << m.name << "\nurdf: " << text.urdf
     << "\nfloor_z_m: 0.0\nfloor_links: [floor]\n\n";
   WriteRoisAndObjects(o, m);
-  WriteReachableAndRobot(o, m);
-  o << "\n";
-  for (const auto& line : text.gain_comment) o << line << "\n";
-  o << "costs:\n  alpha: 1.0\n  gain_per_texel: 1.0e-3\n  beta: 1.0\n"
-    << "  travel_cost_per_m: 0.1\n  inflation_weight: 1.0\n\n"
-    << "grid:\n  resolution_m: 0.05\n  inscribed_radius_m: 0.3\n  inflation_radius_m: 0.55\n"
-    << "  cost_scaling_factor: 10.0\n";
+  o << ReachableAndRobotYaml(m) << CostsAndGridYaml(text.gain_comment);
   return o.str();
 }
 
