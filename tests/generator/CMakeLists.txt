@@ -12,3 +12,7 @@ target_compile_definitions(canonical_worlds_test PRIVATE ARTICOVER_BIN="$<TARGET
 add_dependencies(canonical_worlds_test articover)
 # The visibility check's own test reaches the builder's internal headers.
 target_include_directories(canonical_worlds_test PRIVATE ${PROJECT_SOURCE_DIR}/sim/src)
+# The builder's mesh files (assimp's exporters, Z-up Collada): same bytes every time, read back
+# through the loader's assimp import in place (CPU only).
+articover_add_test(NAME mesh_export_test SOURCES mesh_export_test.cpp LIBS articover_sim)
+target_include_directories(mesh_export_test PRIVATE ${PROJECT_SOURCE_DIR}/sim/src)
