@@ -389,7 +389,9 @@ World LoadYamlWorld(const fs::path& path, LoadContext& ctx) {
   }
   if (roi) roi->Finish();
   if (w.rois.empty() && L.urdf) AddMarkedRois(*L.urdf, w, texels_per_m, L.file);
-  if (w.rois.empty()) {
+  // A composition may mark no ROI, as a bare URDF may: info and render take it, and commands
+  // that need ROIs say so (RequireRoiTexels).
+  if (w.rois.empty() && composition.empty()) {
     throw InputError(L.file, "roi",
                      "the world has no region of interest: add roi.surfaces (or mark URDF "
                      "visuals with a name or material starting with 'roi')");

@@ -140,6 +140,16 @@ TEST(ComposeTest, MarkedRoisOfObjectsAreUsedWithoutSurfaces) {
   EXPECT_EQ(w.rois[0].link, w.FindLink("b/drawer"));
 }
 
+// A composition may mark no ROI, as a bare URDF may: it loads (info and render take it), and
+// the commands that need ROIs say so.
+TEST(ComposeTest, CompositionWithoutRoisLoads) {
+  Scene scene;
+  const World w = LoadWorld(scene.dir.Write(
+      "bare.yaml", "objects:\n  - {name: a, urdf: a/cabinet_a.urdf}\nroom: {size_m: [3, 3]}\n"));
+  EXPECT_TRUE(w.rois.empty());
+  EXPECT_EQ(w.objects.size(), 1u);
+}
+
 TEST(ComposeTest, ScaleAppliesToJointOriginsAndPrismaticTravel) {
   Scene scene;
   const World w = LoadWorld(scene.World(
