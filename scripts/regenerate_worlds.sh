@@ -7,6 +7,6 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${1:-build/bin/articover}
 [ -x "$bin" ] || { echo "regenerate_worlds: $bin not found (build the articover target)" >&2; exit 1; }
-for kind in cupboard kitchen office compat_cupboard; do
+for kind in cupboard kitchen office compat_cupboard apartment; do
   "$bin" generate "$kind" --canonical --out "worlds/$kind"
 done

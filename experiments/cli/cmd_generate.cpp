@@ -2,7 +2,7 @@
 // DIR/KIND.yaml), loads it back and checks it, and prints what it contains. KIND: kitchen.
 // articover generate KIND --canonical --out DIR: writes the shipped world KIND (the files under
 // worlds/KIND/, byte for byte), checks its model and loads it back. KIND: cupboard, kitchen,
-// office, compat_cupboard.
+// office, compat_cupboard, apartment.
 #include <cctype>
 #include <cstdio>
 #include <filesystem>
@@ -163,7 +163,7 @@ const articover::cli::Registrar kReg{
       auto a = std::make_shared<GenerateArgs>();
       sub.add_option("kind", a->kind,
                      "what to generate: kitchen (seeded); with --canonical: cupboard, kitchen, "
-                     "office or compat_cupboard")
+                     "office, compat_cupboard or apartment")
           ->required();
       CLI::Option* seed = sub.add_option(
           "--seed", a->seed,

@@ -15,4 +15,12 @@ target_include_directories(canonical_worlds_test PRIVATE ${PROJECT_SOURCE_DIR}/s
 # The builder's mesh files (assimp's exporters, Z-up Collada): same bytes every time, read back
 # through the loader's assimp import in place (CPU only).
 articover_add_test(NAME mesh_export_test SOURCES mesh_export_test.cpp LIBS articover_sim)
-target_include_directories(mesh_export_test PRIVATE ${PROJECT_SOURCE_DIR}/sim/src)
+# One fixture per asset convention (Habitat, ROS, PartNet-Mobility, SolidWorks, centred OBJ,
+# glTF/GLB), written by the convention writers and loaded through a world YAML (CPU only).
+articover_add_test(NAME conventions_test SOURCES conventions_test.cpp LIBS articover_sim)
+# The shipped apartment loads as its model says: every object's geometry and motion, handles,
+# names, start and reachable floor (CPU only).
+articover_add_test(NAME apartment_test SOURCES apartment_test.cpp LIBS articover_sim)
+foreach(_t mesh_export_test conventions_test apartment_test)
+  target_include_directories(${_t} PRIVATE ${PROJECT_SOURCE_DIR}/sim/src)
+endforeach()

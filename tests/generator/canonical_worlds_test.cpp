@@ -81,9 +81,11 @@ TEST(CanonicalWorldsTest, RegeneratedFilesEqualTheShippedOnes) {
           FirstDifference(kWorlds / kind / f.name, testing::Slurp(d / kind / f.name));
       EXPECT_EQ(diff, "") << diff;
     }
-    // every shipped file but the hand-written README.md comes from the generator
-    for (const auto& e : fs::directory_iterator(kWorlds / kind)) {
-      const std::string name = e.path().filename().string();
+    // every shipped file but the hand-written README.md comes from the generator (the
+    // apartment's objects sit in folders of their own)
+    for (const auto& e : fs::recursive_directory_iterator(kWorlds / kind)) {
+      if (!e.is_regular_file()) continue;
+      const std::string name = fs::relative(e.path(), kWorlds / kind).generic_string();
       if (name != "README.md") {
         EXPECT_EQ(generated.count(name), 1u) << name << " is not generated";
       }

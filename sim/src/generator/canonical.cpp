@@ -2,6 +2,7 @@
 
 #include <numbers>
 
+#include "apartment.h"
 #include "articover/core/error.h"
 #include "checks.h"
 #include "furniture.h"
@@ -215,22 +216,24 @@ gen::Model CanonicalModel(const std::string& kind) {
   if (kind == "cupboard" || kind == "compat_cupboard") return gen::BuildCanonicalCupboard();
   if (kind == "kitchen") return gen::BuildCanonicalKitchen();
   if (kind == "office") return gen::BuildCanonicalOffice();
-  throw InputError(
-      "", "kind",
-      "unknown shipped world '" + kind + "' (known: cupboard, kitchen, office, compat_cupboard)");
+  if (kind == "apartment") return gen::BuildApartmentModel();
+  throw InputError("", "kind",
+                   "unknown shipped world '" + kind +
+                       "' (known: cupboard, kitchen, office, compat_cupboard, apartment)");
 }
 
 }  // namespace
 
 const std::vector<std::string>& CanonicalWorlds() {
-  static const std::vector<std::string> kinds = {"cupboard", "kitchen", "office",
-                                                 "compat_cupboard"};
+  static const std::vector<std::string> kinds = {"cupboard", "kitchen", "office", "compat_cupboard",
+                                                 "apartment"};
   return kinds;
 }
 
 std::vector<WorldFile> GenerateCanonicalWorld(const std::string& kind) {
   const gen::Model m = CanonicalModel(kind);
   if (kind == "compat_cupboard") return gen::WriteCompatCupboard(m, ColladaHeader());
+  if (kind == "apartment") return gen::WriteApartment(Header(kind, "apartment.cpp"), kGainComment);
   const std::string urdf = kind + ".urdf";
   return {{urdf, gen::WriteUrdf(m, Header(kind))},
           {kind + ".yaml", gen::WriteYaml(m, {Header(kind), urdf, kGainComment})}};

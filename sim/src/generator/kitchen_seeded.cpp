@@ -668,6 +668,7 @@ void WriteWorldFiles(const std::vector<WorldFile>& files, const std::filesystem:
   }
   for (const auto& file : files) {
     const std::filesystem::path p = dir / file.name;
+    std::filesystem::create_directories(p.parent_path(), ec);  // an object's folder
     std::ofstream f(p, std::ios::binary | std::ios::trunc);
     if (!f) throw InputError(p.string(), "--out", "cannot write the file");
     f << file.bytes;
