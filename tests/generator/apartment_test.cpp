@@ -11,6 +11,8 @@
 #include <set>
 #include <string>
 
+#include "../common/cli_util.h"
+#include "../sim/test_util.h"
 #include "articover/sim/loader.h"
 #include "generator/apartment.h"
 #include "generator/checks.h"
@@ -23,7 +25,7 @@ namespace {
 const std::filesystem::path kApartment =
     std::filesystem::path(ARTICOVER_SOURCE_DIR) / "worlds/apartment/apartment.yaml";
 
-class ApartmentTest : public testing::Test {
+class ApartmentTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     world_ = new World(LoadWorld(kApartment));
@@ -120,6 +122,15 @@ TEST_F(ApartmentTest, ContainersHideWhatTheyHold) {
                shapes.end());
   ASSERT_EQ(shapes.size(), before - 1);
   EXPECT_FALSE(gen::CheckVisibility(leaky).empty());
+}
+
+// Mutated apartment YAMLs (beside a copy of its object files) load or fail with an InputError,
+// whatever key of which convention the mutation hits.
+TEST_F(ApartmentTest, MutatedApartmentsNeverCrash) {
+  test::TempDir dir;
+  std::filesystem::copy(kApartment.parent_path(), dir.path(),
+                        std::filesystem::copy_options::recursive);
+  test::LoadMutants(dir, "apartment.yaml", testing::Slurp(kApartment), 40, 11);
 }
 
 }  // namespace
