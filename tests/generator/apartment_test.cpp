@@ -14,6 +14,7 @@
 #include "../common/cli_util.h"
 #include "../sim/test_util.h"
 #include "articover/sim/loader.h"
+#include "articover/sim/physics.h"
 #include "generator/apartment.h"
 #include "generator/checks.h"
 #include "generator/frames.h"
@@ -122,6 +123,19 @@ TEST_F(ApartmentTest, ContainersHideWhatTheyHold) {
                shapes.end());
   ASSERT_EQ(shapes.size(), before - 1);
   EXPECT_FALSE(gen::CheckVisibility(leaky).empty());
+}
+
+// Bullet opens every articulated object fully, each from the closed room, whatever frames its
+// file has (Habitat's Y-up links, PartNet's turned and scaled ones), and closes it again.
+TEST_F(ApartmentTest, EveryArticulationOpensInTheSimulation) {
+  for (size_t k = 0; k < world_->objects.size(); ++k) {
+    SCOPED_TRACE(world_->objects[k].name);
+    Simulation sim(*world_, WorldState::Initial(*world_));
+    const ExecutionResult open = sim.MoveArticulation(int(k), 1.0);
+    EXPECT_TRUE(open.reached) << open.blocked_by;
+    EXPECT_NEAR(open.achieved.articulation[k], 1.0, 0.01);
+    EXPECT_TRUE(sim.MoveArticulation(int(k), 0.0).reached);
+  }
 }
 
 // Mutated apartment YAMLs (beside a copy of its object files) load or fail with an InputError,
