@@ -12,4 +12,11 @@ function(articover_precompile_headers target)
     <algorithm> <cmath> <cstdint> <filesystem> <functional> <map> <memory> <optional> <set>
     <sstream> <string> <unordered_map> <vector>
     <Eigen/Core> <Eigen/Geometry> <nlohmann/json.hpp> ${ARGN})
+  # With the standard headers precompiled, GCC 12's -O3 inliner reports std::string's own
+  # memcpy in string concatenations as out of bounds (a known false-positive class of
+  # -Warray-bounds; the same files compiled from plain includes give no warning). The bounds
+  # stay checked where it matters: by ASan in `make test-asan` and by clang in `make fuzz`.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${target} PRIVATE -Wno-array-bounds)
+  endif()
 endfunction()
