@@ -71,7 +71,7 @@ find_package(pybind11 2.10 REQUIRED CONFIG)
 include(cmake/ExternalBaselines.cmake)
 
 include(cmake/EmbedShaders.cmake)
-include(cmake/PrecompiledHeaders.cmake)
+include(cmake/LightOptimization.cmake)
 
 add_subdirectory(core)
 add_subdirectory(sim)

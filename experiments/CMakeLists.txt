@@ -7,7 +7,7 @@ set(_src ${CMAKE_CURRENT_SOURCE_DIR}/src)
 file(GLOB_RECURSE ARTICOVER_EXP_SOURCES CONFIGURE_DEPENDS ${_src}/loop/*.cpp ${_src}/sweep/*.cpp
      ${_src}/report/*.cpp ${_src}/quality/*.cpp)
 add_library(articover_experiments STATIC ${ARTICOVER_EXP_SOURCES})
-articover_precompile_headers(articover_experiments)
+articover_optimize_lightly(articover_experiments)
 target_include_directories(articover_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # src/: the private headers the folders share (json_file.h).
 target_include_directories(articover_experiments PRIVATE ${_src})
@@ -34,7 +34,6 @@ target_include_directories(articover_experiments PRIVATE ${CMAKE_CURRENT_BINARY_
 # executable of bench/ (docs/benchmarks.md).
 file(GLOB_RECURSE ARTICOVER_EXP_BENCH_SOURCES CONFIGURE_DEPENDS ${_src}/bench/*.cpp)
 add_library(articover_experiments_bench STATIC ${ARTICOVER_EXP_BENCH_SOURCES})
-articover_precompile_headers(articover_experiments_bench)
 target_link_libraries(articover_experiments_bench PUBLIC articover_experiments)
 # The bench's external baselines, when found (cmake/ExternalBaselines.cmake). PUBLIC definitions:
 # the bench tests check that a baseline the build has is measured.
@@ -49,10 +48,7 @@ endif()
 
 file(GLOB ARTICOVER_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(articover ${ARTICOVER_CLI_SOURCES})
-articover_precompile_headers(articover <CLI/CLI.hpp>)
-# The command-line files parse options and call the libraries, which do the work: optimising
-# them beyond -O1 buys nothing at run time and costs a third of their compile time.
-target_compile_options(articover PRIVATE $<$<CONFIG:Release>:-O1>)
+articover_optimize_lightly(articover)
 target_include_directories(articover PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(articover PRIVATE articover_experiments_bench CLI11::CLI11)
 set_target_properties(articover PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -7,13 +7,12 @@ file(GLOB ARTICOVER_GPU_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sr
      ${CMAKE_CURRENT_SOURCE_DIR}/src/cpu/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/gl/*.cpp)
 add_library(articover_gpu STATIC ${ARTICOVER_GPU_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp)
-articover_precompile_headers(articover_gpu)
 target_include_directories(articover_gpu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # The EDT's square-root loop vectorises only when sqrt need not set errno (its arguments are
 # never negative; gpu/src/cpu/edt.cpp).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/cpu/edt.cpp PROPERTIES
-                            COMPILE_OPTIONS -fno-math-errno SKIP_PRECOMPILE_HEADERS ON)
+                            COMPILE_OPTIONS -fno-math-errno)
 target_link_libraries(articover_gpu PUBLIC articover_core
                       PRIVATE ${EGL_LIBRARY} ${GLESv2_LIBRARY} Threads::Threads)
 if(ARTICOVER_GL_CHECKS)

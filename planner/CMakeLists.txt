@@ -3,7 +3,6 @@
 file(GLOB ARTICOVER_PLANNER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 if(ARTICOVER_PLANNER_SOURCES)
   add_library(articover_planner STATIC ${ARTICOVER_PLANNER_SOURCES})
-  articover_precompile_headers(articover_planner)
   target_include_directories(articover_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                              PRIVATE ${OMPL_INCLUDE_DIRS})
   target_link_libraries(articover_planner PUBLIC articover_gpu articover_sim nlohmann_json::nlohmann_json

@@ -5,7 +5,8 @@
 file(GLOB ARTICOVER_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/generator/*.cpp)
 add_library(articover_sim STATIC ${ARTICOVER_SIM_SOURCES})
-articover_precompile_headers(articover_sim)
+file(GLOB _generator_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/generator/*.cpp)
+articover_optimize_lightly_sources(${_generator_sources})
 target_include_directories(articover_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(articover_sim
   PUBLIC articover_core
