@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "articover/core/error.h"
+#include "articover/experiments/auto_world.h"
 #include "articover/experiments/bound.h"
 #include "articover/gpu/context.h"
 #include "articover/sim/loader.h"
@@ -40,11 +41,14 @@ void Run(BoundArgs a) {
   }
   a.params.mode = articover::gpu::ParseIgMode(a.ig_mode, "--ig-mode");
   a.params.Validate();
-  const articover::World world = articover::LoadWorld(a.world);
-  articover::experiments::RequireRoiTexels(world);
+  articover::World world = articover::LoadWorld(a.world);
   articover::gpu::ContextOptions copt;
   copt.device_index = a.gpu_device;
-  auto ctx = articover::gpu::GlContext::Create(copt);
+  std::unique_ptr<articover::gpu::GlContext> ctx;
+  if (ex::ResolutionRenders(world)) ctx = articover::gpu::GlContext::Create(copt);
+  world = ex::ResolveWorld(world, ctx.get());
+  ex::RequireRoiTexels(world);
+  if (!ctx) ctx = articover::gpu::GlContext::Create(copt);
   bool cached = false;
   const ex::Bound b = a.no_cache ? ex::ComputeBound(world, *ctx, a.params)
                                  : ex::CachedBound(world, *ctx, a.params, &cached);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "articover/core/world.h"
+#include "articover/experiments/auto_world.h"
 #include "articover/sim/loader.h"
 #include "command.h"
 
@@ -54,6 +55,35 @@ json Vec(const Eigen::VectorXd& v) {
 // Limits as JSON numbers, or null when infinite (JSON has no infinity).
 json Limit(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
+const char* AutoRoisName(articover::AutoRequest::Rois r) {
+  switch (r) {
+    case articover::AutoRequest::Rois::kOff:
+      return "off";
+    case articover::AutoRequest::Rois::kRevealed:
+      return "revealed";
+    case articover::AutoRequest::Rois::kVisible:
+      return "visible";
+  }
+  return "?";
+}
+
+// The automatic ROIs and articulations: what the file asked for, how they were found, and the
+// joints `articulations: auto` left out.
+json AutoJson(const World& w) {
+  const articover::AutoRequest& rq = w.auto_request;
+  const articover::AutoOutcome& out = w.auto_outcome;
+  json dropped = json::array();
+  for (const auto& d : out.dropped_joints)
+    dropped.push_back({{"joint", d.joint}, {"reason", d.reason}});
+  return {{"rois", AutoRoisName(rq.rois)},
+          {"faces", rq.all_faces ? "all" : "up"},
+          {"articulations", rq.articulations ? "auto" : "listed"},
+          {"backend", out.backend.empty() ? json(nullptr) : json(out.backend)},
+          {"cached", out.cached},
+          {"wall_s", out.wall_s},
+          {"dropped_joints", dropped}};
+}
+
 json ToJson(const World& w) {
   json j;
   j["name"] = w.name;
@@ -88,9 +118,12 @@ json ToJson(const World& w) {
                             {"cost_per_unit", o.cost.per_unit},
                             {"kind", o.kind}});
   }
+  j["auto"] = AutoJson(w);
+  const bool automatic = w.auto_request.rois != articover::AutoRequest::Rois::kOff;
   j["rois"] = json::array();
   for (const auto& r : w.rois) {
     j["rois"].push_back({{"name", r.name},
+                         {"automatic", automatic},
                          {"link", w.links[r.link].name},
                          {"area_m2", r.area_m2},
                          {"texel_count", r.texel_count},
@@ -163,6 +196,18 @@ std::string Num(double v, int precision = 3) {
   return buf;
 }
 
+// ", automatic (revealed, faces up; found by gles in 12.3 s)" or "".
+std::string AutoRoiLine(const World& w) {
+  if (w.auto_request.rois == articover::AutoRequest::Rois::kOff) return "";
+  std::string how;
+  if (!w.auto_outcome.backend.empty()) {
+    how = std::string("; found by ") + w.auto_outcome.backend + " in " +
+          Num(w.auto_outcome.wall_s, 1) + " s" + (w.auto_outcome.cached ? ", from the cache" : "");
+  }
+  return std::string(", automatic (") + AutoRoisName(w.auto_request.rois) + ", faces " +
+         (w.auto_request.all_faces ? "all" : "up") + how + ")";
+}
+
 void PrintText(const World& w) {
   constexpr double kDeg = 180.0 / std::numbers::pi;
   std::printf("world   %s\nsource  %s\n", w.name.c_str(), w.source.string().c_str());
@@ -186,13 +231,20 @@ void PrintText(const World& w) {
                 Num(o.q_open).c_str(), Num(o.p0, 2).c_str(), Num(o.cost.fixed, 2).c_str(),
                 Num(o.cost.per_unit, 2).c_str(), o.kind.empty() ? "" : "  kind ", o.kind.c_str());
   }
-  std::printf("\nregions of interest (%zu, %lld texels)\n", w.rois.size(),
-              static_cast<long long>(w.TotalRoiTexels()));
+  std::printf("\nregions of interest (%zu, %lld texels)%s\n", w.rois.size(),
+              static_cast<long long>(w.TotalRoiTexels()), AutoRoiLine(w).c_str());
   for (const auto& r : w.rois) {
     std::printf("  %-24s link %s  area %s m2  %lld texels  texture %dx%d  %s texels/m\n",
                 r.name.c_str(), w.links[r.link].name.c_str(), Num(r.area_m2, 4).c_str(),
                 static_cast<long long>(r.texel_count), r.texture_width, r.texture_height,
                 Num(r.texels_per_m, 1).c_str());
+  }
+  if (!w.auto_outcome.dropped_joints.empty()) {
+    std::printf("\nmovable joints left closed by articulations: auto (%zu)\n",
+                w.auto_outcome.dropped_joints.size());
+    for (const auto& d : w.auto_outcome.dropped_joints) {
+      std::printf("  %-24s %s\n", d.joint.c_str(), d.reason.c_str());
+    }
   }
   std::printf("\nreachable surfaces (%zu)\n", w.reachable.size());
   for (const auto& r : w.reachable) {
@@ -259,7 +311,10 @@ const articover::cli::Registrar kReg{
         articover::LoadOptions options;
         options.texels_per_m = args->texels_per_m;
         for (const auto& p : args->package_paths) options.package_paths.emplace_back(p);
-        const World world = articover::LoadWorld(args->world, options);
+        // Automatic ROIs and articulations as every command sees them (cached; a context of
+        // its own, or the CPU, when they have to be found).
+        const World world = articover::experiments::ResolveWorld(
+            articover::LoadWorld(args->world, options), nullptr);
         if (args->json) {
           std::cout << ToJson(world).dump(2) << "\n";
         } else {

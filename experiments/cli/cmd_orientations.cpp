@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "articover/experiments/auto_world.h"
 #include "articover/experiments/orientation_agreement.h"
 #include "articover/sim/loader.h"
 #include "cli_args.h"
@@ -27,7 +28,7 @@ struct Options {
 void Run(const Options& o) {
   const experiments::OrientationAgreementOptions& a = o.agreement;
   a.Validate();
-  const World world = LoadWorld(a.world_file);
+  const World world = experiments::ResolveWorld(LoadWorld(a.world_file), nullptr);
   WorldState state = WorldState::Initial(world);
   ApplyArticulations(world, a.world_file, o.articulations, state);
   const experiments::OrientationAgreement result =

@@ -15,6 +15,7 @@
 #include "articover/core/error.h"
 #include "articover/core/image.h"
 #include "articover/core/world.h"
+#include "articover/experiments/auto_world.h"
 #include "articover/gpu/context.h"
 #include "articover/gpu/occupancy.h"
 #include "articover/gpu/panorama.h"
@@ -48,15 +49,15 @@ void Run(const PanoramaArgs& a) {
     throw InputError("", a.face != 0 && (a.face < 0 || a.face > 8192) ? "--face" : "--size",
                      e.problem());
   }
-  articover::World world = articover::LoadWorld(a.world);
+  articover::gpu::ContextOptions copt;
+  copt.device_index = a.gpu_device;
+  auto ctx = articover::gpu::GlContext::Create(copt);
+  const articover::World world =
+      articover::experiments::ResolveWorld(articover::LoadWorld(a.world), ctx.get());
   articover::WorldState state = articover::WorldState::Initial(world);
   articover::cli::ApplyArticulations(world, a.world, a.articulations, state);
   const articover::gpu::GridGeometry grid =
       articover::gpu::MakeGridGeometry(world, world.grid.resolution_m);
-
-  articover::gpu::ContextOptions copt;
-  copt.device_index = a.gpu_device;
-  auto ctx = articover::gpu::GlContext::Create(copt);
   articover::gpu::PanoramaRenderer renderer(*ctx, world, grid, params);
   renderer.SetState(state);
   const articover::gpu::Panorama pano = renderer.Render(Eigen::Vector3d(at[0], at[1], at[2]));

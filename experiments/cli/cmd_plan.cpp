@@ -21,6 +21,7 @@
 
 #include "articover/core/error.h"
 #include "articover/core/image.h"
+#include "articover/experiments/auto_world.h"
 #include "articover/experiments/bound.h"
 #include "articover/experiments/build_info.h"
 #include "articover/experiments/external_planner.h"
@@ -230,6 +231,17 @@ void Run(const PlanOptions& o) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   World world = LoadWorld(o.world);
+  // The planner's context (it plans on the CPU without one), made first: automatic ROIs are
+  // found by rendering.
+  std::unique_ptr<gpu::GlContext> ctx;
+  std::string renderer;
+  try {
+    ctx = gpu::GlContext::Create();
+    renderer = ctx->caps().Describe();
+  } catch (const EnvironmentError& e) {
+    renderer = std::string("none (") + e.what() + ")";
+  }
+  world = experiments::ResolveWorld(world, ctx.get());
   experiments::RequireRoiTexels(world);
   WorldState state = WorldState::Initial(world);
   CoverageState coverage = CoverageState::Empty(world);
@@ -253,14 +265,6 @@ void Run(const PlanOptions& o) {
   if (o.state.empty()) repair = gpu::RepairStart(world, state);
   if (repair) std::fprintf(stderr, "%s\n", repair->Line().c_str());
 
-  std::unique_ptr<gpu::GlContext> ctx;
-  std::string renderer;
-  try {
-    ctx = gpu::GlContext::Create();
-    renderer = ctx->caps().Describe();
-  } catch (const EnvironmentError& e) {
-    renderer = std::string("none (") + e.what() + ")";
-  }
   experiments::CheckPlannerTimeout(o.planner_timeout_s);
   experiments::ExternalPlannerOptions eo;
   eo.out_dir = o.out;

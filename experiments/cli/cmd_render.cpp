@@ -1,7 +1,8 @@
 // articover render WORLD --pose x,y,z,yaw_deg,pitch_deg [--articulation NAME=P ...]
-//                  [--width W --height H] [--gpu-device N] --out FILE.png
+//                  [--width W --height H] [--roi-only] [--gpu-device N] --out FILE.png
 // The robot camera's view: ROI texels red (nothing is observed yet in a fresh state), the rest
-// shaded. Pitch is positive looking down (world.h CameraPose); yaw is about +Z from +X.
+// shaded; --roi-only draws the ROIs unoccluded under a faint scene (automatic ROIs included).
+// Pitch is positive looking down (world.h CameraPose); yaw is about +Z from +X.
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -13,6 +14,7 @@
 #include "articover/core/error.h"
 #include "articover/core/image.h"
 #include "articover/core/world.h"
+#include "articover/experiments/auto_world.h"
 #include "articover/gpu/context.h"
 #include "articover/gpu/scene_renderer.h"
 #include "articover/sim/loader.h"
@@ -30,6 +32,7 @@ struct RenderArgs {
   int width = 0;  // 0 = the world's camera
   int height = 0;
   int gpu_device = -1;
+  bool roi_only = false;
   std::string out;
 };
 
@@ -41,7 +44,11 @@ void Run(const RenderArgs& a) {
     throw InputError("", a.width < 0 || a.width > 16384 ? "--width" : "--height",
                      "must be between 1 and 16384 pixels");
   }
-  articover::World world = articover::LoadWorld(a.world);
+  articover::gpu::ContextOptions copt;
+  copt.device_index = a.gpu_device;
+  auto ctx = articover::gpu::GlContext::Create(copt);
+  const articover::World world =
+      articover::experiments::ResolveWorld(articover::LoadWorld(a.world), ctx.get());
   articover::WorldState state = articover::WorldState::Initial(world);
   articover::cli::ApplyArticulations(world, a.world, a.articulations, state);
   constexpr double kDeg = std::numbers::pi / 180.0;
@@ -53,10 +60,8 @@ void Run(const RenderArgs& a) {
   if (a.width > 0) intrinsics.width = a.width;
   if (a.height > 0) intrinsics.height = a.height;
 
-  articover::gpu::ContextOptions copt;
-  copt.device_index = a.gpu_device;
-  auto ctx = articover::gpu::GlContext::Create(copt);
   articover::gpu::SceneRenderer renderer(*ctx, world);
+  renderer.SetRoisOnly(a.roi_only);
   const articover::Image image = renderer.Render(state, articover::CoverageState::Empty(world),
                                                  articover::CameraPose(state), intrinsics);
   articover::WritePng(a.out, image);
@@ -75,6 +80,9 @@ const articover::cli::Registrar kReg{
                      "NAME=P, p in [0,1] (0 closed, 1 open); repeatable");
       sub.add_option("--width", a->width, "image width in pixels (default: the world's camera)");
       sub.add_option("--height", a->height, "image height in pixels (default: the world's camera)");
+      sub.add_flag("--roi-only", a->roi_only,
+                   "only the ROIs, unoccluded, with the scene faint over them (automatic ROIs "
+                   "included: docs/world-format.md)");
       sub.add_option("--gpu-device", a->gpu_device, "EGL device index (default: first that works)");
       sub.add_option("--out", a->out, "output PNG file")->required();
       sub.callback([a] { Run(*a); });

@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "articover/core/error.h"
+#include "articover/experiments/auto_world.h"
 #include "articover/experiments/bound.h"
 #include "articover/experiments/closed_loop.h"
 #include "articover/experiments/external_planner.h"
@@ -90,7 +91,25 @@ int Run(const RunArgs& a) {
   const experiments::StopRule stop =
       a.stop.empty() ? experiments::DefaultStopRule(a.planner) : experiments::ParseStopRule(a.stop);
   World world = LoadWorld(a.world);
+  std::unique_ptr<gpu::GlContext> gl;
+  auto context = [&] {
+    gpu::ContextOptions copt;
+    copt.device_index = a.gpu_device;
+    try {
+      gl = gpu::GlContext::Create(copt);
+    } catch (const EnvironmentError& e) {
+      throw EnvironmentError(std::string("articover run needs an OpenGL ES 3.2 context (Mesa "
+                                         "llvmpipe works without a GPU): ") +
+                             e.what());
+    }
+  };
+  // Automatic ROIs are found by rendering: the run's context first.
+  if (experiments::ResolutionRenders(world)) context();
+  world = experiments::ResolveWorld(world, gl.get());
   experiments::RequireRoiTexels(world);
+  if (const std::string line = experiments::AutoWorldLine(world); !line.empty() && !a.quiet) {
+    std::fprintf(stderr, "%s\n", line.c_str());
+  }
 
   planner::PlannerParams pp;
   pp.seed = a.seed;
@@ -113,16 +132,7 @@ int Run(const RunArgs& a) {
   }
   pp.Validate();
 
-  gpu::ContextOptions copt;
-  copt.device_index = a.gpu_device;
-  std::unique_ptr<gpu::GlContext> gl;
-  try {
-    gl = gpu::GlContext::Create(copt);
-  } catch (const EnvironmentError& e) {
-    throw EnvironmentError(std::string("articover run needs an OpenGL ES 3.2 context (Mesa "
-                                       "llvmpipe works without a GPU): ") +
-                           e.what());
-  }
+  if (!gl) context();
   experiments::ExternalPlannerOptions eo;
   eo.out_dir = a.out;
   eo.timeout_s = a.planner_timeout_s;

@@ -13,6 +13,8 @@ namespace {
 // Colours of the picture (linear 0..1; written as 8-bit without gamma).
 const Eigen::Vector4f kBackground(0.08f, 0.08f, 0.10f, 1.0f);
 constexpr float kAmbient = 0.3f;
+// The scene's weight over the ROIs in the ROI-only picture.
+constexpr float kFaintScene = 0.2f;
 // The floor is drawn lighter than its material: halfway to white.
 Vec3f FloorColor(const Vec3f& diffuse) { return 0.5f * (diffuse + Vec3f::Ones()); }
 }  // namespace
@@ -25,6 +27,7 @@ struct SceneRenderer::Impl {
   gl::Framebuffer fbo;
   gl::Renderbuffer color, depth;
   int width = 0, height = 0;
+  bool rois_only = false;
 
   Impl(GlContext& c, const World& w) : context((c.MakeCurrent(), c)), scene(w) {}
 
@@ -47,6 +50,8 @@ SceneRenderer::SceneRenderer(GlContext& context, const World& world)
 SceneRenderer::~SceneRenderer() = default;
 
 const std::string& SceneRenderer::renderer() const { return impl_->context.caps().renderer; }
+
+void SceneRenderer::SetRoisOnly(bool rois_only) { impl_->rois_only = rois_only; }
 
 Image SceneRenderer::Render(const WorldState& state, const CoverageState& coverage) {
   return Render(state, coverage, CameraPose(state), impl_->scene.world().robot.camera);
@@ -74,6 +79,15 @@ Image SceneRenderer::Render(const WorldState& state, const CoverageState& covera
   glDisable(GL_BLEND);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 
+  if (m.rois_only) {
+    // ROIs first: their depth keeps the scene behind them out, the scene in front of them is
+    // blended over them faintly (without depth writes, so that it hides nothing).
+    m.scene.DrawRois(X_WL, view_proj, m.roi);
+    glEnable(GL_BLEND);
+    glBlendColor(0.f, 0.f, 0.f, kFaintScene);
+    glBlendFunc(GL_CONSTANT_ALPHA, GL_ONE_MINUS_CONSTANT_ALPHA);
+    glDepthMask(GL_FALSE);
+  }
   // Scene geometry: obstacles and visual-only parts in their material colour, the floor
   // lighter (DrawGeometry sets u_color from the material; the floor pass overrides it).
   m.shaded.Use();
@@ -95,7 +109,9 @@ Image SceneRenderer::Render(const WorldState& state, const CoverageState& covera
   gl::Check("gpu/render/geometry");
 
   // ROI surfaces last, one-sided, with a polygon offset over the surface they lie on.
-  m.scene.DrawRois(X_WL, view_proj, m.roi);
+  if (!m.rois_only) m.scene.DrawRois(X_WL, view_proj, m.roi);
+  glDisable(GL_BLEND);
+  glDepthMask(GL_TRUE);
 
   Image image(m.width, m.height);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);

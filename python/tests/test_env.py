@@ -89,8 +89,13 @@ class EnvApi(unittest.TestCase):
             articover.Env(CUPBOARD, stop="whenever")
         with self.assertRaisesRegex(ValueError, "nope.yaml"):
             articover.Env("nope.yaml")
+        # A bare URDF of a box marks no ROI and has no joint to reveal one with.
+        box = os.path.join(fresh_dir("env_no_roi"), "box.urdf")
+        with open(box, "w", encoding="utf-8") as f:
+            f.write('<?xml version="1.0"?>\n<robot name="box"><link name="box"><visual>'
+                    '<geometry><box size="0.6 0.6 0.8"/></geometry></visual></link></robot>\n')
         with self.assertRaisesRegex(ValueError, "no ROI texel"):
-            articover.Env(CUPBOARD.replace(".yaml", ".urdf"))
+            articover.Env(box)
         with self.assertRaisesRegex(ValueError, "no_such_key"):
             articover.Env(CUPBOARD, params={"no_such_key": 1})
 

@@ -57,6 +57,16 @@ World LoadWorld(const fs::path& path, const LoadOptions& options) {
   } catch (const std::bad_alloc&) {
     throw InputError(file, "", "out of memory while loading (the input is too large)");
   }
+  if (ext != ".yaml" && ext != ".yml") {
+    // A bare file marks nothing to choose from: its movable joints are candidates, and without
+    // marked ROIs the surfaces that opening something reveals are its ROIs (both resolved later,
+    // experiments/auto_world.h).
+    world.auto_request.articulations = true;
+    if (world.rois.empty()) {
+      world.auto_request.rois = AutoRequest::Rois::kRevealed;
+      world.auto_request.texels_per_m = options.texels_per_m > 0 ? options.texels_per_m : 100.0;
+    }
+  }
   world.source = path;
   if (world.name.empty()) world.name = path.stem().string();
   report.warnings.insert(report.warnings.begin(), world.load_report.warnings.begin(),

@@ -207,11 +207,18 @@ TEST(Variation, UnknownVariationsAndNoiseValues) {
   EXPECT_NO_THROW(n.Validate());
 }
 
-// A world without any ROI texel (a bare URDF) is refused by every command that measures
-// coverage, with exit 2 and one line naming the file and `rois`, before anything runs.
+// A world without any ROI texel (a bare URDF of a box: nothing marked, no joint, so nothing
+// revealed) is refused by every command that measures coverage, with exit 2 and one line naming
+// the file and `rois`, before anything runs (tests/auto_world: one whose objects reveal
+// nothing).
 TEST(NoRoi, RunPlanUtilityAndBoundExitTwoWithOneLine) {
   const fs::path dir = FreshDir("no_roi");
-  const std::string urdf = std::string(ARTICOVER_SOURCE_DIR) + "/worlds/cupboard/cupboard.urdf";
+  const std::string urdf = (dir / "box.urdf").string();
+  articover::testing::WriteText(
+      urdf,
+      "<?xml version=\"1.0\"?>\n<robot name=\"box\"><link name=\"box\"><visual><origin "
+      "xyz=\"0 0 0.4\"/><geometry><box size=\"0.6 0.6 0.8\"/></geometry></visual></link>"
+      "</robot>\n");
   for (const std::string cmd : {"run", "plan", "bound", "utility"}) {
     SCOPED_TRACE(cmd);
     std::vector<std::string> args = {cmd, urdf, "--out", (dir / cmd).string()};
@@ -219,8 +226,7 @@ TEST(NoRoi, RunPlanUtilityAndBoundExitTwoWithOneLine) {
     const int rc = articover::testing::Cli(args, dir, cmd);
     EXPECT_EQ(rc, 2);
     const std::string err = articover::testing::Slurp(dir / (cmd + ".err"));
-    EXPECT_NE(err.find("cupboard.urdf: rois: the world has no ROI texel"), std::string::npos)
-        << err;
+    EXPECT_NE(err.find("box.urdf: rois: the world has no ROI texel"), std::string::npos) << err;
     EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
     EXPECT_FALSE(fs::exists(dir / cmd / "manifest.json"));
   }

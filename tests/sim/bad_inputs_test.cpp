@@ -56,7 +56,7 @@ TEST(BadInputsTest, MessagesNameElementAndProblem) {
       {"yaml_unknown_key.yaml", {"robot.camera.fov_h_degs", "unknown key", "line 9"}},
       {"yaml_duplicate_key.yaml", {"costs.beta", "duplicate key", "line 9"}},
       {"yaml_wrong_type.yaml", {"robot.camera.fov_h_deg", "expected a number, got 'wide'"}},
-      {"yaml_no_roi.yaml", {"roi", "no region of interest"}},
+      {"yaml_roi_auto_unknown.yaml", {"roi.auto", "unknown automatic ROI kind 'hidden'"}},
       {"yaml_nan_value.yaml", {"floor_z_m", "finite"}},
       {"yaml_roi_mesh_escape.yaml", {"roi.surfaces[0].mesh", "outside the allowed folders"}},
       {"urdf_missing_mesh.urdf", {"link[base].visual[0].geometry.mesh.filename", "file not found"}},

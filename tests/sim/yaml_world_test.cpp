@@ -159,14 +159,66 @@ TEST(YamlWorldTest, MalformedYamlIsAnError) {
   ExpectInputError([&] { LoadWorld(p); }, {"bad.yaml", "malformed YAML", "line"});
 }
 
-TEST(YamlWorldTest, WorldWithoutRoiIsAnError) {
+// A world that marks no ROI asks for the automatic ones (revealed, faces up); the loader only
+// records the request (experiments/auto_world.h resolves it).
+TEST(YamlWorldTest, WorldWithoutRoiRequestsRevealedRois) {
   TempDir dir;
   const auto p = dir.Write("noroi.yaml", "urdf: " + kSmall +
                                              "cupboard.urdf\n"
                                              "reachable:\n  - {min_m: [-1, -1], max_m: [1, 1]}\n");
-  ExpectInputError([&] { LoadWorld(p); }, {"noroi.yaml", "roi", "no region of interest"});
-  // A bare URDF without ROI is fine (info and render accept it).
-  EXPECT_TRUE(LoadWorld(kSmall + "cupboard.urdf").rois.empty());
+  const World w = LoadWorld(p);
+  EXPECT_TRUE(w.rois.empty());
+  EXPECT_EQ(w.auto_request.rois, AutoRequest::Rois::kRevealed);
+  EXPECT_FALSE(w.auto_request.all_faces);
+  EXPECT_TRUE(w.auto_request.articulations);  // no articulations: key
+  EXPECT_EQ(w.objects.size(), 2u);            // the candidates: every movable joint
+  EXPECT_FALSE(w.auto_outcome.resolved);
+  // A bare URDF without ROI requests the same.
+  const World bare = LoadWorld(kSmall + "cupboard.urdf");
+  EXPECT_TRUE(bare.rois.empty());
+  EXPECT_EQ(bare.auto_request.rois, AutoRequest::Rois::kRevealed);
+  EXPECT_TRUE(bare.auto_request.articulations);
+  // Marked ROIs and listed articulations ask for nothing automatic.
+  const World marked = LoadWorld(kSmall + "cupboard.yaml");
+  EXPECT_EQ(marked.auto_request.rois, AutoRequest::Rois::kOff);
+  EXPECT_FALSE(marked.auto_request.articulations);
+}
+
+TEST(YamlWorldTest, AutoRoiAndArticulationSyntax) {
+  TempDir dir;
+  const std::string head =
+      "urdf: " + kSmall + "cupboard.urdf\nreachable:\n  - {min_m: [-1, -1], max_m: [1, 1]}\n";
+  const World v = LoadWorld(dir.Write(
+      "v.yaml",
+      head + "roi: {auto: visible, faces: all, texels_per_m: 50}\narticulations: auto\n"));
+  EXPECT_EQ(v.auto_request.rois, AutoRequest::Rois::kVisible);
+  EXPECT_TRUE(v.auto_request.all_faces);
+  EXPECT_DOUBLE_EQ(v.auto_request.texels_per_m, 50.0);
+  EXPECT_TRUE(v.auto_request.articulations);
+  EXPECT_EQ(v.objects.size(), 2u);
+  // auto replaces the URDF's marked visuals; an explicit list of articulations wins.
+  const World r = LoadWorld(dir.Write(
+      "r.yaml",
+      head + "roi: {auto: revealed}\narticulations:\n  - {name: d, joint: door_hinge}\n"));
+  EXPECT_EQ(r.auto_request.rois, AutoRequest::Rois::kRevealed);
+  EXPECT_FALSE(r.auto_request.articulations);
+  ASSERT_EQ(r.objects.size(), 1u);
+  const std::vector<std::pair<std::string, std::vector<std::string>>> bad = {
+      {"roi: {auto: hidden}\n", {"roi.auto", "unknown automatic ROI kind 'hidden'"}},
+      {"roi: {auto: revealed, faces: sideways}\n", {"roi.faces", "want up or all"}},
+      {"roi: {faces: up}\n", {"roi.faces", "only allowed with auto"}},
+      {"roi:\n  auto: revealed\n  surfaces:\n    - {name: a, quad_m: "
+       "[[0,0,0],[1,0,0],[1,1,0],[0,1,0]]}\n",
+       {"roi.auto", "surfaces or auto, not both"}},
+      {"articulations: sometimes\n", {"articulations", "a list of articulations or auto"}},
+  };
+  for (const auto& [extra, parts] : bad) {
+    SCOPED_TRACE(extra);
+    const auto p = dir.Write("bad.yaml", head + extra);
+    std::vector<std::string> all = parts;
+    all.push_back("bad.yaml");
+    ExpectInputError([&] { LoadWorld(p); }, all);
+  }
 }
 
 TEST(YamlWorldTest, SemanticErrorsNameTheElement) {

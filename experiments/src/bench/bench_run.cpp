@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "articover/core/error.h"
+#include "articover/experiments/auto_world.h"
 #include "articover/experiments/bench.h"
 #include "articover/experiments/build_info.h"
 #include "articover/experiments/closed_loop.h"
@@ -330,7 +331,9 @@ class Runner {
   }
 
   const World& Kitchen() {
-    if (!kitchen_) kitchen_ = std::make_unique<World>(LoadWorld(Resolve(o_.kitchen)));
+    if (!kitchen_) {
+      kitchen_ = std::make_unique<World>(ResolveWorld(LoadWorld(Resolve(o_.kitchen)), ctx_.get()));
+    }
     return *kitchen_;
   }
 
@@ -1213,7 +1216,7 @@ void Runner::Nbv(json* report) {
   for (const std::string& wpath : worlds) {
     const std::string path = Resolve(wpath);
     const bool full = want_run && path == kitchen_path;
-    const World world = LoadWorld(path);
+    const World world = ResolveWorld(LoadWorld(path), ctx_.get());
     // The first nbv_steps Plan calls of closed-loop runs (seeded: every run repeats the same
     // steps). A world whose run stops earlier (the cupboard: one step, then the stop plan) is
     // run again with a fresh planner until enough calls are timed, at most 3 runs. With

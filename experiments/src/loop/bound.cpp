@@ -17,6 +17,7 @@
 #include "articover/core/image.h"
 #include "articover/gpu/context.h"
 #include "articover/gpu/navigation.h"
+#include "bound_views.h"
 
 namespace articover::experiments {
 namespace fs = std::filesystem;
@@ -24,19 +25,16 @@ using nlohmann::json;
 
 namespace {
 
-// One configuration to render, and the world box its moved parts occupy (in it and closed):
-// only views that look into that box can see anything the closed configuration hides.
-struct Config {
-  BoundConfiguration out;
-  bool everything = false;  // the closed configuration: every view
-  AlignedBox3 moved;
-};
+std::string Num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
 
-struct View {
-  Iso3 X_WC;
-};
+}  // namespace
 
-// Links moved by object k's joint: its child link and every link below it.
+namespace detail {
+
 std::vector<bool> MovedLinks(const World& w, int object) {
   std::vector<bool> moved(w.links.size(), false);
   moved[size_t(w.joints[size_t(w.objects[size_t(object)].joint)].child_link)] = true;
@@ -51,6 +49,20 @@ std::vector<bool> MovedLinks(const World& w, int object) {
   return moved;
 }
 
+WorldState ClosedState(const World& w) {
+  WorldState s = WorldState::Initial(w);
+  std::fill(s.articulation.begin(), s.articulation.end(), 0.0);
+  return s;
+}
+
+std::string Fnv::Hex() const {
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+namespace {
+
 AlignedBox3 LinksBox(const World& w, const std::vector<bool>& links, const WorldState& s) {
   const std::vector<Iso3> X_WL = LinkPoses(w, s);
   AlignedBox3 box;
@@ -63,20 +75,10 @@ AlignedBox3 LinksBox(const World& w, const std::vector<bool>& links, const World
   return box;
 }
 
-std::string Num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%g", v);
-  return b;
-}
-
-std::vector<Config> Configurations(const World& w, const BoundParams& p) {
-  std::vector<Config> out;
-  const WorldState closed = [&] {
-    WorldState s = WorldState::Initial(w);
-    std::fill(s.articulation.begin(), s.articulation.end(), 0.0);
-    return s;
-  }();
-  Config c0;
+std::vector<BoundConfig> Configurations(const World& w, const BoundParams& p) {
+  std::vector<BoundConfig> out;
+  const WorldState closed = ClosedState(w);
+  BoundConfig c0;
   c0.out.label = "closed";
   c0.out.articulation = closed.articulation;
   c0.everything = true;
@@ -88,7 +90,8 @@ std::vector<Config> Configurations(const World& w, const BoundParams& p) {
     for (double o : p.openings) {
       WorldState s = closed;
       s.articulation[k] = o;
-      Config c;
+      BoundConfig c;
+      c.objects = {int(k)};
       c.out.label = w.objects[k].name + "=" + Num(o);
       c.out.articulation = s.articulation;
       c.moved = LinksBox(w, links, closed).extend(LinksBox(w, links, s));
@@ -102,7 +105,8 @@ std::vector<Config> Configurations(const World& w, const BoundParams& p) {
       near.min().array() -= p.pair_gap_m;
       near.max().array() += p.pair_gap_m;
       if (swept[a].isEmpty() || swept[b].isEmpty() || !near.intersects(swept[b])) continue;
-      Config c;
+      BoundConfig c;
+      c.objects = {int(a), int(b)};
       c.out.articulation = closed.articulation;
       c.out.articulation[a] = c.out.articulation[b] = widest;
       c.out.label =
@@ -120,11 +124,7 @@ std::vector<Config> Configurations(const World& w, const BoundParams& p) {
 // empty: every free cell). Not "reachable in the configuration": an open door can cut the room
 // in two, and the robot then stands on the far side by going there first and opening the door
 // from there. `coarse` marks every other lattice point in x and y.
-struct Position {
-  Vec2 xy;
-  double z_min = 0.0, z_max = 0.0;
-  bool coarse = false;
-};
+using Position = LatticePosition;
 
 // Per cell: reachable from the robot's start in state s (empty when the start is not passable,
 // then every free cell counts).
@@ -170,13 +170,8 @@ std::vector<double> Heights(const Position& p, int n) {
   return z;
 }
 
-// Orientations (yaw, pitch) and the camera they need: cube faces when the tilt range lets the
-// camera look straight up and down, else the robot camera on a half-FOV grid.
-struct Orientations {
-  gpu::InfoGainParams camera;
-  std::vector<std::pair<double, double>> yaw_pitch;
-};
-
+// Cube faces when the tilt range lets the camera look straight up and down, else the robot
+// camera on a half-FOV grid.
 Orientations MakeOrientations(const World& w, const BoundParams& p) {
   Orientations o;
   o.camera.mode = p.mode;
@@ -232,6 +227,52 @@ bool SeesBox(const Iso3& X_WC, const gpu::InfoGainParams& cam, const AlignedBox3
 
 }  // namespace
 
+BoundViews MakeBoundViews(const World& world, gpu::Navigator& nav, const BoundParams& params) {
+  BoundViews v;
+  v.configs = Configurations(world, params);
+  v.orientations = MakeOrientations(world, params);
+  const std::vector<bool> reach = [&] {
+    WorldState s = WorldState::Initial(world);
+    s.articulation = v.configs.front().out.articulation;  // all closed
+    return Reach(world, nav, s);
+  }();
+  for (const BoundConfig& c : v.configs) {
+    WorldState s = WorldState::Initial(world);
+    s.articulation = c.out.articulation;
+    v.lattice.push_back(Lattice(world, nav, s, reach, params.spacing_m));
+  }
+  return v;
+}
+
+int64_t RenderPass(gpu::InfoGainEvaluator& ig, const BoundConfig& c,
+                   const std::vector<LatticePosition>& pos, bool coarse, const Orientations& o,
+                   int height_samples, int* positions) {
+  int64_t added = 0;
+  for (const Position& p : pos) {
+    if (p.coarse != coarse) continue;
+    bool used = false;
+    for (double z : Heights(p, height_samples)) {
+      for (const auto& [yaw, pitch] : o.yaw_pitch) {
+        const Iso3 X = gpu::CameraPoseYawPitch(Vec3(p.xy.x(), p.xy.y(), z), yaw, pitch);
+        if (!c.everything && !SeesBox(X, ig.params(), c.moved)) continue;
+        added += ig.Commit(X);
+        used = true;
+      }
+    }
+    *positions += used ? 1 : 0;
+  }
+  return added;
+}
+
+fs::path CacheRoot() {
+  if (const char* d = std::getenv("ARTICOVER_CACHE_DIR"); d && *d) return d;
+  if (const char* d = std::getenv("XDG_CACHE_HOME"); d && *d) return fs::path(d) / "articover";
+  if (const char* d = std::getenv("HOME"); d && *d) return fs::path(d) / ".cache" / "articover";
+  return fs::temp_directory_path() / "articover-cache";
+}
+
+}  // namespace detail
+
 void BoundParams::Validate() const {
   auto bad = [](const std::string& f, const std::string& why) {
     throw InputError("", "bound." + f, why);
@@ -263,30 +304,6 @@ double Bound::Fraction() const {
                           : std::numeric_limits<double>::quiet_NaN();
 }
 
-namespace {
-
-// Commits every view of the positions of one pass (coarse or the rest) for one configuration.
-int64_t RenderPass(gpu::InfoGainEvaluator& ig, const Config& c, const std::vector<Position>& pos,
-                   bool coarse, const Orientations& o, int height_samples, int* positions) {
-  int64_t added = 0;
-  for (const Position& p : pos) {
-    if (p.coarse != coarse) continue;
-    bool used = false;
-    for (double z : Heights(p, height_samples)) {
-      for (const auto& [yaw, pitch] : o.yaw_pitch) {
-        const Iso3 X = gpu::CameraPoseYawPitch(Vec3(p.xy.x(), p.xy.y(), z), yaw, pitch);
-        if (!c.everything && !SeesBox(X, ig.params(), c.moved)) continue;
-        added += ig.Commit(X);
-        used = true;
-      }
-    }
-    *positions += used ? 1 : 0;
-  }
-  return added;
-}
-
-}  // namespace
-
 Bound ComputeBound(const World& world, gpu::GlContext& gl, const BoundParams& params) {
   params.Validate();
   const auto t0 = std::chrono::steady_clock::now();
@@ -294,21 +311,11 @@ Bound ComputeBound(const World& world, gpu::GlContext& gl, const BoundParams& pa
   b.params = params;
   b.key = BoundKey(world, params);
   b.total_texels = world.TotalRoiTexels();
-  std::vector<Config> configs = Configurations(world, params);
-  const Orientations o = MakeOrientations(world, params);
-  gpu::InfoGain ig(gl, world, o.camera);
+  // The evaluator before the navigator, as always (GL objects in the same order).
+  gpu::InfoGain ig(gl, world, detail::MakeOrientations(world, params).camera);
   gpu::Navigator nav(&gl, world);
-  std::vector<std::vector<Position>> lattice;
-  const std::vector<bool> reach = [&] {
-    WorldState s = WorldState::Initial(world);
-    s.articulation = configs.front().out.articulation;  // all closed
-    return Reach(world, nav, s);
-  }();
-  for (const Config& c : configs) {
-    WorldState s = WorldState::Initial(world);
-    s.articulation = c.out.articulation;
-    lattice.push_back(Lattice(world, nav, s, reach, params.spacing_m));
-  }
+  detail::BoundViews views = detail::MakeBoundViews(world, nav, params);
+  std::vector<detail::BoundConfig>& configs = views.configs;
   // Coarse lattice points of every configuration first: their union is the bound at twice
   // the spacing; then the remaining points complete the bound at the spacing.
   for (bool coarse : {true, false}) {
@@ -316,8 +323,9 @@ Bound ComputeBound(const World& world, gpu::GlContext& gl, const BoundParams& pa
       WorldState s = WorldState::Initial(world);
       s.articulation = configs[i].out.articulation;
       ig.SetState(s);
-      configs[i].out.new_texels += RenderPass(ig, configs[i], lattice[i], coarse, o,
-                                              params.height_samples, &configs[i].out.positions);
+      configs[i].out.new_texels +=
+          detail::RenderPass(ig, configs[i], views.lattice[i], coarse, views.orientations,
+                             params.height_samples, &configs[i].out.positions);
     }
     if (coarse) b.coverable_texels_coarse = ig.Coverage().ObservedTexels();
   }
@@ -329,7 +337,7 @@ Bound ComputeBound(const World& world, gpu::GlContext& gl, const BoundParams& pa
     for (uint8_t v : b.mask.observed[r]) n += v;
     b.roi_coverable.push_back(n);
   }
-  for (Config& c : configs) {
+  for (detail::BoundConfig& c : configs) {
     c.out.coverable_texels = c.everything ? c.out.new_texels : -1;
     b.configurations.push_back(c.out);
   }
@@ -339,26 +347,7 @@ Bound ComputeBound(const World& world, gpu::GlContext& gl, const BoundParams& pa
 
 namespace {
 
-struct Fnv {
-  uint64_t h = 1469598103934665603ULL;
-  void Bytes(const void* p, size_t n) {
-    const auto* c = static_cast<const unsigned char*>(p);
-    for (size_t i = 0; i < n; ++i) h = (h ^ c[i]) * 1099511628211ULL;
-  }
-  template <class T>
-  void Pod(const T& v) {
-    Bytes(&v, sizeof v);
-  }
-  void Str(const std::string& s) {
-    Pod(s.size());
-    Bytes(s.data(), s.size());
-  }
-  void Mesh(const TriangleMesh& m) {
-    Bytes(m.positions.data(), m.positions.size() * sizeof(Vec3f));
-    Bytes(m.uvs.data(), m.uvs.size() * sizeof(Vec2f));
-    Bytes(m.indices.data(), m.indices.size() * sizeof(uint32_t));
-  }
-};
+using detail::Fnv;
 
 constexpr const char* kFormat = "articover-bound/2";
 
@@ -389,9 +378,7 @@ std::string BoundKey(const World& w, const BoundParams& p) {
   f.Pod(rb.camera.height), f.Pod(rb.camera.near_m), f.Pod(rb.camera.far_m);
   f.Pod(rb.tilt_min_rad), f.Pod(rb.tilt_max_rad), f.Pod(rb.height_band_min_m);
   f.Pod(rb.height_band_max_m), f.Pod(rb.initial_pose), f.Pod(w.grid), f.Pod(w.floor_z);
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(f.h));
-  return hex;
+  return f.Hex();
 }
 
 namespace {
@@ -515,20 +502,9 @@ Bound ReadBound(const fs::path& dir, const World& world) {
   return b;
 }
 
-namespace {
-
-fs::path CacheRoot() {
-  if (const char* d = std::getenv("ARTICOVER_CACHE_DIR"); d && *d) return d;
-  if (const char* d = std::getenv("XDG_CACHE_HOME"); d && *d) return fs::path(d) / "articover";
-  if (const char* d = std::getenv("HOME"); d && *d) return fs::path(d) / ".cache" / "articover";
-  return fs::temp_directory_path() / "articover-cache";
-}
-
-}  // namespace
-
 Bound CachedBound(const World& world, gpu::GlContext& gl, const BoundParams& params, bool* cached) {
   const std::string key = BoundKey(world, params);
-  const fs::path dir = CacheRoot() / "bounds" / key;
+  const fs::path dir = detail::CacheRoot() / "bounds" / key;
   if (fs::exists(dir / "bound.json")) {
     try {
       Bound b = ReadBound(dir, world);
@@ -543,7 +519,8 @@ Bound CachedBound(const World& world, gpu::GlContext& gl, const BoundParams& par
   }
   Bound b = ComputeBound(world, gl, params);
   // Written beside and renamed into place, so that parallel runs never read half a bound.
-  const fs::path tmp = CacheRoot() / "bounds" / (key + ".tmp." + std::to_string(::getpid()));
+  const fs::path tmp =
+      detail::CacheRoot() / "bounds" / (key + ".tmp." + std::to_string(::getpid()));
   try {
     WriteBound(tmp, world, b);
     fs::remove_all(dir);
@@ -557,6 +534,12 @@ Bound CachedBound(const World& world, gpu::GlContext& gl, const BoundParams& par
 
 void RequireRoiTexels(const World& world) {
   if (world.TotalRoiTexels() > 0) return;
+  if (world.auto_request.rois != AutoRequest::Rois::kOff) {
+    throw InputError(world.source.string(), "rois",
+                     "the world has no ROI texel: it marks none and no reachable camera pose sees "
+                     "a surface that opening an object reveals (mark ROIs in a world YAML, "
+                     "docs/world-format.md)");
+  }
   throw InputError(world.source.string(), "rois",
                    "the world has no ROI texel: there is nothing to cover (ROIs are marked in a "
                    "world YAML, docs/world-format.md)");

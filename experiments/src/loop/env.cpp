@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "articover/core/error.h"
+#include "articover/experiments/auto_world.h"
 #include "articover/experiments/bound.h"
 #include "articover/experiments/overrides.h"
 #include "articover/experiments/run_options.h"
@@ -42,6 +43,18 @@ struct Env::Impl {
 };
 
 void Env::Impl::Configure() {
+  auto context = [&] {
+    try {
+      gl = gpu::GlContext::Create();
+    } catch (const EnvironmentError& e) {
+      throw EnvironmentError(std::string("articover.Env needs an OpenGL ES 3.2 context (Mesa "
+                                         "llvmpipe works without a GPU): ") +
+                             e.what());
+    }
+  };
+  // Automatic ROIs are found by rendering: the Env's context first.
+  if (ResolutionRenders(world)) context();
+  world = ResolveWorld(world, gl.get());
   RequireRoiTexels(world);
   if (eo.max_steps < 0) throw InputError("", "max_steps", "must be >= 0");
   if (eo.max_no_gain_steps < 0) throw InputError("", "max_no_gain_steps", "must be >= 0");
@@ -55,13 +68,7 @@ void Env::Impl::Configure() {
   ApplyOverrides(overrides, world, params);
   params.stop_on_negative_utility = stop.StopsOnNegativeUtility();
   params.Validate();
-  try {
-    gl = gpu::GlContext::Create();
-  } catch (const EnvironmentError& e) {
-    throw EnvironmentError(std::string("articover.Env needs an OpenGL ES 3.2 context (Mesa "
-                                       "llvmpipe works without a GPU): ") +
-                           e.what());
-  }
+  if (!gl) context();
   none = CoverageState::Empty(world);
   toolkit = std::make_unique<planner::Toolkit>(world, gl.get(), params);
   opt.out_dir = eo.out_dir;

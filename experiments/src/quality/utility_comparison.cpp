@@ -2,6 +2,7 @@
 // against the exhaustive Alg. 4 ground truth, with heat maps and the comparison's numbers.
 #include "articover/experiments/utility_comparison.h"
 
+#include "articover/experiments/auto_world.h"
 #include "articover/experiments/bound.h"
 
 #include <algorithm>
@@ -308,7 +309,11 @@ fs::path CreateOutDir(const std::string& dir) {
 
 std::string WriteUtilityComparison(const UtilityComparisonOptions& o, const std::string& out_dir) {
   json timings;
-  const World world = LoadWorld(o.world_file);
+  World world = LoadWorld(o.world_file);
+  // Panoramas need GL (EnvironmentError otherwise); automatic ROIs are found with it.
+  std::unique_ptr<gpu::GlContext> gl;
+  if (ResolutionRenders(world)) gl = gpu::GlContext::Create();
+  world = ResolveWorld(world, gl.get());
   RequireRoiTexels(world);
   WorldState state = WorldState::Initial(world);
   const std::optional<gpu::StartRepair> repair = gpu::RepairStart(world, state);
@@ -320,7 +325,7 @@ std::string WriteUtilityComparison(const UtilityComparisonOptions& o, const std:
   if (o.stride < 1) throw InputError("", "--stride", "must be >= 1");
   const gpu::IntegralMethod method = ParseMethod(o.method);
 
-  auto gl = gpu::GlContext::Create();  // panoramas need GL (EnvironmentError otherwise)
+  if (!gl) gl = gpu::GlContext::Create();
   auto t0 = Clock::now();
   gpu::NavigationParams np;
   np.resolution_m = o.resolution_m;

@@ -17,6 +17,7 @@
 
 #include "articover/core/error.h"
 #include "articover/core/numbers.h"
+#include "articover/experiments/auto_world.h"
 #include "articover/experiments/npy.h"
 #include "articover/experiments/run_log.h"
 #include "articover/experiments/run_options.h"
@@ -94,7 +95,8 @@ Placements MakePlacements(const std::string& world_file, const std::string& labe
   Placements p;
   World world;
   try {
-    world = LoadWorld(world_file);
+    // The ROIs the runs covered: automatic ones as the runs resolved them (from the cache).
+    world = ResolveWorld(LoadWorld(world_file), nullptr);
   } catch (const std::exception& e) {
     p.note = std::string("object search skipped: the world cannot be loaded: ") + e.what();
     return p;

@@ -15,6 +15,7 @@
 #include "articover/core/numbers.h"
 #include "articover/core/text.h"
 #include "articover/core/yaml_reader.h"
+#include "articover/experiments/auto_world.h"
 #include "articover/experiments/external_planner.h"
 #include "articover/experiments/run_options.h"
 #include "articover/experiments/sweep.h"
@@ -540,7 +541,8 @@ void CheckWorld(const Ctx& c, SweepSpec& spec, size_t i, const fs::path& out_dir
   }
   World world;
   try {
-    world = LoadWorld(w.file);
+    // Resolved once here, so that the runs find automatic ROIs in the cache.
+    world = ResolveWorld(LoadWorld(w.file), nullptr);
   } catch (const InputError& e) {
     c.Fail(el, "world '" + w.file.string() + "' fails to load: " + e.what(), w.line);
   }
@@ -629,7 +631,7 @@ std::vector<SweepJob> ExpandSweep(const SweepSpec& spec) {
     if (spec.kind == "utility") {
       std::vector<std::string> objects = spec.objects;
       if (objects.empty()) {
-        const World world = LoadWorld(w.file);
+        const World world = ResolveWorld(LoadWorld(w.file), nullptr);
         for (const auto& o : world.objects) objects.push_back(o.name);
       }
       for (const auto& obj : objects) {

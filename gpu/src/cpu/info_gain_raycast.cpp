@@ -31,6 +31,23 @@ void AppendTriangles(const TriangleMesh& mesh, const Iso3& X_WL, std::vector<Tri
   }
 }
 
+// Whether the segment from a to b meets box (slab test).
+bool SegmentMeetsBox(const Vec3& a, const Vec3& b, const AlignedBox3& box) {
+  double t0 = 0.0, t1 = 1.0;
+  const Vec3 d = b - a;
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(d[k]) < 1e-15) {
+      if (a[k] < box.min()[k] || a[k] > box.max()[k]) return false;
+      continue;
+    }
+    double u = (box.min()[k] - a[k]) / d[k], v = (box.max()[k] - a[k]) / d[k];
+    if (u > v) std::swap(u, v);
+    t0 = std::max(t0, u), t1 = std::min(t1, v);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 struct InfoGainRaycast::Impl {
@@ -41,6 +58,7 @@ struct InfoGainRaycast::Impl {
   std::vector<Iso3> X_WL;
   Bvh bvh;
   CoverageState coverage;
+  AlignedBox3 sight_box;  // empty: every texel counts
 
   void Rebuild() {
     std::vector<Triangle> tris;
@@ -73,6 +91,7 @@ struct InfoGainRaycast::Impl {
         const Vec3 p_C = X_CW * p_W;
         if (p_C.x() < params.near_m) continue;
         if (std::abs(p_C.y()) > p_C.x() * tan_h || std::abs(p_C.z()) > p_C.x() * tan_v) continue;
+        if (!sight_box.isEmpty() && !SegmentMeetsBox(c_W, p_W, sight_box)) continue;
         const double s_max = 1.0 - (params.occlusion_abs_m + params.occlusion_rel * dist) /
                                        dist;  // in units of the segment
         if (s_max > 0.0 && bvh.Occluded(c_W, p_W - c_W, s_max)) continue;
@@ -126,6 +145,14 @@ int64_t InfoGainRaycast::Commit(const Iso3& X_WC) {
   impl_->ForVisible(X_WC, [&](size_t r, int32_t t) { seen.emplace_back(r, t); });
   for (const auto& [r, t] : seen) impl_->coverage.observed[r][t] = 1;
   return static_cast<int64_t>(seen.size());
+}
+
+void InfoGainRaycast::SetSightBox(const AlignedBox3& box) {
+  impl_->sight_box = box;
+  if (!box.isEmpty()) {
+    impl_->sight_box.min().array() -= 1e-3;
+    impl_->sight_box.max().array() += 1e-3;
+  }
 }
 
 std::vector<std::vector<uint8_t>> InfoGainRaycast::VisibleTexels(const Iso3& X_WC) const {

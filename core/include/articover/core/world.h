@@ -230,6 +230,38 @@ struct LoadReport {
   std::vector<std::string> warnings;  // one line each
 };
 
+/// Automatic ROIs and articulations (docs/world-format.md, "Automatic ROIs and articulations"):
+/// what the world file asks to be derived from its geometry by rendering it. A loader only
+/// records the request; experiments::ResolveWorld (experiments/auto_world.h) computes the ROIs
+/// and picks the articulations into a resolved copy, the world that every command which needs
+/// ROIs works in.
+struct AutoRequest {
+  enum class Rois : uint8_t {
+    kOff,       // the ROIs are the ones the file marks
+    kRevealed,  // surfaces no reachable pose sees closed but some pose sees with an object open
+    kVisible    // every surface some reachable pose sees in some configuration
+  };
+  Rois rois = Rois::kOff;
+  bool all_faces = false;       // faces: all (default up: upward-facing triangles only)
+  double texels_per_m = 100.0;  // atlas density of the automatic ROIs
+  bool articulations = false;   // articulations: auto (World::objects are the candidates)
+};
+
+/// A movable joint that `articulations: auto` left out, and why (for `articover info`).
+struct DroppedJoint {
+  std::string joint;
+  std::string reason;
+};
+
+/// What resolving an AutoRequest decided (empty until experiments::ResolveWorld ran).
+struct AutoOutcome {
+  bool resolved = false;
+  std::string backend;  // the Alg. 4 backend that found the ROIs ("gles" or "cpu-raycast")
+  bool cached = false;  // read from the cache rather than computed
+  double wall_s = 0.0;  // of the computation (also when read from the cache)
+  std::vector<DroppedJoint> dropped_joints;
+};
+
 struct World {
   std::string name;
   std::filesystem::path source;  // the file it was loaded from
@@ -248,6 +280,8 @@ struct World {
   GridParams grid;
   double floor_z = 0.0;
   LoadReport load_report;  // informational; never affects planning
+  AutoRequest auto_request;
+  AutoOutcome auto_outcome;
 
   int FindLink(const std::string& name) const;    // -1 if absent
   int FindJoint(const std::string& name) const;   // -1 if absent

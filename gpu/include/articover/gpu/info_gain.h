@@ -164,6 +164,13 @@ class InfoGainRaycast final : public InfoGainEvaluator {
   /// Texels (per ROI, mask layout, 1 = counted) that Evaluate(X_WC) would count. For tests.
   std::vector<std::vector<uint8_t>> VisibleTexels(const Iso3& X_WC) const;
 
+  /// Counts only texels whose segment to the camera meets `box` (grown by 1 mm; a texel inside
+  /// it always does); an empty box (the default) counts every texel. The configurations of the
+  /// coverable bound's views that move parts (experiments/auto_world.cpp) use it: a texel seen
+  /// along a line of sight that misses the moved parts is seen with everything closed as well,
+  /// so casting its ray again finds nothing new. Saves the rays, not the frustum tests.
+  void SetSightBox(const AlignedBox3& box);
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

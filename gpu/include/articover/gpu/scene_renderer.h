@@ -29,6 +29,11 @@ class SceneRenderer {
   /// The same from the state's own camera (CameraPose(state), world.robot.camera).
   Image Render(const WorldState& state, const CoverageState& coverage);
 
+  /// ROIs only (`articover render --roi-only`): the ROIs drawn as always, without occlusion by
+  /// the scene, and the scene over them faint (a fifth of its colour, blended), so that ROIs
+  /// inside closed furniture can be looked at where they are.
+  void SetRoisOnly(bool rois_only);
+
   /// The renderer string of the context (for logs).
   const std::string& renderer() const;
 
