@@ -208,6 +208,15 @@ std::string AutoRoiLine(const World& w) {
          (w.auto_request.all_faces ? "all" : "up") + how + ")";
 }
 
+void PrintDroppedJoints(const World& w) {
+  if (w.auto_outcome.dropped_joints.empty()) return;
+  std::printf("\nmovable joints left closed by articulations: auto (%zu)\n",
+              w.auto_outcome.dropped_joints.size());
+  for (const auto& d : w.auto_outcome.dropped_joints) {
+    std::printf("  %-24s %s\n", d.joint.c_str(), d.reason.c_str());
+  }
+}
+
 void PrintText(const World& w) {
   constexpr double kDeg = 180.0 / std::numbers::pi;
   std::printf("world   %s\nsource  %s\n", w.name.c_str(), w.source.string().c_str());
@@ -239,13 +248,7 @@ void PrintText(const World& w) {
                 static_cast<long long>(r.texel_count), r.texture_width, r.texture_height,
                 Num(r.texels_per_m, 1).c_str());
   }
-  if (!w.auto_outcome.dropped_joints.empty()) {
-    std::printf("\nmovable joints left closed by articulations: auto (%zu)\n",
-                w.auto_outcome.dropped_joints.size());
-    for (const auto& d : w.auto_outcome.dropped_joints) {
-      std::printf("  %-24s %s\n", d.joint.c_str(), d.reason.c_str());
-    }
-  }
+  PrintDroppedJoints(w);
   std::printf("\nreachable surfaces (%zu)\n", w.reachable.size());
   for (const auto& r : w.reachable) {
     if (r.kind == articover::ReachableSurface::Kind::kPlane) {

@@ -68,6 +68,18 @@ std::vector<std::string> OwnCommandLine() {
   return args;
 }
 
+std::unique_ptr<gpu::GlContext> RunContext(int gpu_device) {
+  gpu::ContextOptions copt;
+  copt.device_index = gpu_device;
+  try {
+    return gpu::GlContext::Create(copt);
+  } catch (const EnvironmentError& e) {
+    throw EnvironmentError(std::string("articover run needs an OpenGL ES 3.2 context (Mesa "
+                                       "llvmpipe works without a GPU): ") +
+                           e.what());
+  }
+}
+
 int Run(const RunArgs& a) {
   if (a.world.empty()) throw InputError("", "world", "a world file is required (or --resume)");
   if (a.max_steps < 0) throw InputError("", "--max-steps", "must be >= 0");
@@ -92,19 +104,8 @@ int Run(const RunArgs& a) {
       a.stop.empty() ? experiments::DefaultStopRule(a.planner) : experiments::ParseStopRule(a.stop);
   World world = LoadWorld(a.world);
   std::unique_ptr<gpu::GlContext> gl;
-  auto context = [&] {
-    gpu::ContextOptions copt;
-    copt.device_index = a.gpu_device;
-    try {
-      gl = gpu::GlContext::Create(copt);
-    } catch (const EnvironmentError& e) {
-      throw EnvironmentError(std::string("articover run needs an OpenGL ES 3.2 context (Mesa "
-                                         "llvmpipe works without a GPU): ") +
-                             e.what());
-    }
-  };
   // Automatic ROIs are found by rendering: the run's context first.
-  if (experiments::ResolutionRenders(world)) context();
+  if (experiments::ResolutionRenders(world)) gl = RunContext(a.gpu_device);
   world = experiments::ResolveWorld(world, gl.get());
   experiments::RequireRoiTexels(world);
   if (const std::string line = experiments::AutoWorldLine(world); !line.empty() && !a.quiet) {
@@ -132,7 +133,7 @@ int Run(const RunArgs& a) {
   }
   pp.Validate();
 
-  if (!gl) context();
+  if (!gl) gl = RunContext(a.gpu_device);
   experiments::ExternalPlannerOptions eo;
   eo.out_dir = a.out;
   eo.timeout_s = a.planner_timeout_s;

@@ -58,6 +58,26 @@ struct CostReader {
   }
 };
 
+// roi: {auto: revealed | visible, faces: up | all}: the request only; the surfaces are found by
+// rendering when the world is resolved (experiments/auto_world.h).
+void ReadAutoRois(Map& roi, double texels_per_m, AutoRequest& request) {
+  if (roi.Has("surfaces")) roi.FailKey("auto", "give surfaces or auto, not both");
+  const std::string kind = roi.String("auto", "");
+  if (kind == "revealed") {
+    request.rois = AutoRequest::Rois::kRevealed;
+  } else if (kind == "visible") {
+    request.rois = AutoRequest::Rois::kVisible;
+  } else {
+    roi.FailKey("auto", "unknown automatic ROI kind '" + kind + "' (want revealed or visible)");
+  }
+  const std::string faces = roi.String("faces", "up");
+  if (faces != "up" && faces != "all") {
+    roi.FailKey("faces", "unknown faces '" + faces + "' (want up or all)");
+  }
+  request.all_faces = faces == "all";
+  request.texels_per_m = texels_per_m;
+}
+
 struct Loader {
   fs::path path;
   std::string file;
@@ -265,6 +285,57 @@ struct Loader {
     }
   }
 
+  // roi: surfaces, else the URDF's marked visuals, else (or with `auto`) the automatic ROIs,
+  // which the loader only requests (experiments/auto_world.h finds them).
+  void ReadRoiSection(Map& top) {
+    World& w = world;
+    double texels_per_m = 100.0;
+    std::optional<Map> roi = top.Child("roi");
+    if (roi) texels_per_m = roi->Number("texels_per_m", texels_per_m);
+    if (roi) RequirePositive(*roi, "texels_per_m", texels_per_m);
+    if (ctx.options.texels_per_m > 0) texels_per_m = ctx.options.texels_per_m;
+    const bool auto_rois = roi && roi->Has("auto");
+    if (auto_rois) {
+      w.rois.clear();  // automatic ROIs replace the ones a Collada scene or the URDF marks
+      ReadAutoRois(*roi, texels_per_m, w.auto_request);
+    } else if (roi && roi->Has("faces")) {
+      roi->FailKey("faces", "only allowed with auto (a surface's faces go under surfaces[])");
+    }
+    if (roi && roi->Has("surfaces")) {
+      w.rois.clear();  // the file's surfaces replace ROIs a Collada scene marked
+      ReadRois(*roi, texels_per_m);
+    }
+    if (roi) roi->Finish();
+    if (w.rois.empty() && urdf && !auto_rois) AddMarkedRois(*urdf, w, texels_per_m, file);
+    if (w.rois.empty() && !auto_rois) {
+      // Nothing marked: the surfaces that opening something reveals.
+      w.auto_request.rois = AutoRequest::Rois::kRevealed;
+      w.auto_request.texels_per_m = texels_per_m;
+    }
+  }
+
+  // articulations: a list, or absent / `auto`: every movable joint from first_joint on is a
+  // candidate that the resolved world keeps when it is worth moving (a Collada scene brings its
+  // own objects; placed objects add one per movable joint).
+  void ReadArticulationSection(Map& top, size_t first_joint) {
+    const bool auto_objects =
+        !top.Has("articulations") ||
+        (top.at("articulations").IsScalar() && top.at("articulations").Scalar() == "auto");
+    if (auto_objects) {
+      top.Take("articulations");
+      AddObjectsForMovableJoints(world, first_joint);
+      world.auto_request.articulations = true;
+      return;
+    }
+    const YAML::Node a = top.at("articulations");
+    if (a.IsScalar()) {
+      top.FailKey("articulations",
+                  "expected a list of articulations or auto, got '" + a.Scalar() + "'");
+    }
+    world.objects.clear();
+    ReadArticulations(top.List("articulations"), "articulations");
+  }
+
   void ReadRobot(Map& m) {
     Robot& r = world.robot;
     r.footprint_radius_m = m.Number("footprint_radius_m", r.footprint_radius_m);
@@ -306,26 +377,6 @@ struct Loader {
     }
   }
 };
-
-// roi: {auto: revealed | visible, faces: up | all}: the request only; the surfaces are found by
-// rendering when the world is resolved (experiments/auto_world.h).
-void ReadAutoRois(Map& roi, double texels_per_m, AutoRequest& request) {
-  if (roi.Has("surfaces")) roi.FailKey("auto", "give surfaces or auto, not both");
-  const std::string kind = roi.String("auto", "");
-  if (kind == "revealed") {
-    request.rois = AutoRequest::Rois::kRevealed;
-  } else if (kind == "visible") {
-    request.rois = AutoRequest::Rois::kVisible;
-  } else {
-    roi.FailKey("auto", "unknown automatic ROI kind '" + kind + "' (want revealed or visible)");
-  }
-  const std::string faces = roi.String("faces", "up");
-  if (faces != "up" && faces != "all") {
-    roi.FailKey("faces", "unknown faces '" + faces + "' (want up or all)");
-  }
-  request.all_faces = faces == "all";
-  request.texels_per_m = texels_per_m;
-}
 
 YAML::Node ParseYaml(const fs::path& path) {
   const std::string file = path.string();
@@ -398,48 +449,8 @@ World LoadYamlWorld(const fs::path& path, LoadContext& ctx) {
     }
   }
 
-  double texels_per_m = 100.0;
-  std::optional<Map> roi = top.Child("roi");
-  if (roi) texels_per_m = roi->Number("texels_per_m", texels_per_m);
-  if (roi) RequirePositive(*roi, "texels_per_m", texels_per_m);
-  if (ctx.options.texels_per_m > 0) texels_per_m = ctx.options.texels_per_m;
-  const bool auto_rois = roi && roi->Has("auto");
-  if (auto_rois) {
-    w.rois.clear();  // automatic ROIs replace the ones a Collada scene or the URDF marks
-    ReadAutoRois(*roi, texels_per_m, w.auto_request);
-  } else if (roi && roi->Has("faces")) {
-    roi->FailKey("faces", "only allowed with auto (a surface's faces go under surfaces[])");
-  }
-  if (roi && roi->Has("surfaces")) {
-    w.rois.clear();  // the file's surfaces replace ROIs a Collada scene marked
-    L.ReadRois(*roi, texels_per_m);
-  }
-  if (roi) roi->Finish();
-  if (w.rois.empty() && L.urdf && !auto_rois) AddMarkedRois(*L.urdf, w, texels_per_m, L.file);
-  if (w.rois.empty() && !auto_rois) {
-    // Nothing marked: the surfaces that opening something reveals (resolved later).
-    w.auto_request.rois = AutoRequest::Rois::kRevealed;
-    w.auto_request.texels_per_m = texels_per_m;
-  }
-
-  const bool auto_objects =
-      !top.Has("articulations") ||
-      (top.at("articulations").IsScalar() && top.at("articulations").Scalar() == "auto");
-  if (auto_objects) {
-    top.Take("articulations");
-    // A Collada scene brings its own objects; placed objects add one per movable joint. They
-    // are candidates: `articulations: auto` keeps those worth moving when the world resolves.
-    AddObjectsForMovableJoints(w, L.from_collada ? composition.first_joint : 0);
-    w.auto_request.articulations = true;
-  } else {
-    const YAML::Node a = top.at("articulations");
-    if (a.IsScalar()) {
-      top.FailKey("articulations",
-                  "expected a list of articulations or auto, got '" + a.Scalar() + "'");
-    }
-    w.objects.clear();
-    L.ReadArticulations(top.List("articulations"), "articulations");
-  }
+  L.ReadRoiSection(top);
+  L.ReadArticulationSection(top, L.from_collada ? composition.first_joint : 0);
 
   if (top.Has("reachable")) {
     w.reachable.clear();

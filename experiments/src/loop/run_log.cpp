@@ -250,6 +250,26 @@ nlohmann::json ToJson(const ExecutionResult& r) {
           {"events", r.events}};
 }
 
+namespace {
+
+// How the automatic ROIs and articulations were found (docs/world-format.md).
+nlohmann::json AutoSummaryJson(const World& w) {
+  nlohmann::json dropped = nlohmann::json::array();
+  for (const DroppedJoint& d : w.auto_outcome.dropped_joints) {
+    dropped.push_back({{"joint", d.joint}, {"reason", d.reason}});
+  }
+  const AutoRequest::Rois k = w.auto_request.rois;
+  return {{"rois", k == AutoRequest::Rois::kOff        ? "off"
+                   : k == AutoRequest::Rois::kRevealed ? "revealed"
+                                                       : "visible"},
+          {"faces", w.auto_request.all_faces ? "all" : "up"},
+          {"articulations", w.auto_request.articulations ? "auto" : "listed"},
+          {"backend", w.auto_outcome.backend},
+          {"dropped_joints", dropped}};
+}
+
+}  // namespace
+
 nlohmann::json WorldSummaryJson(const World& w) {
   nlohmann::json j;
   j["name"] = w.name;
@@ -301,20 +321,7 @@ nlohmann::json WorldSummaryJson(const World& w) {
   j["rois"] = rois;
   j["total_roi_texels"] = w.TotalRoiTexels();
   if (w.auto_request.rois != AutoRequest::Rois::kOff || w.auto_request.articulations) {
-    // How the automatic ROIs and articulations were found (docs/world-format.md); only worlds
-    // that ask for them have the key.
-    nlohmann::json dropped = nlohmann::json::array();
-    for (const DroppedJoint& d : w.auto_outcome.dropped_joints) {
-      dropped.push_back({{"joint", d.joint}, {"reason", d.reason}});
-    }
-    const AutoRequest::Rois k = w.auto_request.rois;
-    j["auto"] = {{"rois", k == AutoRequest::Rois::kOff        ? "off"
-                          : k == AutoRequest::Rois::kRevealed ? "revealed"
-                                                              : "visible"},
-                 {"faces", w.auto_request.all_faces ? "all" : "up"},
-                 {"articulations", w.auto_request.articulations ? "auto" : "listed"},
-                 {"backend", w.auto_outcome.backend},
-                 {"dropped_joints", dropped}};
+    j["auto"] = AutoSummaryJson(w);  // only worlds that ask for automatic parts have the key
   }
   nlohmann::json reach = nlohmann::json::array();
   for (const auto& s : w.reachable) {
