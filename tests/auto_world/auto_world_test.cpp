@@ -10,7 +10,8 @@
 //  - resolving is deterministic (byte for byte) and cached;
 //  - the CPU backend agrees with GLES (tolerance at the test);
 //  - `articulations: auto` drops a stove knob and a push button and keeps the door; an explicit
-//    list wins; `visible` adds what is seen closed; a world that reveals nothing has no ROI.
+//    list wins; `visible` adds what is seen closed; a composition's ROIs carry its prefix; a
+//    world that reveals nothing has no ROI.
 #include "articover/experiments/auto_world.h"
 
 #include <gtest/gtest.h>
@@ -276,6 +277,23 @@ TEST_F(AutoWorldTest, VisibleAddsWhatIsSeenClosedAndFacesAllMore) {
   // The top (0.5 x 0.8 m) is seen closed: visible, not revealed.
   EXPECT_GT(RoiArea(visible), RoiArea(revealed) + 0.3);
   EXPECT_GT(RoiArea(all), RoiArea(visible) + 0.3);  // the outer sides and the door
+}
+
+// A composition that marks nothing: the automatic ROIs carry the placed object's prefix, and the
+// floor and walls of its room are no candidates (the floor role; walls do not face up).
+TEST_F(AutoWorldTest, ACompositionGetsPrefixedAutomaticRois) {
+  test::TempDir files;
+  files.Write("cabinet.urdf", test::CabinetUrdf(false));
+  const World w = ResolveWorld(
+      LoadWorld(files.Write("scene.yaml",
+                            "objects:\n  - {name: cab, urdf: cabinet.urdf, xyz_m: [0.0, 0.0]}\n"
+                            "room: {size_m: [4.0, 4.0]}\n")),
+      ctx_);
+  ASSERT_EQ(w.rois.size(), 1u);
+  EXPECT_EQ(w.rois[0].name, "auto/cab/carcass");
+  EXPECT_GT(w.rois[0].area_m2, 0.3);
+  ASSERT_EQ(w.objects.size(), 1u);
+  EXPECT_EQ(w.objects[0].name, "cab/door_hinge");
 }
 
 TEST_F(AutoWorldTest, AWorldThatRevealsNothingHasNoRoi) {
