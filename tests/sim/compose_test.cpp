@@ -140,13 +140,14 @@ TEST(ComposeTest, MarkedRoisOfObjectsAreUsedWithoutSurfaces) {
   EXPECT_EQ(w.rois[0].link, w.FindLink("b/drawer"));
 }
 
-// A composition may mark no ROI, as a bare URDF may: it loads (info and render take it), and
-// the commands that need ROIs say so.
+// A composition may mark no ROI, as a bare URDF may: it loads with a request for the revealed
+// surfaces, which experiments::ResolveWorld turns into ROIs.
 TEST(ComposeTest, CompositionWithoutRoisLoads) {
   Scene scene;
   const World w = LoadWorld(scene.dir.Write(
       "bare.yaml", "objects:\n  - {name: a, urdf: a/cabinet_a.urdf}\nroom: {size_m: [3, 3]}\n"));
   EXPECT_TRUE(w.rois.empty());
+  EXPECT_EQ(w.auto_request.rois, AutoRequest::Rois::kRevealed);
   EXPECT_EQ(w.objects.size(), 1u);
 }
 
