@@ -93,3 +93,11 @@ if(ARTICOVER_SANITIZE AND NOT ARTICOVER_SANITIZE STREQUAL "OFF")
 else()
   add_subdirectory(python)
 endif()
+
+# What `make run` builds: the command line and the Python module, as one target so that one
+# build schedules their files together (two --target arguments are built one after the other).
+add_custom_target(articover_run_targets)
+add_dependencies(articover_run_targets articover)
+if(TARGET _articover)
+  add_dependencies(articover_run_targets _articover)
+endif()

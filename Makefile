@@ -18,7 +18,7 @@ build: configure
 # Only the `articover` command line, the Python module (build/python) and the libraries they
 # link: what `make run` needs, without the test executables.
 build-cli: configure
-	@cmake --build $(BUILD) -j $(JOBS) --target articover _articover
+	@cmake --build $(BUILD) -j $(JOBS) --target articover_run_targets
 
 run: build-cli
 	@bash scripts/run_default.sh $(BUILD) $(OUT)
