@@ -73,7 +73,8 @@ TEST(BadInputsTest, MessagesNameElementAndProblem) {
     SCOPED_TRACE(name);
     std::vector<std::string> all = parts;
     all.push_back(name);
-    test::ExpectInputError([&] { LoadWorld(bad / name); }, all);
+    const fs::path file = bad / name;  // clang lets no lambda capture a structured binding
+    test::ExpectInputError([&] { LoadWorld(file); }, all);
   }
 }
 
