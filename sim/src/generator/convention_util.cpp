@@ -1,6 +1,7 @@
 #include "convention_util.h"
 
 #include "checks.h"
+#include "conventions.h"
 #include "format.h"
 #include "frames.h"
 #include "writers.h"
@@ -43,6 +44,14 @@ Eigen::AlignedBox3d ModelBounds(const Model& m) {
 V3 HandleIn(const Model& m, const Obj& o, const Eigen::Isometry3d& X_OC) {
   const Eigen::Isometry3d X_OL = LinkPosesOf(m, {})[size_t(m.by_name.at(o.link))];
   return ToV3(X_OC.inverse() * (X_OL * Vec(o.handle)));
+}
+
+void NameObjectsInModelFrames(const Model& m, WrittenObject& out) {
+  const std::vector<Eigen::Isometry3d> X_OL = LinkPosesOf(m, {});
+  for (const Obj& ob : m.objects) {
+    out.joint_of[ob.name] = ob.joint;
+    out.handle_of[ob.name] = HandleIn(m, ob, X_OL[size_t(m.by_name.at(ob.link))]);
+  }
 }
 
 std::string UrdfHeader(const std::string& convention) {

@@ -29,6 +29,9 @@ struct WrittenObject {
   std::map<std::string, V3> handle_of;
 };
 
+/// joint_of and handle_of for a file whose link frames are the model's own (ROS, SolidWorks).
+void NameObjectsInModelFrames(const Model& m, WrittenObject& out);
+
 /// ReplicaCAD/Habitat: DIR/NAME.urdf in Habitat's Y-up frame (placed with `up_axis: y`), every
 /// number list comma-separated, one .glb visual per link in Y-up link coordinates (links with the
 /// same geometry share one file), the shapes as box/cylinder collisions, inertials.

@@ -106,11 +106,7 @@ WrittenObject WriteSolidWorks(const Model& m, const std::string& pkg) {
   out.files.insert(out.files.begin(), {urdf, o.str()});
   out.keys = {{"urdf", urdf}};
   out.root_in_object = root->xyz;
-  const std::vector<Eigen::Isometry3d> X_OL = LinkPosesOf(m, {});
-  for (const Obj& ob : m.objects) {
-    out.joint_of[ob.name] = ob.joint;
-    out.handle_of[ob.name] = HandleIn(m, ob, X_OL[size_t(m.by_name.at(ob.link))]);
-  }
+  NameObjectsInModelFrames(m, out);
   return out;
 }
 

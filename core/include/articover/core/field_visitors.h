@@ -33,8 +33,7 @@ struct FieldValidator {
   void Name(const char* key, const std::string& v, const char*) const {
     if (v.empty()) Check(key, "must not be empty");
   }
-  void Reals(const char* key, const std::vector<double>& v, const char*,
-             const RealRange& r) const {
+  void Reals(const char* key, const std::vector<double>& v, const char*, const RealRange& r) const {
     if (v.empty()) Check(key, "needs at least one value");
     for (double x : v) Check(key, Problem(x, r));
   }
