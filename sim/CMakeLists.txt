@@ -8,7 +8,7 @@ add_library(articover_sim STATIC ${ARTICOVER_SIM_SOURCES})
 # The world builder and the file readers run once per command, not per step.
 file(GLOB _generator_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/generator/*.cpp)
 set(_reader_sources collada_compat compose default_start loader loader_common mesh_import
-                    primitives urdf yaml_world)
+                    primitives up_axis urdf yaml_world)
 list(TRANSFORM _reader_sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/src/)
 list(TRANSFORM _reader_sources APPEND .cpp)
 articover_optimize_lightly_sources(${_generator_sources} ${_reader_sources})

@@ -475,8 +475,16 @@ void Engine::Finish(std::vector<Candidate> candidates, StepPlan* plan, bool must
   }
   const Vec2 start(state_->base.x, state_->base.y);
   plan->path_m = {start};
+  // Under the utility rule a candidate gaining anything counts; without it, only one gaining
+  // more than min_view_gain_fraction of the ROI texels (PlannerParams says why).
+  int64_t roi_texels = 0;
+  for (const RoiSurface& r : world_.rois) roi_texels += r.texel_count;
+  const int64_t least_gain =
+      params_.stop_on_negative_utility
+          ? 0
+          : static_cast<int64_t>(std::floor(params_.min_view_gain_fraction * double(roi_texels)));
   bool any_gain = false;
-  for (const Candidate& c : candidates) any_gain |= c.ig_confirmed > 0;
+  for (const Candidate& c : candidates) any_gain |= c.ig_confirmed > least_gain;
   bool any_cell = false;  // some reachable cell was looked at (its utility map entry is set)
   for (float u : plan->utility_map) any_cell |= std::isfinite(u);
   const bool stop_on_negative = params_.stop_on_negative_utility && !must_step;
@@ -485,7 +493,10 @@ void Engine::Finish(std::vector<Candidate> candidates, StepPlan* plan, bool must
     plan->stop_reason = any_cell ? "nothing unobserved reachable" : "no reachable viewpoint";
   } else if (!any_gain && !must_step) {
     plan->stop = true;
-    plan->stop_reason = "nothing unobserved reachable";
+    plan->stop_reason = least_gain > 0
+                            ? "nothing reachable gains more than " + std::to_string(least_gain) +
+                                  " texels (min_view_gain_fraction)"
+                            : "nothing unobserved reachable";
   } else if (stop_on_negative && candidates.front().utility < 0.0) {
     plan->stop = true;
     plan->stop_reason = "utility below zero";
@@ -502,7 +513,7 @@ void Engine::Finish(std::vector<Candidate> candidates, StepPlan* plan, bool must
       if (stop_on_negative && (c.utility < 0.0 || c.ig_confirmed <= 0)) break;
       // Without the utility rule the order is still by U, but a candidate that gains nothing
       // is passed over (unless the step must be taken).
-      if (!must_step && c.ig_confirmed <= 0) continue;
+      if (!must_step && c.ig_confirmed <= least_gain) continue;
       ++attempt;
       ++plan->ompl_attempts;
       ConfigMaps& m = *cache_.at(c.articulation);

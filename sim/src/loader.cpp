@@ -8,6 +8,7 @@
 
 #include "collada_compat.h"
 #include "loader_common.h"
+#include "up_axis.h"
 #include "urdf.h"
 #include "yaml_world.h"
 
@@ -39,7 +40,7 @@ World LoadWorld(const fs::path& path, const LoadOptions& options) {
     if (ext == ".yaml" || ext == ".yml") {
       world = detail::LoadYamlWorld(path, ctx);
     } else if (ext == ".urdf") {
-      world = detail::BareUrdfWorld(detail::ReadUrdf(path, ctx), ctx);
+      world = detail::BareUrdfWorld(detail::ReadBareUrdf(path, ctx), ctx);
     } else if (ext == ".dae") {
       world = detail::LoadColladaCompat(path, ctx);
     } else if (ext == ".obj" || ext == ".stl" || ext == ".ply" || ext == ".gltf" || ext == ".glb") {

@@ -519,6 +519,7 @@ class UrdfReader {
         shape.material_name = material.name;
       }
     }
+    shape.mesh_ext = MeshExtension(v);
     std::vector<TriangleMesh> meshes = ShapeMeshes(v, el, X_LV);
     World& w = model_.world;
     for (size_t k = 0; k < meshes.size(); ++k) {
@@ -555,6 +556,13 @@ class UrdfReader {
       }
     }
     return has_material;
+  }
+
+  static std::string MeshExtension(const XMLElement* v) {
+    const XMLElement* g = v->FirstChildElement("geometry");
+    const XMLElement* s = g ? g->FirstChildElement() : nullptr;
+    if (!s || std::string(s->Name()) != "mesh" || !s->Attribute("filename")) return "";
+    return Lower(fs::path(s->Attribute("filename")).extension().string());
   }
 
   // The meshes of a shape's <geometry>, in the link frame.

@@ -17,6 +17,7 @@ struct UrdfShape {
   int link = 0;
   bool visual = true;  // false: <collision>
   std::string material_name;
+  std::string mesh_ext;  // lower-case extension of the <mesh> file (".glb"), "" for primitives
   std::vector<int> meshes;
 };
 

@@ -47,6 +47,27 @@ TEST(AutoWorldCli, BareCabinetRunsAsIsAndCoversItsInside) {
   EXPECT_NE(log.find("opened door_hinge"), std::string::npos) << log;
 }
 
+// The shipped apartment's Habitat counter (Y-up link frames and glb meshes, commas), run bare:
+// it is read Y-up, its automatic ROIs are inside it, and the run opens more than one object.
+TEST(AutoWorldCli, BareHabitatCounterIsReadYUpAndOpened) {
+  const fs::path dir = FreshDir("auto_cli_habitat");
+  const fs::path urdf =
+      fs::path(ARTICOVER_SOURCE_DIR) / "worlds" / "apartment" / "counter" / "kitchen_counter.urdf";
+  ASSERT_EQ(Cli({"info", urdf.string()}, dir, "info", Cache(dir)), 0) << Slurp(dir / "info.err");
+  EXPECT_NE((Slurp(dir / "info.out") + Slurp(dir / "info.err")).find("read Y-up"),
+            std::string::npos);
+  const std::vector<std::string> args = {
+      "run", urdf.string(),  "--seed", "1",      "--max-steps", "8",     "--obs-width",
+      "320", "--obs-height", "240",    "--stop", "gain",        "--out", (dir / "run").string()};
+  ASSERT_EQ(Cli(args, dir, "cli", Cache(dir)), 0) << Slurp(dir / "cli.err");
+  const std::string log = Slurp(dir / "cli.err") + Slurp(dir / "cli.out");
+  size_t opened = 0;
+  for (size_t at = 0; (at = log.find(": opened ", at)) != std::string::npos; ++at) ++opened;
+  EXPECT_GE(opened, 2u) << log;
+  const json m = json::parse(Slurp(dir / "run" / "manifest.json"));
+  EXPECT_GT(m.at("final").at("coverage").get<double>(), 0.3) << log;
+}
+
 TEST(AutoWorldCli, InfoListsAutomaticRoisAndTheJointsLeftOut) {
   const fs::path dir = FreshDir("auto_cli_info");
   WriteText(dir / "cabinet.urdf", test::CabinetWithKnobsUrdf());

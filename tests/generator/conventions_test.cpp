@@ -7,6 +7,7 @@
 // hand-written inline files; these test whole files in each convention.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <string>
@@ -110,6 +111,93 @@ TEST(ConventionsTest, HabitatYUpUrdfWithGlbAndCommasLoadsUpright) {
   EXPECT_NEAR(world.Bounds().min().z(), 0.0, 1e-6);
   EXPECT_NEAR(world.Bounds().max().z(), 0.8, 1e-6);
   EXPECT_TRUE(Warned(world, "comma-separated numbers"));
+}
+
+// Loaded bare, the Habitat file is judged Y-up (glTF visuals, a vertical hinge, drawers sliding
+// across y) and lands as its `up_axis: y` composition at the origin does, open and closed.
+TEST(ConventionsTest, BareHabitatUrdfIsReadYUpAsItsComposition) {
+  test::TempDir dir;
+  const gen::WrittenObject w = gen::WriteHabitat(Cabinet(), "cab");
+  WriteAll(dir, w.files);
+  const World bare = LoadWorld(dir.path() / "cab/cabinet.urdf");
+  EXPECT_TRUE(Warned(bare, "read Y-up")) << testing::PrintToString(bare.load_report.warnings);
+  EXPECT_NEAR(bare.Bounds().sizes().z(), 0.8, 1e-6);
+  const World composed =
+      LoadWorld(dir.Write("w.yaml",
+                          "objects:\n  - name: cab\n    urdf: cab/cabinet.urdf\n    up_axis: y\n"
+                          "    floor: keep\n"));
+  ASSERT_EQ(bare.objects.size(), 3u);
+  ASSERT_EQ(composed.objects.size(), bare.objects.size());
+  int compared = 0;
+  for (size_t k = 0; k <= bare.objects.size(); ++k) {
+    WorldState a = WorldState::Initial(bare), b = WorldState::Initial(composed);
+    if (k < bare.objects.size()) {
+      ASSERT_EQ(composed.objects[k].name, "cab/" + bare.objects[k].name);
+      a.articulation[k] = b.articulation[k] = 1.0;  // one object open at a time, then none
+    }
+    for (size_t l = 0; l < bare.links.size(); ++l) {
+      const auto it =
+          std::find_if(composed.links.begin(), composed.links.end(),
+                       [&](const Link& c) { return c.name == "cab/" + bare.links[l].name; });
+      ASSERT_NE(it, composed.links.end()) << bare.links[l].name;
+      const int c = static_cast<int>(it - composed.links.begin());
+      for (bool visual : {true, false}) {
+        const AlignedBox3 want = test::LoadedBounds(composed, c, b, visual);
+        if (want.isEmpty()) continue;  // the root "base" carries no geometry
+        test::ExpectNear(test::LoadedBounds(bare, int(l), a, visual), want, 1e-6,
+                         bare.links[l].name + " with object " + std::to_string(k) + " open");
+        ++compared;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 4 * 4 * 2);  // 4 links with geometry, 4 states, visuals and collisions
+}
+
+// glTF visuals alone do not make a file Y-up: with a vertical hinge and a drawer sliding along
+// x it stays Z-up (the glb converted by its specification), and says why.
+TEST(ConventionsTest, GlbVisualsWithZUpJointsStayZUp) {
+  test::TempDir dir;
+  WriteAll(dir, gen::WriteHabitat(Cabinet(), "cab").files);
+  const std::string link =
+      "<visual><geometry><mesh filename=\"cab/body.glb\"/></geometry></visual>";
+  const World w = LoadWorld(dir.Write(
+      "z.urdf",
+      "<robot name=\"z\"><link name=\"base\">" + link + "</link><link name=\"door\">" + link +
+          "</link><link name=\"drawer\">" + link +
+          "</link><joint name=\"hinge\" type=\"revolute\"><parent link=\"base\"/>"
+          "<child link=\"door\"/><axis xyz=\"0 0 1\"/><limit lower=\"0\" upper=\"1\"/>"
+          "</joint><joint name=\"slide\" type=\"prismatic\"><parent link=\"base\"/>"
+          "<child link=\"drawer\"/><axis xyz=\"1 0 0\"/><limit lower=\"0\" upper=\"0.3\"/>"
+          "</joint></robot>"));
+  EXPECT_TRUE(Warned(w, "read Z-up")) << testing::PrintToString(w.load_report.warnings);
+  EXPECT_FALSE(Warned(w, "read Y-up"));
+  EXPECT_NEAR(w.Bounds().sizes().z(), 0.8, 1e-6);  // the glb's y, turned up by the glTF rule
+}
+
+// The turn applies at the root: geometry and inertial on the root link turn with the frames.
+TEST(ConventionsTest, BareYUpRootGeometryAndInertialTurnUpright) {
+  test::TempDir dir;
+  WriteAll(dir, gen::WriteHabitat(Cabinet(), "cab").files);
+  const std::string body =
+      "<visual><geometry><mesh filename=\"cab/body.glb\"/></geometry></visual>";
+  const World w = LoadWorld(
+      dir.Write("y.urdf",
+                "<robot name=\"y\"><link name=\"base\"><inertial><origin xyz=\"0 0.4 0\"/>"
+                "<mass value=\"2\"/><inertia ixx=\"1\" iyy=\"2\" izz=\"3\" ixy=\"0\" ixz=\"0\" "
+                "iyz=\"0\"/></inertial>" +
+                    body + "</link><link name=\"door\">" + body +
+                    "</link><joint name=\"hinge\" type=\"revolute\"><parent link=\"base\"/>"
+                    "<child link=\"door\"/><axis xyz=\"0 1 0\"/><limit lower=\"0\" upper=\"1\"/>"
+                    "</joint></robot>"));
+  EXPECT_TRUE(Warned(w, "read Y-up")) << testing::PrintToString(w.load_report.warnings);
+  EXPECT_NEAR(w.Bounds().sizes().z(), 0.8, 1e-6);
+  EXPECT_NEAR(w.Bounds().min().z(), 0.0, 1e-6);
+  ASSERT_TRUE(w.links[0].com_in_link_m && w.links[0].inertia_diag_kgm2);
+  EXPECT_TRUE(w.links[0].com_in_link_m->isApprox(Vec3(0, 0, 0.4), 1e-12));
+  EXPECT_TRUE(w.links[0].inertia_diag_kgm2->isApprox(Vec3(1, 3, 2), 1e-12));
+  // The hinge turns about the world's z.
+  const Joint& j = w.joints[0];
+  EXPECT_TRUE((j.X_PJ.linear() * j.axis).isApprox(Vec3::UnitZ(), 1e-12));
 }
 
 TEST(ConventionsTest, CentredObjRestsOnTheFloorWithFloorAuto) {

@@ -70,6 +70,9 @@ void VisitFields(P& p, V&& v) {
   v.Int("panorama_width_px", p.panorama_width_px, "Alg. 5 panorama width", IntRange{4, INT_MAX, 4});
   v.Int("anchor_points_per_edge", p.anchor_points_per_edge,
         "panorama anchors per opening edge (Alg. 6)", gpu::kAnchorPointsPerEdge);
+  v.Real("min_view_gain_fraction", p.min_view_gain_fraction,
+         "without the utility rule: gains up to this fraction of the ROI texels are passed over",
+         RealRange{0.0, 1.0, false, true});
   v.Flag("stop_on_negative_utility", p.stop_on_negative_utility,
          "the planner stops on U < 0 (set by the stop rule; must agree with it)");
 }

@@ -149,6 +149,12 @@ struct PlannerParams {
   /// negative utility: the run ends by a rule of the closed loop instead (coverage, budget, no
   /// progress) or when nothing unobserved is reachable (docs/closed_loop.md, "Stop rules").
   bool stop_on_negative_utility = true;
+  /// Without the utility rule, a candidate whose confirmed gain is at most this fraction of the
+  /// world's ROI texels is passed over like one that gains nothing. Such views sit at the edge
+  /// of what is seen and gain less still from the pose the robot reaches, so the loop's
+  /// no-progress rule would end the run there; passed over, a myopic planner opens the next
+  /// object instead.
+  double min_view_gain_fraction = 0.005;
   void Validate() const;  // throws InputError naming the field
 };
 
