@@ -94,8 +94,8 @@ else()
   add_subdirectory(python)
 endif()
 
-# What `make run` builds: the command line and the Python module, as one target so that one
-# build schedules their files together (two --target arguments are built one after the other).
+# The command line and the Python module: what `make run` leaves built (it builds `articover`
+# first, runs the kitchen job, then this).
 add_custom_target(articover_run_targets)
 add_dependencies(articover_run_targets articover)
 if(TARGET _articover)

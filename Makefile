@@ -8,20 +8,28 @@ OUT   ?= results/kitchen
 setup:
 	@bash scripts/setup.sh
 
+# Ninja for a new build folder: it compiles a target's sources while the libraries it links are
+# still being built, where Make waits for each library, so a fresh build keeps both cores busy.
+# A folder configured before keeps its generator (CMake refuses to switch).
+GENERATOR = $(shell sed -n 's/^CMAKE_GENERATOR:INTERNAL=//p' $(BUILD)/CMakeCache.txt 2>/dev/null)
+
 configure: setup
-	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release >/dev/null
+	@cmake -S . -B $(BUILD) -G "$(or $(GENERATOR),Ninja)" -DCMAKE_BUILD_TYPE=Release >/dev/null
 
 # Everything: libraries, the CLI, the test executables and the benchmark target.
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
-# Only the `articover` command line, the Python module (build/python) and the libraries they
-# link: what `make run` needs, without the test executables.
+# Only the `articover` command line and the libraries it links: what `make run` needs first.
 build-cli: configure
-	@cmake --build $(BUILD) -j $(JOBS) --target articover_run_targets
+	@cmake --build $(BUILD) -j $(JOBS) --target articover
 
+# The kitchen job first, then the Python module (build/python) for the Python quick start: the
+# first result does not wait for the module's compile.
 run: build-cli
 	@bash scripts/run_default.sh $(BUILD) $(OUT)
+	@echo "make run: building the Python module (build/python) for the Python examples"
+	@cmake --build $(BUILD) -j $(JOBS) --target articover_run_targets >/dev/null
 
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)

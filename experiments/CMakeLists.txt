@@ -47,10 +47,22 @@ if(ARTICOVER_HAVE_EMBREE)
 endif()
 
 file(GLOB ARTICOVER_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+# `articover bench` runs the harness `articover-bench` beside it (cli/cmd_bench_forward.cpp), so
+# the command line that `make run` builds does not wait for the bench library.
+list(REMOVE_ITEM ARTICOVER_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cli/cmd_bench.cpp)
+add_executable(articover-bench cli/main.cpp cli/cmd_bench.cpp)
+articover_optimize_lightly(articover-bench)
+target_include_directories(articover-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+target_link_libraries(articover-bench PRIVATE articover_experiments_bench CLI11::CLI11)
+set_target_properties(articover-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 add_executable(articover ${ARTICOVER_CLI_SOURCES})
 articover_optimize_lightly(articover)
+# The subcommand files are small and each parses CLI11, nlohmann-json and the experiments
+# headers: compiled as two unity sources (one per core of the smallest machine) they parse
+# them twice instead of fourteen times. Each file keeps its names in its own namespace.
+set_target_properties(articover PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 7)
 target_include_directories(articover PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-target_link_libraries(articover PRIVATE articover_experiments_bench CLI11::CLI11)
+target_link_libraries(articover PRIVATE articover_experiments CLI11::CLI11)
 set_target_properties(articover PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 if(ARTICOVER_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)

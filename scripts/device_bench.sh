@@ -55,7 +55,7 @@ fi
 if ! step build 420 "$OUT/build.log" cmake --build "$BUILD" -j "$JOBS"; then
   # Without the test binaries the bench may still build: try the command alone.
   step build-articover 300 "$OUT/build_articover.log" \
-      cmake --build "$BUILD" -j "$JOBS" --target articover || exit 1
+      cmake --build "$BUILD" -j "$JOBS" --target articover articover-bench || exit 1
 fi
 
 if [ -z "${SKIP_TESTS:-}" ]; then

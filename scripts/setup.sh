@@ -3,7 +3,7 @@
 # Idempotent: only missing packages are installed. Run as root or with sudo available.
 set -euo pipefail
 PKGS=(
-  build-essential cmake pkg-config git
+  build-essential cmake ninja-build pkg-config git
   libbullet-dev libassimp-dev libeigen3-dev libompl-dev
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri

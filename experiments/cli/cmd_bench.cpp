@@ -19,7 +19,7 @@
 #include "command.h"
 
 namespace articover::cli {
-namespace {
+namespace cmd_bench {
 
 struct BenchArgs {
   bool quick = false;
@@ -123,5 +123,5 @@ const Registrar kReg{
       sub.callback([a] { Run(*a); });
     }};
 
-}  // namespace
+}  // namespace cmd_bench
 }  // namespace articover::cli

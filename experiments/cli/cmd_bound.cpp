@@ -16,7 +16,7 @@
 #include "cli_args.h"
 #include "command.h"
 
-namespace {
+namespace articover::cli::cmd_bound {
 
 using articover::InputError;
 namespace ex = articover::experiments;
@@ -86,4 +86,4 @@ const articover::cli::Registrar kReg{
       sub.callback([a] { Run(*a); });
     }};
 
-}  // namespace
+}  // namespace articover::cli::cmd_bound

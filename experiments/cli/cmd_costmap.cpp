@@ -27,7 +27,7 @@
 #include "command.h"
 
 namespace articover::cli {
-namespace {
+namespace cmd_costmap {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
@@ -230,5 +230,5 @@ const Registrar kReg{
       });
     }};
 
-}  // namespace
+}  // namespace cmd_costmap
 }  // namespace articover::cli

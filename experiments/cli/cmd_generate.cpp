@@ -19,7 +19,7 @@
 #include "articover/sim/loader.h"
 #include "command.h"
 
-namespace {
+namespace articover::cli::cmd_generate {
 
 using articover::InputError;
 
@@ -180,4 +180,4 @@ const articover::cli::Registrar kReg{
       });
     }};
 
-}  // namespace
+}  // namespace articover::cli::cmd_generate

@@ -13,7 +13,7 @@
 #include "articover/sim/loader.h"
 #include "command.h"
 
-namespace {
+namespace articover::cli::cmd_info {
 
 using articover::World;
 using nlohmann::json;
@@ -326,4 +326,4 @@ const articover::cli::Registrar kReg{
       });
     }};
 
-}  // namespace
+}  // namespace articover::cli::cmd_info

@@ -17,7 +17,7 @@
 #include "command.h"
 
 namespace articover::cli {
-namespace {
+namespace cmd_orientations {
 
 struct Options {
   std::vector<std::string> articulations;
@@ -65,5 +65,5 @@ const Registrar kReg{
       sub.callback([o] { Run(*o); });
     }};
 
-}  // namespace
+}  // namespace cmd_orientations
 }  // namespace articover::cli

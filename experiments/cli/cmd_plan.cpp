@@ -38,7 +38,7 @@
 #include "command.h"
 
 namespace articover::cli {
-namespace {
+namespace cmd_plan {
 
 namespace fs = std::filesystem;
 
@@ -350,5 +350,5 @@ const Registrar kReg{
       sub.callback([o] { Run(*o); });
     }};
 
-}  // namespace
+}  // namespace cmd_plan
 }  // namespace articover::cli

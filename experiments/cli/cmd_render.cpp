@@ -21,7 +21,7 @@
 #include "cli_args.h"
 #include "command.h"
 
-namespace {
+namespace articover::cli::cmd_render {
 
 using articover::InputError;
 
@@ -88,4 +88,4 @@ const articover::cli::Registrar kReg{
       sub.callback([a] { Run(*a); });
     }};
 
-}  // namespace
+}  // namespace articover::cli::cmd_render

@@ -12,7 +12,7 @@
 #include "command.h"
 
 namespace articover::cli {
-namespace {
+namespace cmd_report {
 
 struct ReportArgs {
   std::vector<std::string> dirs;
@@ -60,5 +60,5 @@ const Registrar kReg{
       sub.callback([a] { Run(*a); });
     }};
 
-}  // namespace
+}  // namespace cmd_report
 }  // namespace articover::cli

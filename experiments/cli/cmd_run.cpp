@@ -31,7 +31,7 @@
 #include "command.h"
 
 namespace articover::cli {
-namespace {
+namespace cmd_run {
 
 struct RunArgs {
   std::string world;
@@ -377,5 +377,5 @@ const Registrar kReg{
       });
     }};
 
-}  // namespace
+}  // namespace cmd_run
 }  // namespace articover::cli

@@ -17,7 +17,7 @@
 #include "command.h"
 
 namespace articover::cli {
-namespace {
+namespace cmd_sweep {
 
 namespace fs = std::filesystem;
 
@@ -118,5 +118,5 @@ const Registrar kReg{
       });
     }};
 
-}  // namespace
+}  // namespace cmd_sweep
 }  // namespace articover::cli

@@ -10,7 +10,7 @@
 #include "command.h"
 
 namespace articover::cli {
-namespace {
+namespace cmd_utility {
 
 struct Options {
   experiments::UtilityComparisonOptions comparison;  // world_file: the WORLD argument
@@ -54,5 +54,5 @@ const Registrar kReg{
       sub.callback([o] { Run(*o); });
     }};
 
-}  // namespace
+}  // namespace cmd_utility
 }  // namespace articover::cli
