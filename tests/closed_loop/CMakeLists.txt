@@ -5,7 +5,7 @@ articover_add_test(NAME run_log_test SOURCES run_log_test.cpp LIBS articover_exp
 # Stop rules, variations and their validation (CPU: bad values fail before any GL context).
 articover_add_test(NAME run_options_test SOURCES run_options_test.cpp LIBS articover_experiments)
 target_compile_definitions(run_options_test PRIVATE ARTICOVER_CLI="$<TARGET_FILE:articover>")
-add_dependencies(run_options_test articover)
+add_dependencies(run_options_test articover articover-bench)
 articover_add_test(NAME closed_loop_test SOURCES closed_loop_test.cpp LIBS articover_experiments GL)
 target_compile_definitions(closed_loop_test PRIVATE ARTICOVER_CLI="$<TARGET_FILE:articover>")
 add_dependencies(closed_loop_test articover)

@@ -244,5 +244,17 @@ TEST(NoRoi, RunPlanUtilityAndBoundExitTwoWithOneLine) {
   }
 }
 
+// `articover bench` runs the harness beside it with every argument: its own input error (exit 2
+// naming the option) comes back, as does its help.
+TEST(BenchForward, ArgumentsAndExitStatusAreTheHarnesss) {
+  const fs::path dir = FreshDir("bench_forward");
+  EXPECT_EQ(Cli({"bench", "--from-json", (dir / "missing.json").string()}, dir, "bad"), 2);
+  EXPECT_NE(Slurp(dir / "bad.err").find("--from-json"), std::string::npos)
+      << Slurp(dir / "bad.err");
+  EXPECT_EQ(Cli({"bench", "--help"}, dir, "help"), 0);
+  EXPECT_NE(Slurp(dir / "help.out").find("articover-bench bench"), std::string::npos);
+  EXPECT_NE(Slurp(dir / "help.out").find("--quick"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace articover::experiments
