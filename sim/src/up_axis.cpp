@@ -59,7 +59,7 @@ UpAxisGuess GuessUpAxis(const UrdfModel& model) {
   g.reason = "every visual mesh is glTF (" + std::to_string(gltf) +
              (gltf == 1 ? " visual" : " visuals") +
              ", as Habitat/ReplicaCAD write) and the joint " + "axes fit " +
-             (g.y_up ? "Y-up" : "Z-up") + " furniture at least as well (score " +
+             (g.y_up ? "Y-up furniture at least as well" : "Z-up furniture better") + " (score " +
              std::to_string(y) + " Y-up, " + std::to_string(z) + " Z-up)";
   return g;
 }
