@@ -231,18 +231,23 @@ void Run(const PlanOptions& o) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   World world = LoadWorld(o.world);
-  // The planner's context (it plans on the CPU without one), made first: automatic ROIs are
-  // found by rendering.
+  // The planner's context (it plans on the CPU without one). Automatic ROIs are found by
+  // rendering, so a world that needs them gets it first; any other gets it only after its ROIs
+  // are known to exist, so a refused world never starts the driver.
   std::unique_ptr<gpu::GlContext> ctx;
   std::string renderer;
-  try {
-    ctx = gpu::GlContext::Create();
-    renderer = ctx->caps().Describe();
-  } catch (const EnvironmentError& e) {
-    renderer = std::string("none (") + e.what() + ")";
-  }
+  const auto open_context = [&] {
+    try {
+      ctx = gpu::GlContext::Create();
+      renderer = ctx->caps().Describe();
+    } catch (const EnvironmentError& e) {
+      renderer = std::string("none (") + e.what() + ")";
+    }
+  };
+  if (experiments::ResolutionRenders(world)) open_context();
   world = experiments::ResolveWorld(world, ctx.get());
   experiments::RequireRoiTexels(world);
+  if (renderer.empty()) open_context();
   WorldState state = WorldState::Initial(world);
   CoverageState coverage = CoverageState::Empty(world);
   if (!o.state.empty()) LoadState(world, o.state, &state, &coverage);
