@@ -248,6 +248,7 @@ int64_t RenderPass(gpu::InfoGainEvaluator& ig, const BoundConfig& c,
                    const std::vector<LatticePosition>& pos, bool coarse, const Orientations& o,
                    int height_samples, int* positions) {
   int64_t added = 0;
+  int views = 0;
   for (const Position& p : pos) {
     if (p.coarse != coarse) continue;
     bool used = false;
@@ -257,6 +258,10 @@ int64_t RenderPass(gpu::InfoGainEvaluator& ig, const BoundConfig& c,
         if (!c.everything && !SeesBox(X, ig.params(), c.moved)) continue;
         added += ig.Commit(X);
         used = true;
+        // The evaluator tests only the texels of blocks that had an unobserved texel at its
+        // last SetCoverage, and commits do not update that: handing it its own coverage back
+        // (an exact round trip) lets the views after skip what the views before observed.
+        if (++views % 32 == 0) ig.SetCoverage(ig.Coverage());
       }
     }
     *positions += used ? 1 : 0;
