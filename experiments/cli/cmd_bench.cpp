@@ -70,10 +70,12 @@ void Run(const BenchArgs& a) {
   o.seed = a.seed;
   o.gpu_device = a.gpu_device;
   {
-    // Section "process" times this same executable as child processes.
+    // Section "process" times the `articover` built beside this executable as child processes
+    // (this one has only the bench).
     std::error_code ec;
     const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
-    if (!ec) o.executable = self.string();
+    const std::filesystem::path cli = self.parent_path() / "articover";
+    if (!ec && std::filesystem::exists(cli, ec)) o.executable = cli.string();
   }
   o.Validate();
   const experiments::BenchReport r = experiments::RunBench(o);

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <string>
 
+#include "../common/cli_util.h"
 #include "articover/core/error.h"
 #include "articover/experiments/bench.h"
 
@@ -323,6 +324,24 @@ TEST(BenchTest, TargetsJudgeAllStepsEveryRoundAndThePlanProcess) {
   md = BenchMarkdown(r);
   EXPECT_NE(md.find("2 of 3 rounds within (420.0-510.0 ms) | **no** |"), std::string::npos) << md;
   EXPECT_NE(md.find("(n 3, max 1010 ms) | **no** |"), std::string::npos) << md;
+}
+
+// `articover bench` runs the harness beside it, and the harness times the `articover` beside
+// itself (it has no `plan` or `run` of its own): section "process" through the command line.
+TEST(BenchTest, ProcessSectionTimesTheCommandLineBesideTheHarness) {
+  const fs::path dir = articover::testing::FreshDir("bench_process");
+  const fs::path out = dir / "bench.json";
+  ASSERT_EQ(articover::testing::Cli({"bench", "--only", "process", "--rounds", "1", "--json",
+                                     out.string(), "--source-dir", ARTICOVER_SOURCE_DIR},
+                                    dir, "bench"),
+            0)
+      << articover::testing::Slurp(dir / "bench.err");
+  std::ifstream f(out);
+  const json r = json::parse(f);
+  ASSERT_TRUE(r["processes"].contains("plan")) << r["processes"].dump();
+  EXPECT_EQ(r["processes"]["plan"]["n"].get<int>(), 1);
+  EXPECT_GT(r["processes"]["plan"]["mean_ms"].get<double>(), 0.0);
+  EXPECT_EQ(r["processes"]["run_first_step"]["n"].get<int>(), 1);
 }
 
 TEST(BenchTest, BadOptionsAreInputErrors) {

@@ -1282,7 +1282,7 @@ void Runner::Nbv(json* report) {
 void Runner::Processes(json* report) {
   json p;
   if (o_.executable.empty()) {
-    (*report)["processes"] = {{"skipped", "no articover executable given"}};
+    (*report)["processes"] = {{"skipped", "no articover executable beside articover-bench"}};
     return;
   }
   const std::string kitchen = Resolve(o_.kitchen);
