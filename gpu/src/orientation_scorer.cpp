@@ -5,9 +5,11 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <future>
 #include <numeric>
 #include <string>
 
@@ -343,17 +345,27 @@ std::vector<std::vector<int64_t>> OrientationScorer::ScoreBatch(
     const std::vector<Vec3>& positions_W, const OrientationSamples& samples,
     ConfirmTimings* timings) {
   CheckSamples(samples);
-  std::vector<std::vector<int64_t>> out;
-  if (positions_W.empty()) return out;
-  for (const Vec3& p : positions_W) {
+  std::vector<std::vector<int64_t>> out(positions_W.size());
+  // Cube k is counted on a worker thread while cube k + 1 renders: a software renderer's own
+  // threads rasterise while this one sets up the next face, so a core is free for counting.
+  // One count at a time, in order, each into its own slot: the same numbers as one thread.
+  std::future<void> counting;
+  for (size_t k = 0; k < positions_W.size(); ++k) {
     const auto t0 = Clock::now();
-    RenderIdsInto(p, &scratch_);
+    RenderIdsInto(positions_W[k], &scratch_[k % 2]);
     const auto t1 = Clock::now();
-    out.push_back(Count(scratch_, samples));
+    if (counting.valid()) counting.get();  // cube k - 1 counted: its buffer is free next
+    counting = std::async(std::launch::async,
+                          [this, k, &samples, &out] { out[k] = Count(scratch_[k % 2], samples); });
     if (timings) {
       timings->id_cubes_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
       timings->count_ms += MsSince(t1);
     }
+  }
+  if (counting.valid()) {
+    const auto t0 = Clock::now();
+    counting.get();
+    if (timings) timings->count_ms += MsSince(t0);
   }
   return out;
 }
@@ -511,13 +523,15 @@ struct PanoramaOrientationScorer::Impl {
   int n = 0;
   std::unique_ptr<SceneGpu> scene;
   gl::Program depth_program, id_program;
-  // One face at a time: an n x n R32UI target read back after each face. (Measured on
-  // llvmpipe: six faces side by side in one 6n x n target, or several positions stacked in one
-  // target with one readback, took 1.5-5x longer than face by face; the software rasteriser's
-  // cost grows with the framebuffer it bins into, and its readback is a memcpy anyway.)
-  gl::Texture target;
-  gl::Renderbuffer depth;
-  gl::Framebuffer fbo;
+  // An n x n R32UI target per face: the six faces are drawn first and read back after, so a
+  // renderer that queues its work (llvmpipe rasterises one framebuffer while the next is
+  // set up) is not made to wait after every face. (Measured on llvmpipe: six faces side by
+  // side in one 6n x n target, or several positions stacked in one target, took 1.5-5x longer
+  // than face by face; the software rasteriser's cost grows with the framebuffer it bins
+  // into.)
+  std::array<gl::Texture, 6> target;
+  std::array<gl::Renderbuffer, 6> depth;
+  std::array<gl::Framebuffer, 6> fbo;
   GLenum read_format = GL_RGBA_INTEGER;
   int read_channels = 4;
   std::vector<Iso3> X_WL;
@@ -554,12 +568,14 @@ struct PanoramaOrientationScorer::Impl {
   }
 
   void CreateTarget() {
-    target = gl::Texture::Create2D(GL_R32UI, n, n);
-    depth = gl::Renderbuffer::Create(GL_DEPTH_COMPONENT32F, n, n);
-    fbo = gl::Framebuffer::Create();
-    fbo.AttachColor(target);
-    fbo.AttachDepth(depth);
-    fbo.CheckComplete("gpu/orientation_scorer/fbo");
+    for (int face = 0; face < 6; ++face) {
+      target[face] = gl::Texture::Create2D(GL_R32UI, n, n);
+      depth[face] = gl::Renderbuffer::Create(GL_DEPTH_COMPONENT32F, n, n);
+      fbo[face] = gl::Framebuffer::Create();
+      fbo[face].AttachColor(target[face]);
+      fbo[face].AttachDepth(depth[face]);
+      fbo[face].CheckComplete("gpu/orientation_scorer/fbo");
+    }
     // GL_RGBA_INTEGER + GL_UNSIGNED_INT is always readable; the implementation's own format
     // (GL_RED_INTEGER on Mesa) reads a quarter of the bytes.
     GLint format = 0, type = 0;
@@ -577,17 +593,15 @@ struct PanoramaOrientationScorer::Impl {
     gl::Check("gpu/orientation_scorer/target");
   }
 
-  // Renders face `face` around c and reads it into out (n * n ids, row j = t).
-  void RenderFace(int face, const Vec3& c, uint32_t* out) {
+  // Draws face `face` around c into fbo[face]; false (nothing drawn) when every pixel would be
+  // kNone: no ROI with an id to write reaches this face.
+  bool DrawFace(int face, const Vec3& c) {
     bool any_live = false;
     for (size_t r = 0; r < roi_box_W.size() && !any_live; ++r) {
       any_live = roi_live[r] && MayCover(face, c, roi_box_W[r]);
     }
-    if (!any_live) {
-      // Every pixel would be kNone: no ROI with an id to write reaches this face.
-      std::fill(out, out + size_t(n) * n, IdCube::kNone);
-      return;
-    }
+    if (!any_live) return false;
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo[face].id());
     glViewport(0, 0, n, n);
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     glDepthMask(GL_TRUE);
@@ -627,6 +641,13 @@ struct PanoramaOrientationScorer::Impl {
           [&](int r) { id_program.Set("u_offset", unsigned(roi_offset[size_t(r)])); }, only);
     }
     glFrontFace(GL_CCW);
+    gl::Check("gpu/orientation_scorer/face");
+    return true;
+  }
+
+  // Reads the face DrawFace drew into out (n * n ids, row j = t).
+  void ReadFace(int face, uint32_t* out) {
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo[face].id());
     glPixelStorei(GL_PACK_ALIGNMENT, 4);
     glReadPixels(0, 0, n, n, read_format, GL_UNSIGNED_INT, readback.data());
     if (read_channels == 1) {
@@ -634,7 +655,7 @@ struct PanoramaOrientationScorer::Impl {
     } else {
       for (size_t k = 0; k < size_t(n) * n; ++k) out[k] = readback[k * 4];
     }
-    gl::Check("gpu/orientation_scorer/face");
+    gl::Check("gpu/orientation_scorer/read");
   }
 };
 
@@ -687,15 +708,21 @@ std::vector<IdCube> PanoramaOrientationScorer::RenderIds(const std::vector<Vec3>
 void PanoramaOrientationScorer::RenderIdsInto(const Vec3& c, IdCube* cube) {
   Impl& m = *impl_;
   const int n = m.n;
-  glBindFramebuffer(GL_FRAMEBUFFER, m.fbo.id());
   glDisable(GL_SCISSOR_TEST);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   cube->face_px = n;
   cube->position_W = c;
   cube->ids.resize(size_t(6) * n * n);
+  std::array<bool, 6> drawn{};
+  for (int face = 0; face < 6; ++face) drawn[face] = m.DrawFace(face, c);
   for (int face = 0; face < 6; ++face) {
-    m.RenderFace(face, c, cube->ids.data() + size_t(face) * n * n);
+    uint32_t* out = cube->ids.data() + size_t(face) * n * n;
+    if (drawn[face]) {
+      m.ReadFace(face, out);
+    } else {
+      std::fill(out, out + size_t(n) * n, IdCube::kNone);
+    }
   }
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }

@@ -118,7 +118,7 @@ class OrientationCounter {
 /// callers can sum them over calls.
 struct ConfirmTimings {
   double id_cubes_ms = 0.0;  // RenderIdsInto of every position (render and readback)
-  double count_ms = 0.0;     // the counting step of every cube
+  double count_ms = 0.0;     // waiting for the counting step (it runs beside the next render)
   double confirm_ms = 0.0;   // the one EvaluateBatch of the top k
 };
 
@@ -164,7 +164,7 @@ class OrientationScorer {
   std::vector<uint32_t> roi_offset_;  // first global id of each ROI
   size_t total_texels_ = 0;
   std::unique_ptr<OrientationCounter> counter_;
-  IdCube scratch_;  // ScoreBatch's cube
+  IdCube scratch_[2];  // ScoreBatch's cubes: one renders while the other is counted
 };
 
 /// Id cubes on OpenGL ES 3.2: per face an n x n R32UI target, a depth pass of the visual
