@@ -31,6 +31,10 @@ static_assert((PackPixel(0, -1) & 3) == 0 && (PackPixel(0, -1) >> 2) == -1);
 static_assert((PackPixel(3, int32_t(kMaxPackedValue)) & 3) == 3 &&
               (PackPixel(3, int32_t(kMaxPackedValue)) >> 2) == kMaxPackedValue);
 static_assert((PackPixel(2, -(int32_t(kMaxPackedValue) + 1)) >> 2) == -(kMaxPackedValue + 1));
+// The clear value of a cube face not drawn again (RenderUpdate): class 0 with the value
+// -(kMaxPackedValue + 1), which no drawn pixel has (links stay below kMaxPackedValue - 2).
+constexpr int32_t kStalePixel = PackPixel(0, -int32_t(kMaxPackedValue) - 1);
+static_assert(kStalePixel == std::numeric_limits<int32_t>::min());
 
 }  // namespace
 
@@ -193,6 +197,16 @@ struct PanoramaRenderer::Impl {
     for (const RoiSurface& r : world->rois)
       roi_box_W.push_back(detail::WorldBox(r.mesh.bounds(), X_WL[size_t(r.link)]));
   }
+  // Per link: the link-frame boxes of its depth chunks and ROIs (FacesChangedBetween).
+  std::vector<std::vector<AlignedBox3>> link_boxes_L;
+
+  void AttachFace(int face) {
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0,
+                           GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + face), cube.id(), 0);
+  }
+  void DrawFace(int face, const Eigen::Vector3d& center_W);
+  void Project();
+  void Decode(const Panorama* previous, Panorama* out);
 };
 
 PanoramaRenderer::PanoramaRenderer(GlContext& ctx, const World& world, const GridGeometry& grid,
@@ -289,6 +303,12 @@ PanoramaRenderer::PanoramaRenderer(GlContext& ctx, const World& world, const Gri
   glBindVertexArray(0);
   glBindBuffer(GL_ARRAY_BUFFER, 0);
   m.SetPoses(LinkPoses(world, WorldState::Initial(world)));
+  m.link_boxes_L.assign(world.links.size(), {});
+  for (int c = 0; c < m.scene->depth_chunk_count(); ++c) {
+    const SceneGpu::DepthChunk& chunk = m.scene->depth_chunk(c);
+    m.link_boxes_L[size_t(chunk.link)].push_back(chunk.box_L);
+  }
+  for (const RoiSurface& r : world.rois) m.link_boxes_L[size_t(r.link)].push_back(r.mesh.bounds());
   gl::Check("gpu/panorama/init");
 }
 
@@ -309,91 +329,87 @@ Panorama PanoramaRenderer::Render(const Eigen::Vector3d& center_W) {
   return p;
 }
 
-void PanoramaRenderer::Render(const Eigen::Vector3d& center_W, Panorama* out) {
-  ARTICOVER_CHECK(out != nullptr);
-  Impl& m = *impl_;
-  const int W = m.params.width_px, H = W / 2;
-  // 1. Six cube faces.
-  glBindFramebuffer(GL_FRAMEBUFFER, m.face_fbo.id());
-  glViewport(0, 0, m.face_px, m.face_px);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  for (int face = 0; face < 6; ++face) {
-    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0,
-                           GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + face), m.cube.id(), 0);
-    const Eigen::Matrix4f clip = m.FaceClip(face, center_W);
-    // The face mapping may be a mirror image: keep gl_FrontFacing meaning "front". A usual GL
-    // camera (x right, y up, w = -z_eye) has S . (T x A) = -1 with counter-clockwise fronts.
-    const FaceBasis b = Basis(face);
-    const double det = b.S.dot(b.T.cross(b.A));
-    glFrontFace(det < 0 ? GL_CCW : GL_CW);
-    glDepthMask(GL_TRUE);
-    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-    const GLint clear_value[4] = {PackPixel(0, -1), 0, 0, 0};  // class 0, no link
-    glClearBufferiv(GL_COLOR, 0, clear_value);
-    glClear(GL_DEPTH_BUFFER_BIT);
-    // Obstacles: class 0, and the link of movable ones (shaders/pano_obstacle.frag).
-    // Chunks that cannot land on this face are skipped (identical pixels, fewer draw calls).
-    std::vector<bool> keep(m.geometry_box_W.size());
-    for (size_t k = 0; k < keep.size(); ++k)
-      keep[k] = detail::CubeFaceMayCover(face, center_W, m.geometry_box_W[k], m.params.far_m);
-    // Back faces of closed meshes may go (SceneGpu::DepthCulling; a face's points in front
-    // of its near plane lie within sqrt(3) near of the centre).
-    SceneGpu::DepthCulling culling;
-    culling.eye_W = center_W;
-    culling.clearance_m = 1.01 * std::sqrt(3.0) * m.params.near_m;
-    // Only the movable links' fragments need their link written (Panorama::links_seen is
-    // about links that can move); the static ones keep the clear value, class 0.
-    m.scene->DrawVisualDepth(m.X_WL, clip, m.depth_program, keep, &culling, true);
-    // ROI surfaces (both sides; the shader gives back faces class 0).
-    m.scene_program.Use();
-    m.scene_program.Set("u_kind", 1);
-    DrawOptions rois;
-    rois.cull_back_faces = false;
-    rois.polygon_offset = true;
-    std::vector<bool> roi_only(m.roi_box_W.size());
-    for (size_t r = 0; r < roi_only.size(); ++r)
-      roi_only[r] = detail::CubeFaceMayCover(face, center_W, m.roi_box_W[r], m.params.far_m);
-    m.scene->DrawRois(
-        m.X_WL, clip, m.scene_program, rois,
-        [&](int roi) { m.scene_program.Set("u_offset", int(m.texel_offsets[size_t(roi)])); },
-        roi_only);
-    // Reachable surfaces.
-    if (m.reach_vertices > 0) {
-      m.scene_program.Use();
-      m.scene_program.Set("u_kind", 3);
-      m.scene_program.Set("u_model", Eigen::Matrix4f(Eigen::Matrix4f::Identity()));
-      m.scene_program.Set("u_view_proj", clip);
-      m.scene_program.Set("u_grid_origin_m", Eigen::Vector2f(m.grid.origin_m.cast<float>()));
-      m.scene_program.Set("u_grid_resolution_m", float(m.grid.resolution_m));
-      m.scene_program.Set("u_grid_size", Eigen::Vector2i(m.grid.width, m.grid.height));
-      glBindVertexArray(m.reach_vao.id());
-      glDrawArrays(GL_TRIANGLES, 0, m.reach_vertices);
-      glBindVertexArray(0);
-    }
+// One cube face into the cube map (the face framebuffer bound, its viewport set).
+void PanoramaRenderer::Impl::DrawFace(int face, const Eigen::Vector3d& center_W) {
+  AttachFace(face);
+  const Eigen::Matrix4f clip = FaceClip(face, center_W);
+  // The face mapping may be a mirror image: keep gl_FrontFacing meaning "front". A usual GL
+  // camera (x right, y up, w = -z_eye) has S . (T x A) = -1 with counter-clockwise fronts.
+  const FaceBasis b = Basis(face);
+  const double det = b.S.dot(b.T.cross(b.A));
+  glFrontFace(det < 0 ? GL_CCW : GL_CW);
+  glDepthMask(GL_TRUE);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  const GLint clear_value[4] = {PackPixel(0, -1), 0, 0, 0};  // class 0, no link
+  glClearBufferiv(GL_COLOR, 0, clear_value);
+  glClear(GL_DEPTH_BUFFER_BIT);
+  // Obstacles: class 0, and the link of movable ones (shaders/pano_obstacle.frag).
+  // Chunks that cannot land on this face are skipped (identical pixels, fewer draw calls).
+  std::vector<bool> keep(geometry_box_W.size());
+  for (size_t k = 0; k < keep.size(); ++k)
+    keep[k] = detail::CubeFaceMayCover(face, center_W, geometry_box_W[k], params.far_m);
+  // Back faces of closed meshes may go (SceneGpu::DepthCulling; a face's points in front
+  // of its near plane lie within sqrt(3) near of the centre).
+  SceneGpu::DepthCulling culling;
+  culling.eye_W = center_W;
+  culling.clearance_m = 1.01 * std::sqrt(3.0) * params.near_m;
+  // Only the movable links' fragments need their link written (Panorama::links_seen is
+  // about links that can move); the static ones keep the clear value, class 0.
+  scene->DrawVisualDepth(X_WL, clip, depth_program, keep, &culling, true);
+  // ROI surfaces (both sides; the shader gives back faces class 0).
+  scene_program.Use();
+  scene_program.Set("u_kind", 1);
+  DrawOptions rois;
+  rois.cull_back_faces = false;
+  rois.polygon_offset = true;
+  std::vector<bool> roi_only(roi_box_W.size());
+  for (size_t r = 0; r < roi_only.size(); ++r)
+    roi_only[r] = detail::CubeFaceMayCover(face, center_W, roi_box_W[r], params.far_m);
+  scene->DrawRois(
+      X_WL, clip, scene_program, rois,
+      [&](int roi) { scene_program.Set("u_offset", int(texel_offsets[size_t(roi)])); }, roi_only);
+  // Reachable surfaces.
+  if (reach_vertices > 0) {
+    scene_program.Use();
+    scene_program.Set("u_kind", 3);
+    scene_program.Set("u_model", Eigen::Matrix4f(Eigen::Matrix4f::Identity()));
+    scene_program.Set("u_view_proj", clip);
+    scene_program.Set("u_grid_origin_m", Eigen::Vector2f(grid.origin_m.cast<float>()));
+    scene_program.Set("u_grid_resolution_m", float(grid.resolution_m));
+    scene_program.Set("u_grid_size", Eigen::Vector2i(grid.width, grid.height));
+    glBindVertexArray(reach_vao.id());
+    glDrawArrays(GL_TRIANGLES, 0, reach_vertices);
+    glBindVertexArray(0);
   }
-  glFrontFace(GL_CCW);
-  gl::Check("gpu/panorama/cube");
-  // 2. Equirectangular projection.
+}
+
+// The equirectangular projection of the cube map, read back into `readback`.
+void PanoramaRenderer::Impl::Project() {
+  const int W = params.width_px, H = W / 2;
   glDisable(GL_DEPTH_TEST);
-  glBindFramebuffer(GL_FRAMEBUFFER, m.equirect_fbo.id());
+  glBindFramebuffer(GL_FRAMEBUFFER, equirect_fbo.id());
   glViewport(0, 0, W, H);
-  m.equirect_program.Use();
-  m.equirect_program.Set("u_cube", 0);
-  m.equirect_program.Set("u_size", Eigen::Vector2i(W, H));
+  equirect_program.Use();
+  equirect_program.Set("u_cube", 0);
+  equirect_program.Set("u_size", Eigen::Vector2i(W, H));
   glActiveTexture(GL_TEXTURE0);
-  glBindTexture(GL_TEXTURE_CUBE_MAP, m.cube.id());
-  glBindVertexArray(m.empty_vao.id());
+  glBindTexture(GL_TEXTURE_CUBE_MAP, cube.id());
+  glBindVertexArray(empty_vao.id());
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);
   glBindTexture(GL_TEXTURE_CUBE_MAP, 0);
   // Kept buffers: a fresh one costs page faults on every render.
   glReadBuffer(GL_COLOR_ATTACHMENT0);
-  gl::ReadIntegerPixels(W, H, 1, GL_INT, &m.readback, &m.scratch);
-  const std::vector<int32_t>& packed = m.readback;
+  gl::ReadIntegerPixels(W, H, 1, GL_INT, &readback, &scratch);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glEnable(GL_DEPTH_TEST);
   gl::Check("gpu/panorama/equirect");
+}
+
+// Unpacks `readback` into *out; a kStalePixel pixel takes every field of previous's pixel
+// (RenderUpdate). links_seen comes from the unpacked pixels either way.
+void PanoramaRenderer::Impl::Decode(const Panorama* previous, Panorama* out) {
+  const int W = params.width_px, H = W / 2;
   Panorama& p = *out;
   p.width = W;
   p.height = H;
@@ -401,27 +417,103 @@ void PanoramaRenderer::Render(const Eigen::Vector3d& center_W, Panorama* out) {
   p.classes.resize(n);
   p.cells.resize(n);
   p.texels.resize(n);
-  const int links = int(m.world->links.size());
-  p.links_seen.assign(size_t(links), 0);
-  std::vector<uint8_t> roi_seen(m.world->rois.size(), 0);
-  RoiOfTexel roi_of(m.texel_offsets);
+  p.links.resize(n);
+  const int nlinks = int(world->links.size());
   for (size_t k = 0; k < n; ++k) {
-    const uint8_t c = uint8_t(packed[k] & 3);
-    const int32_t v = packed[k] >> 2;  // arithmetic: the value's sign comes back
+    const int32_t packed = readback[k];
+    if (packed == kStalePixel && previous != nullptr) {
+      p.classes[k] = previous->classes[k];
+      p.cells[k] = previous->cells[k];
+      p.texels[k] = previous->texels[k];
+      p.links[k] = previous->links[k];
+      continue;
+    }
+    const uint8_t c = uint8_t(packed & 3);
+    const int32_t v = packed >> 2;  // arithmetic: the value's sign comes back
     p.classes[k] = c;
     p.cells[k] = c == uint8_t(PanoramaClass::kReachable) ? v : -1;
     const bool is_roi =
         c == uint8_t(PanoramaClass::kRoiUnobserved) || c == uint8_t(PanoramaClass::kRoiObserved);
     p.texels[k] = is_roi ? v : -1;
-    if (is_roi) {
-      const size_t roi = roi_of(v);
+    p.links[k] = c == 0 && v <= -2 && -(v + 2) < nlinks ? -(v + 2) : -1;
+  }
+  p.links_seen.assign(size_t(nlinks), 0);
+  std::vector<uint8_t> roi_seen(world->rois.size(), 0);
+  RoiOfTexel roi_of(texel_offsets);
+  for (size_t k = 0; k < n; ++k) {
+    if (p.texels[k] >= 0) {
+      const size_t roi = roi_of(p.texels[k]);
       if (roi < roi_seen.size()) roi_seen[roi] = 1;
     }
-    if (c == 0 && v <= -2 && -(v + 2) < links) p.links_seen[size_t(-(v + 2))] = 1;
+    if (p.links[k] >= 0) p.links_seen[size_t(p.links[k])] = 1;
   }
   for (size_t r = 0; r < roi_seen.size(); ++r) {
-    if (roi_seen[r]) p.links_seen[size_t(m.world->rois[r].link)] = 1;
+    if (roi_seen[r]) p.links_seen[size_t(world->rois[r].link)] = 1;
   }
+}
+
+void PanoramaRenderer::Render(const Eigen::Vector3d& center_W, Panorama* out) {
+  ARTICOVER_CHECK(out != nullptr);
+  Impl& m = *impl_;
+  glBindFramebuffer(GL_FRAMEBUFFER, m.face_fbo.id());
+  glViewport(0, 0, m.face_px, m.face_px);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  for (int face = 0; face < 6; ++face) m.DrawFace(face, center_W);
+  glFrontFace(GL_CCW);
+  gl::Check("gpu/panorama/cube");
+  m.Project();
+  m.Decode(nullptr, out);
+}
+
+uint8_t PanoramaRenderer::FacesChangedBetween(const Eigen::Vector3d& center_W,
+                                              const std::vector<Iso3>& X_a,
+                                              const std::vector<Iso3>& X_b) const {
+  const Impl& m = *impl_;
+  ARTICOVER_CHECK(X_a.size() == m.link_boxes_L.size() && X_b.size() == X_a.size());
+  uint8_t faces = 0;
+  for (size_t l = 0; l < X_a.size() && faces != kAllCubeFaces; ++l) {
+    if (X_a[l].matrix() == X_b[l].matrix()) continue;
+    for (const AlignedBox3& box_L : m.link_boxes_L[l]) {
+      for (const Iso3* X : {&X_a[l], &X_b[l]}) {
+        const AlignedBox3 box_W = detail::WorldBox(box_L, *X);
+        for (int face = 0; face < 6; ++face) {
+          // The test that culls a draw of this box from the face (DrawFace): a face it fails
+          // in both poses gets the same draws, hence the same texels.
+          if (detail::CubeFaceMayCover(face, center_W, box_W, m.params.far_m))
+            faces |= uint8_t(1u << face);
+        }
+      }
+    }
+  }
+  return faces;
+}
+
+void PanoramaRenderer::RenderUpdate(const Eigen::Vector3d& center_W, const Panorama& previous,
+                                    uint8_t faces, Panorama* out) {
+  ARTICOVER_CHECK(out != nullptr && out != &previous);
+  Impl& m = *impl_;
+  const int W = m.params.width_px;
+  ARTICOVER_CHECK(previous.width == W && previous.height == W / 2);
+  ARTICOVER_CHECK(previous.links.size() == size_t(W) * (W / 2));
+  glBindFramebuffer(GL_FRAMEBUFFER, m.face_fbo.id());
+  glViewport(0, 0, m.face_px, m.face_px);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  for (int face = 0; face < 6; ++face) {
+    if (faces & (1u << face)) {
+      m.DrawFace(face, center_W);
+    } else {
+      // A face not drawn again holds kStalePixel: its pixels come from `previous`.
+      m.AttachFace(face);
+      const GLint stale[4] = {kStalePixel, 0, 0, 0};
+      glClearBufferiv(GL_COLOR, 0, stale);
+    }
+  }
+  glFrontFace(GL_CCW);
+  gl::Check("gpu/panorama/cube_update");
+  m.Project();
+  m.Decode(&previous, out);
 }
 
 }  // namespace articover::gpu

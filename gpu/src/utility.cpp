@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -690,6 +691,26 @@ struct UtilityEstimator::Impl {
     }
     return nullptr;
   }
+  // The entry at the same centre from which a render at X_WL redraws the fewest cube faces
+  // (PanoramaRenderer::FacesChangedBetween), with those faces in *faces; nullptr when there is
+  // none or every face changed. Ties go to the entry met first (the map's order).
+  CacheEntry* UpdateBase(const std::array<double, 3>& position, const std::vector<Iso3>& X_WL,
+                         uint8_t* faces) {
+    CacheEntry* best = nullptr;
+    int best_count = 6;
+    const Vec3 c(position[0], position[1], position[2]);
+    for (auto it = cache.lower_bound(CacheKey{{}, position});
+         it != cache.end() && it->first.position == position; ++it) {
+      const uint8_t f = renderer->FacesChangedBetween(c, it->second.X_WL, X_WL);
+      const int count = std::popcount(unsigned(f));
+      if (count < best_count) {
+        best = &it->second;
+        best_count = count;
+        *faces = f;
+      }
+    }
+    return best;
+  }
   std::map<CacheKey, CacheEntry> cache;
   uint64_t use_clock = 0;
 
@@ -763,7 +784,7 @@ UtilityMap UtilityEstimator::EstimateWithAnchors(const WorldState& tested,
   std::vector<std::vector<int32_t>> gains;
   std::vector<double> scale;
   double render_ms = 0.0, integral_ms = 0.0;
-  int rendered = 0, cached = 0, skipped = 0, derived = 0;
+  int rendered = 0, cached = 0, skipped = 0, derived = 0, updated = 0, faces_drawn = 0;
   const int W = m.params.panorama.width_px, H = W / 2;
   for (const UtilityAnchor& a : anchors.anchors) {
     const auto r0 = Clock::now();
@@ -791,7 +812,17 @@ UtilityMap UtilityEstimator::EstimateWithAnchors(const WorldState& tested,
           renderer_ready = true;
         }
         Impl::CacheEntry e;
-        e.pano = m.renderer->Render(a.position_W);
+        uint8_t faces = kAllCubeFaces;
+        if (const Impl::CacheEntry* base = m.UpdateBase(key.position, X_WL, &faces)) {
+          // Only the faces that the moved links can reach are drawn again: the same
+          // panorama (tests: RenderUpdate == Render), from a fraction of the draws.
+          m.renderer->RenderUpdate(a.position_W, base->pano, faces, &e.pano);
+          ++updated;
+          faces_drawn += std::popcount(unsigned(faces));
+        } else {
+          e.pano = m.renderer->Render(a.position_W);
+          faces_drawn += 6;
+        }
         e.X_WL = X_WL;
         for (uint8_t c : e.pano.classes) e.any_reachable |= c == uint8_t(PanoramaClass::kReachable);
         entry = &m.cache.emplace(key, std::move(e)).first->second;
@@ -859,7 +890,9 @@ UtilityMap UtilityEstimator::EstimateWithAnchors(const WorldState& tested,
     map.notes.push_back("panoramas: " + std::to_string(rendered) + " rendered, " +
                         std::to_string(cached) + " from the cache, " + std::to_string(derived) +
                         " enclosed as in a cached one (gain 0), " + std::to_string(skipped) +
-                        " without a reachable or an unobserved pixel (gain 0)");
+                        " without a reachable or an unobserved pixel (gain 0); " +
+                        std::to_string(updated) + " of the rendered updated from a cached one, " +
+                        std::to_string(faces_drawn) + " cube faces drawn");
   const double artic = ArticulationCostBetween(world, p_prev, tested.articulation);
   const auto t1 = Clock::now();
   CombineUtility(world, nav, gains, scale, artic, &map);

@@ -276,6 +276,61 @@ TEST_F(UtilityGles, EnclosedAnchorsReusedWhenOnlyUnseenLinksMoveGiveTheFreshMaps
   EXPECT_EQ(p.links_seen[size_t(roi_link("pantry_shelf_0"))], 0);
 }
 
+// PanoramaRenderer::RenderUpdate: on the kitchen, from every "move nothing" anchor, a panorama
+// of the initial state updated to one with the fridge door and a drawer opened (only the faces
+// FacesChangedBetween names drawn again) equals a fresh render in every field; a mask that
+// leaves out a changed face does not, so the comparison can fail.
+TEST_F(UtilityGles, PanoramaUpdatedFromAnotherStateEqualsAFreshRender) {
+  const World w = LoadWorld(std::string(ARTICOVER_SOURCE_DIR) + "/worlds/kitchen/kitchen.yaml");
+  Navigator nav(ctx_, w);
+  PanoramaParams pp;
+  pp.width_px = 128;
+  PanoramaRenderer r(*ctx_, w, nav.geometry(), pp);
+  const WorldState s0 = WorldState::Initial(w);
+  WorldState s1 = s0;
+  for (size_t i = 0; i < w.objects.size(); ++i)
+    if (w.objects[i].name == "fridge_door" || w.objects[i].name == "drawer_a1")
+      s1.articulation[i] = 1.0;
+  ASSERT_NE(s1.articulation, s0.articulation);
+  const std::vector<Iso3> X0 = LinkPoses(w, s0), X1 = LinkPoses(w, s1);
+  CoverageState cov = CoverageState::Empty(w);
+  for (size_t k = 0; k < cov.observed[0].size(); k += 3) cov.observed[0][k] = 1;
+  r.SetCoverage(cov);
+  const AnchorSet anchors = MakeUtilityAnchors(w, s0, -1, {});
+  ASSERT_GT(anchors.anchors.size(), 20u);
+  int partial = 0, changed_pixels = 0, wrong_mask_differs = 0;
+  for (const UtilityAnchor& a : anchors.anchors) {
+    r.SetState(s0);
+    const Panorama before = r.Render(a.position_W);
+    r.SetState(s1);
+    const Panorama fresh = r.Render(a.position_W);
+    const uint8_t faces = r.FacesChangedBetween(a.position_W, X0, X1);
+    EXPECT_EQ(faces, r.FacesChangedBetween(a.position_W, X1, X0));
+    partial += faces != kAllCubeFaces;
+    Panorama updated;
+    r.RenderUpdate(a.position_W, before, faces, &updated);
+    EXPECT_EQ(updated.width, fresh.width);
+    EXPECT_EQ(updated.height, fresh.height);
+    EXPECT_EQ(updated.classes, fresh.classes);
+    EXPECT_EQ(updated.cells, fresh.cells);
+    EXPECT_EQ(updated.texels, fresh.texels);
+    EXPECT_EQ(updated.links, fresh.links);
+    EXPECT_EQ(updated.links_seen, fresh.links_seen);
+    for (size_t k = 0; k < fresh.classes.size(); ++k)
+      changed_pixels += fresh.classes[k] != before.classes[k] || fresh.links[k] != before.links[k];
+    if (fresh.classes != before.classes && faces != 0) {
+      Panorama wrong;
+      r.RenderUpdate(a.position_W, before, uint8_t(faces & (faces - 1)), &wrong);  // one fewer
+      wrong_mask_differs += wrong.classes != fresh.classes || wrong.links != fresh.links;
+    }
+  }
+  std::printf("[ stats    ] %zu anchors, %d with fewer than six faces to draw, %d pixels changed\n",
+              anchors.anchors.size(), partial, changed_pixels);
+  EXPECT_GT(partial, int(anchors.anchors.size()) / 2);
+  EXPECT_GT(changed_pixels, 1000);
+  EXPECT_GT(wrong_mask_differs, 0);
+}
+
 TEST_F(UtilityGles, WorldsWithoutObjectsOrAnchors) {
   // ROI but no objects: ROI-corner anchors, a finite map.
   World w = CupboardRoom();

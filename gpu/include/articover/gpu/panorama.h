@@ -68,6 +68,9 @@ struct Panorama {
   /// the moved links now cover pixels: it shows no more reachable pixels (UtilityEstimator reuses
   /// that for enclosed anchors).
   std::vector<uint8_t> links_seen;
+  /// Per pixel: the movable link whose geometry the pixel shows (class 0), else -1 (what
+  /// links_seen is made of; PanoramaRenderer::RenderUpdate carries it over).
+  std::vector<int32_t> links;
   PanoramaClass ClassAt(int col, int row) const {
     return PanoramaClass(classes[size_t(row) * width + col]);
   }
@@ -105,6 +108,9 @@ Image PanoramaImage(const Panorama& panorama);
 
 /// Renders panoramas of one world. Needs a current GLES 3.2 context (its own textures and
 /// framebuffers; not thread-safe).
+/// All six cube faces as a PanoramaRenderer face mask.
+inline constexpr uint8_t kAllCubeFaces = 0x3f;
+
 class PanoramaRenderer {
  public:
   /// `grid` gives the cell indices of the reachable surface (usually
@@ -125,6 +131,21 @@ class PanoramaRenderer {
   /// holds a panorama of this size: a fresh 1024 x 512 one is 4.5 MB of new pages, which cost
   /// as much as rendering it on a VM).
   void Render(const Eigen::Vector3d& center_W, Panorama* out);
+
+  /// The cube faces (bit f for face f, +X -X +Y -Y +Z -Z) whose render around center_W may
+  /// differ between link poses X_a and X_b: those that the geometry or an ROI of a link posed
+  /// differently can cover in either pose, by the same box test that culls draws from a face.
+  /// Every other face gets the same draws at both poses, so the same texels.
+  uint8_t FacesChangedBetween(const Eigen::Vector3d& center_W, const std::vector<Iso3>& X_a,
+                              const std::vector<Iso3>& X_b) const;
+  /// The panorama at the current state and coverage from `previous`, a panorama at the same
+  /// centre from this renderer at other link poses: only `faces` are drawn again, and the
+  /// pixels that the projection takes from the other faces are copied from `previous`. With
+  /// faces ⊇ FacesChangedBetween(previous's poses, the current ones), the result equals
+  /// Render(center_W) in every field except the ROI classes, which keep previous's coverage
+  /// where copied (Reclassify sets them).
+  void RenderUpdate(const Eigen::Vector3d& center_W, const Panorama& previous, uint8_t faces,
+                    Panorama* out);
 
  private:
   struct Impl;

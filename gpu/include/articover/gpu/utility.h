@@ -163,8 +163,10 @@ struct UtilityParams {
   /// Panoramas kept between calls (least recently used dropped first; 0 = none), keyed by
   /// (anchor position, articulation vector): the geometry of a panorama depends on nothing
   /// else, and its ROI classes are re-derived from its texel ids for each call's coverage
-  /// (Reclassify), so a cached panorama equals a fresh render exactly. About 160 KB each at
-  /// 256 x 128.
+  /// (Reclassify), so a cached panorama equals a fresh render exactly. A panorama missing
+  /// from the cache is updated from one at the same position and another articulation where
+  /// that redraws fewer cube faces (PanoramaRenderer::RenderUpdate; exact as well). About
+  /// 430 KB each at 256 x 128.
   int panorama_cache_entries = 512;
 };
 
