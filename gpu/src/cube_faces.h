@@ -74,4 +74,27 @@ inline AlignedBox3 WorldBox(const AlignedBox3& b_L, const Iso3& X_WL) {
   return b;
 }
 
+/// The cube faces (bit f for face f) around c whose draws may differ between link poses X_a
+/// and X_b: those that a box of a link posed differently (link_boxes_L[l], link frame) may
+/// cover (CubeFaceMayCover with far_m, the test that culls draws) in either pose. Every other
+/// face gets the same draws at both poses, hence the same pixels.
+inline uint8_t CubeFacesChanged(const Vec3& c,
+                                const std::vector<std::vector<AlignedBox3>>& link_boxes_L,
+                                const std::vector<Iso3>& X_a, const std::vector<Iso3>& X_b,
+                                double far_m) {
+  uint8_t faces = 0;
+  for (size_t l = 0; l < X_a.size() && faces != 0x3f; ++l) {
+    if (X_a[l].matrix() == X_b[l].matrix()) continue;
+    for (const AlignedBox3& box_L : link_boxes_L[l]) {
+      for (const Iso3* X : {&X_a[l], &X_b[l]}) {
+        const AlignedBox3 box_W = WorldBox(box_L, *X);
+        for (int face = 0; face < 6; ++face) {
+          if (CubeFaceMayCover(face, c, box_W, far_m)) faces |= uint8_t(1u << face);
+        }
+      }
+    }
+  }
+  return faces;
+}
+
 }  // namespace articover::gpu::detail

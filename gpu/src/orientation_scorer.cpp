@@ -6,12 +6,15 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <future>
+#include <map>
 #include <numeric>
 #include <string>
+#include <tuple>
 
 #include "articover/core/error.h"
 #include "articover/gpu/context.h"
@@ -53,6 +56,10 @@ void OrientationScorerParams::Validate() const {
   if (face_px < 0 || face_px > 4096) {
     throw InputError("", "orientation_scorer",
                      "face_px must be in [0, 4096], got " + std::to_string(face_px));
+  }
+  if (cache_entries < 0) {
+    throw InputError("", "orientation_scorer",
+                     "cache_entries must be >= 0, got " + std::to_string(cache_entries));
   }
   if (tile_px < 1) {
     throw InputError("", "orientation_scorer",
@@ -543,6 +550,80 @@ struct PanoramaOrientationScorer::Impl {
   // Per ROI: whether it has a texel that is in its mask and not observed (one that can hold an
   // id). A face that no such ROI may cover holds no id at all.
   std::vector<bool> roi_live;
+  // Id cubes kept between calls (OrientationScorerParams::cache_entries), keyed by (position,
+  // articulation vector). Apart from those, a cube depends only on the coverage, and more
+  // coverage only turns ids into kNone (observed texels write kNone), so a cube drawn at an
+  // earlier coverage gives the current one with the now-observed ids dropped. SetCoverage
+  // empties the cache when the coverage is not a superset of the last one.
+  struct CubeKey {
+    std::array<double, 3> position;
+    std::vector<double> articulation;
+    bool operator<(const CubeKey& o) const {
+      return std::tie(position, articulation) < std::tie(o.position, o.articulation);
+    }
+  };
+  struct CachedCube {
+    // Per face: the pixels that hold an id (index within the face) and their ids.
+    std::array<std::vector<uint32_t>, 6> pixels, ids;
+    std::vector<Iso3> X_WL;  // the link poses it was drawn at
+    uint64_t last_use = 0;
+  };
+  std::map<CubeKey, CachedCube> cubes;
+  int cache_entries = 0;
+  uint64_t use_clock = 0;
+  std::vector<double> articulation;                    // of the last SetState
+  std::vector<uint8_t> observed;                       // per global id, at the last SetCoverage
+  std::vector<std::vector<AlignedBox3>> link_boxes_L;  // SceneGpu::LinkBoxes
+
+  // The entry at `position` from which the current poses redraw the fewest faces, with those
+  // faces in *faces; nullptr when there is none that spares a face.
+  const CachedCube* UpdateBase(const std::array<double, 3>& position, uint8_t* faces) const {
+    const CachedCube* best = nullptr;
+    int best_count = 6;
+    const Vec3 c(position[0], position[1], position[2]);
+    for (auto it = cubes.lower_bound(CubeKey{position, {}});
+         it != cubes.end() && it->first.position == position; ++it) {
+      const uint8_t f =
+          detail::CubeFacesChanged(c, link_boxes_L, it->second.X_WL, X_WL, params.far_m * 1.01);
+      if (std::popcount(unsigned(f)) < best_count) {
+        best = &it->second;
+        best_count = std::popcount(unsigned(f));
+        *faces = f;
+      }
+    }
+    return best;
+  }
+  void Evict() {
+    while (int(cubes.size()) > cache_entries) {
+      auto oldest = cubes.begin();
+      for (auto it = cubes.begin(); it != cubes.end(); ++it)
+        if (it->second.last_use < oldest->second.last_use) oldest = it;
+      cubes.erase(oldest);
+    }
+  }
+  // Draws and reads back the faces in `faces` into cube->ids (sized); a face with nothing to
+  // draw (DrawFace false) is filled with kNone. Returns the faces that were drawn.
+  uint8_t RenderFaces(const Vec3& c, uint8_t faces, IdCube* cube) {
+    glDisable(GL_SCISSOR_TEST);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    uint8_t drawn = 0;
+    for (int face = 0; face < 6; ++face) {
+      if ((faces & (1u << face)) && DrawFace(face, c)) drawn |= uint8_t(1u << face);
+    }
+    const size_t face_size = size_t(n) * n;
+    for (int face = 0; face < 6; ++face) {
+      if (!(faces & (1u << face))) continue;
+      uint32_t* out = cube->ids.data() + size_t(face) * face_size;
+      if (drawn & (1u << face)) {
+        ReadFace(face, out);
+      } else {
+        std::fill(out, out + face_size, IdCube::kNone);
+      }
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    return drawn;
+  }
 
   void SetPoses(std::vector<Iso3> poses) {
     X_WL = std::move(poses);
@@ -683,6 +764,10 @@ PanoramaOrientationScorer::PanoramaOrientationScorer(GlContext& ctx, const World
   m.id_program = gl::Program::Build({"pano_scene.vert", "oscore_ids.frag"});
   m.SetPoses(LinkPoses(world, WorldState::Initial(world)));
   m.roi_live = LiveRois(world, CoverageState::Empty(world));
+  m.articulation = WorldState::Initial(world).articulation;
+  m.observed.assign(total_texels_, 0);
+  m.cache_entries = scorer.cache_entries;
+  m.link_boxes_L = m.scene->LinkBoxes();
   m.CreateTarget();
   gl::Check("gpu/orientation_scorer/init");
 }
@@ -691,12 +776,26 @@ PanoramaOrientationScorer::~PanoramaOrientationScorer() = default;
 
 void PanoramaOrientationScorer::SetState(const WorldState& state) {
   impl_->SetPoses(LinkPoses(world_, state));
+  impl_->articulation = state.articulation;
 }
 
 void PanoramaOrientationScorer::SetCoverage(const CoverageState& coverage) {
   coverage.CheckShape(world_);
-  impl_->scene->UploadCoverage(coverage);
-  impl_->roi_live = LiveRois(world_, coverage);
+  Impl& m = *impl_;
+  m.scene->UploadCoverage(coverage);
+  m.roi_live = LiveRois(world_, coverage);
+  // The cached cubes stay valid only for a coverage that observes at least what theirs did.
+  std::vector<uint8_t> observed(total_texels_, 0);
+  bool superset = true;
+  for (size_t r = 0; r < world_.rois.size(); ++r) {
+    const size_t offset = roi_offset_[r];
+    for (size_t k = 0; k < coverage.observed[r].size(); ++k) {
+      observed[offset + k] = coverage.observed[r][k] ? 1 : 0;
+      superset = superset && (observed[offset + k] || !m.observed[offset + k]);
+    }
+  }
+  if (!superset) m.cubes.clear();
+  m.observed = std::move(observed);
 }
 
 std::vector<IdCube> PanoramaOrientationScorer::RenderIds(const std::vector<Vec3>& positions_W) {
@@ -707,24 +806,53 @@ std::vector<IdCube> PanoramaOrientationScorer::RenderIds(const std::vector<Vec3>
 
 void PanoramaOrientationScorer::RenderIdsInto(const Vec3& c, IdCube* cube) {
   Impl& m = *impl_;
-  const int n = m.n;
-  glDisable(GL_SCISSOR_TEST);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  cube->face_px = n;
+  const size_t face_size = size_t(m.n) * m.n;
+  cube->face_px = m.n;
   cube->position_W = c;
-  cube->ids.resize(size_t(6) * n * n);
-  std::array<bool, 6> drawn{};
-  for (int face = 0; face < 6; ++face) drawn[face] = m.DrawFace(face, c);
+  cube->ids.resize(6 * face_size);
+  if (m.cache_entries == 0) {
+    m.RenderFaces(c, kAllCubeFaces, cube);
+    return;
+  }
+  const Impl::CubeKey key{{c.x(), c.y(), c.z()}, m.articulation};
+  auto it = m.cubes.find(key);
+  uint8_t fresh = 0;  // faces drawn for this call: already in *cube
+  if (it == m.cubes.end()) {
+    // Only the faces that a moved link can reach are drawn again (as in the panorama cache).
+    uint8_t faces = kAllCubeFaces;
+    const Impl::CachedCube* base = m.UpdateBase(key.position, &faces);
+    fresh = faces;
+    const uint8_t drawn = m.RenderFaces(c, faces, cube);
+    Impl::CachedCube e;
+    e.X_WL = m.X_WL;
+    for (int face = 0; face < 6; ++face) {
+      if (!(faces & (1u << face))) {
+        e.pixels[face] = base->pixels[face];
+        e.ids[face] = base->ids[face];
+        continue;
+      }
+      if (!(drawn & (1u << face))) continue;
+      const uint32_t* ids = cube->ids.data() + size_t(face) * face_size;
+      for (uint32_t k = 0; k < uint32_t(face_size); ++k) {
+        if (ids[k] == IdCube::kNone) continue;
+        e.pixels[face].push_back(k);
+        e.ids[face].push_back(ids[k]);
+      }
+    }
+    it = m.cubes.emplace(key, std::move(e)).first;
+  }
+  it->second.last_use = ++m.use_clock;
   for (int face = 0; face < 6; ++face) {
-    uint32_t* out = cube->ids.data() + size_t(face) * n * n;
-    if (drawn[face]) {
-      m.ReadFace(face, out);
-    } else {
-      std::fill(out, out + size_t(n) * n, IdCube::kNone);
+    if (fresh & (1u << face)) continue;
+    uint32_t* out = cube->ids.data() + size_t(face) * face_size;
+    std::fill(out, out + face_size, IdCube::kNone);
+    const std::vector<uint32_t>& pixels = it->second.pixels[face];
+    const std::vector<uint32_t>& ids = it->second.ids[face];
+    for (size_t k = 0; k < ids.size(); ++k) {
+      if (!m.observed[ids[k]]) out[pixels[k]] = ids[k];
     }
   }
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  m.Evict();
 }
 
 // ---- CPU id cube -----------------------------------------------------------------------------

@@ -303,12 +303,7 @@ PanoramaRenderer::PanoramaRenderer(GlContext& ctx, const World& world, const Gri
   glBindVertexArray(0);
   glBindBuffer(GL_ARRAY_BUFFER, 0);
   m.SetPoses(LinkPoses(world, WorldState::Initial(world)));
-  m.link_boxes_L.assign(world.links.size(), {});
-  for (int c = 0; c < m.scene->depth_chunk_count(); ++c) {
-    const SceneGpu::DepthChunk& chunk = m.scene->depth_chunk(c);
-    m.link_boxes_L[size_t(chunk.link)].push_back(chunk.box_L);
-  }
-  for (const RoiSurface& r : world.rois) m.link_boxes_L[size_t(r.link)].push_back(r.mesh.bounds());
+  m.link_boxes_L = m.scene->LinkBoxes();
   gl::Check("gpu/panorama/init");
 }
 
@@ -471,22 +466,7 @@ uint8_t PanoramaRenderer::FacesChangedBetween(const Eigen::Vector3d& center_W,
                                               const std::vector<Iso3>& X_b) const {
   const Impl& m = *impl_;
   ARTICOVER_CHECK(X_a.size() == m.link_boxes_L.size() && X_b.size() == X_a.size());
-  uint8_t faces = 0;
-  for (size_t l = 0; l < X_a.size() && faces != kAllCubeFaces; ++l) {
-    if (X_a[l].matrix() == X_b[l].matrix()) continue;
-    for (const AlignedBox3& box_L : m.link_boxes_L[l]) {
-      for (const Iso3* X : {&X_a[l], &X_b[l]}) {
-        const AlignedBox3 box_W = detail::WorldBox(box_L, *X);
-        for (int face = 0; face < 6; ++face) {
-          // The test that culls a draw of this box from the face (DrawFace): a face it fails
-          // in both poses gets the same draws, hence the same texels.
-          if (detail::CubeFaceMayCover(face, center_W, box_W, m.params.far_m))
-            faces |= uint8_t(1u << face);
-        }
-      }
-    }
-  }
-  return faces;
+  return detail::CubeFacesChanged(center_W, m.link_boxes_L, X_a, X_b, m.params.far_m);
 }
 
 void PanoramaRenderer::RenderUpdate(const Eigen::Vector3d& center_W, const Panorama& previous,

@@ -290,6 +290,13 @@ std::vector<AlignedBox3> SceneGpu::DepthChunkBoxes(const std::vector<Iso3>& X_WL
   return out;
 }
 
+std::vector<std::vector<AlignedBox3>> SceneGpu::LinkBoxes() const {
+  std::vector<std::vector<AlignedBox3>> out(world_.links.size());
+  for (const DepthChunk& c : depth_chunks_) out[size_t(c.link)].push_back(c.box_L);
+  for (const RoiSurface& r : world_.rois) out[size_t(r.link)].push_back(r.mesh.bounds());
+  return out;
+}
+
 void SceneGpu::DrawVisualDepth(const std::vector<Iso3>& X_WL, const Eigen::Matrix4f& view_proj,
                                const gl::Program& program, const std::vector<bool>& keep,
                                const DepthCulling* culling, bool color_movable_only) const {

@@ -137,6 +137,9 @@ class SceneGpu {
   const DepthChunk& depth_chunk(int c) const { return depth_chunks_[size_t(c)]; }
   /// World boxes of the depth chunks at X_WL (for culling).
   std::vector<AlignedBox3> DepthChunkBoxes(const std::vector<Iso3>& X_WL) const;
+  /// Per World::links entry: the link-frame boxes of its depth chunks and of its ROIs, i.e.
+  /// every box whose world pose the per-face culling of the cube renders tests.
+  std::vector<std::vector<AlignedBox3>> LinkBoxes() const;
   /// Draws the depth of all visual geometry (what DrawGeometry draws for kRoleAll with
   /// require_visual, the same triangles at the same transforms, in chunk order) in runs of
   /// consecutive drawn chunks, with a program whose vertex shader is shaders/ig_depth.vert

@@ -444,5 +444,62 @@ TEST_F(OrientationScorerTest, ConfirmInStatesEqualsConfirmPerState) {
   EXPECT_TRUE(all[0].estimates != all[2].estimates || all[1].estimates != all[3].estimates);
 }
 
+// The id-cube cache: on the kitchen, a sequence of calls like a planner's (several positions in
+// the initial state, with objects opened, with more coverage, back to the start, then less
+// coverage) gives exactly the cubes of a scorer without a cache, while cubes are taken from
+// the cache or updated face by face from one in another state.
+TEST_F(OrientationScorerTest, CachedAndUpdatedIdCubesEqualFreshOnes) {
+  World w = LoadWorld(std::string(ARTICOVER_SOURCE_DIR) + "/worlds/kitchen/kitchen.yaml");
+  InfoGainParams p;
+  p.width_px = 160;
+  p.height_px = 120;
+  OrientationScorerParams cached = Face(96), fresh = Face(96);
+  fresh.cache_entries = 0;
+  PanoramaOrientationScorer a(*ctx_, w, p, cached), b(*ctx_, w, p, fresh);
+  const WorldState closed = WorldState::Initial(w);
+  WorldState open = closed;
+  open.articulation[size_t(w.FindObject("drawer_a2"))] = 1.0;
+  open.articulation[size_t(w.FindObject("upper_b_door"))] = 1.0;
+  WorldState fridge = open;
+  fridge.articulation[size_t(w.FindObject("fridge_door"))] = 1.0;
+  const CoverageState none = CoverageState::Empty(w);
+  CoverageState some = none;
+  for (size_t r = 0; r < some.observed.size(); ++r)
+    for (size_t k = 0; k < some.observed[r].size(); k += 2) some.observed[r][k] = 1;
+  struct Call {
+    const WorldState* state;
+    const CoverageState* coverage;
+  };
+  WorldState pantry = closed;  // first met with coverage, then without
+  pantry.articulation[size_t(w.FindObject("pantry_door"))] = 1.0;
+  const std::vector<Call> calls = {
+      {&closed, &none}, {&open, &none},   {&fridge, &none}, {&open, &some},   {&closed, &some},
+      {&fridge, &some}, {&pantry, &some}, {&closed, &none}, {&pantry, &none}, {&fridge, &none}};
+  const std::vector<Vec3> positions = {Vec3(2.0, 1.5, 1.2), Vec3(1.3, 1.0, 1.6),
+                                       Vec3(1.3, 2.4, 1.4), Vec3(2.6, 2.0, 1.0)};
+  int64_t ids_seen = 0;
+  std::set<std::vector<uint32_t>> distinct;
+  for (const Call& c : calls) {
+    for (PanoramaOrientationScorer* s : {&a, &b}) {
+      s->SetState(*c.state);
+      s->SetCoverage(*c.coverage);
+    }
+    for (const Vec3& x : positions) {
+      const IdCube ca = a.RenderIds(x), cb = b.RenderIds(x);
+      ASSERT_EQ(ca.face_px, cb.face_px);
+      EXPECT_EQ(ca.position_W, cb.position_W);
+      EXPECT_EQ(ca.ids, cb.ids);
+      ids_seen += cb.Valid();
+      distinct.insert(cb.ids);
+    }
+  }
+  EXPECT_GT(ids_seen, 1000);
+  // States and coverages change the cubes, so equal cubes are no accident.
+  EXPECT_GT(distinct.size(), 3 * positions.size());
+  OrientationScorerParams bad;
+  bad.cache_entries = -1;
+  EXPECT_THROW(bad.Validate(), InputError);
+}
+
 }  // namespace
 }  // namespace articover::gpu

@@ -76,7 +76,13 @@ struct OrientationScorerParams {
   /// same counts, only the speed changes.
   int tile_px = 16;
   OrientationEstimate estimate = OrientationEstimate::kSampled;
-  /// Throws InputError naming the field (face_px < 0 or > 4096, tile_px < 1).
+  /// Id cubes the GLES scorer keeps between calls (least recently used dropped first; 0 =
+  /// none), keyed by (position, articulation vector); a cube missing from it is updated from
+  /// one at the same position and another articulation where that redraws fewer faces. Each
+  /// holds only the pixels with an id (kitchen: about 0.5 % of them, some 25 KB a cube). The
+  /// cubes equal fresh renders exactly (tests/orientation_scorer).
+  int cache_entries = 1024;
+  /// Throws InputError naming the field (face_px < 0 or > 4096, tile_px < 1, cache_entries < 0).
   void Validate() const;
 };
 
