@@ -289,7 +289,7 @@ void ResumeRun(const RunArgs& a, CLI::App& now) {
         name == "--parse-only") {
       continue;
     }
-    if (o->get_type_size_max() == 0) {  // a flag
+    if (o->get_expected_max() == 0) {  // a flag (CLI11: it expects no value)
       for (size_t i = 0; i < o->count(); ++i) args.push_back(name);
     } else {
       for (const std::string& r : o->results()) {

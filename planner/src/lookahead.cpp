@@ -62,7 +62,9 @@ class Lookahead : public EnginePlanner {
     }
     return plan;
   }
-  // The memo is a cache of bounds, rebuilt by the first steps; a resumed run re-evaluates.
+  // The memo changes which sites a step evaluates, hence what it chooses: a resumed run plans
+  // its finished steps again to rebuild it (SetStepIndex alone starts with no bounds).
+  bool ReplansOnResume() const override { return true; }
   void SetStepIndex(int next) override {
     memo_.clear();
     memo_evaluated_ = 0;

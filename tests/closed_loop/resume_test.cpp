@@ -276,6 +276,30 @@ TEST(Resume, ANonDefaultStopRuleResumesAndMustMatch) {
   EXPECT_EQ(Slurp(out / "steps.csv"), ref);
 }
 
+// The lookahead planner remembers each site's confirmed bound between steps, and which sites a
+// step evaluates depends on it: a resumed run that started without that memory chose other
+// steps (kitchen, killed after 3 or more steps). Killed after its third step, a resumed
+// lookahead run plans the finished steps again and continues to the uninterrupted steps.csv.
+TEST(Resume, LookaheadResumesToTheUninterruptedRun) {
+  const fs::path dir = TempDir("lookahead");
+  const std::string kitchen = std::string(ARTICOVER_SOURCE_DIR) + "/worlds/kitchen/kitchen.yaml";
+  auto args = [&](const fs::path& out) {
+    return std::vector<std::string>{"run", kitchen,      "--planner",   "lookahead", "--max-steps",
+                                    "6",   "--no-bound", "--obs-width", "160",       "--obs-height",
+                                    "120", "--quiet",    "--out",       out.string()};
+  };
+  ASSERT_EQ(RunCli(args(dir / "ref"), dir, "ref"), 0) << Slurp(dir / "ref.err");
+  const std::string ref = Slurp(dir / "ref" / "steps.csv");
+  ASSERT_EQ(CompleteLines(ref).size(), 8u) << ref;  // header, step 0, six steps
+  const fs::path out = dir / "killed";
+  const pid_t pid = Spawn(args(out), dir, "killed");
+  ASSERT_TRUE(KillAfterRows(pid, out, 4, 0)) << "the run ended before the kill";
+  ExpectRowsArePrefix(out, CompleteLines(ref), "after the kill");
+  ASSERT_EQ(RunCli({"run", "--resume", "--quiet", "--out", out.string()}, dir, "resume"), 0)
+      << Slurp(dir / "resume.err");
+  EXPECT_EQ(Slurp(out / "steps.csv"), ref);
+}
+
 TEST(Resume, RejectsWhatIsNotTheSameRun) {
   const Reference& ref = Uninterrupted();
   const fs::path dir = TempDir("reject");

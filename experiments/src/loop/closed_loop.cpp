@@ -842,6 +842,7 @@ class LoopRun {
   void OpenLogs();
   void StartSimulation();
   void Replay();
+  void Replan(int step, const json& logged, const std::string& jpath);
   void ObserveInitial();
   bool PlanAndRun(int step);  // false when the planner stopped
   planner::LoopContext Context(int step) const;
@@ -1284,6 +1285,21 @@ void LoopRun::PointCamera(StepRecord& rec) {
 
 // Re-executes the finished steps of a resumed run (deterministic Bullet, same observation) and
 // verifies that they reproduce the log.
+// A replayed step planned again (Planner::ReplansOnResume), in the state and coverage the
+// run had before it: the plan must be the logged one, timings aside.
+void LoopRun::Replan(int step, const json& logged, const std::string& jpath) {
+  planner_->BeforePlan(Context(step));
+  json again = planner::ToJson(planner_->Plan(SimState(), result_.coverage), world_);
+  json want = logged;
+  again.erase("timings_ms");
+  want.erase("timings_ms");
+  if (again != want) {
+    throw InputError(jpath, "step " + std::to_string(step) + ": plan",
+                     "planning the step again gave " + again.dump() + ", the run logged " +
+                         want.dump() + " (the binary, world files or renderer differ)");
+  }
+}
+
 void LoopRun::Replay() {
   const std::string jpath = (out_ / "steps.jsonl").string();
   for (size_t k = 0; k < resume_.jsonl.size(); ++k) {
@@ -1298,6 +1314,7 @@ void LoopRun::Replay() {
       } catch (const json::exception& e) {
         throw InputError(jpath, where + ": plan", std::string("unreadable: ") + e.what());
       }
+      if (planner_ && planner_->ReplansOnResume()) Replan(rec.step, j.at("plan"), jpath);
       Execute(rec);
     }
     Observe(rec);
@@ -1324,7 +1341,7 @@ void LoopRun::Replay() {
     first_step_ = rec.step + 1;
   }
   if (!planner_) throw InputError("", "--resume", "a stepwise run cannot be resumed");
-  RestorePlanner(*planner_, result_.steps);
+  if (!planner_->ReplansOnResume()) RestorePlanner(*planner_, result_.steps);
   if (files_) {
     manifest_["steps_completed"] = result_.steps.size();
     WriteFileAtomic(out_ / "manifest.json", manifest_.dump(2) + "\n");

@@ -191,6 +191,12 @@ class Planner {
   /// that remember what they did (open-all-first: the objects it has opened) rebuild that memory
   /// from it; the others need nothing.
   virtual void Replay(const StepPlan& executed) { (void)executed; }
+  /// Resuming: true when what the planner remembers from earlier calls is more than Replay can
+  /// rebuild from the logged plans (lookahead: the confirmed bound of every site). The closed
+  /// loop then plans every replayed step again, in its state and coverage, and requires each
+  /// plan to equal the logged one; the planner is left exactly as after those calls, and
+  /// neither Replay nor SetStepIndex is called.
+  virtual bool ReplansOnResume() const { return false; }
   /// Called by the closed loop before every Plan call.
   virtual void BeforePlan(const LoopContext& context) { (void)context; }
   /// Called once when the run has ended, with its status ("finished", "interrupted", "failed",
