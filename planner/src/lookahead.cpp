@@ -14,6 +14,7 @@
 // sequence must have been confirmed this step; a stale one is re-evaluated and the search
 // repeated. A site no step has evaluated yet has no bound and is evaluated first.
 #include <algorithm>
+#include <map>
 #include <set>
 
 #include "articover/sim/physics.h"
@@ -25,7 +26,8 @@ namespace {
 /// A site's best view as last confirmed, kept across steps.
 struct SiteMemo {
   bool evaluated = false;
-  Candidate best;  // ig_confirmed <= 0: nothing to see
+  Candidate best;                    // ig_confirmed <= 0: nothing to see
+  std::vector<double> articulation;  // of the configuration it was evaluated in
 };
 
 /// A site of this step: its configuration and what the search needs of it.
@@ -39,7 +41,7 @@ struct Site {
 
 struct Sequence {
   std::vector<int> sites;
-  std::set<int> objects;  // moved by some step of the sequence
+  std::map<int, double> targets;  // object -> where some step of the sequence moved it
   double value = 0.0;
   double gain_texels = 0.0;
   double cost = 0.0;
@@ -80,7 +82,7 @@ class Lookahead : public EnginePlanner {
   std::vector<Candidate> Confirmed(ConfigMaps& m, std::vector<std::pair<double, int>> ranked);
   std::vector<std::pair<double, int>> CoarseRanking(ConfigMaps& m);
   double FirstStepValue(Site& s);
-  double StepValue(const Site& s, const Vec2& from) const;
+  double StepValue(const Site& s, const Vec2& from, double paid) const;
   Sequence Search(std::vector<Site>& sites) const;
   std::string Describe(const Sequence& q, const std::vector<Site>& sites) const;
 
@@ -99,7 +101,17 @@ std::vector<Site> Lookahead::MakeSites(StepPlan* plan) {
     s.config = c;
     sites.push_back(s);
   }
-  for (Site& s : sites) s.memo = &memo_[s.key];
+  for (Site& s : sites) {
+    s.memo = &memo_[s.key];
+    // A bound holds for views of the same scene, and what is observed only grows. Where some
+    // object has been closed since (a way or a view cleared), or the site showed nothing, it
+    // is no bound: evaluate it again.
+    const std::vector<double>& was = s.memo->articulation;
+    if (!s.memo->evaluated || was == s.config.articulation) continue;
+    bool closed = s.memo->best.ig_confirmed <= 0 || was.size() != s.config.articulation.size();
+    for (size_t j = 0; j < was.size() && !closed; ++j) closed = s.config.articulation[j] < was[j];
+    if (closed) s.memo->evaluated = false;
+  }
   return sites;
 }
 
@@ -111,6 +123,7 @@ void Lookahead::Evaluate(Site& s, StepPlan* plan) {
   s.fresh = true;
   s.memo->evaluated = true;
   s.memo->best = Candidate{};
+  s.memo->articulation = s.config.articulation;
   ConfigMaps& m = engine_.Maps(s.config);
   if (!m.ok || m.reachable.empty()) return;
   std::vector<std::pair<double, int>> ranked;
@@ -197,18 +210,20 @@ double Lookahead::FirstStepValue(Site& s) {
 }
 
 // U of a site's best view as a later step: travel priced by the straight distance from the
-// previous view (a lower bound of the path), articulation from the current state.
-double Lookahead::StepValue(const Site& s, const Vec2& from) const {
+// previous view (a lower bound of the path), articulation from the current state less `paid`,
+// the part an earlier step of the sequence already moved (raw Eq. 1 articulation cost).
+double Lookahead::StepValue(const Site& s, const Vec2& from, double paid) const {
   const Candidate& b = s.memo->best;
   if (b.ig_confirmed <= 0) return -kInfD;
   const double metres = (Vec2(b.base.x, b.base.y) - from).norm();
-  const CostTerms c = PriceStep(engine_.world(), 0, metres, b.cost.articulation);
+  const CostTerms c = PriceStep(engine_.world(), 0, metres, b.cost.articulation - paid);
   return GainUtility(engine_.world(), double(b.ig_confirmed)) -
          engine_.world().costs.beta * c.total();
 }
 
 Sequence Lookahead::Search(std::vector<Site>& sites) const {
   const PlannerParams& p = engine_.params();
+  const World& w = engine_.world();
   std::vector<Sequence> beam, all;
   // A view that moves nothing and shows almost nothing is no step of its own: it would only
   // precede the sequence's real steps (the closed loop counts it as no progress).
@@ -220,7 +235,7 @@ Sequence Lookahead::Search(std::vector<Site>& sites) const {
     }
     Sequence q;
     q.sites = {i};
-    q.objects.insert(sites[i].config.moved.begin(), sites[i].config.moved.end());
+    for (int j : sites[i].config.moved) q.targets[j] = sites[i].config.articulation[size_t(j)];
     q.value = sites[i].first_value;
     beam.push_back(q);
   }
@@ -239,16 +254,29 @@ Sequence Lookahead::Search(std::vector<Site>& sites) const {
       for (int i = 0; i < int(sites.size()); ++i) {
         const Site& s = sites[size_t(i)];
         // Later steps open things: "move nothing" is a first step only, and no object moves
-        // twice in a sequence.
+        // twice in a sequence. A site that moves an object where an earlier step put it (b
+        // with a closed after a with a closed) stands for the rest of its moves, that object's
+        // cost already paid: its view is of that configuration.
         if (s.config.moved.empty() || !std::isfinite(s.first_value)) continue;
-        bool clash = false;
-        for (int j : s.config.moved) clash |= q.objects.count(j) > 0;
-        if (clash) continue;
-        const double v = StepValue(s, Vec2(last.base.x, last.base.y));
+        bool clash = false, anything_new = false;
+        double paid = 0.0;
+        for (int j : s.config.moved) {
+          const double target = s.config.articulation[size_t(j)];
+          const auto it = q.targets.find(j);
+          if (it == q.targets.end()) {
+            anything_new = true;
+          } else if (it->second == target) {
+            paid += w.objects[size_t(j)].cost(engine_.state().articulation[size_t(j)], target);
+          } else {
+            clash = true;
+          }
+        }
+        if (clash || !anything_new) continue;
+        const double v = StepValue(s, Vec2(last.base.x, last.base.y), paid);
         if (!std::isfinite(v)) continue;
         Sequence n = q;
         n.sites.push_back(i);
-        n.objects.insert(s.config.moved.begin(), s.config.moved.end());
+        for (int j : s.config.moved) n.targets[j] = s.config.articulation[size_t(j)];
         n.value += v;
         next.push_back(std::move(n));
       }
@@ -306,7 +334,15 @@ std::vector<Candidate> Lookahead::Candidates(const WorldState&, StepPlan* plan) 
   }
   plan->events.push_back("lookahead: " + std::to_string(evaluated) + " of " +
                          std::to_string(sites.size()) + " sites evaluated this step");
-  if (best.sites.empty()) return {};  // nothing gains anything: Finish stops
+  if (best.sites.empty()) {
+    // Nothing gains anything. Said here: without utility maps (no GL) Finish cannot tell
+    // this from a world without a reachable cell.
+    for (const Site& s : sites) {
+      const ConfigMaps& m = engine_.Maps(s.config);
+      if (m.ok && !m.reachable.empty()) stop_reason_ = "nothing unobserved reachable";
+    }
+    return {};
+  }
   plan->events.push_back(Describe(best, sites));
   const PlannerParams& p = engine_.params();
   const bool horizon = p.lookahead_stop == "horizon";

@@ -263,6 +263,61 @@ TEST(Planner, LookaheadOpensWhatPaysOffOnlyWithItsNeighbours) {
   EXPECT_TRUE(planner->Plan(state, seen).stop);
 }
 
+// An open panel walls off the half of the room with two cupboards: closing it shows nothing
+// by itself and costs more than either cupboard's view is worth beyond its own opening, so
+// greedy stops; together the two pay for it. The cupboards differ in their distance from the
+// robot so that no tie decides the order.
+World PanelInFrontOfTwoCupboards(int* panel) {
+  World w = PlannerWorld();
+  w.robot.initial_pose = Pose2{-0.4, -0.3, 0.0};
+  AddCupboard(w, +1.0, "a", 20.0, true, -0.6, -1.0);
+  AddCupboard(w, +1.0, "b", 20.0, true, 0.6, 1.0);
+  // The panel: x in [0.55, 0.6], full height; closed it lies beyond the room's -Y wall.
+  const int link = testing::AddSlider(w, "panel", Vec3::UnitY(), 4.5);
+  testing::AddObstacle(w, testing::Box(Vec3(0.55, -6.6, 0.0), Vec3(0.6, -2.1, 2.0)), link);
+  *panel = int(w.objects.size()) - 1;
+  for (ArticulatedObject& o : w.objects) o.cost = {1.5, 0.0};
+  w.objects[size_t(*panel)].cost = {3.0, 0.0};
+  return w;
+}
+
+TEST(Planner, LookaheadClosesWhatBlocksTwoCupboardsThatPayOnlyTogether) {
+  int panel = -1;
+  const World w = PanelInFrontOfTwoCupboards(&panel);
+  WorldState start = WorldState::Initial(w);
+  start.articulation[size_t(panel)] = 1.0;  // in place: the cupboards are walled off
+  const CoverageState none = CoverageState::Empty(w);
+  {
+    auto greedy = MakePlanner("greedy-panorama", w, nullptr, FastParams());
+    const StepPlan g = greedy->Plan(start, none);
+    EXPECT_TRUE(g.stop) << ToJson(g, w).dump(1);
+    EXPECT_EQ(g.stop_reason, "utility below zero");
+  }
+  auto planner = MakePlanner("lookahead", w, nullptr, FastParams());
+  WorldState state = start;
+  CoverageState seen = none;
+  std::vector<std::vector<int>> moved;
+  std::vector<std::string> modes;
+  for (int step = 0; step < 4; ++step) {
+    const StepPlan s = planner->Plan(state, seen);
+    if (s.stop) {
+      EXPECT_EQ(s.stop_reason, "nothing unobserved reachable") << ToJson(s, w).dump(1);
+      break;
+    }
+    moved.push_back(s.chosen.objects);
+    modes.push_back(s.chosen.mode);
+    if (step == 0) EXPECT_LT(s.chosen.utility, 0.0) << "the first step alone does not pay";
+    EXPECT_GT(s.chosen.ig_confirmed, 0);
+    state = After(state, s);
+    for (int j : s.chosen.objects)  // cupboard j holds ROI j; the panel holds none
+      if (j != panel) seen.observed[size_t(j)] = w.rois[size_t(j)].texel_mask;
+  }
+  // Close the panel and open the near cupboard in one step, then open the far one, then stop.
+  const std::vector<std::vector<int>> expected = {{panel, 0}, {1}};
+  EXPECT_EQ(moved, expected);
+  EXPECT_EQ(modes, (std::vector<std::string>{"single+close", "single"}));
+}
+
 TEST(Planner, LookaheadParametersAreValidated) {
   PlannerParams p = FastParams();
   p.lookahead_horizon = 0;
