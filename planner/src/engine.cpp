@@ -345,6 +345,33 @@ double Engine::Estimate(ConfigMaps& m, int cell) {
   return double(r.gain);
 }
 
+std::vector<double> Engine::EstimateMany(ConfigMaps& m, const std::vector<int>& cells) {
+  if (!scorer_) return {};
+  const auto t0 = Clock::now();
+  if (scorer_state_ != m.state.articulation) {
+    scorer_->SetState(m.state);
+    scorer_state_ = m.state.articulation;
+  }
+  const gpu::GridGeometry& g = nav_->geometry();
+  const std::vector<double> hs = Heights();
+  const double z = hs[hs.size() / 2];
+  std::vector<Vec3> at;
+  at.reserve(cells.size());
+  for (int cell : cells) {
+    const Vec2 p = g.CellCenter(cell % g.width, cell / g.width);
+    at.emplace_back(p.x(), p.y(), z);
+  }
+  gpu::ConfirmTimings parts;
+  const std::vector<std::vector<int64_t>> est = scorer_->ScoreBatch(at, Orientations(), &parts);
+  std::vector<double> out;
+  out.reserve(est.size());
+  for (const std::vector<int64_t>& e : est)
+    out.push_back(e.empty() ? 0.0 : double(*std::max_element(e.begin(), e.end())));
+  plan_->id_cubes += int(cells.size());
+  AddTiming("plan/estimate_many", Ms(t0));
+  return out;
+}
+
 Candidate Engine::Confirm(ConfigMaps& m, int cell) {
   if (scorer_) return ConfirmMany({{&m, cell}}).front();
   const auto t0 = Clock::now();

@@ -79,6 +79,10 @@ class Engine {
   void FinishConfirmed(Candidate* c, int64_t best_gain);
   /// Cheap ranking estimate (coarse Alg. 4: low resolution, few orientations, mid height).
   double Estimate(ConfigMaps& m, int cell);
+  /// The same ranking estimate for many cells from the id-cube scorer: the best orientation's
+  /// estimate at the middle camera height, one id cube per cell (kept between calls, so a
+  /// configuration ranked again costs little). Empty when there is no scorer.
+  std::vector<double> EstimateMany(ConfigMaps& m, const std::vector<int>& cells);
   /// A candidate for one explicit pose (random baseline), IG confirmed at that pose.
   Candidate AtPose(ConfigMaps& m, int cell, double height_m, double yaw_rad, double pitch_rad,
                    int64_t gain);

@@ -15,6 +15,7 @@
 // repeated. A site no step has evaluated yet has no bound and is evaluated first.
 #include <algorithm>
 #include <map>
+#include <numeric>
 #include <set>
 
 #include "articover/sim/physics.h"
@@ -50,6 +51,7 @@ struct Sequence {
 constexpr int kConfirmPerSite = 3;          // cells of a site confirmed by the full Alg. 4 search
 constexpr double kNearObjectM = 3.0;        // coarse fallback: cells this close to the object
 constexpr double kMinLookFraction = 0.001;  // of the ROI texels: the least a plain view shows
+constexpr int kPreselectCells = 24;         // coarse fallback: cells the id cubes pick for it
 
 class Lookahead : public EnginePlanner {
  public:
@@ -178,15 +180,36 @@ std::vector<std::pair<double, int>> Lookahead::CoarseRanking(ConfigMaps& m) {
     }
   }
   const gpu::GridGeometry& g = m.nav.geometry;
-  std::vector<std::pair<double, int>> ranked;
+  std::vector<int> cells;
   for (int cell : engine_.StridedCells(m, engine_.params().exhaustive_stride_cells)) {
     const Vec2 c = g.CellCenter(cell % g.width, cell / g.width);
     bool close = near.empty();
     for (const Vec2& p : near) close |= (c - p).norm() <= kNearObjectM;
-    if (!close) continue;
-    const double ig = engine_.Estimate(m, cell);
-    if (ig <= 0.0) continue;
-    ranked.emplace_back(engine_.AtPose(m, cell, 0.0, 0.0, 0.0, int64_t(ig)).utility, cell);
+    if (close) cells.push_back(cell);
+  }
+  // Where there is a scorer (GLES), the id-cube estimates pick the kPreselectCells most
+  // promising cells, and only those get the coarse Alg. 4 estimate (the id cubes know neither
+  // the incidence limit nor Alg. 4's occlusion tolerance, so they alone rank grazing views too
+  // high); without one, every cell gets it.
+  const std::vector<double> quick = engine_.EstimateMany(m, cells);
+  if (!quick.empty() && int(cells.size()) > kPreselectCells) {
+    std::vector<size_t> order(cells.size());
+    std::iota(order.begin(), order.end(), size_t(0));
+    std::stable_sort(order.begin(), order.end(),
+                     [&](size_t a, size_t b) { return quick[a] > quick[b]; });
+    std::vector<int> kept;
+    for (size_t k = 0; k < size_t(kPreselectCells) && quick[order[k]] > 0.0; ++k)
+      kept.push_back(cells[order[k]]);
+    std::sort(kept.begin(), kept.end());
+    cells = std::move(kept);
+  }
+  std::vector<double> ig;
+  for (int cell : cells) ig.push_back(engine_.Estimate(m, cell));
+  std::vector<std::pair<double, int>> ranked;
+  for (size_t k = 0; k < cells.size(); ++k) {
+    if (ig[k] <= 0.0) continue;
+    ranked.emplace_back(engine_.AtPose(m, cells[k], 0.0, 0.0, 0.0, int64_t(ig[k])).utility,
+                        cells[k]);
   }
   return ranked;
 }
