@@ -650,6 +650,37 @@ void CombineUtility(const World& world, const NavigationMaps& nav,
   }
 }
 
+// T_a: the ROI texels a panorama at centre_W shows, from its unobserved ROI pixels: each
+// pixel's solid angle times r^2 times the texel density, with r and the density of the ROI
+// nearest to the centre, or texels_per_pixel per pixel when that is > 0.
+static double ShownTexels(const World& world, const std::vector<Iso3>& X_WL, const Vec3& centre_W,
+                          const Panorama& pano, double texels_per_pixel) {
+  double r = std::numeric_limits<double>::infinity(), tpm = 100.0;
+  for (const RoiSurface& roi : world.rois) {
+    if (roi.mesh.positions.empty()) continue;
+    Vec3 c = Vec3::Zero();
+    for (const Vec3f& p : roi.mesh.positions) c += p.cast<double>();
+    c = X_WL[size_t(roi.link)] * (c / double(roi.mesh.positions.size()));
+    const double d = (c - centre_W).norm();
+    if (d < r) {
+      r = d;
+      tpm = roi.texels_per_m;
+    }
+  }
+  if (!std::isfinite(r)) r = 1.0;
+  const int W = pano.width, H = pano.height;
+  double tpp = 0.0;
+  for (int row = 0; row < H; ++row) {
+    int n = 0;
+    for (int col = 0; col < W; ++col) n += pano.ClassAt(col, row) == PanoramaClass::kRoiUnobserved;
+    if (n == 0) continue;
+    const double lat = std::numbers::pi / 2 - std::numbers::pi * (row + 0.5) / H;
+    const double omega = (2.0 * std::numbers::pi / W) * (std::numbers::pi / H) * std::cos(lat);
+    tpp += n * (texels_per_pixel > 0.0 ? texels_per_pixel : omega * r * r * tpm * tpm);
+  }
+  return tpp;
+}
+
 struct UtilityEstimator::Impl {
   GlContext* gl = nullptr;
   const World* world = nullptr;
@@ -713,6 +744,25 @@ struct UtilityEstimator::Impl {
   }
   std::map<CacheKey, CacheEntry> cache;
   uint64_t use_clock = 0;
+
+  // A new entry for `key` (the renderer holds its state and coverage), rendered or updated
+  // from UpdateBase's entry; returns the number of cube faces drawn.
+  int RenderEntry(const CacheKey& key, const Vec3& centre_W, const std::vector<Iso3>& X_WL,
+                  CacheEntry** entry) {
+    CacheEntry e;
+    uint8_t faces = kAllCubeFaces;
+    if (const CacheEntry* base = UpdateBase(key.position, X_WL, &faces)) {
+      // Only the faces that the moved links can reach are drawn again: the same panorama
+      // (tests: RenderUpdate == Render), from a fraction of the draws.
+      renderer->RenderUpdate(centre_W, base->pano, faces, &e.pano);
+    } else {
+      e.pano = renderer->Render(centre_W);
+    }
+    e.X_WL = X_WL;
+    for (uint8_t c : e.pano.classes) e.any_reachable |= c == uint8_t(PanoramaClass::kReachable);
+    *entry = &cache.emplace(key, std::move(e)).first->second;
+    return std::popcount(unsigned(faces));
+  }
 
   void Evict() {
     while (int(cache.size()) > params.panorama_cache_entries) {
@@ -785,7 +835,7 @@ UtilityMap UtilityEstimator::EstimateWithAnchors(const WorldState& tested,
   std::vector<double> scale;
   double render_ms = 0.0, integral_ms = 0.0;
   int rendered = 0, cached = 0, skipped = 0, derived = 0, updated = 0, faces_drawn = 0;
-  const int W = m.params.panorama.width_px, H = W / 2;
+  const int W = m.params.panorama.width_px;
   for (const UtilityAnchor& a : anchors.anchors) {
     const auto r0 = Clock::now();
     Panorama local;
@@ -811,21 +861,9 @@ UtilityMap UtilityEstimator::EstimateWithAnchors(const WorldState& tested,
           m.renderer->SetCoverage(coverage);
           renderer_ready = true;
         }
-        Impl::CacheEntry e;
-        uint8_t faces = kAllCubeFaces;
-        if (const Impl::CacheEntry* base = m.UpdateBase(key.position, X_WL, &faces)) {
-          // Only the faces that the moved links can reach are drawn again: the same
-          // panorama (tests: RenderUpdate == Render), from a fraction of the draws.
-          m.renderer->RenderUpdate(a.position_W, base->pano, faces, &e.pano);
-          ++updated;
-          faces_drawn += std::popcount(unsigned(faces));
-        } else {
-          e.pano = m.renderer->Render(a.position_W);
-          faces_drawn += 6;
-        }
-        e.X_WL = X_WL;
-        for (uint8_t c : e.pano.classes) e.any_reachable |= c == uint8_t(PanoramaClass::kReachable);
-        entry = &m.cache.emplace(key, std::move(e)).first->second;
+        const int faces = m.RenderEntry(key, a.position_W, X_WL, &entry);
+        updated += faces < 6;
+        faces_drawn += faces;
         ++rendered;
       }
       entry->last_use = ++m.use_clock;
@@ -858,32 +896,8 @@ UtilityMap UtilityEstimator::EstimateWithAnchors(const WorldState& tested,
                                             m.params.method, &map.passes));
     const auto r2 = Clock::now();
     integral_ms += Ms(r1, r2);
-    // T_a: the ROI texels this panorama shows.
-    double r = std::numeric_limits<double>::infinity(), tpm = 100.0;
-    for (const RoiSurface& roi : world.rois) {
-      if (roi.mesh.positions.empty()) continue;
-      Vec3 c = Vec3::Zero();
-      for (const Vec3f& p : roi.mesh.positions) c += p.cast<double>();
-      c = X_WL[size_t(roi.link)] * (c / double(roi.mesh.positions.size()));
-      const double d = (c - a.position_W).norm();
-      if (d < r) {
-        r = d;
-        tpm = roi.texels_per_m;
-      }
-    }
-    if (!std::isfinite(r)) r = 1.0;
-    double tpp = 0.0;
-    for (int row = 0; row < H; ++row) {
-      int n = 0;
-      for (int col = 0; col < W; ++col)
-        n += pano.ClassAt(col, row) == PanoramaClass::kRoiUnobserved;
-      if (n == 0) continue;
-      const double lat = std::numbers::pi / 2 - std::numbers::pi * (row + 0.5) / H;
-      const double omega = (2.0 * std::numbers::pi / W) * (std::numbers::pi / H) * std::cos(lat);
-      tpp += n * (impl_->params.texels_per_pixel > 0.0 ? impl_->params.texels_per_pixel
-                                                       : omega * r * r * tpm * tpm);
-    }
-    scale.push_back(a.weight * tpp);
+    scale.push_back(a.weight *
+                    ShownTexels(world, X_WL, a.position_W, pano, impl_->params.texels_per_pixel));
   }
   if (m.params.panorama_cache_entries > 0) m.Evict();
   if (!anchors.anchors.empty())
