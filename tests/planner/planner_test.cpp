@@ -306,11 +306,14 @@ TEST(Planner, LookaheadClosesWhatBlocksTwoCupboardsThatPayOnlyTogether) {
     }
     moved.push_back(s.chosen.objects);
     modes.push_back(s.chosen.mode);
-    if (step == 0) EXPECT_LT(s.chosen.utility, 0.0) << "the first step alone does not pay";
+    if (step == 0) {
+      EXPECT_LT(s.chosen.utility, 0.0) << "the first step alone does not pay";
+    }
     EXPECT_GT(s.chosen.ig_confirmed, 0);
     state = After(state, s);
-    for (int j : s.chosen.objects)  // cupboard j holds ROI j; the panel holds none
+    for (int j : s.chosen.objects) {  // cupboard j holds ROI j; the panel holds none
       if (j != panel) seen.observed[size_t(j)] = w.rois[size_t(j)].texel_mask;
+    }
   }
   // Close the panel and open the near cupboard in one step, then open the far one, then stop.
   const std::vector<std::vector<int>> expected = {{panel, 0}, {1}};
