@@ -314,10 +314,12 @@ const Registrar kReg{
     [](CLI::App& sub) {
       auto a = std::make_shared<RunArgs>();
       sub.add_option("world", a->world, "world file (.yaml, .urdf, .dae); not with --resume");
+      std::string names;
+      for (const std::string& n : planner::PlannerNames()) names += (names.empty() ? "" : ", ") + n;
       sub.add_option("--planner", a->planner,
-                     "planner name (greedy-panorama, static, open-all-first, random, "
-                     "greedy-exhaustive), or an external planner: \"exec:COMMAND\" or "
-                     "python:MODULE:CLASS (docs/external-planners.md)")
+                     "planner name (" + names +
+                         "), or an external planner: \"exec:COMMAND\" or python:MODULE:CLASS "
+                         "(docs/external-planners.md)")
           ->capture_default_str();
       sub.add_option("--planner-timeout-s", a->planner_timeout_s,
                      experiments::RunOptionHelp("planner_timeout_s"))

@@ -261,6 +261,14 @@ class EnginePlanner : public Planner {
     }
   }
 
+  /// An opening whose motion runs into another object cannot be executed as planned: the
+  /// simulation stops it short and the confirmed view is never taken (an open drawer in the
+  /// swing of a fridge door). Each configuration is checked (sim/collision.h) for every object
+  /// it opens against every object it does not move; an open object in the way is closed
+  /// first (mode "single+close"), and a configuration still blocked (by a closed object, or
+  /// after the closing) is dropped. Configurations that end up equal are kept once.
+  void CloseWhatBlocksOpenings(std::vector<Configuration>* configs, StepPlan* plan);
+
   /// The pair collision check, built on first use (sim/collision.h).
   const ObjectCollisionChecker& Collisions() {
     if (!collisions_) collisions_ = std::make_unique<ObjectCollisionChecker>(engine_.world());
@@ -271,6 +279,7 @@ class EnginePlanner : public Planner {
   Engine engine_;
   std::unique_ptr<ObjectCollisionChecker> collisions_;
   bool must_step_ = false;  // set by Candidates: Engine::Finish's must_step for this step
+  std::map<std::vector<double>, bool> approachable_;  // CloseWhatBlocksOpenings' closings
 };
 
 /// "lookahead" (lookahead.cpp).

@@ -96,6 +96,7 @@ class Lookahead : public EnginePlanner {
 std::vector<Site> Lookahead::MakeSites(StepPlan* plan) {
   std::vector<Configuration> configs = engine_.GreedyConfigurations();
   AddClosingConfigurations(&configs, plan);
+  CloseWhatBlocksOpenings(&configs, plan);
   std::vector<Site> sites;
   for (const Configuration& c : configs) {
     Site s;

@@ -38,7 +38,10 @@ class GreedyRanked : public EnginePlanner {
     std::vector<Configuration> configs = articulate_
                                              ? engine_.GreedyConfigurations()
                                              : std::vector<Configuration>{engine_.Current()};
-    if (articulate_) AddClosingConfigurations(&configs, plan);
+    if (articulate_) {
+      AddClosingConfigurations(&configs, plan);
+      CloseWhatBlocksOpenings(&configs, plan);
+    }
     return PanoramaRankAndConfirm(configs, plan);
   }
 
@@ -51,8 +54,9 @@ class GreedyExhaustive : public EnginePlanner {
 
  protected:
   std::vector<Candidate> Candidates(const WorldState&, StepPlan* plan) override {
-    return Exhaustive(engine_.GreedyConfigurations(), engine_.params().exhaustive_stride_cells,
-                      plan);
+    std::vector<Configuration> configs = engine_.GreedyConfigurations();
+    CloseWhatBlocksOpenings(&configs, plan);
+    return Exhaustive(configs, engine_.params().exhaustive_stride_cells, plan);
   }
 };
 

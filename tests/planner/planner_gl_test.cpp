@@ -57,15 +57,17 @@ TEST(PlannerGl, CupboardWorldOpensTheSlidingDoorFromTheUtilityMap) {
 
 // Beyond the paper: pairs. Two cupboards side by side, both visible from one viewpoint, doors
 // sliding apart: opening both in one step saves a drive and wins (mode "pair"). Doors sliding
-// towards each other collide: the pair is skipped (an event) and one door is opened.
+// towards each other (into the gap between the cupboards, 0.8 m wide, so that either alone
+// opens freely) collide: the pair is skipped (an event) and one door is opened.
 TEST(PlannerGl, OpensAPairWhenBothAreSeenFromOneViewAndTheirMotionsDoNotCollide) {
   auto ctx = gpu::GlContext::Create();
   for (const bool apart : {true, false}) {
     SCOPED_TRACE(apart ? "doors slide apart" : "doors slide towards each other");
     World w = testing::PlannerWorld();
     w.robot.initial_pose = Pose2{-0.6, 0.0, 0.0};
-    const int a = testing::AddCupboard(w, +1.0, "left", 40.0, true, -0.31, apart ? -1.0 : 1.0);
-    const int b = testing::AddCupboard(w, +1.0, "right", 40.0, true, 0.31, apart ? 1.0 : -1.0);
+    const double y = apart ? 0.31 : 0.7;
+    const int a = testing::AddCupboard(w, +1.0, "left", 40.0, true, -y, apart ? -1.0 : 1.0);
+    const int b = testing::AddCupboard(w, +1.0, "right", 40.0, true, y, apart ? 1.0 : -1.0);
     PlannerParams p;
     p.yaw_step_deg = 30.0;
     p.pitch_step_deg = 30.0;
@@ -81,7 +83,8 @@ TEST(PlannerGl, OpensAPairWhenBothAreSeenFromOneViewAndTheirMotionsDoNotCollide)
       int pair_maps = 0, skipped = 0;
       for (const std::string& e : s.events) {
         pair_maps += e.rfind("utility map left+right", 0) == 0;
-        skipped += e.find("left+right skipped: their motions collide") != std::string::npos;
+        skipped += e == "pair left+right skipped: their motions collide" ||
+                   e == "pair right+left skipped: their motions collide";
       }
       if (pairs && apart) {
         EXPECT_EQ(pair_maps, 1);
@@ -135,6 +138,52 @@ TEST(PlannerGl, ClosesAnOpenObjectThatBlocksTheWay) {
   EXPECT_NEAR(step.chosen.cost.articulation,
               w.objects[size_t(panel)].cost(1.0, 0.0) + w.objects[size_t(cupboard)].cost(0.0, 1.0),
               1e-12);
+}
+
+// Beyond the paper: an open object in the swing of another. The left cupboard's door stands
+// open in the gap between the two cupboards, where the right one's door slides when it opens;
+// the left interior is seen already. Opening the right door as it is would stop at the left
+// door (the simulation would block it and the confirmed view would never be taken): both
+// planners close the left door first, in the same step ("single+close", the closing first).
+TEST(PlannerGl, ClosesAnOpenObjectInTheWayOfAnOpening) {
+  auto ctx = gpu::GlContext::Create();
+  World w = testing::PlannerWorld();
+  w.robot.initial_pose = Pose2{-0.6, 0.0, 0.0};
+  const int left = testing::AddCupboard(w, +1.0, "left", 40.0, true, -0.7, 1.0);
+  const int right = testing::AddCupboard(w, +1.0, "right", 40.0, true, 0.7, -1.0);
+  WorldState s = WorldState::Initial(w);
+  s.articulation[size_t(left)] = 1.0;
+  CoverageState seen = CoverageState::Empty(w);
+  for (size_t r = 0; r < w.rois.size(); ++r) {
+    if (w.rois[r].name == "left_back")
+      std::fill(seen.observed[r].begin(), seen.observed[r].end(), 1);
+  }
+  ASSERT_GT(seen.ObservedTexels(), 0);
+  PlannerParams p;
+  p.yaw_step_deg = 30.0;
+  p.pitch_step_deg = 30.0;
+  p.top_cells = 6;
+  p.height_samples = 1;
+  p.ig_backend = "gles";
+  for (const std::string name : {"greedy-panorama", "lookahead"}) {
+    SCOPED_TRACE(name);
+    auto planner = MakePlanner(name, w, ctx.get(), p);
+    const StepPlan step = planner->Plan(s, seen);
+    ASSERT_FALSE(step.stop) << step.stop_reason;
+    int closed_first = 0;
+    for (const std::string& e : step.events) {
+      closed_first += e == "right (closing left): the opening would run into left, closed first";
+    }
+    EXPECT_EQ(closed_first, 1);
+    EXPECT_EQ(step.chosen.mode, "single+close");
+    EXPECT_EQ(step.chosen.objects, (std::vector<int>{left, right}));
+    EXPECT_DOUBLE_EQ(step.chosen.articulation[size_t(left)], 0.0);
+    EXPECT_DOUBLE_EQ(step.chosen.articulation[size_t(right)], 1.0);
+    EXPECT_GT(step.chosen.ig_confirmed, 0);
+    EXPECT_NEAR(step.chosen.cost.articulation,
+                w.objects[size_t(left)].cost(1.0, 0.0) + w.objects[size_t(right)].cost(0.0, 1.0),
+                1e-12);
+  }
 }
 
 }  // namespace

@@ -197,9 +197,10 @@ TEST(Planner, OpenAllFirstReplayedStepsAreNotOpenedAgain) {
   EXPECT_EQ(WithoutTimings(resumed->Plan(s1, none), w).dump(), WithoutTimings(p1, w).dump());
 }
 
-// Three cupboards along the wall x = 1..1.4 at y = -1, 0, +1 and the robot far away in the
-// opposite corner, with travel priced so that reaching the first one costs more than its view
-// is worth beyond its opening cost, while each further one, a metre along the wall, pays. The
+// Three cupboards along the wall x = 1..1.4 at y = -1, 0, +1.4 (b's door slides towards c and
+// would run into it at +1) and the robot far away in the opposite corner, with travel priced so
+// that reaching the first one costs more than its view is worth beyond its opening cost, while
+// each further one, about a metre along the wall, pays. The
 // opening cost is set from the greedy planner's own pricing of the first step.
 World FarCupboards(double* first_u) {
   World w = PlannerWorld();
@@ -208,7 +209,7 @@ World FarCupboards(double* first_u) {
   w.costs.travel_cost_per_m = 1.0;
   AddCupboard(w, +1.0, "a", 20.0, true, -1.0, -1.0);
   AddCupboard(w, +1.0, "b", 20.0, true, 0.0, 1.0);
-  AddCupboard(w, +1.0, "c", 20.0, true, 1.0, 1.0);
+  AddCupboard(w, +1.0, "c", 20.0, true, 1.4, 1.0);
   for (ArticulatedObject& o : w.objects) o.cost = {0.0, 0.0};
   PlannerParams probe = FastParams();
   probe.stop_on_negative_utility = false;

@@ -27,6 +27,7 @@
 #include "articover/gpu/scene_renderer.h"
 #include "articover/gpu/shortest_path.h"
 #include "articover/gpu/start_repair.h"
+#include "articover/planner/approach.h"
 #include "articover/planner/plan_json.h"
 
 namespace articover::experiments {
@@ -47,107 +48,6 @@ extern "C" void OnStopSignal(int sig) {
 }
 
 // ---- execution paths ----
-
-// Collinear runs of grid cells collapse into one segment (DriveAlong turns at every waypoint).
-std::vector<Vec2> Simplify(const std::vector<Vec2>& pts) {
-  if (pts.size() <= 2) return pts;
-  std::vector<Vec2> out{pts.front()};
-  for (size_t i = 1; i + 1 < pts.size(); ++i) {
-    const Vec2 a = pts[i] - out.back(), b = pts[i + 1] - pts[i];
-    const double cross = a.x() * b.y() - a.y() * b.x();
-    if (std::abs(cross) > 1e-9 * std::max(1.0, a.norm() * b.norm())) out.push_back(pts[i]);
-  }
-  out.push_back(pts.back());
-  return out;
-}
-
-// The base path used to execute moves the planner did not plan a path for (the approach to a
-// manipulation pose, and the drive to the viewpoint after articulating): the grid shortest path
-// (Eq. 1's dist, CPU backends: exact and deterministic) in the costmap of the CURRENT state.
-// An impassable start or goal cell (a manipulation pose closer to the object than the inscribed
-// radius) is replaced by the nearest passable (and, for the goal, reachable) cell within
-// kSnapRadiusM; `goal` then says where the path really ends. nullopt when there is none; the
-// caller then drives a straight segment and the simulation decides where the base stops.
-constexpr double kSnapRadiusM = 0.6;
-
-struct GridRoute {
-  std::vector<Vec2> path;
-  Vec2 goal = Vec2::Zero();
-  double start_snap_m = 0.0;
-  double goal_snap_m = 0.0;
-};
-
-// `goal_states` (may be empty): the goal must also be clear in each of these states, with one
-// cell of extra margin over the footprint (the grid rasterises thin geometry up to half a cell
-// off): the approach to a manipulation pose passes the states the object moves through, so
-// that the base does not stand in the path of a sliding door or a swinging one.
-std::optional<GridRoute> GridPath(const World& world, const WorldState& state, const Vec2& from,
-                                  const Vec2& to, const std::vector<WorldState>& goal_states = {}) {
-  const gpu::GridGeometry geo = gpu::MakeGridGeometry(world, world.grid.resolution_m);
-  const gpu::HeightBand band = gpu::RobotHeightBand(world);
-  const gpu::OccupancyGrid occ = gpu::ComputeOccupancyCpu(world, state, geo, band);
-  auto edt = gpu::MakeDistanceTransform("cpu-edt", nullptr);
-  gpu::InflationParams infl{world.grid.inscribed_radius_m, world.grid.inflation_radius_m,
-                            world.grid.cost_scaling_factor};
-  const gpu::Costmap cm = gpu::MakeCostmap(edt->Compute(occ), infl, "cpu-edt");
-  const gpu::EdgeWeights w = gpu::MakeEdgeWeights(cm.nav2, world.costs.inflation_weight);
-  std::vector<uint8_t> goal_clear;  // 1 = clear in every goal state
-  if (!goal_states.empty()) {
-    gpu::OccupancyGrid swept = occ;
-    for (const WorldState& gs : goal_states) {
-      const gpu::OccupancyGrid o = gpu::ComputeOccupancyCpu(world, gs, geo, band);
-      for (size_t i = 0; i < o.data.size(); ++i) swept.data[i] |= o.data[i];
-    }
-    const gpu::DistanceField d = edt->Compute(swept);
-    const double need =
-        std::max(world.grid.inscribed_radius_m, world.robot.footprint_radius_m) + geo.resolution_m;
-    goal_clear.resize(d.distance_m.data.size());
-    for (size_t i = 0; i < goal_clear.size(); ++i) goal_clear[i] = d.distance_m.data[i] > need;
-  }
-  // The nearest cell to p (by centre distance, ties by index) that passes `ok`.
-  auto nearest = [&](const Vec2& p, auto ok) -> std::optional<int> {
-    const Eigen::Vector2i c = geo.CellOf(p);
-    const int r = int(std::ceil(kSnapRadiusM / geo.resolution_m));
-    std::optional<int> best;
-    double best_d = kSnapRadiusM;
-    for (int y = c.y() - r; y <= c.y() + r; ++y) {
-      for (int x = c.x() - r; x <= c.x() + r; ++x) {
-        if (!geo.Contains(x, y)) continue;
-        const int i = geo.Index(x, y);
-        if (!ok(i)) continue;
-        const double d = (geo.CellCenter(x, y) - p).norm();
-        if (d < best_d || (d == best_d && best && i < *best)) best_d = d, best = i;
-      }
-    }
-    return best;
-  };
-  auto center = [&](int i) { return geo.CellCenter(i % geo.width, i / geo.width); };
-  auto passable = [&](int i) { return w.cell_cost[size_t(i)] != gpu::kImpassable; };
-  const auto src = nearest(from, passable);
-  if (!src) return std::nullopt;
-  auto solver = gpu::MakeShortestPathSolver("cpu-dial", nullptr);
-  const gpu::PathField field = solver->Solve(w, *src);
-  const auto dst = nearest(to, [&](int i) {
-    return field.dist.data[size_t(i)] != gpu::kUnreachable &&
-           (goal_clear.empty() || goal_clear[size_t(i)]);
-  });
-  if (!dst) return std::nullopt;
-  const std::vector<int> cells = gpu::ExtractPath(field, w, *dst);
-  if (cells.empty()) return std::nullopt;
-  GridRoute route;
-  const Eigen::Vector2i tc = geo.CellOf(to), sc = geo.CellOf(from);
-  const bool goal_exact = geo.Contains(tc.x(), tc.y()) && geo.Index(tc.x(), tc.y()) == *dst;
-  const bool start_exact = geo.Contains(sc.x(), sc.y()) && geo.Index(sc.x(), sc.y()) == *src;
-  route.goal = goal_exact ? to : center(*dst);
-  route.goal_snap_m = (route.goal - to).norm();
-  route.start_snap_m = start_exact ? 0.0 : (center(*src) - from).norm();
-  std::vector<Vec2> pts{from};
-  if (!start_exact) pts.push_back(center(*src));
-  for (size_t i = 1; i + 1 < cells.size(); ++i) pts.push_back(center(cells[i]));
-  pts.push_back(route.goal);
-  route.path = Simplify(pts);
-  return route;
-}
 
 // ---- snapshots ----
 
@@ -1171,13 +1071,8 @@ void LoopRun::Articulate(StepRecord& rec, int obj) {
     const Vec2 from(now.base.x, now.base.y), to(mp->x, mp->y);
     std::vector<Vec2> path;
     // The object's motion from p_before to p_target, sampled: the base must stay clear.
-    std::vector<WorldState> sweep;
-    for (int k = 1; k <= 8; ++k) {
-      WorldState ws = now;
-      ws.articulation[size_t(obj)] = m.p_before + (m.p_target - m.p_before) * k / 8.0;
-      sweep.push_back(ws);
-    }
-    if (auto gp = GridPath(world_, now, from, to, sweep)) {
+    const std::vector<WorldState> sweep = planner::MotionSweep(now, obj, m.p_target);
+    if (auto gp = planner::GridPath(world_, now, from, to, sweep)) {
       path = gp->path;
       m.approach_path = "grid";
       if (gp->goal_snap_m > 0.0) {
@@ -1239,7 +1134,7 @@ void LoopRun::DriveToViewpoint(StepRecord& rec) {
     path.front() = from;
     if (path.size() == 1) path.push_back(to);
     rec.path_source = "planner";
-  } else if (auto gp = GridPath(world_, now, from, to)) {
+  } else if (auto gp = planner::GridPath(world_, now, from, to)) {
     path = gp->path;
     rec.path_source = "grid";
     if (gp->goal_snap_m > 0.0) {
