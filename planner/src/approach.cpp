@@ -1,6 +1,7 @@
 // GridPath and MotionSweep (approach.h).
 #include "articover/planner/approach.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "articover/gpu/costmap.h"
@@ -25,31 +26,21 @@ std::vector<Vec2> Simplify(const std::vector<Vec2>& pts) {
 
 }  // namespace
 
-std::optional<GridRoute> GridPath(const World& world, const WorldState& state, const Vec2& from,
-                                  const Vec2& to, const std::vector<WorldState>& goal_states) {
-  const gpu::GridGeometry geo = gpu::MakeGridGeometry(world, world.grid.resolution_m);
-  const gpu::HeightBand band = gpu::RobotHeightBand(world);
-  const gpu::OccupancyGrid occ = gpu::ComputeOccupancyCpu(world, state, geo, band);
-  auto edt = gpu::MakeDistanceTransform("cpu-edt", nullptr);
-  gpu::InflationParams infl{world.grid.inscribed_radius_m, world.grid.inflation_radius_m,
-                            world.grid.cost_scaling_factor};
-  const gpu::Costmap cm = gpu::MakeCostmap(edt->Compute(occ), infl, "cpu-edt");
-  const gpu::EdgeWeights w = gpu::MakeEdgeWeights(cm.nav2, world.costs.inflation_weight);
-  std::vector<uint8_t> goal_clear;  // 1 = clear in every goal state
-  if (!goal_states.empty()) {
-    gpu::OccupancyGrid swept = occ;
-    for (const WorldState& gs : goal_states) {
-      const gpu::OccupancyGrid o = gpu::ComputeOccupancyCpu(world, gs, geo, band);
-      for (size_t i = 0; i < o.data.size(); ++i) swept.data[i] |= o.data[i];
-    }
-    const gpu::DistanceField d = edt->Compute(swept);
-    const double need =
-        std::max(world.grid.inscribed_radius_m, world.robot.footprint_radius_m) + geo.resolution_m;
-    goal_clear.resize(d.distance_m.data.size());
-    for (size_t i = 0; i < goal_clear.size(); ++i) goal_clear[i] = d.distance_m.data[i] > need;
-  }
-  // The nearest cell to p (by centre distance, ties by index) that passes `ok`.
-  auto nearest = [&](const Vec2& p, auto ok) -> std::optional<int> {
+struct GridRoutes::Impl {
+  const World* world = nullptr;
+  gpu::GridGeometry geo;
+  gpu::HeightBand band;
+  gpu::OccupancyGrid occ;
+  std::unique_ptr<gpu::DistanceTransform> edt;
+  gpu::EdgeWeights weights;
+  Vec2 from = Vec2::Zero();
+  std::optional<int> src;
+  gpu::PathField field;
+
+  // The nearest cell to p (by centre distance, ties by index) within kSnapRadiusM that passes
+  // `ok`.
+  template <class Ok>
+  std::optional<int> Nearest(const Vec2& p, Ok ok) const {
     const Eigen::Vector2i c = geo.CellOf(p);
     const int r = int(std::ceil(kSnapRadiusM / geo.resolution_m));
     std::optional<int> best;
@@ -64,33 +55,107 @@ std::optional<GridRoute> GridPath(const World& world, const WorldState& state, c
       }
     }
     return best;
-  };
-  auto center = [&](int i) { return geo.CellCenter(i % geo.width, i / geo.width); };
-  auto passable = [&](int i) { return w.cell_cost[size_t(i)] != gpu::kImpassable; };
-  const auto src = nearest(from, passable);
-  if (!src) return std::nullopt;
-  auto solver = gpu::MakeShortestPathSolver("cpu-dial", nullptr);
-  const gpu::PathField field = solver->Solve(w, *src);
-  const auto dst = nearest(to, [&](int i) {
-    return field.dist.data[size_t(i)] != gpu::kUnreachable &&
-           (goal_clear.empty() || goal_clear[size_t(i)]);
+  }
+  Vec2 Center(int i) const { return geo.CellCenter(i % geo.width, i / geo.width); }
+};
+
+GridRoutes::GridRoutes(const World& world, const WorldState& state, const Vec2& from)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.world = &world;
+  m.geo = gpu::MakeGridGeometry(world, world.grid.resolution_m);
+  m.band = gpu::RobotHeightBand(world);
+  m.occ = gpu::ComputeOccupancyCpu(world, state, m.geo, m.band);
+  m.edt = gpu::MakeDistanceTransform("cpu-edt", nullptr);
+  const gpu::InflationParams infl{world.grid.inscribed_radius_m, world.grid.inflation_radius_m,
+                                  world.grid.cost_scaling_factor};
+  const gpu::Costmap cm = gpu::MakeCostmap(m.edt->Compute(m.occ), infl, "cpu-edt");
+  m.weights = gpu::MakeEdgeWeights(cm.nav2, world.costs.inflation_weight);
+  m.from = from;
+  m.src =
+      m.Nearest(from, [&](int i) { return m.weights.cell_cost[size_t(i)] != gpu::kImpassable; });
+  if (m.src) m.field = gpu::MakeShortestPathSolver("cpu-dial", nullptr)->Solve(m.weights, *m.src);
+}
+
+GridRoutes::~GridRoutes() = default;
+GridRoutes::GridRoutes(GridRoutes&&) noexcept = default;
+GridRoutes& GridRoutes::operator=(GridRoutes&&) noexcept = default;
+
+std::vector<uint8_t> GridRoutes::ClearIn(const std::vector<WorldState>& states,
+                                         const World* moving) const {
+  const Impl& m = *impl_;
+  gpu::OccupancyGrid swept = m.occ;
+  for (const WorldState& gs : states) {
+    const gpu::OccupancyGrid o =
+        gpu::ComputeOccupancyCpu(moving ? *moving : *m.world, gs, m.geo, m.band);
+    for (size_t i = 0; i < o.data.size(); ++i) swept.data[i] |= o.data[i];
+  }
+  const gpu::DistanceField d = m.edt->Compute(swept);
+  const double need =
+      std::max(m.world->grid.inscribed_radius_m, m.world->robot.footprint_radius_m) +
+      m.geo.resolution_m;
+  std::vector<uint8_t> clear(d.distance_m.data.size());
+  for (size_t i = 0; i < clear.size(); ++i) clear[i] = d.distance_m.data[i] > need;
+  return clear;
+}
+
+std::optional<GridRoute> GridRoutes::To(const Vec2& to,
+                                        const std::vector<uint8_t>* goal_clear) const {
+  const Impl& m = *impl_;
+  if (!m.src) return std::nullopt;
+  const auto dst = m.Nearest(to, [&](int i) {
+    return m.field.dist.data[size_t(i)] != gpu::kUnreachable &&
+           (!goal_clear || (*goal_clear)[size_t(i)]);
   });
   if (!dst) return std::nullopt;
-  const std::vector<int> cells = gpu::ExtractPath(field, w, *dst);
+  const std::vector<int> cells = gpu::ExtractPath(m.field, m.weights, *dst);
   if (cells.empty()) return std::nullopt;
   GridRoute route;
-  const Eigen::Vector2i tc = geo.CellOf(to), sc = geo.CellOf(from);
-  const bool goal_exact = geo.Contains(tc.x(), tc.y()) && geo.Index(tc.x(), tc.y()) == *dst;
-  const bool start_exact = geo.Contains(sc.x(), sc.y()) && geo.Index(sc.x(), sc.y()) == *src;
-  route.goal = goal_exact ? to : center(*dst);
+  const Eigen::Vector2i tc = m.geo.CellOf(to), sc = m.geo.CellOf(m.from);
+  const bool goal_exact = m.geo.Contains(tc.x(), tc.y()) && m.geo.Index(tc.x(), tc.y()) == *dst;
+  const bool start_exact = m.geo.Contains(sc.x(), sc.y()) && m.geo.Index(sc.x(), sc.y()) == *m.src;
+  route.goal = goal_exact ? to : m.Center(*dst);
   route.goal_snap_m = (route.goal - to).norm();
-  route.start_snap_m = start_exact ? 0.0 : (center(*src) - from).norm();
-  std::vector<Vec2> pts{from};
-  if (!start_exact) pts.push_back(center(*src));
-  for (size_t i = 1; i + 1 < cells.size(); ++i) pts.push_back(center(cells[i]));
+  route.start_snap_m = start_exact ? 0.0 : (m.Center(*m.src) - m.from).norm();
+  std::vector<Vec2> pts{m.from};
+  if (!start_exact) pts.push_back(m.Center(*m.src));
+  for (size_t i = 1; i + 1 < cells.size(); ++i) pts.push_back(m.Center(cells[i]));
   pts.push_back(route.goal);
   route.path = Simplify(pts);
   return route;
+}
+
+std::optional<GridRoute> GridPath(const World& world, const WorldState& state, const Vec2& from,
+                                  const Vec2& to, const std::vector<WorldState>& goal_states) {
+  const GridRoutes routes(world, state, from);
+  if (goal_states.empty()) return routes.To(to, nullptr);
+  const std::vector<uint8_t> clear = routes.ClearIn(goal_states);
+  return routes.To(to, &clear);
+}
+
+World MovingPart(const World& world, int object) {
+  const int joint = world.objects[size_t(object)].joint;
+  // A link moves with the object when the chain of joints above it passes the object's joint.
+  std::vector<uint8_t> moves(world.links.size(), 0);
+  for (size_t l = 0; l < world.links.size(); ++l) {
+    for (int jn = world.links[l].parent_joint; jn >= 0 && !moves[l];
+         jn = world.links[size_t(world.joints[size_t(jn)].parent_link)].parent_joint) {
+      moves[l] = jn == joint;
+    }
+  }
+  // The kinematics stay (link poses); only the moving geometry and its meshes are kept.
+  World part = world;
+  part.geometries.clear();
+  part.meshes.clear();
+  part.rois.clear();
+  for (const Geometry& g : world.geometries) {
+    if (!moves[size_t(g.link)] || g.role != GeometryRole::kObstacle) continue;
+    Geometry kept = g;
+    kept.mesh = int(part.meshes.size());
+    part.meshes.push_back(world.meshes[size_t(g.mesh)]);
+    part.geometries.push_back(kept);
+  }
+  return part;
 }
 
 std::vector<WorldState> MotionSweep(const WorldState& state, int object, double target,

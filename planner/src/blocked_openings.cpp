@@ -1,6 +1,9 @@
 // EnginePlanner::CloseWhatBlocksOpenings: configurations whose openings the simulation would
 // stop short are closed first or dropped (engine_planner.h).
+#include <cstdio>
 #include <map>
+#include <memory>
+#include <optional>
 #include <set>
 
 #include "articover/planner/approach.h"
@@ -27,6 +30,23 @@ std::vector<int> Blockers(const ObjectCollisionChecker& check, const WorldState&
   return {out.begin(), out.end()};
 }
 
+/// How far object j opens from `base` towards `target` before it runs into one of `blockers`
+/// (the motion check is monotone in the target: a longer motion contains the shorter), to
+/// 1/256 of the way: the simulation stops the motion at the contact, so this is the opening
+/// the robot really gets.
+double FreeOpening(const ObjectCollisionChecker& check, const WorldState& base, int j,
+                   double target, const std::vector<int>& blockers) {
+  double lo = base.articulation[size_t(j)], hi = target;
+  for (int it = 0; it < 8; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    bool hit = false;
+    for (int k : blockers)
+      hit = hit || check.Collide(base, j, mid, k, base.articulation[size_t(k)]);
+    (hit ? hi : lo) = mid;
+  }
+  return lo;
+}
+
 /// The state from which c's openings start: its closings done (they move first).
 WorldState AfterClosings(const WorldState& now, const Configuration& c) {
   WorldState s = now;
@@ -40,29 +60,72 @@ WorldState AfterClosings(const WorldState& now, const Configuration& c) {
 /// The first object that `c` closes and the robot cannot approach, as the closed loop does it
 /// (approach.h: a manipulation pose clear of the closing motion, reached on the grid from the
 /// base, each closing from the state the earlier ones left); -1 when it can close them all.
-/// `approachable` caches the answers by (articulation, object, target, base).
+/// `routes` (this step's, by articulation) and `clear` (by articulation, object and target:
+/// they do not depend on the base) keep what other configurations reuse.
 int UnapproachableClosing(const World& w, const WorldState& now, const Configuration& c,
-                          std::map<std::vector<double>, bool>* approachable) {
+                          std::map<std::vector<double>, GridRoutes>* routes,
+                          std::map<std::vector<double>, std::vector<uint8_t>>* clear,
+                          std::map<int, std::unique_ptr<World>>* parts) {
   WorldState s = now;
   for (int j : c.moved) {
     const double target = c.articulation[size_t(j)];
     if (target >= now.articulation[size_t(j)]) continue;
-    std::vector<double> key = s.articulation;
-    key.insert(key.end(), {double(j), target, s.base.x, s.base.y});
-    auto it = approachable->find(key);
-    if (it == approachable->end()) {
-      const std::optional<Pose2> pose = ManipulationPose(w, s, j);
-      const bool ok = !pose || GridPath(w, s, Vec2(s.base.x, s.base.y), Vec2(pose->x, pose->y),
-                                        MotionSweep(s, j, target));
-      it = approachable->emplace(std::move(key), ok).first;
+    if (const std::optional<Pose2> pose = ManipulationPose(w, s, j)) {
+      auto r = routes->find(s.articulation);
+      if (r == routes->end()) {
+        r = routes->emplace(s.articulation, GridRoutes(w, s, Vec2(s.base.x, s.base.y))).first;
+      }
+      std::vector<double> key = s.articulation;
+      key.insert(key.end(), {double(j), target});
+      auto m = clear->find(key);
+      if (m == clear->end()) {
+        auto& part = (*parts)[j];
+        if (!part) part = std::make_unique<World>(MovingPart(w, j));
+        m = clear->emplace(std::move(key), r->second.ClearIn(MotionSweep(s, j, target), part.get()))
+                .first;
+      }
+      if (!r->second.To(Vec2(pose->x, pose->y), &m->second)) return j;
     }
-    if (!it->second) return j;
     s.articulation[size_t(j)] = target;
   }
   return -1;
 }
 
 }  // namespace
+
+// Blockers of c from the current state, kept across steps: the motion check depends on the
+// articulation only (not on the base), and most steps articulate nothing.
+const std::vector<int>& EnginePlanner::CachedBlockers(const Configuration& c) {
+  const WorldState base = AfterClosings(engine_.state(), c);
+  std::vector<double> key = base.articulation;
+  key.insert(key.end(), c.articulation.begin(), c.articulation.end());
+  for (int j : c.moved) key.push_back(double(j));
+  auto it = blockers_.find(key);
+  if (it == blockers_.end()) it = blockers_.emplace(key, Blockers(Collisions(), base, c)).first;
+  return it->second;
+}
+
+// The single opening c, to where its motion first touches a blocker (as far as it goes);
+// nullopt when that is within opening_tolerance of where it is.
+std::optional<Configuration> EnginePlanner::OpenedAsFarAsItGoes(const Configuration& c,
+                                                                const std::vector<int>& blockers,
+                                                                const std::string& names,
+                                                                StepPlan* plan) {
+  const int j = c.moved.front();
+  const WorldState& now = engine_.state();
+  const double p = FreeOpening(Collisions(), now, j, c.articulation[size_t(j)], blockers);
+  char to[32];
+  std::snprintf(to, sizeof to, "%.3f", p);
+  if (p - now.articulation[size_t(j)] <= engine_.params().opening_tolerance) {
+    plan->events.push_back(c.label + ": its motion runs into " + names + " at once");
+    return std::nullopt;
+  }
+  Configuration partial = engine_.Multi({j}, p, "single");
+  partial.label += std::string(" (to ") + to + ": stops at " + names + ")";
+  plan->events.push_back(c.label + ": its motion runs into " + names + "; opened to " + to +
+                         " instead");
+  return partial;
+}
 
 void EnginePlanner::CloseWhatBlocksOpenings(std::vector<Configuration>* configs, StepPlan* plan) {
   const auto t0 = Clock::now();
@@ -71,38 +134,53 @@ void EnginePlanner::CloseWhatBlocksOpenings(std::vector<Configuration>* configs,
   const double tol = engine_.params().opening_tolerance;
   std::vector<Configuration> out;
   std::set<std::vector<double>> seen;
-  for (Configuration c : *configs) {
-    std::vector<int> blockers = Blockers(Collisions(), AfterClosings(now, c), c);
-    if (!blockers.empty()) {
-      std::string names, closed;
-      for (int k : blockers) {
-        names += (names.empty() ? "" : ", ") + w.objects[size_t(k)].name;
-        if (now.articulation[size_t(k)] <= tol) closed = w.objects[size_t(k)].name;
-      }
-      if (!closed.empty()) {
-        plan->events.push_back(c.label + " skipped: its motion runs into " + closed);
-        continue;
-      }
-      // Close the blockers first, then what c moves, in c's order.
-      std::vector<int> moved = blockers;
-      moved.insert(moved.end(), c.moved.begin(), c.moved.end());
-      for (int k : blockers) c.articulation[size_t(k)] = 0.0;
-      c.moved = moved;
-      if (c.mode == "single") c.mode = "single+close";
-      if (c.mode.find("close") == std::string::npos) c.mode += "+close";
-      c.label += " (closing " + names + ")";
-      if (!Blockers(Collisions(), AfterClosings(now, c), c).empty()) {
-        plan->events.push_back(c.label + " skipped: still blocked after the closing");
-        continue;
-      }
-      plan->events.push_back(c.label + ": the opening would run into " + names + ", closed first");
-    }
-    if (const int k = UnapproachableClosing(w, now, c, &approachable_); k >= 0) {
+  std::map<std::vector<double>, GridRoutes> routes;
+  auto keep = [&](Configuration c) {
+    const auto ta = Clock::now();
+    const int k = UnapproachableClosing(w, now, c, &routes, &clear_masks_, &moving_parts_);
+    engine_.AddTiming("plan/blocked-openings/approach", engine_.Ms(ta));
+    if (k >= 0) {
       plan->events.push_back(c.label + " skipped: no pose to close " + w.objects[size_t(k)].name +
                              " from that stays clear of its motion");
+    } else if (seen.insert(c.articulation).second) {
+      out.push_back(std::move(c));
+    }
+  };
+  for (const Configuration& c : *configs) {
+    const std::vector<int> blockers = CachedBlockers(c);
+    if (blockers.empty()) {
+      keep(c);
       continue;
     }
-    if (seen.insert(c.articulation).second) out.push_back(std::move(c));
+    std::string names;
+    bool all_open = true;
+    for (int k : blockers) {
+      names += (names.empty() ? "" : ", ") + w.objects[size_t(k)].name;
+      all_open = all_open && now.articulation[size_t(k)] > tol;
+    }
+    if (c.mode == "single") {
+      if (auto partial = OpenedAsFarAsItGoes(c, blockers, names, plan)) keep(*partial);
+    }
+    if (!all_open) {
+      plan->events.push_back(c.label + ": its motion runs into " + names +
+                             ", not all of them open: not closed first");
+      continue;
+    }
+    // Close the blockers first, then what c moves, in c's order.
+    Configuration closing = c;
+    closing.moved = blockers;
+    closing.moved.insert(closing.moved.end(), c.moved.begin(), c.moved.end());
+    for (int k : blockers) closing.articulation[size_t(k)] = 0.0;
+    if (closing.mode == "single") closing.mode = "single+close";
+    if (closing.mode.find("close") == std::string::npos) closing.mode += "+close";
+    closing.label += " (closing " + names + ")";
+    if (!CachedBlockers(closing).empty()) {
+      plan->events.push_back(closing.label + " skipped: still blocked after the closing");
+      continue;
+    }
+    plan->events.push_back(closing.label + ": the opening would run into " + names +
+                           ", closed first");
+    keep(std::move(closing));
   }
   *configs = std::move(out);
   engine_.AddTiming("plan/blocked-openings", engine_.Ms(t0));

@@ -9,6 +9,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -264,10 +265,15 @@ class EnginePlanner : public Planner {
   /// An opening whose motion runs into another object cannot be executed as planned: the
   /// simulation stops it short and the confirmed view is never taken (an open drawer in the
   /// swing of a fridge door). Each configuration is checked (sim/collision.h) for every object
-  /// it opens against every object it does not move; an open object in the way is closed
-  /// first (mode "single+close"), and a configuration still blocked (by a closed object, or
-  /// after the closing) is dropped. Configurations that end up equal are kept once.
+  /// it opens against every object it does not move. A blocked one is replaced by the object
+  /// opened as far as it goes (single openings) and, when every blocker is open, by the
+  /// blockers closed first (mode "single+close"); closings the robot cannot approach clear of
+  /// their motion (approach.h) drop the configuration. Equal configurations are kept once.
   void CloseWhatBlocksOpenings(std::vector<Configuration>* configs, StepPlan* plan);
+  const std::vector<int>& CachedBlockers(const Configuration& c);
+  std::optional<Configuration> OpenedAsFarAsItGoes(const Configuration& c,
+                                                   const std::vector<int>& blockers,
+                                                   const std::string& names, StepPlan* plan);
 
   /// The pair collision check, built on first use (sim/collision.h).
   const ObjectCollisionChecker& Collisions() {
@@ -279,7 +285,11 @@ class EnginePlanner : public Planner {
   Engine engine_;
   std::unique_ptr<ObjectCollisionChecker> collisions_;
   bool must_step_ = false;  // set by Candidates: Engine::Finish's must_step for this step
-  std::map<std::vector<double>, bool> approachable_;  // CloseWhatBlocksOpenings' closings
+  // CloseWhatBlocksOpenings: where the base may stand to close an object, by (articulation,
+  // object, target); pure functions of the key, so kept across steps.
+  std::map<std::vector<double>, std::vector<uint8_t>> clear_masks_;
+  std::map<int, std::unique_ptr<World>> moving_parts_;        // approach.h MovingPart, by object
+  std::map<std::vector<double>, std::vector<int>> blockers_;  // CachedBlockers
 };
 
 /// "lookahead" (lookahead.cpp).

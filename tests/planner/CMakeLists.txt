@@ -3,3 +3,4 @@
 articover_add_test(NAME planner_test SOURCES planner_test.cpp LIBS articover_planner)
 articover_add_test(NAME base_path_test SOURCES base_path_test.cpp LIBS articover_planner)
 articover_add_test(NAME planner_gl_test SOURCES planner_gl_test.cpp LIBS articover_planner GL)
+articover_add_test(NAME approach_test SOURCES approach_test.cpp LIBS articover_planner)

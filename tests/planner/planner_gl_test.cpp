@@ -144,7 +144,8 @@ TEST(PlannerGl, ClosesAnOpenObjectThatBlocksTheWay) {
 // open in the gap between the two cupboards, where the right one's door slides when it opens;
 // the left interior is seen already. Opening the right door as it is would stop at the left
 // door (the simulation would block it and the confirmed view would never be taken): both
-// planners close the left door first, in the same step ("single+close", the closing first).
+// planners close the left door first, in the same step ("single+close", the closing first),
+// rather than open the right one as far as it goes.
 TEST(PlannerGl, ClosesAnOpenObjectInTheWayOfAnOpening) {
   auto ctx = gpu::GlContext::Create();
   World w = testing::PlannerWorld();
@@ -170,11 +171,14 @@ TEST(PlannerGl, ClosesAnOpenObjectInTheWayOfAnOpening) {
     auto planner = MakePlanner(name, w, ctx.get(), p);
     const StepPlan step = planner->Plan(s, seen);
     ASSERT_FALSE(step.stop) << step.stop_reason;
-    int closed_first = 0;
+    // Also considered, and worth less: the right door opened only as far as it goes.
+    int closed_first = 0, partial = 0;
     for (const std::string& e : step.events) {
       closed_first += e == "right (closing left): the opening would run into left, closed first";
+      partial += e.rfind("right: its motion runs into left; opened to 0.", 0) == 0;
     }
     EXPECT_EQ(closed_first, 1);
+    EXPECT_EQ(partial, 1);
     EXPECT_EQ(step.chosen.mode, "single+close");
     EXPECT_EQ(step.chosen.objects, (std::vector<int>{left, right}));
     EXPECT_DOUBLE_EQ(step.chosen.articulation[size_t(left)], 0.0);

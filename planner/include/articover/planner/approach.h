@@ -3,6 +3,8 @@
 // pose and the drive to the viewpoint after articulating. The closed loop executes these; the
 // planner asks the same question before it plans a closing, so that it never plans a motion
 // the loop cannot approach.
+#include <cstdint>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -21,6 +23,30 @@ struct GridRoute {
   double goal_snap_m = 0.0;
 };
 
+/// GridPath's work that depends on the state and the start only (costmap, path field), kept for
+/// many goals and goal constraints; GridPath(...) == GridRoutes(world, state, from).To(to,
+/// ClearIn(goal_states)).
+class GridRoutes {
+ public:
+  GridRoutes(const World& world, const WorldState& state, const Vec2& from);
+  ~GridRoutes();
+  GridRoutes(GridRoutes&&) noexcept;
+  GridRoutes& operator=(GridRoutes&&) noexcept;
+
+  /// Per cell, 1 where the footprint with one cell of margin is clear in this state and in each
+  /// of `states` (see GridPath); depends on neither the start nor a goal. With `moving` (a
+  /// MovingPart of the world: what differs between this state and `states`), only its geometry
+  /// is rasterised in `states`: the same mask, at a fraction of the work.
+  std::vector<uint8_t> ClearIn(const std::vector<WorldState>& states,
+                               const World* moving = nullptr) const;
+  /// The route to `to`; with a `goal_clear` mask (ClearIn), the goal must also be clear there.
+  std::optional<GridRoute> To(const Vec2& to, const std::vector<uint8_t>* goal_clear) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 /// The grid shortest path (Eq. 1's dist, CPU backends: exact and deterministic) in the costmap
 /// of `state` from `from` to `to`. An impassable start or goal cell (a manipulation pose closer
 /// to the object than the inscribed radius) is replaced by the nearest passable (and, for the
@@ -31,6 +57,10 @@ struct GridRoute {
 /// when there is no such route.
 std::optional<GridRoute> GridPath(const World& world, const WorldState& state, const Vec2& from,
                                   const Vec2& to, const std::vector<WorldState>& goal_states = {});
+
+/// The world with only the geometry that moves with `object` (the links below its joint): for
+/// GridRoutes::ClearIn of that object's motion.
+World MovingPart(const World& world, int object);
 
 /// The states an object passes from state's position to `target`, sampled at `samples` steps
 /// (the start excluded): where the base must not stand while moving it.
