@@ -99,6 +99,13 @@ std::vector<uint8_t> GridRoutes::ClearIn(const std::vector<WorldState>& states,
   return clear;
 }
 
+int64_t GridRoutes::ReachableCells() const {
+  if (!impl_->src) return 0;
+  int64_t n = 0;
+  for (const auto d : impl_->field.dist.data) n += d != gpu::kUnreachable;
+  return n;
+}
+
 std::optional<GridRoute> GridRoutes::To(const Vec2& to,
                                         const std::vector<uint8_t>* goal_clear) const {
   const Impl& m = *impl_;

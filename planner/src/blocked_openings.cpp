@@ -1,5 +1,6 @@
 // EnginePlanner::CloseWhatBlocksOpenings: configurations whose openings the simulation would
-// stop short are closed first or dropped (engine_planner.h).
+// stop short are opened as far as they go, their blockers closed first, or dropped
+// (engine_planner.h, docs/planner.md).
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -40,8 +41,9 @@ double FreeOpening(const ObjectCollisionChecker& check, const WorldState& base, 
   for (int it = 0; it < 8; ++it) {
     const double mid = 0.5 * (lo + hi);
     bool hit = false;
-    for (int k : blockers)
+    for (int k : blockers) {
       hit = hit || check.Collide(base, j, mid, k, base.articulation[size_t(k)]);
+    }
     (hit ? hi : lo) = mid;
   }
   return lo;

@@ -139,6 +139,7 @@ void Engine::BeginStep(const WorldState& state, const CoverageState& coverage, S
   coverage_ = &coverage;
   plan_ = plan;
   cache_.clear();
+  approach_.reset();
   timings_.clear();
   timing_order_.clear();
   ig_->SetCoverage(coverage);
@@ -205,6 +206,19 @@ std::vector<Configuration> Engine::GreedyConfigurations() const {
   return out;
 }
 
+std::optional<Vec2> Engine::ApproachGoal(int object, double target, const Pose2& handle) {
+  if (!approach_) {
+    approach_ = std::make_unique<GridRoutes>(world_, *state_, Vec2(state_->base.x, state_->base.y));
+  }
+  std::unique_ptr<World>& part = moving_parts_[object];
+  if (!part) part = std::make_unique<World>(MovingPart(world_, object));
+  const std::vector<uint8_t> clear =
+      approach_->ClearIn(MotionSweep(*state_, object, target), part.get());
+  const std::optional<GridRoute> route = approach_->To(Vec2(handle.x, handle.y), &clear);
+  if (!route) return std::nullopt;
+  return route->goal;
+}
+
 ConfigMaps& Engine::Maps(const Configuration& config) {
   auto it = cache_.find(config.articulation);
   if (it != cache_.end()) return *it->second;
@@ -225,7 +239,12 @@ ConfigMaps& Engine::Maps(const Configuration& config) {
         m->note = "no manipulation pose for " + world_.objects[config.moved.front()].name;
       } else {
         gpu::NavigationMaps before = nav_->Compute(*state_, start, gpu::SourceMode::kSnap);
-        const Vec2 h(m->handle_pose->x, m->handle_pose->y);
+        // Leg 1 ends where the loop's approach ends: clear of the object's motion.
+        const int j = config.moved.front();
+        const Vec2 h = ApproachGoal(j, config.articulation[size_t(j)], *m->handle_pose)
+                           .value_or(Vec2(m->handle_pose->x, m->handle_pose->y));
+        m->handle_pose->x = h.x();  // where both legs meet (and OMPL validates them)
+        m->handle_pose->y = h.y();
         const Eigen::Vector2i hc = g.CellOf(h);
         const double d1 =
             g.Contains(hc.x(), hc.y()) ? before.PathMetres(g.Index(hc.x(), hc.y())) : kInf;

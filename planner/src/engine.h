@@ -12,6 +12,7 @@
 #include "articover/gpu/navigation.h"
 #include "articover/gpu/orientation_scorer.h"
 #include "articover/gpu/utility.h"
+#include "articover/planner/approach.h"
 #include "articover/planner/planner.h"
 
 namespace articover::planner::detail {
@@ -109,6 +110,10 @@ class Engine {
 
  private:
   void SetIgState(gpu::InfoGainEvaluator& ig, const ConfigMaps& m, bool* flag_state);
+  /// Where the closed loop's approach to move `object` to `target` from the current state
+  /// ends (approach.h: the manipulation pose, or the nearest cell clear of the motion);
+  /// nullopt when the loop would find no grid route (it then drives straight).
+  std::optional<Vec2> ApproachGoal(int object, double target, const Pose2& handle);
   Candidate MakeCandidate(const ConfigMaps& m, int cell) const;
 
   const World& world_;
@@ -123,6 +128,8 @@ class Engine {
   const CoverageState* coverage_ = nullptr;
   StepPlan* plan_ = nullptr;
   std::map<std::vector<double>, std::unique_ptr<ConfigMaps>> cache_;
+  std::unique_ptr<GridRoutes> approach_;                // this step's, from the base
+  std::map<int, std::unique_ptr<World>> moving_parts_;  // MovingPart by object
   std::vector<double> ig_state_, ig_coarse_state_;
   int step_index_ = -1;
   std::map<std::string, double> timings_;

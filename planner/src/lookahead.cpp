@@ -15,9 +15,11 @@
 // repeated. A site no step has evaluated yet has no bound and is evaluated first.
 #include <algorithm>
 #include <map>
+#include <memory>
 #include <numeric>
 #include <set>
 
+#include "articover/planner/approach.h"
 #include "articover/sim/physics.h"
 #include "engine_planner.h"
 
@@ -27,6 +29,7 @@ namespace {
 /// A site's best view as last confirmed, kept across steps.
 struct SiteMemo {
   bool evaluated = false;
+  bool traps = false;                // after its view the robot cannot go on (Traps)
   Candidate best;                    // ig_confirmed <= 0: nothing to see
   std::vector<double> articulation;  // of the configuration it was evaluated in
 };
@@ -52,6 +55,7 @@ constexpr int kConfirmPerSite = 3;          // cells of a site confirmed by the 
 constexpr double kNearObjectM = 3.0;        // coarse fallback: cells this close to the object
 constexpr double kMinLookFraction = 0.001;  // of the ROI texels: the least a plain view shows
 constexpr int kPreselectCells = 24;         // coarse fallback: cells the id cubes pick for it
+constexpr double kTrapFraction = 0.5;       // of the cells reachable now: less is a pocket
 
 class Lookahead : public EnginePlanner {
  public:
@@ -84,11 +88,14 @@ class Lookahead : public EnginePlanner {
   std::vector<Candidate> Confirmed(ConfigMaps& m, std::vector<std::pair<double, int>> ranked);
   std::vector<std::pair<double, int>> CoarseRanking(ConfigMaps& m);
   double FirstStepValue(Site& s);
+  bool Traps(const ConfigMaps& m, const Candidate& view, StepPlan* plan);
   double StepValue(const Site& s, const Vec2& from, double paid) const;
   Sequence Search(std::vector<Site>& sites) const;
   std::string Describe(const Sequence& q, const std::vector<Site>& sites) const;
 
   std::map<std::string, SiteMemo> memo_;
+  std::map<std::vector<double>, int64_t> reachable_now_;  // by articulation and base
+  std::map<int, std::unique_ptr<World>> moving_parts_;
   int memo_evaluated_ = 0;
   std::string stop_reason_;
 };
@@ -126,6 +133,7 @@ void Lookahead::Evaluate(Site& s, StepPlan* plan) {
   s.fresh = true;
   s.memo->evaluated = true;
   s.memo->best = Candidate{};
+  s.memo->traps = false;
   s.memo->articulation = s.config.articulation;
   ConfigMaps& m = engine_.Maps(s.config);
   if (!m.ok || m.reachable.empty()) return;
@@ -153,7 +161,44 @@ void Lookahead::Evaluate(Site& s, StepPlan* plan) {
       s.memo->best = c;
     }
   }
+  if (s.memo->best.ig_confirmed > 0 && !s.config.moved.empty()) {
+    s.memo->traps = Traps(m, s.memo->best, plan);
+  }
   engine_.AddTiming("plan/lookahead/evaluate", engine_.Ms(t0));
+}
+
+// Whether the robot, at `view` in m's configuration, stands in a pocket: it reaches less than
+// kTrapFraction of the cells it reaches now, and can close none of what the configuration
+// opened (approach.h, as the loop approaches a closing). The open fridge door of the kitchen
+// makes one: the best views into the fridge are inside it. A sequence ends at such a site.
+bool Lookahead::Traps(const ConfigMaps& m, const Candidate& view, StepPlan* plan) {
+  const World& w = engine_.world();
+  const WorldState& now = engine_.state();
+  std::vector<double> key = now.articulation;
+  key.insert(key.end(), {now.base.x, now.base.y});
+  auto it = reachable_now_.find(key);
+  if (it == reachable_now_.end()) {
+    const GridRoutes here(w, now, Vec2(now.base.x, now.base.y));
+    it = reachable_now_.emplace(key, here.ReachableCells()).first;
+  }
+  const GridRoutes there(w, m.state, Vec2(view.base.x, view.base.y));
+  const int64_t reach = there.ReachableCells();
+  if (double(reach) >= kTrapFraction * double(it->second)) return false;
+  for (int j : m.config.moved) {
+    if (m.config.articulation[size_t(j)] <= now.articulation[size_t(j)]) continue;
+    const std::optional<Pose2> pose = ManipulationPose(w, m.state, j);
+    if (!pose) return false;
+    std::unique_ptr<World>& part = moving_parts_[j];
+    if (!part) part = std::make_unique<World>(MovingPart(w, j));
+    const std::vector<uint8_t> clear =
+        there.ClearIn(MotionSweep(m.state, j, now.articulation[size_t(j)]), part.get());
+    if (there.To(Vec2(pose->x, pose->y), &clear)) return false;
+  }
+  plan->events.push_back("lookahead: the view of " + m.config.label + " leaves the robot in a " +
+                         "pocket (" + std::to_string(reach) + " of " + std::to_string(it->second) +
+                         " cells reachable, nothing it opened can be closed from there): its " +
+                         "sequences end there");
+  return true;
 }
 
 std::vector<Candidate> Lookahead::Confirmed(ConfigMaps& m,
@@ -274,6 +319,7 @@ Sequence Lookahead::Search(std::vector<Site>& sites) const {
     if (depth >= p.lookahead_horizon) break;
     std::vector<Sequence> next;
     for (const Sequence& q : beam) {
+      if (sites[size_t(q.sites.back())].memo->traps) continue;  // nothing follows a pocket
       const Candidate& last = sites[size_t(q.sites.back())].memo->best;
       for (int i = 0; i < int(sites.size()); ++i) {
         const Site& s = sites[size_t(i)];
@@ -391,7 +437,9 @@ std::vector<Candidate> Lookahead::Candidates(const WorldState&, StepPlan* plan) 
 
 std::unique_ptr<Planner> MakeLookahead(const std::string& name, const World& world,
                                        gpu::GlContext* gl, const PlannerParams& params) {
-  return std::make_unique<Lookahead>(name, world, gl, params);
+  PlannerParams p = params;
+  if (p.lookahead_route == "approach") p.include_handle_detour = true;
+  return std::make_unique<Lookahead>(name, world, gl, p);
 }
 
 }  // namespace articover::planner::detail

@@ -105,6 +105,8 @@ TEST(ParamFields, SetAndValidateRejectTheSameValues) {
                                                    {"ig_mode", "voxels", false},
                                                    {"orientation_search", "exhaustive", true},
                                                    {"lookahead_stop", "never", false},
+                                                   {"lookahead_route", "base", true},
+                                                   {"lookahead_route", "handle", false},
                                                    {"ig_backend", "", false},
                                                    {"consider_pairs", "yes", true},
                                                    {"consider_pairs", "maybe", false}}) {

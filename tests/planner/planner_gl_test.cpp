@@ -1,6 +1,7 @@
 // The planner with the GLES IG backend (llvmpipe in CI): must FAIL without a context.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 
 #include "articover/gpu/context.h"
@@ -188,6 +189,45 @@ TEST(PlannerGl, ClosesAnOpenObjectInTheWayOfAnOpening) {
                 w.objects[size_t(left)].cost(1.0, 0.0) + w.objects[size_t(right)].cost(0.0, 1.0),
                 1e-12);
   }
+}
+
+// Beyond the paper: a view the robot cannot leave. The kitchen's fridge door, opened, cuts
+// off the cells in front of the fridge, where the views into it are; from there the door
+// cannot be closed (every pose is in its swing). lookahead, which reaches views through the
+// handle as the loop does, marks such a site (the fridge; on this first step also the
+// dishwasher, whose open door halves the kitchen) and ends every sequence there: what it
+// plans after such a site is planned before it.
+TEST(PlannerGl, LookaheadEndsItsSequencesWhereTheRobotCannotGoOn) {
+  auto ctx = gpu::GlContext::Create();
+  const World w = LoadWorld(std::string(ARTICOVER_SOURCE_DIR) + "/worlds/kitchen/kitchen.yaml");
+  const int fridge = w.FindObject("fridge_door");
+  ASSERT_GE(fridge, 0);
+  auto planner = MakePlanner("lookahead", w, ctx.get(), PlannerParams{});
+  const StepPlan step = planner->Plan(WorldState::Initial(w), CoverageState::Empty(w));
+  ASSERT_FALSE(step.stop) << step.stop_reason;
+  std::vector<std::string> pockets;  // site labels
+  std::string sequence;
+  const std::string prefix = "lookahead: the view of ", marker = " leaves the robot in a pocket";
+  for (const std::string& e : step.events) {
+    if (e.rfind(prefix, 0) == 0 && e.find(marker) != std::string::npos) {
+      pockets.push_back(e.substr(prefix.size(), e.find(marker) - prefix.size()));
+    }
+    if (e.find(", predicted U ") != std::string::npos) sequence = e;
+  }
+  EXPECT_NE(std::find(pockets.begin(), pockets.end(), "fridge_door"), pockets.end());
+  ASSERT_FALSE(sequence.empty());
+  int in_sequence = 0;
+  for (const std::string& label : pockets) {
+    const size_t at = sequence.find(": " + label + " (");
+    const size_t later = sequence.find("-> " + label + " (");
+    if (at == std::string::npos && later == std::string::npos) continue;
+    ++in_sequence;
+    const size_t from = at != std::string::npos ? at : later;
+    EXPECT_EQ(sequence.find(" -> ", from), std::string::npos)
+        << "nothing after " << label << ": " << sequence;
+  }
+  EXPECT_GT(in_sequence, 0) << "a pocket is planned last: " << sequence;
+  EXPECT_NE(step.chosen.objects, std::vector<int>{fridge}) << "the fridge is no first step";
 }
 
 }  // namespace

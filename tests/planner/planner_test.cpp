@@ -231,14 +231,17 @@ TEST(Planner, LookaheadOpensWhatPaysOffOnlyWithItsNeighbours) {
   const StepPlan greedy = PlanOnce(w, "greedy-panorama", FastParams());
   EXPECT_TRUE(greedy.stop);
   EXPECT_EQ(greedy.stop_reason, "utility below zero");
+  // The costs are set from greedy's pricing (travel from the base): lookahead prices the same.
+  PlannerParams base_route = FastParams();
+  base_route.lookahead_route = "base";
   // With a horizon of one step the lookahead is the greedy rule and stops too.
-  PlannerParams one = FastParams();
+  PlannerParams one = base_route;
   one.lookahead_horizon = 1;
   const StepPlan myopic = PlanOnce(w, "lookahead", one);
   EXPECT_TRUE(myopic.stop);
   EXPECT_EQ(myopic.stop_reason, "predicted utility of every sequence below zero");
 
-  auto planner = MakePlanner("lookahead", w, nullptr, FastParams());
+  auto planner = MakePlanner("lookahead", w, nullptr, base_route);
   WorldState state = WorldState::Initial(w);
   CoverageState seen = CoverageState::Empty(w);
   std::set<int> opened;
@@ -294,7 +297,11 @@ TEST(Planner, LookaheadClosesWhatBlocksTwoCupboardsThatPayOnlyTogether) {
     EXPECT_TRUE(g.stop) << ToJson(g, w).dump(1);
     EXPECT_EQ(g.stop_reason, "utility below zero");
   }
-  auto planner = MakePlanner("lookahead", w, nullptr, FastParams());
+  // Travel priced from the base, as greedy's (the "near" cupboard is near the robot, not near
+  // the panel's handle).
+  PlannerParams base_route = FastParams();
+  base_route.lookahead_route = "base";
+  auto planner = MakePlanner("lookahead", w, nullptr, base_route);
   WorldState state = start;
   CoverageState seen = none;
   std::vector<std::vector<int>> moved;

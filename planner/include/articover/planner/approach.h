@@ -39,6 +39,8 @@ class GridRoutes {
   /// is rasterised in `states`: the same mask, at a fraction of the work.
   std::vector<uint8_t> ClearIn(const std::vector<WorldState>& states,
                                const World* moving = nullptr) const;
+  /// How many cells the start reaches (0 when the start has no passable cell near it).
+  int64_t ReachableCells() const;
   /// The route to `to`; with a `goal_clear` mask (ClearIn), the goal must also be clear there.
   std::optional<GridRoute> To(const Vec2& to, const std::vector<uint8_t>* goal_clear) const;
 

@@ -39,6 +39,10 @@ void VisitFields(P& p, V&& v) {
   v.Choice("lookahead_stop", p.lookahead_stop,
            "lookahead: horizon (sequence gain below cost) or utility",
            Choices{"horizon", "utility"});
+  v.Choice("lookahead_route", p.lookahead_route,
+           "lookahead: approach (views reached through the handle, as the loop drives) or base "
+           "(from the base in the new configuration, as greedy-panorama)",
+           Choices{"approach", "base"});
   v.Real("opening_tolerance", p.opening_tolerance,
          "an object this close to an opening counts as at it", RealRange{0.0, 0.5, false, true});
   v.Choice("orientation_search", p.orientation_search,

@@ -133,6 +133,11 @@ struct PlannerParams {
   /// "horizon": stop when no sequence's predicted gain exceeds its cost; "utility": the paper's
   /// rule, stop when the first step's own U < 0 (with stop_on_negative_utility).
   std::string lookahead_stop = "horizon";
+  /// How lookahead reaches a configuration's views: "approach" (include_handle_detour on for
+  /// it: to the manipulation pose as the loop approaches it, then on in the new configuration,
+  /// with sequences ending at a view the robot could not leave) or "base" (as greedy-panorama:
+  /// from the base in the new configuration, the detour as include_handle_detour says).
+  std::string lookahead_route = "approach";
   /// Orientation search at a confirmed cell: "panorama" (every yaw x pitch sample estimated
   /// from one id cube per camera height, gpu/orientation_scorer.h, then the best
   /// orientation_confirm samples of each height evaluated by the exact Alg. 4) or "exhaustive"
