@@ -52,7 +52,7 @@ struct Sequence {
 };
 
 constexpr int kConfirmPerSite = 3;          // cells of a site confirmed by the full Alg. 4 search
-constexpr double kNearObjectM = 3.0;        // coarse fallback: cells this close to the object
+constexpr double kNearObjectM = 2.0;        // coarse fallback: cells this close to the object
 constexpr double kMinLookFraction = 0.001;  // of the ROI texels: the least a plain view shows
 constexpr int kPreselectCells = 24;         // coarse fallback: cells the id cubes pick for it
 constexpr double kTrapFraction = 0.5;       // of the cells reachable now: less is a pocket
