@@ -12,6 +12,17 @@
 namespace articover::planner {
 namespace {
 
+// 30-degree orientation steps, 6 cells, one camera height: the planner tests' small worlds.
+PlannerParams CoarseGlesParams() {
+  PlannerParams p;
+  p.yaw_step_deg = 30.0;
+  p.pitch_step_deg = 30.0;
+  p.top_cells = 6;
+  p.height_samples = 1;
+  p.ig_backend = "gles";
+  return p;
+}
+
 TEST(PlannerGl, OpensTheDoorWithGlesInfoGain) {
   auto ctx = gpu::GlContext::Create();  // throws (test fails) without a context
   World w = testing::PlannerWorld();
@@ -69,12 +80,7 @@ TEST(PlannerGl, OpensAPairWhenBothAreSeenFromOneViewAndTheirMotionsDoNotCollide)
     const double y = apart ? 0.31 : 0.7;
     const int a = testing::AddCupboard(w, +1.0, "left", 40.0, true, -y, apart ? -1.0 : 1.0);
     const int b = testing::AddCupboard(w, +1.0, "right", 40.0, true, y, apart ? 1.0 : -1.0);
-    PlannerParams p;
-    p.yaw_step_deg = 30.0;
-    p.pitch_step_deg = 30.0;
-    p.top_cells = 6;
-    p.height_samples = 1;
-    p.ig_backend = "gles";
+    PlannerParams p = CoarseGlesParams();
     for (const bool pairs : {false, true}) {
       SCOPED_TRACE(pairs ? "pairs" : "singles only");
       p.consider_pairs = pairs;
@@ -101,6 +107,19 @@ TEST(PlannerGl, OpensAPairWhenBothAreSeenFromOneViewAndTheirMotionsDoNotCollide)
       }
     }
   }
+}
+
+// The step closes `closer` (open at p = 1) and opens `opener` (closed) in one step, closing
+// first, and pays both articulations.
+void ExpectClosesThenOpens(const StepPlan& step, const World& w, int closer, int opener) {
+  EXPECT_EQ(step.chosen.mode, "single+close");
+  EXPECT_EQ(step.chosen.objects, (std::vector<int>{closer, opener}));
+  EXPECT_DOUBLE_EQ(step.chosen.articulation[size_t(closer)], 0.0);
+  EXPECT_DOUBLE_EQ(step.chosen.articulation[size_t(opener)], 1.0);
+  EXPECT_GT(step.chosen.ig_confirmed, 0);
+  EXPECT_NEAR(step.chosen.cost.articulation,
+              w.objects[size_t(closer)].cost(1.0, 0.0) + w.objects[size_t(opener)].cost(0.0, 1.0),
+              1e-12);
 }
 
 // Beyond the paper: an open object that walls the robot in. A panel slides into the only gap
@@ -131,14 +150,7 @@ TEST(PlannerGl, ClosesAnOpenObjectThatBlocksTheWay) {
   int blocking = 0;
   for (const std::string& e : step.events) blocking += e.rfind("open panel blocks the way", 0) == 0;
   EXPECT_EQ(blocking, 1);
-  EXPECT_EQ(step.chosen.mode, "single+close");
-  EXPECT_EQ(step.chosen.objects, (std::vector<int>{panel, cupboard}));
-  EXPECT_DOUBLE_EQ(step.chosen.articulation[size_t(panel)], 0.0);
-  EXPECT_DOUBLE_EQ(step.chosen.articulation[size_t(cupboard)], 1.0);
-  EXPECT_GT(step.chosen.ig_confirmed, 0);
-  EXPECT_NEAR(step.chosen.cost.articulation,
-              w.objects[size_t(panel)].cost(1.0, 0.0) + w.objects[size_t(cupboard)].cost(0.0, 1.0),
-              1e-12);
+  ExpectClosesThenOpens(step, w, panel, cupboard);
 }
 
 // Beyond the paper: an open object in the swing of another. The left cupboard's door stands
@@ -161,12 +173,7 @@ TEST(PlannerGl, ClosesAnOpenObjectInTheWayOfAnOpening) {
       std::fill(seen.observed[r].begin(), seen.observed[r].end(), 1);
   }
   ASSERT_GT(seen.ObservedTexels(), 0);
-  PlannerParams p;
-  p.yaw_step_deg = 30.0;
-  p.pitch_step_deg = 30.0;
-  p.top_cells = 6;
-  p.height_samples = 1;
-  p.ig_backend = "gles";
+  const PlannerParams p = CoarseGlesParams();
   for (const std::string name : {"greedy-panorama", "lookahead"}) {
     SCOPED_TRACE(name);
     auto planner = MakePlanner(name, w, ctx.get(), p);
@@ -180,14 +187,7 @@ TEST(PlannerGl, ClosesAnOpenObjectInTheWayOfAnOpening) {
     }
     EXPECT_EQ(closed_first, 1);
     EXPECT_EQ(partial, 1);
-    EXPECT_EQ(step.chosen.mode, "single+close");
-    EXPECT_EQ(step.chosen.objects, (std::vector<int>{left, right}));
-    EXPECT_DOUBLE_EQ(step.chosen.articulation[size_t(left)], 0.0);
-    EXPECT_DOUBLE_EQ(step.chosen.articulation[size_t(right)], 1.0);
-    EXPECT_GT(step.chosen.ig_confirmed, 0);
-    EXPECT_NEAR(step.chosen.cost.articulation,
-                w.objects[size_t(left)].cost(1.0, 0.0) + w.objects[size_t(right)].cost(0.0, 1.0),
-                1e-12);
+    ExpectClosesThenOpens(step, w, left, right);
   }
 }
 
