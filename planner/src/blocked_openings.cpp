@@ -64,10 +64,10 @@ WorldState AfterClosings(const WorldState& now, const Configuration& c) {
 /// base, each closing from the state the earlier ones left); -1 when it can close them all.
 /// `routes` (this step's, by articulation) and `clear` (by articulation, object and target:
 /// they do not depend on the base) keep what other configurations reuse.
-int UnapproachableClosing(const World& w, const WorldState& now, const Configuration& c,
+int UnapproachableClosing(Engine& engine, const WorldState& now, const Configuration& c,
                           std::map<std::vector<double>, GridRoutes>* routes,
-                          std::map<std::vector<double>, std::vector<uint8_t>>* clear,
-                          std::map<int, std::unique_ptr<World>>* parts) {
+                          std::map<std::vector<double>, std::vector<uint8_t>>* clear) {
+  const World& w = engine.world();
   WorldState s = now;
   for (int j : c.moved) {
     const double target = c.articulation[size_t(j)];
@@ -81,9 +81,9 @@ int UnapproachableClosing(const World& w, const WorldState& now, const Configura
       key.insert(key.end(), {double(j), target});
       auto m = clear->find(key);
       if (m == clear->end()) {
-        auto& part = (*parts)[j];
-        if (!part) part = std::make_unique<World>(MovingPart(w, j));
-        m = clear->emplace(std::move(key), r->second.ClearIn(MotionSweep(s, j, target), part.get()))
+        m = clear
+                ->emplace(std::move(key),
+                          r->second.ClearIn(MotionSweep(s, j, target), &engine.MovingPartOf(j)))
                 .first;
       }
       if (!r->second.To(Vec2(pose->x, pose->y), &m->second)) return j;
@@ -139,7 +139,7 @@ void EnginePlanner::CloseWhatBlocksOpenings(std::vector<Configuration>* configs,
   std::map<std::vector<double>, GridRoutes> routes;
   auto keep = [&](Configuration c) {
     const auto ta = Clock::now();
-    const int k = UnapproachableClosing(w, now, c, &routes, &clear_masks_, &moving_parts_);
+    const int k = UnapproachableClosing(engine_, now, c, &routes, &clear_masks_);
     engine_.AddTiming("plan/blocked-openings/approach", engine_.Ms(ta));
     if (k >= 0) {
       plan->events.push_back(c.label + " skipped: no pose to close " + w.objects[size_t(k)].name +

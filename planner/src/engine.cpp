@@ -206,14 +206,18 @@ std::vector<Configuration> Engine::GreedyConfigurations() const {
   return out;
 }
 
+const World& Engine::MovingPartOf(int object) {
+  std::unique_ptr<World>& part = moving_parts_[object];
+  if (!part) part = std::make_unique<World>(MovingPart(world_, object));
+  return *part;
+}
+
 std::optional<Vec2> Engine::ApproachGoal(int object, double target, const Pose2& handle) {
   if (!approach_) {
     approach_ = std::make_unique<GridRoutes>(world_, *state_, Vec2(state_->base.x, state_->base.y));
   }
-  std::unique_ptr<World>& part = moving_parts_[object];
-  if (!part) part = std::make_unique<World>(MovingPart(world_, object));
   const std::vector<uint8_t> clear =
-      approach_->ClearIn(MotionSweep(*state_, object, target), part.get());
+      approach_->ClearIn(MotionSweep(*state_, object, target), &MovingPartOf(object));
   const std::optional<GridRoute> route = approach_->To(Vec2(handle.x, handle.y), &clear);
   if (!route) return std::nullopt;
   return route->goal;

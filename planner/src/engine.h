@@ -94,6 +94,8 @@ class Engine {
   /// while objects remain closed); only the lack of a candidate or of a base path does.
   void Finish(std::vector<Candidate> candidates, StepPlan* plan, bool must_step = false);
 
+  /// approach.h's MovingPart of an object, built once per planner.
+  const World& MovingPartOf(int object);
   /// Alg. 5-6 utility maps (null without a GL context), and the anchor options they use.
   gpu::UtilityEstimator* Estimator();
   /// The Alg. 6 utility map of a configuration: anchors at the openings of the objects it

@@ -288,7 +288,6 @@ class EnginePlanner : public Planner {
   // CloseWhatBlocksOpenings: where the base may stand to close an object, by (articulation,
   // object, target); pure functions of the key, so kept across steps.
   std::map<std::vector<double>, std::vector<uint8_t>> clear_masks_;
-  std::map<int, std::unique_ptr<World>> moving_parts_;        // approach.h MovingPart, by object
   std::map<std::vector<double>, std::vector<int>> blockers_;  // CachedBlockers
 };
 

@@ -95,7 +95,6 @@ class Lookahead : public EnginePlanner {
 
   std::map<std::string, SiteMemo> memo_;
   std::map<std::vector<double>, int64_t> reachable_now_;  // by articulation and base
-  std::map<int, std::unique_ptr<World>> moving_parts_;
   int memo_evaluated_ = 0;
   std::string stop_reason_;
 };
@@ -188,10 +187,8 @@ bool Lookahead::Traps(const ConfigMaps& m, const Candidate& view, StepPlan* plan
     if (m.config.articulation[size_t(j)] <= now.articulation[size_t(j)]) continue;
     const std::optional<Pose2> pose = ManipulationPose(w, m.state, j);
     if (!pose) return false;
-    std::unique_ptr<World>& part = moving_parts_[j];
-    if (!part) part = std::make_unique<World>(MovingPart(w, j));
-    const std::vector<uint8_t> clear =
-        there.ClearIn(MotionSweep(m.state, j, now.articulation[size_t(j)]), part.get());
+    const std::vector<uint8_t> clear = there.ClearIn(
+        MotionSweep(m.state, j, now.articulation[size_t(j)]), &engine_.MovingPartOf(j));
     if (there.To(Vec2(pose->x, pose->y), &clear)) return false;
   }
   plan->events.push_back("lookahead: the view of " + m.config.label + " leaves the robot in a " +
