@@ -140,6 +140,14 @@ std::optional<GridRoute> GridPath(const World& world, const WorldState& state, c
   return routes.To(to, &clear);
 }
 
+std::optional<PoseRoute> FirstReachable(const GridRoutes& routes, const std::vector<Pose2>& poses,
+                                        const std::vector<uint8_t>* goal_clear) {
+  for (size_t i = 0; i < poses.size(); ++i) {
+    if (auto r = routes.To(Vec2(poses[i].x, poses[i].y), goal_clear)) return PoseRoute{i, *r};
+  }
+  return std::nullopt;
+}
+
 World MovingPart(const World& world, int object) {
   const int joint = world.objects[size_t(object)].joint;
   // A link moves with the object when the chain of joints above it passes the object's joint.

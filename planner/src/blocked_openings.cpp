@@ -72,7 +72,7 @@ int UnapproachableClosing(Engine& engine, const WorldState& now, const Configura
   for (int j : c.moved) {
     const double target = c.articulation[size_t(j)];
     if (target >= now.articulation[size_t(j)]) continue;
-    if (const std::optional<Pose2> pose = ManipulationPose(w, s, j)) {
+    if (const std::vector<Pose2> poses = ManipulationPoses(w, s, j); !poses.empty()) {
       auto r = routes->find(s.articulation);
       if (r == routes->end()) {
         r = routes->emplace(s.articulation, GridRoutes(w, s, Vec2(s.base.x, s.base.y))).first;
@@ -86,7 +86,7 @@ int UnapproachableClosing(Engine& engine, const WorldState& now, const Configura
                           r->second.ClearIn(MotionSweep(s, j, target), &engine.MovingPartOf(j)))
                 .first;
       }
-      if (!r->second.To(Vec2(pose->x, pose->y), &m->second)) return j;
+      if (!FirstReachable(r->second, poses, &m->second)) return j;
     }
     s.articulation[size_t(j)] = target;
   }

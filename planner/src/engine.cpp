@@ -212,15 +212,16 @@ const World& Engine::MovingPartOf(int object) {
   return *part;
 }
 
-std::optional<Vec2> Engine::ApproachGoal(int object, double target, const Pose2& handle) {
+std::optional<Vec2> Engine::ApproachGoal(int object, double target) {
   if (!approach_) {
     approach_ = std::make_unique<GridRoutes>(world_, *state_, Vec2(state_->base.x, state_->base.y));
   }
   const std::vector<uint8_t> clear =
       approach_->ClearIn(MotionSweep(*state_, object, target), &MovingPartOf(object));
-  const std::optional<GridRoute> route = approach_->To(Vec2(handle.x, handle.y), &clear);
-  if (!route) return std::nullopt;
-  return route->goal;
+  const std::optional<PoseRoute> r =
+      FirstReachable(*approach_, ManipulationPoses(world_, *state_, object), &clear);
+  if (!r) return std::nullopt;
+  return r->route.goal;
 }
 
 ConfigMaps& Engine::Maps(const Configuration& config) {
@@ -245,7 +246,7 @@ ConfigMaps& Engine::Maps(const Configuration& config) {
         gpu::NavigationMaps before = nav_->Compute(*state_, start, gpu::SourceMode::kSnap);
         // Leg 1 ends where the loop's approach ends: clear of the object's motion.
         const int j = config.moved.front();
-        const Vec2 h = ApproachGoal(j, config.articulation[size_t(j)], *m->handle_pose)
+        const Vec2 h = ApproachGoal(j, config.articulation[size_t(j)])
                            .value_or(Vec2(m->handle_pose->x, m->handle_pose->y));
         m->handle_pose->x = h.x();  // where both legs meet (and OMPL validates them)
         m->handle_pose->y = h.y();

@@ -84,6 +84,7 @@ class Engine {
   /// estimate at the middle camera height, one id cube per cell (kept between calls, so a
   /// configuration ranked again costs little). Empty when there is no scorer.
   std::vector<double> EstimateMany(ConfigMaps& m, const std::vector<int>& cells);
+  bool HasScorer() const { return scorer_ != nullptr; }
   /// A candidate for one explicit pose (random baseline), IG confirmed at that pose.
   Candidate AtPose(ConfigMaps& m, int cell, double height_m, double yaw_rad, double pitch_rad,
                    int64_t gain);
@@ -113,9 +114,10 @@ class Engine {
  private:
   void SetIgState(gpu::InfoGainEvaluator& ig, const ConfigMaps& m, bool* flag_state);
   /// Where the closed loop's approach to move `object` to `target` from the current state
-  /// ends (approach.h: the manipulation pose, or the nearest cell clear of the motion);
-  /// nullopt when the loop would find no grid route (it then drives straight).
-  std::optional<Vec2> ApproachGoal(int object, double target, const Pose2& handle);
+  /// ends (approach.h: the first of its manipulation poses it reaches, or the nearest cell
+  /// clear of the motion); nullopt when the loop would find no grid route (it then drives
+  /// straight).
+  std::optional<Vec2> ApproachGoal(int object, double target);
   Candidate MakeCandidate(const ConfigMaps& m, int cell) const;
 
   const World& world_;

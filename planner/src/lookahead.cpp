@@ -10,9 +10,11 @@
 //
 // Evaluating a site (Alg. 6 ranking plus Alg. 4 confirmation) is the expensive part, so sites
 // are evaluated lazily: the gain a site was confirmed with stays its bound in later steps (what
-// is observed only grows, so a view gains no more later), and only the first site of the best
-// sequence must have been confirmed this step; a stale one is re-evaluated and the search
-// repeated. A site no step has evaluated yet has no bound and is evaluated first.
+// is observed only grows, so a view gains no more later), and every site of the best sequence
+// must have been confirmed this step; a stale one is re-evaluated and the search repeated. A
+// site no step has evaluated yet has no bound and gets one first: its confirmed view where its
+// utility map promises one, else the id-cube estimate of its fallback cells, which is confirmed
+// only once the site is part of the best sequence.
 #include <algorithm>
 #include <map>
 #include <memory>
@@ -29,6 +31,7 @@ namespace {
 /// A site's best view as last confirmed, kept across steps.
 struct SiteMemo {
   bool evaluated = false;
+  bool reached = false;              // its configuration had reachable cells then
   bool traps = false;                // after its view the robot cannot go on (Traps)
   Candidate best;                    // ig_confirmed <= 0: nothing to see
   std::vector<double> articulation;  // of the configuration it was evaluated in
@@ -41,6 +44,11 @@ struct Site {
   SiteMemo* memo = nullptr;
   bool fresh = false;  // confirmed in this step
   double first_value = -kInfD;
+  // Of this step's evaluation, for the confirmation that may follow it: the utility map
+  // promised nothing, and the fallback's cells with their id-cube estimates.
+  bool map_empty = false;
+  std::vector<int> fallback_cells;
+  std::vector<double> quick;
 };
 
 struct Sequence {
@@ -53,9 +61,10 @@ struct Sequence {
 
 constexpr int kConfirmPerSite = 3;          // cells of a site confirmed by the full Alg. 4 search
 constexpr double kNearObjectM = 2.0;        // coarse fallback: cells this close to the object
-constexpr double kMinLookFraction = 0.001;  // of the ROI texels: the least a plain view shows
+constexpr double kMinLookFraction = 0.005;  // of the ROI texels: the least a plain view shows
 constexpr int kPreselectCells = 24;         // coarse fallback: cells the id cubes pick for it
 constexpr double kTrapFraction = 0.5;       // of the cells reachable now: less is a pocket
+constexpr int kFallbackStrideFactor = 2;    // with id cubes: fallback cells this much sparser
 
 class Lookahead : public EnginePlanner {
  public:
@@ -84,9 +93,13 @@ class Lookahead : public EnginePlanner {
 
  private:
   std::vector<Site> MakeSites(StepPlan* plan);
-  void Evaluate(Site& s, StepPlan* plan);
+  void AddSiblingClosings(std::vector<Configuration>* configs) const;
+  void Evaluate(Site& s, bool confirm, StepPlan* plan);
+  std::vector<std::pair<double, int>> MapRanking(ConfigMaps& m, StepPlan* plan);
   std::vector<Candidate> Confirmed(ConfigMaps& m, std::vector<std::pair<double, int>> ranked);
-  std::vector<std::pair<double, int>> CoarseRanking(ConfigMaps& m);
+  void FallbackCells(ConfigMaps& m, Site& s);
+  bool EstimatedBound(ConfigMaps& m, const Site& s, Candidate* bound);
+  std::vector<std::pair<double, int>> CoarseRanking(ConfigMaps& m, const Site& s);
   double FirstStepValue(Site& s);
   bool Traps(const ConfigMaps& m, const Candidate& view, StepPlan* plan);
   double StepValue(const Site& s, const Vec2& from, double paid) const;
@@ -102,6 +115,7 @@ class Lookahead : public EnginePlanner {
 std::vector<Site> Lookahead::MakeSites(StepPlan* plan) {
   std::vector<Configuration> configs = engine_.GreedyConfigurations();
   AddClosingConfigurations(&configs, plan);
+  AddSiblingClosings(&configs);
   CloseWhatBlocksOpenings(&configs, plan);
   std::vector<Site> sites;
   for (const Configuration& c : configs) {
@@ -112,48 +126,87 @@ std::vector<Site> Lookahead::MakeSites(StepPlan* plan) {
   }
   for (Site& s : sites) {
     s.memo = &memo_[s.key];
-    // A bound holds for views of the same scene, and what is observed only grows. Where some
-    // object has been closed since (a way or a view cleared), or the site showed nothing, it
-    // is no bound: evaluate it again.
+    // A bound holds for views of the same scene, and what is observed only grows (a site that
+    // showed nothing shows nothing later). Where some object has been closed since (a way or a
+    // view cleared), or the configuration had no reachable cell, it is no bound: evaluate it
+    // again.
     const std::vector<double>& was = s.memo->articulation;
     if (!s.memo->evaluated || was == s.config.articulation) continue;
-    bool closed = s.memo->best.ig_confirmed <= 0 || was.size() != s.config.articulation.size();
+    bool closed = !s.memo->reached || was.size() != s.config.articulation.size();
     for (size_t j = 0; j < was.size() && !closed; ++j) closed = s.config.articulation[j] < was[j];
     if (closed) s.memo->evaluated = false;
   }
   return sites;
 }
 
-// The best confirmed view of a site now: Alg. 6 ranking (as greedy-panorama), or where it
-// promises nothing the coarse Alg. 4 ranking of the cells near the moved object (the utility
-// maps miss views into drawers), the best kConfirmPerSite cells confirmed by Alg. 4.
-void Lookahead::Evaluate(Site& s, StepPlan* plan) {
+// For each single opening of an object whose siblings (objects on the same parent link: the
+// drawers of one chest, the doors of one cupboard) are open, the same opening with those
+// closed first: an open drawer hides the one below it, and which of them to open first is not
+// known when the first is opened.
+void Lookahead::AddSiblingClosings(std::vector<Configuration>* configs) const {
+  const World& w = engine_.world();
+  const WorldState& now = engine_.state();
+  const double tol = engine_.params().opening_tolerance;
+  const size_t n = configs->size();
+  for (size_t i = 0; i < n; ++i) {
+    const Configuration& single = (*configs)[i];
+    if (single.mode != "single") continue;
+    const int k = single.moved.front();
+    const int parent = w.joints[size_t(w.objects[size_t(k)].joint)].parent_link;
+    Configuration c = single;
+    c.moved.clear();
+    std::string names;
+    for (int j = 0; j < int(w.objects.size()); ++j) {
+      if (j == k || now.articulation[size_t(j)] <= tol) continue;
+      if (w.joints[size_t(w.objects[size_t(j)].joint)].parent_link != parent) continue;
+      c.moved.push_back(j);
+      c.articulation[size_t(j)] = 0.0;
+      names += (names.empty() ? "" : ", ") + w.objects[size_t(j)].name;
+    }
+    if (c.moved.empty()) continue;
+    c.moved.push_back(k);
+    c.mode = "single+close";
+    c.label += " (closing " + names + ")";
+    configs->push_back(std::move(c));
+  }
+}
+
+// The best view of a site now: Alg. 6 ranking (as greedy-panorama), or where it promises
+// nothing the cells near the moved object (the utility maps miss views into drawers), the best
+// kConfirmPerSite cells confirmed by Alg. 4. Unless `confirm`, a site whose views come from the
+// fallback gets the id-cube estimate of its best cell as its bound and is confirmed only when
+// the search needs it: the estimate knows neither the incidence limit nor Alg. 4's occlusion
+// tolerance, so it runs above what Alg. 4 confirms.
+void Lookahead::Evaluate(Site& s, bool confirm, StepPlan* plan) {
   const auto t0 = Clock::now();
-  s.fresh = true;
+  const bool again = s.map_empty;  // this step's map and fallback cells are known
   s.memo->evaluated = true;
+  s.memo->reached = false;
   s.memo->best = Candidate{};
   s.memo->traps = false;
   s.memo->articulation = s.config.articulation;
   ConfigMaps& m = engine_.Maps(s.config);
+  s.fresh = true;
   if (!m.ok || m.reachable.empty()) return;
-  std::vector<std::pair<double, int>> ranked;
-  if (engine_.Estimator()) {
-    try {
-      const gpu::UtilityMap um = engine_.UtilityMapOf(m);
-      for (int cell : m.reachable) {
-        const float u = um.utility.data[size_t(cell)];
-        if (std::isfinite(u) && um.ig_texels.data[size_t(cell)] > 0.0f)
-          ranked.emplace_back(u, cell);
-      }
-    } catch (const InputError& e) {
-      plan->events.push_back("lookahead: utility map of " + s.config.label +
-                             " skipped: " + e.what());
-    }
+  s.memo->reached = true;
+  std::vector<Candidate> confirmed;
+  if (!again) {
+    confirmed = Confirmed(m, MapRanking(m, plan));
+    bool gain = false;
+    for (const Candidate& c : confirmed) gain |= c.ig_confirmed > 0;
+    s.map_empty = !gain;
   }
-  std::vector<Candidate> confirmed = Confirmed(m, ranked);
-  bool gain = false;
-  for (const Candidate& c : confirmed) gain |= c.ig_confirmed > 0;
-  if (!gain) confirmed = Confirmed(m, CoarseRanking(m));
+  if (s.map_empty) {
+    if (!again) FallbackCells(m, s);
+    Candidate bound;
+    if (!confirm && EstimatedBound(m, s, &bound)) {
+      s.memo->best = bound;
+      s.fresh = false;
+      engine_.AddTiming("plan/lookahead/evaluate", engine_.Ms(t0));
+      return;
+    }
+    confirmed = Confirmed(m, CoarseRanking(m, s));
+  }
   for (const Candidate& c : confirmed) {
     if (c.ig_confirmed > s.memo->best.ig_confirmed ||
         (c.ig_confirmed == s.memo->best.ig_confirmed && c.utility > s.memo->best.utility)) {
@@ -164,6 +217,23 @@ void Lookahead::Evaluate(Site& s, StepPlan* plan) {
     s.memo->traps = Traps(m, s.memo->best, plan);
   }
   engine_.AddTiming("plan/lookahead/evaluate", engine_.Ms(t0));
+}
+
+// The reachable cells the configuration's utility map (Alg. 6) promises something at, by
+// utility; none without a GL context.
+std::vector<std::pair<double, int>> Lookahead::MapRanking(ConfigMaps& m, StepPlan* plan) {
+  std::vector<std::pair<double, int>> ranked;
+  if (!engine_.Estimator()) return ranked;
+  try {
+    const gpu::UtilityMap um = engine_.UtilityMapOf(m);
+    for (int cell : m.reachable) {
+      const float u = um.utility.data[size_t(cell)];
+      if (std::isfinite(u) && um.ig_texels.data[size_t(cell)] > 0.0f) ranked.emplace_back(u, cell);
+    }
+  } catch (const InputError& e) {
+    plan->events.push_back("lookahead: utility map of " + m.config.label + " skipped: " + e.what());
+  }
+  return ranked;
 }
 
 // Whether the robot, at `view` in m's configuration, stands in a pocket: it reaches less than
@@ -185,11 +255,11 @@ bool Lookahead::Traps(const ConfigMaps& m, const Candidate& view, StepPlan* plan
   if (double(reach) >= kTrapFraction * double(it->second)) return false;
   for (int j : m.config.moved) {
     if (m.config.articulation[size_t(j)] <= now.articulation[size_t(j)]) continue;
-    const std::optional<Pose2> pose = ManipulationPose(w, m.state, j);
-    if (!pose) return false;
+    const std::vector<Pose2> poses = ManipulationPoses(w, m.state, j);
+    if (poses.empty()) return false;
     const std::vector<uint8_t> clear = there.ClearIn(
         MotionSweep(m.state, j, now.articulation[size_t(j)]), &engine_.MovingPartOf(j));
-    if (there.To(Vec2(pose->x, pose->y), &clear)) return false;
+    if (FirstReachable(there, poses, &clear)) return false;
   }
   plan->events.push_back("lookahead: the view of " + m.config.label + " leaves the robot in a " +
                          "pocket (" + std::to_string(reach) + " of " + std::to_string(it->second) +
@@ -213,9 +283,12 @@ std::vector<Candidate> Lookahead::Confirmed(ConfigMaps& m,
   return out;
 }
 
-// Coarse Alg. 4 estimate minus priced cost at strided cells within kNearObjectM of the moved
-// objects' manipulation poses (of every reachable cell when nothing moves).
-std::vector<std::pair<double, int>> Lookahead::CoarseRanking(ConfigMaps& m) {
+// The fallback's cells: every exhaustive_stride_cells-th cell (with id cubes, whose estimates
+// are most of lookahead's planning time, kFallbackStrideFactor times sparser: the coarse Alg. 4
+// ranking of the 24 they pick needs no more) within kNearObjectM of the moved objects'
+// manipulation poses (every reachable one when nothing moves), with the id-cube estimate of
+// each where there is a scorer (GLES).
+void Lookahead::FallbackCells(ConfigMaps& m, Site& s) {
   std::vector<Vec2> near;
   for (int j : m.config.moved) {
     if (auto pose = ManipulationPose(engine_.world(), engine_.state(), j)) {
@@ -223,18 +296,39 @@ std::vector<std::pair<double, int>> Lookahead::CoarseRanking(ConfigMaps& m) {
     }
   }
   const gpu::GridGeometry& g = m.nav.geometry;
-  std::vector<int> cells;
-  for (int cell : engine_.StridedCells(m, engine_.params().exhaustive_stride_cells)) {
+  s.fallback_cells.clear();
+  const int stride =
+      (engine_.HasScorer() ? kFallbackStrideFactor : 1) * engine_.params().exhaustive_stride_cells;
+  for (int cell : engine_.StridedCells(m, stride)) {
     const Vec2 c = g.CellCenter(cell % g.width, cell / g.width);
     bool close = near.empty();
     for (const Vec2& p : near) close |= (c - p).norm() <= kNearObjectM;
-    if (close) cells.push_back(cell);
+    if (close) s.fallback_cells.push_back(cell);
   }
-  // Where there is a scorer (GLES), the id-cube estimates pick the kPreselectCells most
-  // promising cells, and only those get the coarse Alg. 4 estimate (the id cubes know neither
-  // the incidence limit nor Alg. 4's occlusion tolerance, so they alone rank grazing views too
-  // high); without one, every cell gets it.
-  const std::vector<double> quick = engine_.EstimateMany(m, cells);
+  s.quick = engine_.EstimateMany(m, s.fallback_cells);
+}
+
+// The site's bound from the id-cube estimates: the best utility over its fallback cells with
+// the estimate as the gain. False without estimates (no scorer, or no cell): the site is
+// confirmed now.
+bool Lookahead::EstimatedBound(ConfigMaps& m, const Site& s, Candidate* bound) {
+  if (s.quick.empty() || s.fallback_cells.empty()) return false;
+  *bound = Candidate{};
+  for (size_t k = 0; k < s.fallback_cells.size(); ++k) {
+    if (s.quick[k] <= 0.0) continue;
+    Candidate c = engine_.AtPose(m, s.fallback_cells[k], 0.0, 0.0, 0.0, int64_t(s.quick[k]));
+    if (bound->ig_confirmed <= 0 || c.utility > bound->utility) *bound = c;
+  }
+  return true;
+}
+
+// Coarse Alg. 4 estimate minus priced cost at the fallback's cells. Where there are id-cube
+// estimates, they pick the kPreselectCells most promising cells, and only those get the coarse
+// Alg. 4 estimate (the id cubes know neither the incidence limit nor Alg. 4's occlusion
+// tolerance, so they alone rank grazing views too high); without them, every cell gets it.
+std::vector<std::pair<double, int>> Lookahead::CoarseRanking(ConfigMaps& m, const Site& s) {
+  std::vector<int> cells = s.fallback_cells;
+  const std::vector<double>& quick = s.quick;
   if (!quick.empty() && int(cells.size()) > kPreselectCells) {
     std::vector<size_t> order(cells.size());
     std::iota(order.begin(), order.end(), size_t(0));
@@ -375,9 +469,9 @@ std::vector<Candidate> Lookahead::Candidates(const WorldState&, StepPlan* plan) 
   for (Site& s : sites) {
     const bool unknown = !s.memo->evaluated;
     if (unknown && !first_step && fresh_new >= engine_.params().lookahead_beam) continue;
-    // "Move nothing" is cheap to confirm and changes with every view: always fresh.
+    // "Move nothing" changes with every view: evaluated every step.
     if (unknown || s.config.moved.empty()) {
-      Evaluate(s, plan);
+      Evaluate(s, false, plan);
       ++evaluated;
       fresh_new += unknown ? 1 : 0;
     }
@@ -393,14 +487,17 @@ std::vector<Candidate> Lookahead::Candidates(const WorldState&, StepPlan* plan) 
     for (int i : best.sites) {
       Site& s = sites[size_t(i)];
       if (s.fresh || !s.memo->evaluated) continue;
-      Evaluate(s, plan);
+      Evaluate(s, true, plan);
       ++evaluated;
       stale = true;
     }
     if (!stale) break;
   }
+  int confirmed = 0;
+  for (const Site& s : sites) confirmed += s.fresh ? 1 : 0;
   plan->events.push_back("lookahead: " + std::to_string(evaluated) + " of " +
-                         std::to_string(sites.size()) + " sites evaluated this step");
+                         std::to_string(sites.size()) + " sites evaluated this step, " +
+                         std::to_string(confirmed) + " confirmed by Alg. 4");
   if (best.sites.empty()) {
     // Nothing gains anything. Said here: without utility maps (no GL) Finish cannot tell
     // this from a world without a reachable cell.

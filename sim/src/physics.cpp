@@ -1182,8 +1182,19 @@ bool Simulation::BulletLayoutSelfTest() {
 // ManipulationPose
 // ------------------------------------------------------------------------------------------
 
-std::optional<Pose2> ManipulationPose(const World& world, const WorldState& state, int object,
-                                      const ManipulationParams& params) {
+namespace {
+
+// Where an object's handle is and how it moves, at a state.
+struct HandleFrame {
+  Vec3 h_W;             // the handle
+  Vec2 n;               // unit: the direction the handle moves when opening
+  bool swings = false;  // revolute about a vertical axis: hinge, w and swept are set
+  Vec2 hinge = Vec2::Zero();
+  double w = 0.0;      // hinge to handle
+  double swept = 0.0;  // radius of the disc the door sweeps around the hinge
+};
+
+std::optional<HandleFrame> HandleFrameOf(const World& world, const WorldState& state, int object) {
   if (object < 0 || object >= static_cast<int>(world.objects.size())) return std::nullopt;
   if (state.articulation.size() != world.objects.size()) return std::nullopt;
   const ArticulatedObject& obj = world.objects[object];
@@ -1211,39 +1222,68 @@ std::optional<Pose2> ManipulationPose(const World& world, const WorldState& stat
   WorldState s2 = state;
   s2.articulation[object] = p + dp;
   const std::vector<Iso3> X_WL2 = LinkPoses(world, s2);
-  const Vec3 h_W = X_WL[child] * h_C;
-  const Vec3 v = (X_WL2[child] * h_C - h_W) / dp;  // d(handle)/dp
-  Vec2 n(v.x(), v.y());
-  if (n.norm() < 1e-6) return std::nullopt;
-  n.normalize();
-  const double reach = params.reach_m;
-  Vec2 base = Vec2(h_W.x(), h_W.y()) + reach * n;
+  HandleFrame f;
+  f.h_W = X_WL[child] * h_C;
+  const Vec3 v = (X_WL2[child] * h_C - f.h_W) / dp;  // d(handle)/dp
+  f.n = Vec2(v.x(), v.y());
+  if (f.n.norm() < 1e-6) return std::nullopt;
+  f.n.normalize();
   if (joint.type == JointType::kRevolute || joint.type == JointType::kContinuous) {
     const Iso3 X_WJ = X_WL[joint.parent_link] * joint.X_PJ;
     const Vec3 axis_W = X_WJ.linear() * joint.axis.normalized();
-    if (std::abs(axis_W.z()) > 0.7) {
-      const Vec2 hinge(X_WJ.translation().x(), X_WJ.translation().y());
-      Vec2 t = Vec2(h_W.x(), h_W.y()) - hinge;
-      const double w = t.norm();
-      if (w > 1e-6) {
-        t /= w;
-        double swept = w;  // radius of the disc swept by the door around the hinge
-        for (const Vec3& pc : child_points_C) {
-          const Vec3 pw = X_WL[child] * pc;
-          swept = std::max(swept, (Vec2(pw.x(), pw.y()) - hinge).norm());
-        }
-        const double need = swept + world.robot.footprint_radius_m + params.clearance_m;
-        const double off =
-            need > reach ? std::max(0.0, std::sqrt(need * need - reach * reach) - w) : 0.0;
-        base += off * t;
-      }
+    f.hinge = Vec2(X_WJ.translation().x(), X_WJ.translation().y());
+    f.w = (Vec2(f.h_W.x(), f.h_W.y()) - f.hinge).norm();
+    f.swings = std::abs(axis_W.z()) > 0.7 && f.w > 1e-6;
+    f.swept = f.w;
+    for (const Vec3& pc : child_points_C) {
+      const Vec3 pw = X_WL[child] * pc;
+      f.swept = std::max(f.swept, (Vec2(pw.x(), pw.y()) - f.hinge).norm());
     }
   }
+  return f;
+}
+
+Pose2 Facing(const Vec2& base, const Vec3& h_W) {
   Pose2 pose;
   pose.x = base.x();
   pose.y = base.y();
   pose.yaw = std::atan2(h_W.y() - base.y(), h_W.x() - base.x());
   return pose;
+}
+
+}  // namespace
+
+std::optional<Pose2> ManipulationPose(const World& world, const WorldState& state, int object,
+                                      const ManipulationParams& params) {
+  const std::optional<HandleFrame> f = HandleFrameOf(world, state, object);
+  if (!f) return std::nullopt;
+  const double reach = params.reach_m;
+  Vec2 base = Vec2(f->h_W.x(), f->h_W.y()) + reach * f->n;
+  if (f->swings) {
+    const Vec2 t = (Vec2(f->h_W.x(), f->h_W.y()) - f->hinge) / f->w;
+    const double need = f->swept + world.robot.footprint_radius_m + params.clearance_m;
+    const double off =
+        need > reach ? std::max(0.0, std::sqrt(need * need - reach * reach) - f->w) : 0.0;
+    base += off * t;
+  }
+  return Facing(base, f->h_W);
+}
+
+std::vector<Pose2> ManipulationPoses(const World& world, const WorldState& state, int object,
+                                     const ManipulationParams& params) {
+  std::vector<Pose2> out;
+  const std::optional<Pose2> first = ManipulationPose(world, state, object, params);
+  if (!first) return out;
+  out.push_back(*first);
+  const std::optional<HandleFrame> f = HandleFrameOf(world, state, object);
+  if (!f->swings || state.articulation[size_t(object)] < 0.5) return out;
+  // Beyond the free edge, on the line from the hinge through the handle: outside the swept
+  // disc, and on either side of the door at once.
+  const double at = f->swept + world.robot.footprint_radius_m + params.clearance_m;
+  if (at - f->w > params.reach_m) return out;
+  const Vec2 t = (Vec2(f->h_W.x(), f->h_W.y()) - f->hinge) / f->w;
+  out.push_back(Facing(f->hinge + at * t, f->h_W));
+  return out;
 }
 
 }  // namespace articover

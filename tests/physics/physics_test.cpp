@@ -426,6 +426,44 @@ TEST(PhysicsTest, ManipulationPoseClearsTheDoorSwing) {
   EXPECT_FALSE(ManipulationPose(w2, WorldState::Initial(w2), 7).has_value());
 }
 
+TEST(PhysicsTest, AnOpenDoorCanAlsoBeOperatedFromBeyondItsFreeEdge) {
+  World w = EmptyWorld();
+  const int door = AddDoor(w);
+  w.objects[door].handle_in_child = Vec3(0.7, kDoorThickness, 1.0);
+  // Closed (and less than half open): the manipulation pose alone.
+  WorldState s = WorldState::Initial(w);
+  for (double p : {0.0, 0.4}) {
+    s.articulation[door] = p;
+    const std::vector<Pose2> poses = ManipulationPoses(w, s, door);
+    ASSERT_EQ(poses.size(), 1u) << p;
+    const std::optional<Pose2> first = ManipulationPose(w, s, door);
+    EXPECT_EQ(poses[0].x, first->x);
+    EXPECT_EQ(poses[0].y, first->y);
+  }
+  // Open: then the pose beyond the free edge, on the line from the hinge through the handle,
+  // outside the swept disc, within reach of the handle and facing it.
+  s.articulation[door] = 1.0;
+  const std::vector<Pose2> poses = ManipulationPoses(w, s, door);
+  ASSERT_EQ(poses.size(), 2u);
+  EXPECT_EQ(poses[0].x, ManipulationPose(w, s, door)->x);
+  const double q = kDoorOpen;
+  const Vec2 h(0.7 * std::cos(q) - kDoorThickness * std::sin(q),
+               0.7 * std::sin(q) + kDoorThickness * std::cos(q));
+  const Vec2 e(poses[1].x, poses[1].y);
+  EXPECT_NEAR(h.x() * e.y() - h.y() * e.x(), 0.0, 1e-9) << "on the hinge-handle line";
+  EXPECT_GT(e.dot(h), 0.0);
+  const double swept = std::hypot(kDoorWidth, kDoorThickness);
+  // (The door's corners are float mesh positions.)
+  EXPECT_NEAR(e.norm(), swept + w.robot.footprint_radius_m + ManipulationParams{}.clearance_m,
+              1e-6);
+  EXPECT_LE((e - h).norm(), ManipulationParams{}.reach_m);
+  EXPECT_NEAR(poses[1].yaw, std::atan2(h.y() - e.y(), h.x() - e.x()), 1e-9);
+  // Out of reach of the handle: no such pose.
+  ManipulationParams short_arm;
+  short_arm.reach_m = 0.3;
+  EXPECT_EQ(ManipulationPoses(w, s, door, short_arm).size(), 1u);
+}
+
 TEST(PhysicsTest, KeyframedObjectMovesKinematicallyAndStopsOnPenetration) {
   World w = EmptyWorld();
   const int link = 1;

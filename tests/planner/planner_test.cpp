@@ -329,6 +329,50 @@ TEST(Planner, LookaheadClosesWhatBlocksTwoCupboardsThatPayOnlyTogether) {
   EXPECT_EQ(modes, (std::vector<std::string>{"single+close", "single"}));
 }
 
+// Each planner's decisions, its steps executed exactly and each opened cupboard's ROI seen:
+// the objects and mode of every step, then "stop".
+std::vector<std::string> Decisions(const World& w, const std::string& name,
+                                   const PlannerParams& p) {
+  auto planner = MakePlanner(name, w, nullptr, p);
+  WorldState state = WorldState::Initial(w);
+  CoverageState seen = CoverageState::Empty(w);
+  std::vector<std::string> out;
+  for (int step = 0; step < 6; ++step) {
+    const StepPlan s = planner->Plan(state, seen);
+    if (s.stop) {
+      out.push_back("stop");
+      break;
+    }
+    std::string d = s.chosen.mode;
+    for (int j : s.chosen.objects) d += " " + w.objects[size_t(j)].name;
+    out.push_back(d);
+    state = After(state, s);
+    for (int j : s.chosen.objects) seen.observed[size_t(j)] = w.rois[size_t(j)].texel_mask;
+  }
+  return out;
+}
+
+// Three cupboards along a wall, the last one too expensive to open: greedy opens two and stops.
+// With a horizon of one step, lookahead (priced from the base, as greedy) is the greedy rule
+// over the same configurations and makes the same decisions, the stop included.
+TEST(Planner, LookaheadWithHorizonOneMakesGreedyPanoramasDecisions) {
+  World w = PlannerWorld();
+  w.robot.initial_pose = Pose2{0.3, -1.6, 0.0};
+  AddCupboard(w, +1.0, "a", 20.0, true, -1.0, -1.0);
+  AddCupboard(w, +1.0, "b", 20.0, true, 0.0, 1.0);
+  AddCupboard(w, +1.0, "c", 20.0, true, 1.4, 1.0);
+  w.objects[0].cost.fixed = 0.3;
+  w.objects[1].cost.fixed = 0.1;
+  w.objects[2].cost.fixed = 100.0;
+  const std::vector<std::string> greedy = Decisions(w, "greedy-panorama", FastParams());
+  ASSERT_EQ(greedy.size(), 3u) << ::testing::PrintToString(greedy);
+  EXPECT_EQ(greedy.back(), "stop");
+  PlannerParams one = FastParams();
+  one.lookahead_route = "base";
+  one.lookahead_horizon = 1;
+  EXPECT_EQ(Decisions(w, "lookahead", one), greedy);
+}
+
 TEST(Planner, LookaheadParametersAreValidated) {
   PlannerParams p = FastParams();
   p.lookahead_horizon = 0;

@@ -1063,33 +1063,41 @@ void LoopRun::Articulate(StepRecord& rec, int obj) {
   m.name = world_.objects[size_t(obj)].name;
   m.p_before = sim_->State().articulation[size_t(obj)];
   m.p_target = c.articulation[size_t(obj)];
-  const auto mp = ManipulationPose(world_, sim_->State(), obj, opt_.manipulation);
-  if (mp) {
+  const std::vector<Pose2> poses = ManipulationPoses(world_, sim_->State(), obj, opt_.manipulation);
+  if (!poses.empty()) {
     m.has_manipulation_pose = true;
-    m.manipulation_pose = *mp;
+    m.manipulation_pose = poses.front();
     const WorldState now = sim_->State();
-    const Vec2 from(now.base.x, now.base.y), to(mp->x, mp->y);
+    const Vec2 from(now.base.x, now.base.y);
     std::vector<Vec2> path;
     // The object's motion from p_before to p_target, sampled: the base must stay clear.
     const std::vector<WorldState> sweep = planner::MotionSweep(now, obj, m.p_target);
-    if (auto gp = planner::GridPath(world_, now, from, to, sweep)) {
-      path = gp->path;
+    const planner::GridRoutes routes(world_, now, from);
+    const std::vector<uint8_t> clear = routes.ClearIn(sweep);
+    if (auto pr = planner::FirstReachable(routes, poses, sweep.empty() ? nullptr : &clear)) {
+      const planner::GridRoute& gp = pr->route;
+      m.manipulation_pose = poses[pr->pose];
+      path = gp.path;
       m.approach_path = "grid";
-      if (gp->goal_snap_m > 0.0) {
+      if (pr->pose > 0) {
+        rec.events.push_back("manipulation pose of " + m.name +
+                             " out of reach: approached the pose beyond its free edge");
+      }
+      if (gp.goal_snap_m > 0.0) {
         rec.events.push_back("manipulation pose of " + m.name +
                              " is not clear of the object's motion: approached the nearest "
                              "clear cell, " +
-                             Num(gp->goal_snap_m, 3) + " m away");
-        m.manipulation_pose.x = gp->goal.x();
-        m.manipulation_pose.y = gp->goal.y();
+                             Num(gp.goal_snap_m, 3) + " m away");
+        m.manipulation_pose.x = gp.goal.x();
+        m.manipulation_pose.y = gp.goal.y();
       }
     } else {
-      path = {from, to};
+      path = {from, Vec2(poses.front().x, poses.front().y)};
       m.approach_path = "straight";
       rec.events.push_back("no grid path to the manipulation pose of " + m.name +
                            ": straight segment");
     }
-    const ExecutionResult r = sim_->DriveAlong(path, mp->yaw);
+    const ExecutionResult r = sim_->DriveAlong(path, m.manipulation_pose.yaw);
     AddExecution(rec, r, true);
     m.approach_reached = r.reached;
     m.approach_driven_m = r.driven_length_m;

@@ -60,6 +60,17 @@ class GridRoutes {
 std::optional<GridRoute> GridPath(const World& world, const WorldState& state, const Vec2& from,
                                   const Vec2& to, const std::vector<WorldState>& goal_states = {});
 
+/// The first of `poses` (ManipulationPoses: the order to try them in) that `routes` reaches
+/// with its goal clear in `goal_clear` (may be null): the pose's index and its route. nullopt
+/// when `routes` reaches none of them. The closed loop approaches an object this way, and the
+/// planner asks it before it plans a closing.
+struct PoseRoute {
+  size_t pose = 0;
+  GridRoute route;
+};
+std::optional<PoseRoute> FirstReachable(const GridRoutes& routes, const std::vector<Pose2>& poses,
+                                        const std::vector<uint8_t>* goal_clear);
+
 /// The world with only the geometry that moves with `object` (the links below its joint): for
 /// GridRoutes::ClearIn of that object's motion.
 World MovingPart(const World& world, int object);

@@ -188,4 +188,14 @@ class Simulation {
 std::optional<Pose2> ManipulationPose(const World& world, const WorldState& state, int object,
                                       const ManipulationParams& params = {});
 
+/// The base poses from which the robot can operate `object`, the one to try first first:
+/// ManipulationPose, then, for a door about a vertical hinge that is at least half open, the
+/// edge pose: beyond the door's free edge, on the line from the hinge through the handle,
+/// outside the disc the door sweeps (by clearance_m) and within reach_m of the handle, facing
+/// it. From there the robot moves the door by its edge from either side: it closes a door whose
+/// handle side faces away from it (an open door in a corner, or one that walls off a pocket).
+/// Empty where ManipulationPose is nullopt.
+std::vector<Pose2> ManipulationPoses(const World& world, const WorldState& state, int object,
+                                     const ManipulationParams& params = {});
+
 }  // namespace articover
