@@ -1251,31 +1251,36 @@ Pose2 Facing(const Vec2& base, const Vec3& h_W) {
   return pose;
 }
 
+// In front of the handle along its opening direction, shifted away from a vertical hinge until
+// the footprint clears the swept disc.
+Pose2 InFront(const World& world, const HandleFrame& f, const ManipulationParams& params) {
+  const double reach = params.reach_m;
+  Vec2 base = Vec2(f.h_W.x(), f.h_W.y()) + reach * f.n;
+  if (f.swings) {
+    const Vec2 t = (Vec2(f.h_W.x(), f.h_W.y()) - f.hinge) / f.w;
+    const double need = f.swept + world.robot.footprint_radius_m + params.clearance_m;
+    const double off =
+        need > reach ? std::max(0.0, std::sqrt(need * need - reach * reach) - f.w) : 0.0;
+    base += off * t;
+  }
+  return Facing(base, f.h_W);
+}
+
 }  // namespace
 
 std::optional<Pose2> ManipulationPose(const World& world, const WorldState& state, int object,
                                       const ManipulationParams& params) {
   const std::optional<HandleFrame> f = HandleFrameOf(world, state, object);
   if (!f) return std::nullopt;
-  const double reach = params.reach_m;
-  Vec2 base = Vec2(f->h_W.x(), f->h_W.y()) + reach * f->n;
-  if (f->swings) {
-    const Vec2 t = (Vec2(f->h_W.x(), f->h_W.y()) - f->hinge) / f->w;
-    const double need = f->swept + world.robot.footprint_radius_m + params.clearance_m;
-    const double off =
-        need > reach ? std::max(0.0, std::sqrt(need * need - reach * reach) - f->w) : 0.0;
-    base += off * t;
-  }
-  return Facing(base, f->h_W);
+  return InFront(world, *f, params);
 }
 
 std::vector<Pose2> ManipulationPoses(const World& world, const WorldState& state, int object,
                                      const ManipulationParams& params) {
   std::vector<Pose2> out;
-  const std::optional<Pose2> first = ManipulationPose(world, state, object, params);
-  if (!first) return out;
-  out.push_back(*first);
   const std::optional<HandleFrame> f = HandleFrameOf(world, state, object);
+  if (!f) return out;
+  out.push_back(InFront(world, *f, params));
   if (!f->swings || state.articulation[size_t(object)] < 0.5) return out;
   // Beyond the free edge, on the line from the hinge through the handle: outside the swept
   // disc, and on either side of the door at once.
