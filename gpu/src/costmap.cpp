@@ -23,9 +23,29 @@ uint8_t Nav2Cost(double distance_m, const InflationParams& p) {
   return static_cast<uint8_t>((kInscribedCost - 1) * factor);
 }
 
-Costmap MakeCostmap(DistanceField field, const InflationParams& p, const std::string& backend) {
+int CellsToGridEdge(const GridGeometry& g, int x, int y) {
+  return std::min(std::min(x + 1, g.width - x), std::min(y + 1, g.height - y));
+}
+
+void BoundByGridEdge(DistanceField* field) {
+  Grid<float>& d = field->distance_m;
+  const GridGeometry& g = d.geometry;
+  ARTICOVER_CHECK(static_cast<int64_t>(d.data.size()) == g.size());
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      const auto edge_m = static_cast<float>(CellsToGridEdge(g, x, y) * g.resolution_m);
+      float& v = d.data[static_cast<size_t>(y) * g.width + x];
+      v = std::min(v, edge_m);
+    }
+  }
+}
+
+Costmap MakeCostmap(DistanceField field, const InflationParams& p, const std::string& backend,
+                    GridEdge edge) {
   const GridGeometry& g = field.distance_m.geometry;
   ARTICOVER_CHECK(static_cast<int64_t>(field.distance_m.data.size()) == g.size());
+  const bool bounded = edge == GridEdge::kObstacle;
+  if (bounded) BoundByGridEdge(&field);
   const bool have_nearest =
       field.nearest.geometry == g && static_cast<int64_t>(field.nearest.data.size()) == g.size();
   const double res = g.resolution_m;
@@ -58,10 +78,17 @@ Costmap MakeCostmap(DistanceField field, const InflationParams& p, const std::st
       // to distance_m where a backend gives no nearest cell.
       uint8_t c;
       const int32_t nearest = have_nearest ? field.nearest.data[i] : -1;
+      int64_t d2 = std::numeric_limits<int64_t>::max();  // none
       if (nearest >= 0 && nearest < g.size()) {
         const int64_t dx = x - nearest % g.width;
         const int64_t dy = y - nearest / g.width;
-        const int64_t d2 = dx * dx + dy * dy;
+        d2 = dx * dx + dy * dy;
+      }
+      if (bounded && have_nearest) {
+        const int64_t e = CellsToGridEdge(g, x, y);
+        d2 = std::min(d2, e * e);
+      }
+      if (d2 != std::numeric_limits<int64_t>::max()) {
         c = d2 < static_cast<int64_t>(lut.size())
                 ? lut[static_cast<size_t>(d2)]
                 : Nav2Cost(std::sqrt(static_cast<double>(d2)) * res, p);

@@ -141,7 +141,9 @@ NavigationMaps Navigator::ComputeCostmap(const WorldState& state) {
   DistanceField field = impl_->distance->Compute(m.occupancy);
   auto t2 = Clock::now();
   m.timings_ms.emplace_back("distance", Ms(t1, t2));
-  m.costmap = MakeCostmap(std::move(field), inflation_, impl_->distance->name());
+  // The grid covers the reachable region only: the footprint stays inside it.
+  m.costmap =
+      MakeCostmap(std::move(field), inflation_, impl_->distance->name(), GridEdge::kObstacle);
   m.weights = MakeEdgeWeights(m.costmap.nav2, world_->costs.inflation_weight);
   auto t3 = Clock::now();
   m.timings_ms.emplace_back("costmap_cpu", Ms(t2, t3));

@@ -69,7 +69,8 @@ GridRoutes::GridRoutes(const World& world, const WorldState& state, const Vec2& 
   m.edt = gpu::MakeDistanceTransform("cpu-edt", nullptr);
   const gpu::InflationParams infl{world.grid.inscribed_radius_m, world.grid.inflation_radius_m,
                                   world.grid.cost_scaling_factor};
-  const gpu::Costmap cm = gpu::MakeCostmap(m.edt->Compute(m.occ), infl, "cpu-edt");
+  const gpu::Costmap cm =
+      gpu::MakeCostmap(m.edt->Compute(m.occ), infl, "cpu-edt", gpu::GridEdge::kObstacle);
   m.weights = gpu::MakeEdgeWeights(cm.nav2, world.costs.inflation_weight);
   m.from = from;
   m.src =
@@ -90,7 +91,8 @@ std::vector<uint8_t> GridRoutes::ClearIn(const std::vector<WorldState>& states,
         gpu::ComputeOccupancyCpu(moving ? *moving : *m.world, gs, m.geo, m.band);
     for (size_t i = 0; i < o.data.size(); ++i) swept.data[i] |= o.data[i];
   }
-  const gpu::DistanceField d = m.edt->Compute(swept);
+  gpu::DistanceField d = m.edt->Compute(swept);
+  gpu::BoundByGridEdge(&d);  // as the loop's costmap (Navigator) bounds it
   const double need =
       std::max(m.world->grid.inscribed_radius_m, m.world->robot.footprint_radius_m) +
       m.geo.resolution_m;

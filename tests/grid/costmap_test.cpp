@@ -126,6 +126,64 @@ TEST(MakeCostmapTest, NoObstaclesIsAllFree) {
   }
 }
 
+// GridEdge::kObstacle against its definition: the same grid inside a ring of occupied cells,
+// computed with the edge open, then cropped.
+TEST(MakeCostmapTest, TheGridEdgeIsARingOfObstaclesJustOutside) {
+  GridGeometry g;
+  g.width = 31;
+  g.height = 17;
+  g.resolution_m = 0.05;
+  GridGeometry padded = g;
+  padded.width += 2;
+  padded.height += 2;
+  OccupancyGrid occ(g, 0);
+  OccupancyGrid ring(padded, 1);
+  std::mt19937 rng(7);
+  std::bernoulli_distribution bit(0.02);
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      occ.at(x, y) = bit(rng) ? 1 : 0;
+      ring.at(x + 1, y + 1) = occ.at(x, y);
+    }
+  }
+  InflationParams p;  // 0.3 m inscribed: 5 cells in from the edge are inscribed, not 6
+  cpu::EdtDistanceTransform edt;
+  const Costmap got = MakeCostmap(edt.Compute(occ), p, "cpu-edt", GridEdge::kObstacle);
+  const Costmap want = MakeCostmap(edt.Compute(ring), p, "cpu-edt");
+  const Costmap open = MakeCostmap(edt.Compute(occ), p, "cpu-edt");
+  int edge_decided = 0;
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      ASSERT_EQ(got.nav2.at(x, y), want.nav2.at(x + 1, y + 1)) << x << "," << y;
+      ASSERT_EQ(got.distance.distance_m.at(x, y), want.distance.distance_m.at(x + 1, y + 1))
+          << x << "," << y;
+      edge_decided += got.nav2.at(x, y) != open.nav2.at(x, y);
+    }
+  }
+  EXPECT_GT(edge_decided, 0);
+  EXPECT_EQ(CellsToGridEdge(g, 0, 8), 1);
+  EXPECT_EQ(CellsToGridEdge(g, 30, 8), 1);
+  EXPECT_EQ(CellsToGridEdge(g, 15, 8), 9);
+}
+
+TEST(MakeCostmapTest, WithoutObstaclesTheEdgeAloneInflates) {
+  GridGeometry g;
+  g.width = 30;
+  g.height = 30;
+  g.resolution_m = 0.05;
+  const InflationParams p;  // 0.3 / 0.55 m
+  const Costmap cm = MakeCostmap(cpu::EdtDistanceTransform().Compute(OccupancyGrid(g, 0)), p,
+                                 "cpu-edt", GridEdge::kObstacle);
+  EXPECT_EQ(cm.nav2.at(4, 15), kInscribedCost);         // 5 cells: 0.25 m <= 0.3 m
+  EXPECT_EQ(cm.nav2.at(5, 15), Nav2Cost(6 * 0.05, p));  // 0.30000000000000004 > 0.3
+  EXPECT_LT(cm.nav2.at(5, 15), kInscribedCost);
+  EXPECT_EQ(cm.nav2.at(9, 15), Nav2Cost(10 * 0.05, p));  // inside the decay
+  EXPECT_GT(cm.nav2.at(9, 15), 0);
+  EXPECT_EQ(cm.nav2.at(15, 15), 0);  // 15 cells: 0.75 m > 0.55 m
+  EXPECT_FLOAT_EQ(cm.distance.distance_m.at(2, 15), 0.15f);
+  EXPECT_FLOAT_EQ(cm.distance.distance_m.at(15, 15), 0.75f);  // no obstacle: the edge's
+}
+
 TEST(BackendFactoryTest, CpuNames) {
   EXPECT_EQ(MakeDistanceTransform("cpu-edt", nullptr)->name(), "cpu-edt");
   EXPECT_EQ(MakeShortestPathSolver("cpu-dijkstra", nullptr)->name(), "cpu-dijkstra");

@@ -7,6 +7,7 @@
 #include "articover/gpu/context.h"
 #include "articover/planner/planner.h"
 #include "articover/sim/loader.h"
+#include "articover/sim/physics.h"
 #include "planner_worlds.h"
 
 namespace articover::planner {
@@ -194,39 +195,42 @@ TEST(PlannerGl, ClosesAnOpenObjectInTheWayOfAnOpening) {
 // Beyond the paper: a view the robot cannot leave. The kitchen's fridge door, opened, cuts
 // off the cells in front of the fridge, where the views into it are; from there the door
 // cannot be closed (every pose is in its swing). lookahead, which reaches views through the
-// handle as the loop does, marks such a site (the fridge; on this first step also the
-// dishwasher, whose open door halves the kitchen) and ends every sequence there: what it
-// plans after such a site is planned before it.
+// handle as the loop does, marks such a site and ends every sequence there: what it plans
+// after such a site is planned before it. With all but the fridge and the sink seen, the plan
+// is the sink first, then the fridge.
 TEST(PlannerGl, LookaheadEndsItsSequencesWhereTheRobotCannotGoOn) {
   auto ctx = gpu::GlContext::Create();
   const World w = LoadWorld(std::string(ARTICOVER_SOURCE_DIR) + "/worlds/kitchen/kitchen.yaml");
   const int fridge = w.FindObject("fridge_door");
   ASSERT_GE(fridge, 0);
-  auto planner = MakePlanner("lookahead", w, ctx.get(), PlannerParams{});
-  const StepPlan step = planner->Plan(WorldState::Initial(w), CoverageState::Empty(w));
-  ASSERT_FALSE(step.stop) << step.stop_reason;
-  std::vector<std::string> pockets;  // site labels
-  std::string sequence;
-  const std::string prefix = "lookahead: the view of ", marker = " leaves the robot in a pocket";
-  for (const std::string& e : step.events) {
-    if (e.rfind(prefix, 0) == 0 && e.find(marker) != std::string::npos) {
-      pockets.push_back(e.substr(prefix.size(), e.find(marker) - prefix.size()));
+  CoverageState seen = CoverageState::Empty(w);
+  for (size_t r = 0; r < w.rois.size(); ++r) {
+    const std::string& name = w.rois[r].name;
+    if (name.rfind("fridge", 0) != 0 && name.rfind("sink", 0) != 0) {
+      seen.observed[r] = w.rois[r].texel_mask;
     }
+  }
+  // The robot stands at the fridge's handle: without the rule it would open the fridge first.
+  WorldState at_fridge = WorldState::Initial(w);
+  const std::vector<Pose2> handle = ManipulationPoses(w, at_fridge, fridge);
+  ASSERT_FALSE(handle.empty());
+  at_fridge.base = handle[0];
+  auto planner = MakePlanner("lookahead", w, ctx.get(), PlannerParams{});
+  const StepPlan step = planner->Plan(at_fridge, seen);
+  ASSERT_FALSE(step.stop) << step.stop_reason;
+  bool fridge_pocket = false;
+  std::string sequence;
+  const std::string pocket = "lookahead: the view of fridge_door leaves the robot in a pocket";
+  for (const std::string& e : step.events) {
+    fridge_pocket |= e.rfind(pocket, 0) == 0;
     if (e.find(", predicted U ") != std::string::npos) sequence = e;
   }
-  EXPECT_NE(std::find(pockets.begin(), pockets.end(), "fridge_door"), pockets.end());
+  EXPECT_TRUE(fridge_pocket);
   ASSERT_FALSE(sequence.empty());
-  int in_sequence = 0;
-  for (const std::string& label : pockets) {
-    const size_t at = sequence.find(": " + label + " (");
-    const size_t later = sequence.find("-> " + label + " (");
-    if (at == std::string::npos && later == std::string::npos) continue;
-    ++in_sequence;
-    const size_t from = at != std::string::npos ? at : later;
-    EXPECT_EQ(sequence.find(" -> ", from), std::string::npos)
-        << "nothing after " << label << ": " << sequence;
-  }
-  EXPECT_GT(in_sequence, 0) << "a pocket is planned last: " << sequence;
+  const size_t at = sequence.find(" -> fridge_door (");
+  ASSERT_NE(at, std::string::npos) << "the fridge follows another step: " << sequence;
+  EXPECT_EQ(sequence.find(" -> ", at + 4), std::string::npos) << "nothing after it: " << sequence;
+  EXPECT_NE(sequence.find(": sink_door_"), std::string::npos) << sequence;
   EXPECT_NE(step.chosen.objects, std::vector<int>{fridge}) << "the fridge is no first step";
 }
 

@@ -222,7 +222,7 @@ TEST(Navigation, CpuNavigatorMatchesTheManualPipeline) {
   AddObstacle(w, Box(Vec3(-0.1, -0.1, 0), Vec3(0.1, 0.1, 1), "pillar"));
   w.grid.resolution_m = 0.1;
   Navigator nav(nullptr, w);
-  const NavigationMaps m = nav.Compute(WorldState::Initial(w), {-0.85, -0.85});
+  const NavigationMaps m = nav.Compute(WorldState::Initial(w), {-0.55, -0.55});
   EXPECT_EQ(m.distance_backend, "cpu-edt");
   EXPECT_EQ(m.path_backend, "cpu-dial");
   EXPECT_FALSE(m.snapped);
@@ -239,6 +239,32 @@ TEST(Navigation, CpuNavigatorMatchesTheManualPipeline) {
   const NavigationMaps s = nav.Compute(WorldState::Initial(w), {0.35, 0.05}, SourceMode::kSnap);
   EXPECT_TRUE(s.snapped);
   EXPECT_TRUE(s.Reachable(s.paths.source));
+}
+
+// A wall just outside the floor is never rasterised (the grid covers the floor only): the
+// grid's edge stands in for it, so no cell within the footprint of the edge is passable.
+TEST(Navigation, TheFootprintStaysOnTheReachableRegion) {
+  World w = EmptyWorld();
+  w.reachable[0].region = AlignedBox2(Vec2(-1, -1), Vec2(1, 1));
+  AddObstacle(w, Box(Vec3(1.02, -1.1, 0), Vec3(1.12, 1.1, 2), "wall_east"));
+  w.grid.resolution_m = 0.05;
+  w.grid.inscribed_radius_m = 0.3;
+  Navigator nav(nullptr, w);
+  const NavigationMaps m = nav.Compute(WorldState::Initial(w), {0.0, 0.0});
+  const GridGeometry& g = m.geometry;
+  ASSERT_EQ(g.width, 40);
+  for (int x = 0; x < 40; ++x) EXPECT_EQ(m.occupancy.at(x, 20), 0) << x;  // wall not seen
+  for (int x = 0; x < 40; ++x) {
+    const int k = std::min(x + 1, 40 - x);  // cells to the ring outside
+    const bool passable = m.weights.cell_cost[size_t(g.Index(x, 20))] != kImpassable;
+    EXPECT_EQ(passable, k >= 6) << x;  // 6 cells: 0.30000000000000004 m > 0.3 m
+    EXPECT_EQ(m.Reachable(g.Index(x, 20)), k >= 6) << x;
+  }
+  // A start against the wall snaps inward, past the footprint's reach of the edge.
+  const NavigationMaps s = nav.Compute(WorldState::Initial(w), {0.97, 0.0}, SourceMode::kSnap);
+  EXPECT_TRUE(s.snapped);
+  EXPECT_EQ(s.source_cell.x(), 34);
+  EXPECT_THROW(nav.Compute(WorldState::Initial(w), {0.97, 0.0}), InputError);
 }
 
 TEST(UtilityComparisonTest, MetricsOnKnownMaps) {

@@ -30,7 +30,7 @@ namespace {
 
 using Masks = std::vector<std::vector<uint8_t>>;
 
-constexpr const char* kFormat = "articover-auto-world/1";
+constexpr const char* kFormat = "articover-auto-world/2";
 // A part closer than this above a surface rests on it or slides over it (UnderMovingParts).
 constexpr double kRestingGapM = 0.05;
 // A candidate triangle this close to the floor height is the floor.

@@ -354,7 +354,7 @@ namespace {
 
 using detail::Fnv;
 
-constexpr const char* kFormat = "articover-bound/2";
+constexpr const char* kFormat = "articover-bound/3";
 
 }  // namespace
 

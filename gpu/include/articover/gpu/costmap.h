@@ -71,10 +71,28 @@ class DistanceTransform {
 std::unique_ptr<DistanceTransform> MakeDistanceTransform(const std::string& name, GlContext* ctx,
                                                          double max_distance_m = 0.0);
 
+/// What lies beyond the grid's edge. A world's grid covers its reachable region and nothing
+/// more, so geometry beyond it (a wall just outside the floor) is never rasterised. kObstacle
+/// counts the edge as a ring of occupied cells just outside the grid: a cell k cells in from
+/// the edge (k = 1 for the outermost) is k * resolution from an obstacle, so the base's
+/// footprint stays within the reachable region. kOpen is Alg. 1 alone (nothing beyond the
+/// edge), for synthetic maps and the backends' own tests.
+enum class GridEdge { kOpen, kObstacle };
+
+/// The number of cells from (x, y) to the ring just outside the grid (1 on its outermost cells).
+int CellsToGridEdge(const GridGeometry& g, int x, int y);
+
+/// Lowers field.distance_m to the distance to the grid's edge (GridEdge::kObstacle) where that
+/// is nearer; nearest keeps naming the nearest occupied cell.
+void BoundByGridEdge(DistanceField* field);
+
 /// Costs from a distance field (CPU; cheap, exact). Where field.nearest holds a cell, the
 /// distance is recomputed in double from that cell's offset (see above), so every backend that
-/// finds the same nearest cells gets the same costs; elsewhere distance_m is used.
+/// finds the same nearest cells gets the same costs; elsewhere distance_m is used. With
+/// GridEdge::kObstacle the distance is also bounded by the grid's edge (BoundByGridEdge; the
+/// edge's offset is an integer number of cells, so costs stay exact).
 /// cost = nav2 / 252 for nav2 <= 252, +inf for 253 / 254.
-Costmap MakeCostmap(DistanceField field, const InflationParams& p, const std::string& backend);
+Costmap MakeCostmap(DistanceField field, const InflationParams& p, const std::string& backend,
+                    GridEdge edge = GridEdge::kOpen);
 
 }  // namespace articover::gpu
