@@ -63,7 +63,7 @@ constexpr int kConfirmPerSite = 3;          // cells of a site confirmed by the 
 constexpr double kNearObjectM = 2.0;        // coarse fallback: cells this close to the object
 constexpr double kMinLookFraction = 0.005;  // of the ROI texels: the least a plain view shows
 constexpr int kPreselectCells = 24;         // coarse fallback: cells the id cubes pick for it
-constexpr double kTrapFraction = 0.5;       // of the cells reachable now: less is a pocket
+constexpr double kTrapFraction = 0.6;       // of the cells reachable now: less is a pocket
 constexpr int kFallbackStrideFactor = 2;    // with id cubes: fallback cells this much sparser
 
 class Lookahead : public EnginePlanner {
