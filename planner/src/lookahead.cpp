@@ -417,22 +417,26 @@ Sequence Lookahead::Search(std::vector<Site>& sites) const {
         // Later steps open things: "move nothing" is a first step only, and no object moves
         // twice in a sequence. A site that moves an object where an earlier step put it (b
         // with a closed after a with a closed) stands for the rest of its moves, that object's
-        // cost already paid: its view is of that configuration.
+        // cost already paid: its view is of that configuration. It must open something the
+        // sequence has not: "c (closing b)" after c would count c's view twice.
         if (s.config.moved.empty() || !std::isfinite(s.first_value)) continue;
-        bool clash = false, anything_new = false;
+        bool clash = false, opens_new = false, opens = false, closes_new = false;
         double paid = 0.0;
         for (int j : s.config.moved) {
           const double target = s.config.articulation[size_t(j)];
+          const bool opening = target > engine_.state().articulation[size_t(j)];
+          opens |= opening;
           const auto it = q.targets.find(j);
           if (it == q.targets.end()) {
-            anything_new = true;
+            (opening ? opens_new : closes_new) = true;
           } else if (it->second == target) {
             paid += w.objects[size_t(j)].cost(engine_.state().articulation[size_t(j)], target);
           } else {
             clash = true;
           }
         }
-        if (clash || !anything_new) continue;
+        // A site that only closes (a closing that reveals a view) is new by what it closes.
+        if (clash || !(opens_new || (!opens && closes_new))) continue;
         const double v = StepValue(s, Vec2(last.base.x, last.base.y), paid);
         if (!std::isfinite(v)) continue;
         Sequence n = q;

@@ -249,18 +249,40 @@ TEST(Planner, LookaheadOpensWhatPaysOffOnlyWithItsNeighbours) {
     SCOPED_TRACE("step " + std::to_string(step));
     const StepPlan s = planner->Plan(state, seen);
     ASSERT_FALSE(s.stop) << s.stop_reason << "\n" << ToJson(s, w).dump(1);
-    ASSERT_EQ(s.chosen.objects.size(), 1u);
+    // One cupboard opened a step; another may be closed on the way (at the third step, the
+    // open b lengthens the way to c: closing it pays).
+    const WorldState next = After(state, s);
+    std::vector<int> opening;
+    for (int j : s.chosen.objects) {
+      if (next.articulation[size_t(j)] > state.articulation[size_t(j)]) opening.push_back(j);
+    }
+    ASSERT_EQ(opening.size(), 1u) << ToJson(s, w).dump(1);
     EXPECT_GT(s.chosen.ig_confirmed, 0);
+    // No sequence opens an object twice ("c -> c (closing b)" would count c's view twice).
+    for (const std::string& e : s.events) {
+      if (e.find(", predicted U ") == std::string::npos) continue;
+      std::set<std::string> first_words;
+      size_t at = e.find(": ") + 2;
+      int sites = 0;
+      for (;;) {
+        first_words.insert(e.substr(at, e.find(' ', at) - at));
+        ++sites;
+        const size_t arrow = e.find(" -> ", at);
+        if (arrow == std::string::npos) break;
+        at = arrow + 4;
+      }
+      EXPECT_EQ(int(first_words.size()), sites) << e;
+    }
     if (step == 0) {
       EXPECT_LT(s.chosen.utility, 0.0) << "the first step alone does not pay";
       bool sequence = false;
       for (const std::string& e : s.events) sequence |= e.find(" -> ") != std::string::npos;
       EXPECT_TRUE(sequence) << ToJson(s, w).dump(1);
     }
-    opened.insert(s.chosen.objects[0]);
-    state = After(state, s);
+    opened.insert(opening[0]);
+    state = next;
     // The view saw the opened cupboard's back wall (cupboard i holds ROI i).
-    seen.observed[size_t(s.chosen.objects[0])] = w.rois[size_t(s.chosen.objects[0])].texel_mask;
+    seen.observed[size_t(opening[0])] = w.rois[size_t(opening[0])].texel_mask;
   }
   EXPECT_EQ(opened.size(), 3u) << "every cupboard opened, each once";
   // Everything seen: nothing is left to gain.
