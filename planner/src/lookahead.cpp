@@ -103,7 +103,8 @@ class Lookahead : public EnginePlanner {
   double FirstStepValue(Site& s);
   bool Traps(const ConfigMaps& m, const Candidate& view, StepPlan* plan);
   double StepValue(const Site& s, const Vec2& from, double paid) const;
-  Sequence Search(std::vector<Site>& sites) const;
+  Sequence Search(std::vector<Site>& sites, bool pocket_first) const;
+  Sequence SearchPocketsLast(std::vector<Site>& sites) const;
   std::string Describe(const Sequence& q, const std::vector<Site>& sites) const;
 
   std::map<std::string, SiteMemo> memo_;
@@ -381,7 +382,7 @@ double Lookahead::StepValue(const Site& s, const Vec2& from, double paid) const 
          engine_.world().costs.beta * c.total();
 }
 
-Sequence Lookahead::Search(std::vector<Site>& sites) const {
+Sequence Lookahead::Search(std::vector<Site>& sites, bool pocket_first) const {
   const PlannerParams& p = engine_.params();
   const World& w = engine_.world();
   std::vector<Sequence> beam, all;
@@ -390,6 +391,7 @@ Sequence Lookahead::Search(std::vector<Site>& sites) const {
   const double min_look = kMinLookFraction * double(engine_.world().TotalRoiTexels());
   for (int i = 0; i < int(sites.size()); ++i) {
     if (!std::isfinite(sites[i].first_value)) continue;
+    if (!pocket_first && sites[i].memo->traps) continue;
     if (sites[i].config.moved.empty() && double(sites[i].memo->best.ig_confirmed) < min_look) {
       continue;
     }
@@ -420,6 +422,7 @@ Sequence Lookahead::Search(std::vector<Site>& sites) const {
         // cost already paid: its view is of that configuration. It must open something the
         // sequence has not: "c (closing b)" after c would count c's view twice.
         if (s.config.moved.empty() || !std::isfinite(s.first_value)) continue;
+        if (!pocket_first && s.memo->traps) continue;
         bool clash = false, opens_new = false, opens = false, closes_new = false;
         double paid = 0.0;
         for (int j : s.config.moved) {
@@ -450,6 +453,14 @@ Sequence Lookahead::Search(std::vector<Site>& sites) const {
   }
   if (all.empty()) return {};
   return *std::min_element(all.begin(), all.end(), better);
+}
+
+// A pocket's view cuts the robot off from every site outside it. Sequences with no pocket are
+// searched first; only when none of them pays are pockets searched too (nothing follows one).
+Sequence Lookahead::SearchPocketsLast(std::vector<Site>& sites) const {
+  Sequence q = Search(sites, false);
+  if (!q.sites.empty() && q.value >= 0.0) return q;
+  return Search(sites, true);
 }
 
 std::string Lookahead::Describe(const Sequence& q, const std::vector<Site>& sites) const {
@@ -486,7 +497,7 @@ std::vector<Candidate> Lookahead::Candidates(const WorldState&, StepPlan* plan) 
   Sequence best;
   for (size_t round = 0; round <= sites.size(); ++round) {
     for (Site& s : sites) s.first_value = FirstStepValue(s);
-    best = Search(sites);
+    best = SearchPocketsLast(sites);
     bool stale = false;
     for (int i : best.sites) {
       Site& s = sites[size_t(i)];

@@ -198,40 +198,56 @@ TEST(PlannerGl, ClosesAnOpenObjectInTheWayOfAnOpening) {
 // handle as the loop does, marks such a site and ends every sequence there: what it plans
 // after such a site is planned before it. With all but the fridge and the sink seen, the plan
 // is the sink first, then the fridge.
-TEST(PlannerGl, LookaheadEndsItsSequencesWhereTheRobotCannotGoOn) {
+// Everything but the fridge and the sink (and, with `sink_seen`, the sink too) already seen; the
+// robot at the fridge's handle.
+StepPlan PlanAtTheFridge(const World& w, gpu::GlContext* ctx, bool sink_seen) {
+  CoverageState seen = CoverageState::Empty(w);
+  for (size_t r = 0; r < w.rois.size(); ++r) {
+    const std::string& name = w.rois[r].name;
+    if (name.rfind("fridge", 0) != 0 && (sink_seen || name.rfind("sink", 0) != 0)) {
+      seen.observed[r] = w.rois[r].texel_mask;
+    }
+  }
+  WorldState at_fridge = WorldState::Initial(w);
+  const std::vector<Pose2> handle = ManipulationPoses(w, at_fridge, w.FindObject("fridge_door"));
+  if (!handle.empty()) at_fridge.base = handle[0];
+  auto planner = MakePlanner("lookahead", w, ctx, PlannerParams{});
+  return planner->Plan(at_fridge, seen);
+}
+
+std::string PredictedSequence(const StepPlan& step) {
+  for (const std::string& e : step.events) {
+    if (e.find(", predicted U ") != std::string::npos) return e;
+  }
+  return "";
+}
+
+// The open fridge door walls the robot into a pocket from which it cannot close the door: the
+// sink is seen first (no sequence goes through the pocket while another pays), the fridge when
+// nothing else is left. Without the pocket rule the fridge, at the robot's feet, came first.
+TEST(PlannerGl, LookaheadLeavesAPocketForLast) {
   auto ctx = gpu::GlContext::Create();
   const World w = LoadWorld(std::string(ARTICOVER_SOURCE_DIR) + "/worlds/kitchen/kitchen.yaml");
   const int fridge = w.FindObject("fridge_door");
   ASSERT_GE(fridge, 0);
-  CoverageState seen = CoverageState::Empty(w);
-  for (size_t r = 0; r < w.rois.size(); ++r) {
-    const std::string& name = w.rois[r].name;
-    if (name.rfind("fridge", 0) != 0 && name.rfind("sink", 0) != 0) {
-      seen.observed[r] = w.rois[r].texel_mask;
-    }
-  }
-  // The robot stands at the fridge's handle: without the rule it would open the fridge first.
-  WorldState at_fridge = WorldState::Initial(w);
-  const std::vector<Pose2> handle = ManipulationPoses(w, at_fridge, fridge);
-  ASSERT_FALSE(handle.empty());
-  at_fridge.base = handle[0];
-  auto planner = MakePlanner("lookahead", w, ctx.get(), PlannerParams{});
-  const StepPlan step = planner->Plan(at_fridge, seen);
+  ASSERT_FALSE(ManipulationPoses(w, WorldState::Initial(w), fridge).empty());
+  const StepPlan step = PlanAtTheFridge(w, ctx.get(), false);
   ASSERT_FALSE(step.stop) << step.stop_reason;
   bool fridge_pocket = false;
-  std::string sequence;
   const std::string pocket = "lookahead: the view of fridge_door leaves the robot in a pocket";
-  for (const std::string& e : step.events) {
-    fridge_pocket |= e.rfind(pocket, 0) == 0;
-    if (e.find(", predicted U ") != std::string::npos) sequence = e;
-  }
+  for (const std::string& e : step.events) fridge_pocket |= e.rfind(pocket, 0) == 0;
   EXPECT_TRUE(fridge_pocket);
+  const std::string sequence = PredictedSequence(step);
   ASSERT_FALSE(sequence.empty());
-  const size_t at = sequence.find(" -> fridge_door (");
-  ASSERT_NE(at, std::string::npos) << "the fridge follows another step: " << sequence;
-  EXPECT_EQ(sequence.find(" -> ", at + 4), std::string::npos) << "nothing after it: " << sequence;
+  EXPECT_EQ(sequence.find("fridge_door ("), std::string::npos) << sequence;
   EXPECT_NE(sequence.find(": sink_door_"), std::string::npos) << sequence;
   EXPECT_NE(step.chosen.objects, std::vector<int>{fridge}) << "the fridge is no first step";
+
+  const StepPlan last = PlanAtTheFridge(w, ctx.get(), true);
+  ASSERT_FALSE(last.stop) << last.stop_reason;
+  EXPECT_EQ(PredictedSequence(last).rfind("lookahead: fridge_door (", 0), 0u)
+      << PredictedSequence(last);
+  EXPECT_EQ(last.chosen.objects, std::vector<int>{fridge});
 }
 
 }  // namespace
