@@ -16,6 +16,7 @@
 // utility map promises one, else the id-cube estimate of its fallback cells, which is confirmed
 // only once the site is part of the best sequence.
 #include <algorithm>
+#include <array>
 #include <map>
 #include <memory>
 #include <numeric>
@@ -103,12 +104,16 @@ class Lookahead : public EnginePlanner {
   double FirstStepValue(Site& s);
   bool Traps(const ConfigMaps& m, const Candidate& view, StepPlan* plan);
   double StepValue(const Site& s, const Vec2& from, double paid) const;
-  Sequence Search(std::vector<Site>& sites, bool pocket_first) const;
-  Sequence SearchPocketsLast(std::vector<Site>& sites) const;
+  Sequence Search(std::vector<Site>& sites, bool pocket_first);
+  Sequence SearchPocketsLast(std::vector<Site>& sites);
+  bool RunsIntoEarlierSteps(const Sequence& q, const Site& s);
   std::string Describe(const Sequence& q, const std::vector<Site>& sites) const;
 
   std::map<std::string, SiteMemo> memo_;
   std::map<std::vector<double>, int64_t> reachable_now_;  // by articulation and base
+  // RunsIntoEarlierSteps: whether object a's motion between two openings runs into object b at
+  // an opening, by (a, from, to, b, at); the two objects' geometry alone decides, so kept.
+  std::map<std::array<double, 5>, bool> runs_into_;
   int memo_evaluated_ = 0;
   std::string stop_reason_;
 };
@@ -382,7 +387,7 @@ double Lookahead::StepValue(const Site& s, const Vec2& from, double paid) const 
          engine_.world().costs.beta * c.total();
 }
 
-Sequence Lookahead::Search(std::vector<Site>& sites, bool pocket_first) const {
+Sequence Lookahead::Search(std::vector<Site>& sites, bool pocket_first) {
   const PlannerParams& p = engine_.params();
   const World& w = engine_.world();
   std::vector<Sequence> beam, all;
@@ -441,7 +446,7 @@ Sequence Lookahead::Search(std::vector<Site>& sites, bool pocket_first) const {
         // A site that only closes (a closing that reveals a view) is new by what it closes.
         if (clash || !(opens_new || (!opens && closes_new))) continue;
         const double v = StepValue(s, Vec2(last.base.x, last.base.y), paid);
-        if (!std::isfinite(v)) continue;
+        if (!std::isfinite(v) || RunsIntoEarlierSteps(q, s)) continue;
         Sequence n = q;
         n.sites.push_back(i);
         for (int j : s.config.moved) n.targets[j] = s.config.articulation[size_t(j)];
@@ -455,9 +460,35 @@ Sequence Lookahead::Search(std::vector<Site>& sites, bool pocket_first) const {
   return *std::min_element(all.begin(), all.end(), better);
 }
 
+// Whether an opening of s runs into an object an earlier step of q opened (and s leaves where it
+// is): a drawer opened first stops the fridge door that a later step opens in full, and that
+// step's view is never taken. (s's configuration was checked against the state now only.)
+bool Lookahead::RunsIntoEarlierSteps(const Sequence& q, const Site& s) {
+  const WorldState& now = engine_.state();
+  for (int k : s.config.moved) {
+    const double from = now.articulation[size_t(k)], to = s.config.articulation[size_t(k)];
+    if (to <= from) continue;
+    for (const auto& [j, at] : q.targets) {
+      if (at <= now.articulation[size_t(j)]) continue;
+      if (std::find(s.config.moved.begin(), s.config.moved.end(), j) != s.config.moved.end()) {
+        continue;
+      }
+      const std::array<double, 5> key{double(k), from, to, double(j), at};
+      auto it = runs_into_.find(key);
+      if (it == runs_into_.end()) {
+        WorldState base = now;
+        base.articulation[size_t(j)] = at;
+        it = runs_into_.emplace(key, Collisions().Collide(base, k, to, j, at)).first;
+      }
+      if (it->second) return true;
+    }
+  }
+  return false;
+}
+
 // A pocket's view cuts the robot off from every site outside it. Sequences with no pocket are
 // searched first; only when none of them pays are pockets searched too (nothing follows one).
-Sequence Lookahead::SearchPocketsLast(std::vector<Site>& sites) const {
+Sequence Lookahead::SearchPocketsLast(std::vector<Site>& sites) {
   Sequence q = Search(sites, false);
   if (!q.sites.empty() && q.value >= 0.0) return q;
   return Search(sites, true);

@@ -192,12 +192,39 @@ TEST(PlannerGl, ClosesAnOpenObjectInTheWayOfAnOpening) {
   }
 }
 
+// lookahead's event naming the best sequence of a step.
+std::string PredictedSequence(const StepPlan& step) {
+  for (const std::string& e : step.events) {
+    if (e.find(", predicted U ") != std::string::npos) return e;
+  }
+  return "";
+}
+
+// Two sliding doors that collide when both are open (as above), both closed: a sequence that
+// opens one and then the other would plan the second opening in full, where the simulation
+// stops it at the first door and its view is never taken. lookahead plans no such sequence.
+TEST(PlannerGl, LookaheadPlansNoOpeningThatAnEarlierStepBlocks) {
+  auto ctx = gpu::GlContext::Create();
+  World w = testing::PlannerWorld();
+  w.robot.initial_pose = Pose2{-0.6, 0.0, 0.0};
+  testing::AddCupboard(w, +1.0, "left", 40.0, true, -0.7, 1.0);
+  testing::AddCupboard(w, +1.0, "right", 40.0, true, 0.7, -1.0);
+  PlannerParams p = CoarseGlesParams();
+  p.lookahead_horizon = 2;
+  auto planner = MakePlanner("lookahead", w, ctx.get(), p);
+  const StepPlan step = planner->Plan(WorldState::Initial(w), CoverageState::Empty(w));
+  ASSERT_FALSE(step.stop) << step.stop_reason;
+  const std::string sequence = PredictedSequence(step);
+  ASSERT_FALSE(sequence.empty());
+  const bool both = sequence.find("left (") != std::string::npos &&
+                    sequence.find("right (") != std::string::npos;
+  EXPECT_FALSE(both) << sequence;
+}
+
 // Beyond the paper: a view the robot cannot leave. The kitchen's fridge door, opened, cuts
 // off the cells in front of the fridge, where the views into it are; from there the door
 // cannot be closed (every pose is in its swing). lookahead, which reaches views through the
-// handle as the loop does, marks such a site and ends every sequence there: what it plans
-// after such a site is planned before it. With all but the fridge and the sink seen, the plan
-// is the sink first, then the fridge.
+// handle as the loop does, marks such a site a pocket and leaves it for last.
 // Everything but the fridge and the sink (and, with `sink_seen`, the sink too) already seen; the
 // robot at the fridge's handle.
 StepPlan PlanAtTheFridge(const World& w, gpu::GlContext* ctx, bool sink_seen) {
@@ -213,13 +240,6 @@ StepPlan PlanAtTheFridge(const World& w, gpu::GlContext* ctx, bool sink_seen) {
   if (!handle.empty()) at_fridge.base = handle[0];
   auto planner = MakePlanner("lookahead", w, ctx, PlannerParams{});
   return planner->Plan(at_fridge, seen);
-}
-
-std::string PredictedSequence(const StepPlan& step) {
-  for (const std::string& e : step.events) {
-    if (e.find(", predicted U ") != std::string::npos) return e;
-  }
-  return "";
 }
 
 // The open fridge door walls the robot into a pocket from which it cannot close the door: the
