@@ -216,8 +216,8 @@ TEST(PlannerGl, LookaheadPlansNoOpeningThatAnEarlierStepBlocks) {
   ASSERT_FALSE(step.stop) << step.stop_reason;
   const std::string sequence = PredictedSequence(step);
   ASSERT_FALSE(sequence.empty());
-  const bool both = sequence.find("left (") != std::string::npos &&
-                    sequence.find("right (") != std::string::npos;
+  const bool both =
+      sequence.find("left (") != std::string::npos && sequence.find("right (") != std::string::npos;
   EXPECT_FALSE(both) << sequence;
 }
 
