@@ -487,10 +487,17 @@ bool Lookahead::RunsIntoEarlierSteps(const Sequence& q, const Site& s) {
 }
 
 // A pocket's view cuts the robot off from every site outside it. Sequences with no pocket are
-// searched first; only when none of them pays are pockets searched too (nothing follows one).
+// searched first; only when none of them pays, or its first step would gain too little to count
+// as progress (min_view_gain_fraction: the loop would stop before the pocket's turn), are
+// pockets searched too (nothing follows one).
 Sequence Lookahead::SearchPocketsLast(std::vector<Site>& sites) {
   Sequence q = Search(sites, false);
-  if (!q.sites.empty() && q.value >= 0.0) return q;
+  const double least =
+      engine_.params().min_view_gain_fraction * double(engine_.world().TotalRoiTexels());
+  if (!q.sites.empty() && q.value >= 0.0 &&
+      double(sites[size_t(q.sites.front())].memo->best.ig_confirmed) > least) {
+    return q;
+  }
   return Search(sites, true);
 }
 
