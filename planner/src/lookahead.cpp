@@ -50,6 +50,7 @@ struct Site {
   bool map_empty = false;
   std::vector<int> fallback_cells;
   std::vector<double> quick;
+  std::vector<std::pair<double, int>> ranked;  // the cells its best view was confirmed from
 };
 
 struct Sequence {
@@ -97,7 +98,10 @@ class Lookahead : public EnginePlanner {
   void AddSiblingClosings(std::vector<Configuration>* configs) const;
   void Evaluate(Site& s, bool confirm, StepPlan* plan);
   std::vector<std::pair<double, int>> MapRanking(ConfigMaps& m, StepPlan* plan);
-  std::vector<Candidate> Confirmed(ConfigMaps& m, std::vector<std::pair<double, int>> ranked);
+  std::vector<Candidate> Confirmed(ConfigMaps& m, std::vector<std::pair<double, int>>* ranked,
+                                   int skip, int count);
+  void KeepBest(Site& s, const std::vector<Candidate>& confirmed) const;
+  void RefineFirstStep(Site& s, StepPlan* plan);
   void FallbackCells(ConfigMaps& m, Site& s);
   bool EstimatedBound(ConfigMaps& m, const Site& s, Candidate* bound);
   std::vector<std::pair<double, int>> CoarseRanking(ConfigMaps& m, const Site& s);
@@ -197,7 +201,8 @@ void Lookahead::Evaluate(Site& s, bool confirm, StepPlan* plan) {
   s.memo->reached = true;
   std::vector<Candidate> confirmed;
   if (!again) {
-    confirmed = Confirmed(m, MapRanking(m, plan));
+    s.ranked = MapRanking(m, plan);
+    confirmed = Confirmed(m, &s.ranked, 0, kConfirmPerSite);
     bool gain = false;
     for (const Candidate& c : confirmed) gain |= c.ig_confirmed > 0;
     s.map_empty = !gain;
@@ -211,14 +216,10 @@ void Lookahead::Evaluate(Site& s, bool confirm, StepPlan* plan) {
       engine_.AddTiming("plan/lookahead/evaluate", engine_.Ms(t0));
       return;
     }
-    confirmed = Confirmed(m, CoarseRanking(m, s));
+    s.ranked = CoarseRanking(m, s);
+    confirmed = Confirmed(m, &s.ranked, 0, kConfirmPerSite);
   }
-  for (const Candidate& c : confirmed) {
-    if (c.ig_confirmed > s.memo->best.ig_confirmed ||
-        (c.ig_confirmed == s.memo->best.ig_confirmed && c.utility > s.memo->best.utility)) {
-      s.memo->best = c;
-    }
-  }
+  KeepBest(s, confirmed);
   if (s.memo->best.ig_confirmed > 0 && !s.config.moved.empty()) {
     s.memo->traps = Traps(m, s.memo->best, plan);
   }
@@ -274,19 +275,56 @@ bool Lookahead::Traps(const ConfigMaps& m, const Candidate& view, StepPlan* plan
   return true;
 }
 
+// Sorts `ranked` best first and confirms its entries [skip, skip + count) by Alg. 4.
 std::vector<Candidate> Lookahead::Confirmed(ConfigMaps& m,
-                                            std::vector<std::pair<double, int>> ranked) {
-  std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) {
+                                            std::vector<std::pair<double, int>>* ranked, int skip,
+                                            int count) {
+  std::stable_sort(ranked->begin(), ranked->end(), [](const auto& a, const auto& b) {
     if (a.first != b.first) return a.first > b.first;
     return a.second < b.second;
   });
   std::vector<std::pair<ConfigMaps*, int>> items;
-  for (size_t i = 0; i < ranked.size() && int(i) < kConfirmPerSite; ++i) {
-    items.emplace_back(&m, ranked[i].second);
-  }
+  const size_t end = std::min(ranked->size(), size_t(skip + count));
+  for (size_t i = size_t(skip); i < end; ++i) items.emplace_back(&m, (*ranked)[i].second);
   std::vector<Candidate> out = engine_.ConfirmMany(items);
-  for (size_t i = 0; i < out.size(); ++i) out[i].ig_estimated = ranked[i].first;
+  for (size_t i = 0; i < out.size(); ++i) out[i].ig_estimated = (*ranked)[size_t(skip) + i].first;
   return out;
+}
+
+// A site's view: the one that shows most, at equal gain the one of higher utility.
+void Lookahead::KeepBest(Site& s, const std::vector<Candidate>& confirmed) const {
+  for (const Candidate& c : confirmed) {
+    if (c.ig_confirmed > s.memo->best.ig_confirmed ||
+        (c.ig_confirmed == s.memo->best.ig_confirmed && c.utility > s.memo->best.utility)) {
+      s.memo->best = c;
+    }
+  }
+}
+
+// The step taken is confirmed from as many cells as greedy-panorama confirms (top_cells): the
+// search ranks sites by kConfirmPerSite cells each, which orders them, but the view of the step
+// taken would be poorer than greedy's (on the cupboard world 4,727 texels where greedy's view
+// shows 5,142, and a second look follows). A better view is kept only if it leaves the robot
+// free where the site's own view did.
+void Lookahead::RefineFirstStep(Site& s, StepPlan* plan) {
+  const int top = engine_.params().top_cells;
+  if (!s.fresh || top <= kConfirmPerSite || int(s.ranked.size()) <= kConfirmPerSite) return;
+  ConfigMaps& m = engine_.Maps(s.config);
+  const SiteMemo before = *s.memo;
+  KeepBest(s, Confirmed(m, &s.ranked, kConfirmPerSite, top - kConfirmPerSite));
+  if (s.memo->best.ig_confirmed == before.best.ig_confirmed) return;
+  if (!s.config.moved.empty()) {
+    StepPlan scratch;  // its pocket events would be of a view perhaps not taken
+    s.memo->traps = Traps(m, s.memo->best, &scratch);
+    if (s.memo->traps && !before.traps) {
+      *s.memo = before;
+      return;
+    }
+  }
+  plan->events.push_back("lookahead: the step's view, confirmed at the " + std::to_string(top) +
+                         " best cells of " + s.config.label + ": " +
+                         std::to_string(before.best.ig_confirmed) + " -> " +
+                         std::to_string(s.memo->best.ig_confirmed) + " texels");
 }
 
 // The fallback's cells: every exhaustive_stride_cells-th cell (with id cubes, whose estimates
@@ -520,7 +558,10 @@ std::vector<Candidate> Lookahead::Candidates(const WorldState&, StepPlan* plan) 
   // step (closing configurations appear in numbers once doors are open); the others wait.
   const bool first_step = memo_evaluated_ == 0;
   for (Site& s : sites) {
-    const bool unknown = !s.memo->evaluated;
+    // A view the robot no longer reaches (a door opened since stands there, or cuts the way)
+    // says nothing of the site's other views: the site is evaluated again, as an unknown one.
+    const bool unknown = !s.memo->evaluated ||
+                         (s.memo->best.ig_confirmed > 0 && !std::isfinite(FirstStepValue(s)));
     if (unknown && !first_step && fresh_new >= engine_.params().lookahead_beam) continue;
     // "Move nothing" changes with every view: evaluated every step.
     if (unknown || s.config.moved.empty()) {
@@ -570,6 +611,7 @@ std::vector<Candidate> Lookahead::Candidates(const WorldState&, StepPlan* plan) 
   // The horizon rule decided: the first step is taken even when its own U is negative.
   must_step_ = horizon || !p.stop_on_negative_utility;
   Site& first = sites[size_t(best.sites.front())];
+  RefineFirstStep(first, plan);
   ConfigMaps& m = engine_.Maps(first.config);
   const Candidate& b = first.memo->best;
   const Eigen::Vector2i c = m.nav.geometry.CellOf(Vec2(b.base.x, b.base.y));

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "articover/gpu/context.h"
+#include "articover/gpu/info_gain.h"
 #include "articover/planner/planner.h"
 #include "articover/sim/loader.h"
 #include "articover/sim/physics.h"
@@ -66,6 +67,65 @@ TEST(PlannerGl, CupboardWorldOpensTheSlidingDoorFromTheUtilityMap) {
   for (const std::string& e : s.events) EXPECT_EQ(e.find("falling back"), std::string::npos) << e;
   EXPECT_GE(s.path_length_m, 0.0);
   EXPECT_GT(s.grid_path_length_m, 0.0);
+}
+
+// Each planner's decisions on w, step by step: the step executed exactly (no physics) and its
+// view observed by the GLES Alg. 4 at the planner's resolution; the objects and mode of every
+// step, then "stop".
+std::vector<std::string> GlDecisions(const World& w, gpu::GlContext* ctx, const std::string& name,
+                                     const PlannerParams& p) {
+  auto planner = MakePlanner(name, w, ctx, p);
+  gpu::InfoGainParams ig;
+  ig.width_px = p.ig_width_px;
+  ig.height_px = p.ig_height_px;
+  gpu::InfoGain observe(*ctx, w, ig);
+  WorldState state = WorldState::Initial(w);
+  std::vector<std::string> out;
+  for (int step = 0; step < 6; ++step) {
+    const StepPlan s = planner->Plan(state, observe.Coverage());
+    if (s.stop) {
+      out.push_back("stop");
+      break;
+    }
+    std::string d = s.chosen.mode;
+    for (int j : s.chosen.objects) d += " " + w.objects[size_t(j)].name;
+    out.push_back(d);
+    state.articulation = s.chosen.articulation;
+    state.base = s.chosen.base;
+    state.camera_height_m = s.chosen.camera_height_m;
+    state.camera_pan_rad = s.chosen.camera_yaw_rad - s.chosen.base.yaw;
+    state.camera_tilt_rad = s.chosen.camera_pitch_rad;
+    observe.SetState(state);
+    observe.Commit(CameraPose(state));
+  }
+  return out;
+}
+
+// With a horizon of one step and views priced from the base, lookahead is the greedy rule: on
+// the cupboard world and on three cupboards along a wall, the last too expensive to open, it
+// makes greedy-panorama's decisions, the stop included, with views observed as they render.
+TEST(PlannerGl, LookaheadWithHorizonOneMakesGreedyPanoramasDecisions) {
+  auto ctx = gpu::GlContext::Create();
+  World wall = testing::PlannerWorld();
+  wall.robot.initial_pose = Pose2{0.3, -1.6, 0.0};
+  testing::AddCupboard(wall, +1.0, "a", 20.0, true, -1.0, -1.0);
+  testing::AddCupboard(wall, +1.0, "b", 20.0, true, 0.0, 1.0);
+  testing::AddCupboard(wall, +1.0, "c", 20.0, true, 1.4, 1.0);
+  wall.objects[0].cost.fixed = 0.3;
+  wall.objects[1].cost.fixed = 0.1;
+  wall.objects[2].cost.fixed = 100.0;
+  const World cupboard =
+      LoadWorld(std::string(ARTICOVER_SOURCE_DIR) + "/worlds/cupboard/cupboard.yaml");
+  for (const World* w : std::vector<const World*>{&cupboard, &wall}) {
+    SCOPED_TRACE(w->name);
+    PlannerParams p = CoarseGlesParams();
+    const std::vector<std::string> greedy = GlDecisions(*w, ctx.get(), "greedy-panorama", p);
+    ASSERT_GE(greedy.size(), 2u) << ::testing::PrintToString(greedy);
+    EXPECT_EQ(greedy.back(), "stop");
+    p.lookahead_route = "base";
+    p.lookahead_horizon = 1;
+    EXPECT_EQ(GlDecisions(*w, ctx.get(), "lookahead", p), greedy);
+  }
 }
 
 // Beyond the paper: pairs. Two cupboards side by side, both visible from one viewpoint, doors
