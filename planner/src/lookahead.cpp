@@ -560,8 +560,8 @@ std::vector<Candidate> Lookahead::Candidates(const WorldState&, StepPlan* plan) 
   for (Site& s : sites) {
     // A view the robot no longer reaches (a door opened since stands there, or cuts the way)
     // says nothing of the site's other views: the site is evaluated again, as an unknown one.
-    const bool unknown = !s.memo->evaluated ||
-                         (s.memo->best.ig_confirmed > 0 && !std::isfinite(FirstStepValue(s)));
+    const bool unknown =
+        !s.memo->evaluated || (s.memo->best.ig_confirmed > 0 && !std::isfinite(FirstStepValue(s)));
     if (unknown && !first_step && fresh_new >= engine_.params().lookahead_beam) continue;
     // "Move nothing" changes with every view: evaluated every step.
     if (unknown || s.config.moved.empty()) {
