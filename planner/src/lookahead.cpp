@@ -203,14 +203,19 @@ void Lookahead::Evaluate(Site& s, bool confirm, StepPlan* plan) {
   if (!again) {
     s.ranked = MapRanking(m, plan);
     confirmed = Confirmed(m, &s.ranked, 0, kConfirmPerSite);
-    bool gain = false;
-    for (const Candidate& c : confirmed) gain |= c.ig_confirmed > 0;
-    s.map_empty = !gain;
+    int64_t gain = 0;
+    for (const Candidate& c : confirmed) gain = std::max(gain, c.ig_confirmed);
+    // "Move nothing" searches the cells too when its map shows less than a plain view must:
+    // the maps come from panoramas at the opening edges and miss views into what is open.
+    const double min_look = kMinLookFraction * double(engine_.world().TotalRoiTexels());
+    s.map_empty = gain <= 0 || (s.config.moved.empty() && double(gain) < min_look);
   }
   if (s.map_empty) {
+    KeepBest(s, confirmed);  // the map's views where they show something ("move nothing")
     if (!again) FallbackCells(m, s);
     Candidate bound;
-    if (!confirm && EstimatedBound(m, s, &bound)) {
+    if (!confirm && EstimatedBound(m, s, &bound) &&
+        (s.memo->best.ig_confirmed <= 0 || bound.ig_confirmed > s.memo->best.ig_confirmed)) {
       s.memo->best = bound;
       s.fresh = false;
       engine_.AddTiming("plan/lookahead/evaluate", engine_.Ms(t0));
