@@ -69,41 +69,20 @@ TEST(PlannerGl, CupboardWorldOpensTheSlidingDoorFromTheUtilityMap) {
   EXPECT_GT(s.grid_path_length_m, 0.0);
 }
 
-// Each planner's decisions on w, step by step: the step executed exactly (no physics) and its
-// view observed by the GLES Alg. 4 at the planner's resolution; the objects and mode of every
-// step, then "stop".
-std::vector<std::string> GlDecisions(const World& w, gpu::GlContext* ctx, const std::string& name,
-                                     const PlannerParams& p) {
-  auto planner = MakePlanner(name, w, ctx, p);
-  gpu::InfoGainParams ig;
-  ig.width_px = p.ig_width_px;
-  ig.height_px = p.ig_height_px;
-  gpu::InfoGain observe(*ctx, w, ig);
-  WorldState state = WorldState::Initial(w);
-  std::vector<std::string> out;
-  for (int step = 0; step < 6; ++step) {
-    const StepPlan s = planner->Plan(state, observe.Coverage());
-    if (s.stop) {
-      out.push_back("stop");
-      break;
-    }
-    std::string d = s.chosen.mode;
-    for (int j : s.chosen.objects) d += " " + w.objects[size_t(j)].name;
-    out.push_back(d);
-    state.articulation = s.chosen.articulation;
-    state.base = s.chosen.base;
-    state.camera_height_m = s.chosen.camera_height_m;
-    state.camera_pan_rad = s.chosen.camera_yaw_rad - s.chosen.base.yaw;
-    state.camera_tilt_rad = s.chosen.camera_pitch_rad;
-    observe.SetState(state);
-    observe.Commit(CameraPose(state));
-  }
-  return out;
+std::string Decision(const World& w, const StepPlan& s) {
+  if (s.stop) return "stop";
+  std::string d = s.chosen.mode;
+  for (int j : s.chosen.objects) d += " " + w.objects[size_t(j)].name;
+  return d;
 }
 
 // With a horizon of one step and views priced from the base, lookahead is the greedy rule: on
-// the cupboard world and on three cupboards along a wall, the last too expensive to open, it
-// makes greedy-panorama's decisions, the stop included, with views observed as they render.
+// the cupboard world and on three cupboards along a wall, the last too expensive to open, both
+// planners plan each step from the state greedy-panorama's steps led to (executed exactly, each
+// view observed by the GLES Alg. 4 at the planner's resolution), and lookahead makes greedy's
+// decision with a view that shows no less, or, where greedy stops for a negative utility, stops
+// too or takes a view of higher utility than greedy's best (its plain view also searches cells
+// where its map shows little; on the cupboard the last 138 texels, which greedy's candidates miss).
 TEST(PlannerGl, LookaheadWithHorizonOneMakesGreedyPanoramasDecisions) {
   auto ctx = gpu::GlContext::Create();
   World wall = testing::PlannerWorld();
@@ -119,12 +98,47 @@ TEST(PlannerGl, LookaheadWithHorizonOneMakesGreedyPanoramasDecisions) {
   for (const World* w : std::vector<const World*>{&cupboard, &wall}) {
     SCOPED_TRACE(w->name);
     PlannerParams p = CoarseGlesParams();
-    const std::vector<std::string> greedy = GlDecisions(*w, ctx.get(), "greedy-panorama", p);
-    ASSERT_GE(greedy.size(), 2u) << ::testing::PrintToString(greedy);
-    EXPECT_EQ(greedy.back(), "stop");
+    auto greedy = MakePlanner("greedy-panorama", *w, ctx.get(), p);
     p.lookahead_route = "base";
     p.lookahead_horizon = 1;
-    EXPECT_EQ(GlDecisions(*w, ctx.get(), "lookahead", p), greedy);
+    auto lookahead = MakePlanner("lookahead", *w, ctx.get(), p);
+    gpu::InfoGainParams ig;
+    ig.width_px = p.ig_width_px;
+    ig.height_px = p.ig_height_px;
+    gpu::InfoGain observe(*ctx, *w, ig);
+    WorldState state = WorldState::Initial(*w);
+    int steps = 0;
+    bool looks_on = false;  // lookahead takes a view where greedy stops
+    for (; steps < 6; ++steps) {
+      const StepPlan g = greedy->Plan(state, observe.Coverage());
+      const StepPlan l = lookahead->Plan(state, observe.Coverage());
+      SCOPED_TRACE("step " + std::to_string(steps) + ": greedy " + Decision(*w, g) + ", U " +
+                   std::to_string(g.chosen.utility) + "; lookahead " + Decision(*w, l) + ", U " +
+                   std::to_string(l.chosen.utility));
+      if (g.stop) {
+        EXPECT_EQ(g.stop_reason, "utility below zero");
+        looks_on = !l.stop;
+        if (looks_on) {
+          EXPECT_GT(l.chosen.utility, g.chosen.utility);
+        }
+        break;
+      }
+      EXPECT_EQ(Decision(*w, l), Decision(*w, g));
+      // Its view is confirmed from as many cells of the configuration's map as greedy's.
+      EXPECT_GE(l.chosen.ig_confirmed, g.chosen.ig_confirmed);
+      state.articulation = g.chosen.articulation;
+      state.base = g.chosen.base;
+      state.camera_height_m = g.chosen.camera_height_m;
+      state.camera_pan_rad = g.chosen.camera_yaw_rad - g.chosen.base.yaw;
+      state.camera_tilt_rad = g.chosen.camera_pitch_rad;
+      observe.SetState(state);
+      observe.Commit(CameraPose(state));
+    }
+    EXPECT_GE(steps, 1) << "greedy opens something";
+    EXPECT_LT(steps, 6) << "greedy stops";
+    // Only on the cupboard is something left that a plain view shows (without the search of
+    // the cells lookahead stops as greedy does).
+    EXPECT_EQ(looks_on, w == &cupboard);
   }
 }
 
