@@ -205,13 +205,13 @@ void Lookahead::Evaluate(Site& s, bool confirm, StepPlan* plan) {
     confirmed = Confirmed(m, &s.ranked, 0, kConfirmPerSite);
     int64_t gain = 0;
     for (const Candidate& c : confirmed) gain = std::max(gain, c.ig_confirmed);
-    // "Move nothing" searches the cells too when its map shows less than a plain view must:
-    // the maps come from panoramas at the opening edges and miss views into what is open.
+    // A site searches the cells too when its map shows less than a plain view must: the maps
+    // come from panoramas at the opening edges and miss views into what is open already.
     const double min_look = kMinLookFraction * double(engine_.world().TotalRoiTexels());
-    s.map_empty = gain <= 0 || (s.config.moved.empty() && double(gain) < min_look);
+    s.map_empty = gain <= 0 || double(gain) < min_look;
   }
   if (s.map_empty) {
-    KeepBest(s, confirmed);  // the map's views where they show something ("move nothing")
+    KeepBest(s, confirmed);  // the map's views, where they show something
     if (!again) FallbackCells(m, s);
     Candidate bound;
     if (!confirm && EstimatedBound(m, s, &bound) &&
