@@ -308,9 +308,8 @@ void Lookahead::KeepBest(Site& s, const std::vector<Candidate>& confirmed) const
 
 // The step taken is confirmed from as many cells as greedy-panorama confirms (top_cells): the
 // search ranks sites by kConfirmPerSite cells each, which orders them, but the view of the step
-// taken would be poorer than greedy's (on the cupboard world 4,727 texels where greedy's view
-// shows 5,142, and a second look follows). A better view is kept only if it leaves the robot
-// free where the site's own view did.
+// taken would be poorer than greedy's in the same configuration, and its rest would cost another
+// step. A better view is kept only if it leaves the robot free where the site's own view did.
 void Lookahead::RefineFirstStep(Site& s, StepPlan* plan) {
   const int top = engine_.params().top_cells;
   if (!s.fresh || top <= kConfirmPerSite || int(s.ranked.size()) <= kConfirmPerSite) return;

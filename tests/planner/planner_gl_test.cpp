@@ -82,7 +82,7 @@ std::string Decision(const World& w, const StepPlan& s) {
 // view observed by the GLES Alg. 4 at the planner's resolution), and lookahead makes greedy's
 // decision with a view that shows no less, or, where greedy stops for a negative utility, stops
 // too or takes a view of higher utility than greedy's best (its plain view also searches cells
-// where its map shows little; on the cupboard the last 138 texels, which greedy's candidates miss).
+// where its map shows little: on the cupboard it finds what greedy's candidates miss).
 TEST(PlannerGl, LookaheadWithHorizonOneMakesGreedyPanoramasDecisions) {
   auto ctx = gpu::GlContext::Create();
   World wall = testing::PlannerWorld();
