@@ -316,7 +316,9 @@ void Lookahead::RefineFirstStep(Site& s, StepPlan* plan) {
   ConfigMaps& m = engine_.Maps(s.config);
   const SiteMemo before = *s.memo;
   KeepBest(s, Confirmed(m, &s.ranked, kConfirmPerSite, top - kConfirmPerSite));
-  if (s.memo->best.ig_confirmed == before.best.ig_confirmed) return;
+  const Candidate& now = s.memo->best;
+  if (now.base.x == before.best.base.x && now.base.y == before.best.base.y) return;
+  // Another cell, even at equal gain, may wall the robot in where the site's own did not.
   if (!s.config.moved.empty()) {
     StepPlan scratch;  // its pocket events would be of a view perhaps not taken
     s.memo->traps = Traps(m, s.memo->best, &scratch);
@@ -325,6 +327,7 @@ void Lookahead::RefineFirstStep(Site& s, StepPlan* plan) {
       return;
     }
   }
+  if (now.ig_confirmed == before.best.ig_confirmed) return;
   plan->events.push_back("lookahead: the step's view, confirmed at the " + std::to_string(top) +
                          " best cells of " + s.config.label + ": " +
                          std::to_string(before.best.ig_confirmed) + " -> " +
