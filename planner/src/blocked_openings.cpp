@@ -1,5 +1,6 @@
 // EnginePlanner::CloseWhatBlocksOpenings: configurations whose openings the simulation would
-// stop short are opened as far as they go, their blockers closed first, or dropped
+// stop short are opened as far as they go, their blockers closed first, or dropped; and
+// CloseWhatBlocksApproaches: openings the robot cannot approach until an open object is closed
 // (engine_planner.h, docs/planner.md).
 #include <cstdio>
 #include <map>
@@ -59,35 +60,50 @@ WorldState AfterClosings(const WorldState& now, const Configuration& c) {
   return s;
 }
 
-/// The first object that `c` closes and the robot cannot approach, as the closed loop does it
-/// (approach.h: a manipulation pose clear of the closing motion, reached on the grid from the
-/// base, each closing from the state the earlier ones left); -1 when it can close them all.
-/// `routes` (this step's, by articulation) and `clear` (by articulation, object and target:
-/// they do not depend on the base) keep what other configurations reuse.
+/// The routes from s's base in s, kept in `routes`.
+GridRoutes& RoutesIn(const World& world, const WorldState& s, RouteCache* routes) {
+  auto r = routes->find(s.articulation);
+  if (r == routes->end()) {
+    r = routes->emplace(s.articulation, GridRoutes(world, s, Vec2(s.base.x, s.base.y))).first;
+  }
+  return r->second;
+}
+
+/// The cells where the base stands clear of object j's motion from s to `target`.
+const std::vector<uint8_t>& MotionClear(Engine& engine, const GridRoutes& routes,
+                                        const WorldState& s, int j, double target,
+                                        MaskCache* clear) {
+  std::vector<double> key = s.articulation;
+  key.insert(key.end(), {double(j), target});
+  auto m = clear->find(key);
+  if (m == clear->end()) {
+    m = clear
+            ->emplace(std::move(key),
+                      routes.ClearIn(MotionSweep(s, j, target), &engine.MovingPartOf(j)))
+            .first;
+  }
+  return m->second;
+}
+
+/// Whether the robot at s's base can approach object j as the closed loop does (approach.h):
+/// some manipulation pose clear of j's motion to `target`, reached on the grid.
+bool Approachable(Engine& engine, const WorldState& s, int j, double target, RouteCache* routes,
+                  MaskCache* clear) {
+  const std::vector<Pose2> poses = ManipulationPoses(engine.world(), s, j);
+  if (poses.empty()) return true;  // nothing to approach: the loop moves it from where it is
+  const GridRoutes& r = RoutesIn(engine.world(), s, routes);
+  return FirstReachable(r, poses, &MotionClear(engine, r, s, j, target, clear)).has_value();
+}
+
+/// The first object that `c` closes and the robot cannot approach (each closing from the state
+/// the earlier ones left); -1 when it can close them all.
 int UnapproachableClosing(Engine& engine, const WorldState& now, const Configuration& c,
-                          std::map<std::vector<double>, GridRoutes>* routes,
-                          std::map<std::vector<double>, std::vector<uint8_t>>* clear) {
-  const World& w = engine.world();
+                          RouteCache* routes, MaskCache* clear) {
   WorldState s = now;
   for (int j : c.moved) {
     const double target = c.articulation[size_t(j)];
     if (target >= now.articulation[size_t(j)]) continue;
-    if (const std::vector<Pose2> poses = ManipulationPoses(w, s, j); !poses.empty()) {
-      auto r = routes->find(s.articulation);
-      if (r == routes->end()) {
-        r = routes->emplace(s.articulation, GridRoutes(w, s, Vec2(s.base.x, s.base.y))).first;
-      }
-      std::vector<double> key = s.articulation;
-      key.insert(key.end(), {double(j), target});
-      auto m = clear->find(key);
-      if (m == clear->end()) {
-        m = clear
-                ->emplace(std::move(key),
-                          r->second.ClearIn(MotionSweep(s, j, target), &engine.MovingPartOf(j)))
-                .first;
-      }
-      if (!FirstReachable(r->second, poses, &m->second)) return j;
-    }
+    if (!Approachable(engine, s, j, target, routes, clear)) return j;
     s.articulation[size_t(j)] = target;
   }
   return -1;
@@ -136,7 +152,7 @@ void EnginePlanner::CloseWhatBlocksOpenings(std::vector<Configuration>* configs,
   const double tol = engine_.params().opening_tolerance;
   std::vector<Configuration> out;
   std::set<std::vector<double>> seen;
-  std::map<std::vector<double>, GridRoutes> routes;
+  RouteCache routes;
   auto keep = [&](Configuration c) {
     const auto ta = Clock::now();
     const int k = UnapproachableClosing(engine_, now, c, &routes, &clear_masks_);
@@ -186,6 +202,41 @@ void EnginePlanner::CloseWhatBlocksOpenings(std::vector<Configuration>* configs,
   }
   *configs = std::move(out);
   engine_.AddTiming("plan/blocked-openings", engine_.Ms(t0));
+}
+
+void EnginePlanner::CloseWhatBlocksApproaches(std::vector<Configuration>* configs, StepPlan* plan) {
+  const auto t0 = Clock::now();
+  const World& w = engine_.world();
+  const WorldState& now = engine_.state();
+  const double tol = engine_.params().opening_tolerance;
+  RouteCache routes;
+  std::set<std::vector<double>> seen;
+  for (const Configuration& c : *configs) seen.insert(c.articulation);
+  const size_t n = configs->size();
+  for (size_t i = 0; i < n; ++i) {
+    const Configuration single = (*configs)[i];  // a copy: configs grows below
+    if (single.mode != "single") continue;
+    const int j = single.moved.front();
+    const double target = single.articulation[size_t(j)];
+    if (target <= now.articulation[size_t(j)]) continue;
+    if (Approachable(engine_, now, j, target, &routes, &clear_masks_)) continue;
+    for (int k = 0; k < int(w.objects.size()); ++k) {
+      if (k == j || now.articulation[size_t(k)] <= tol) continue;
+      WorldState closed = now;
+      closed.articulation[size_t(k)] = 0.0;
+      if (!Approachable(engine_, closed, j, target, &routes, &clear_masks_)) continue;
+      Configuration c = single;
+      c.moved = {k, j};
+      c.articulation[size_t(k)] = 0.0;
+      c.mode = "single+close";
+      c.label += " (closing " + w.objects[size_t(k)].name + ")";
+      if (!seen.insert(c.articulation).second) continue;
+      plan->events.push_back(single.label + ": no approach clear of its motion while " +
+                             w.objects[size_t(k)].name + " is open; closing it first");
+      configs->push_back(std::move(c));
+    }
+  }
+  engine_.AddTiming("plan/blocked-approaches", engine_.Ms(t0));
 }
 
 }  // namespace articover::planner::detail

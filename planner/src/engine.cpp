@@ -224,6 +224,66 @@ std::optional<Vec2> Engine::ApproachGoal(int object, double target) {
   return r->route.goal;
 }
 
+std::optional<GridRoute> Engine::ApproachAfterClosings(const Configuration& c, const Vec2& from) {
+  WorldState s = *state_;
+  for (size_t i = 0; i + 1 < c.moved.size(); ++i) {
+    s.articulation[size_t(c.moved[i])] = c.articulation[size_t(c.moved[i])];
+  }
+  const int j = c.moved.back();
+  const GridRoutes routes(world_, s, from);
+  const std::vector<uint8_t> clear =
+      routes.ClearIn(MotionSweep(s, j, c.articulation[size_t(j)]), &MovingPartOf(j));
+  if (auto r = FirstReachable(routes, ManipulationPoses(world_, s, j), &clear)) return r->route;
+  // As the loop: no pose clear of the motion, then the raw manipulation pose.
+  if (auto h = ManipulationPose(world_, s, j)) return routes.To(Vec2(h->x, h->y), nullptr);
+  return std::nullopt;
+}
+
+void Engine::DetourLegs(ConfigMaps* m, const Vec2& start) {
+  // Leg 1 in the current configuration to the handle pose of the (first) moved object,
+  // leg 2 in the new configuration from there. Pairs: the first object's pose only.
+  const Configuration& config = m->config;
+  const gpu::GridGeometry& g = nav_->geometry();
+  const int j = config.moved.front();
+  m->handle_pose = ManipulationPose(world_, *state_, j);
+  if (!m->handle_pose) {
+    m->note = "no manipulation pose for " + world_.objects[size_t(j)].name;
+    return;
+  }
+  gpu::NavigationMaps before = nav_->Compute(*state_, start, gpu::SourceMode::kSnap);
+  // Leg 1 ends where the loop's approach ends: clear of the object's motion.
+  const Vec2 h = ApproachGoal(j, config.articulation[size_t(j)])
+                     .value_or(Vec2(m->handle_pose->x, m->handle_pose->y));
+  m->handle_pose->x = h.x();  // where both legs meet (and OMPL validates them)
+  m->handle_pose->y = h.y();
+  const Eigen::Vector2i hc = g.CellOf(h);
+  double d1 = g.Contains(hc.x(), hc.y()) ? before.PathMetres(g.Index(hc.x(), hc.y())) : kInf;
+  if (!std::isfinite(d1)) {
+    m->note = "handle pose of " + world_.objects[size_t(j)].name + " unreachable";
+    return;
+  }
+  Vec2 leg2 = h;
+  const int last = config.moved.back();
+  const bool closes_then_opens =
+      config.mode.find("close") != std::string::npos && config.moved.size() >= 2 &&
+      config.articulation[size_t(last)] > state_->articulation[size_t(last)];
+  if (closes_then_opens) {
+    // The loop closes first, then approaches what it opens: where that approach ends, the
+    // opened object no longer stands (a closing's pose can lie in a lowered dishwasher door).
+    const std::optional<GridRoute> r = ApproachAfterClosings(config, h);
+    if (!r) {
+      m->note = "no route to " + world_.objects[size_t(last)].name + " after the closing";
+      return;
+    }
+    m->between_legs = r->path;
+    d1 += r->start_snap_m + PolylineLength(r->path);
+    leg2 = r->goal;
+  }
+  m->nav = nav_->Compute(m->state, leg2, gpu::SourceMode::kSnap);
+  for (int64_t i = 0; i < g.size(); ++i) m->travel_m[i] = d1 + m->nav.PathMetres(int(i));
+  m->ok = true;
+}
+
 ConfigMaps& Engine::Maps(const Configuration& config) {
   auto it = cache_.find(config.articulation);
   if (it != cache_.end()) return *it->second;
@@ -237,30 +297,7 @@ ConfigMaps& Engine::Maps(const Configuration& config) {
   m->travel_m.assign(size_t(g.size()), kInf);
   try {
     if (params_.include_handle_detour && !config.moved.empty()) {
-      // Leg 1 in the current configuration to the handle pose of the (first) moved object,
-      // leg 2 in the new configuration from there. Pairs: the first object's pose only.
-      m->handle_pose = ManipulationPose(world_, *state_, config.moved.front());
-      if (!m->handle_pose) {
-        m->note = "no manipulation pose for " + world_.objects[config.moved.front()].name;
-      } else {
-        gpu::NavigationMaps before = nav_->Compute(*state_, start, gpu::SourceMode::kSnap);
-        // Leg 1 ends where the loop's approach ends: clear of the object's motion.
-        const int j = config.moved.front();
-        const Vec2 h = ApproachGoal(j, config.articulation[size_t(j)])
-                           .value_or(Vec2(m->handle_pose->x, m->handle_pose->y));
-        m->handle_pose->x = h.x();  // where both legs meet (and OMPL validates them)
-        m->handle_pose->y = h.y();
-        const Eigen::Vector2i hc = g.CellOf(h);
-        const double d1 =
-            g.Contains(hc.x(), hc.y()) ? before.PathMetres(g.Index(hc.x(), hc.y())) : kInf;
-        if (!std::isfinite(d1)) {
-          m->note = "handle pose of " + world_.objects[config.moved.front()].name + " unreachable";
-        } else {
-          m->nav = nav_->Compute(m->state, h, gpu::SourceMode::kSnap);
-          for (int64_t i = 0; i < g.size(); ++i) m->travel_m[i] = d1 + m->nav.PathMetres(int(i));
-          m->ok = true;
-        }
-      }
+      DetourLegs(m.get(), start);
     } else {
       m->nav = nav_->Compute(m->state, start, gpu::SourceMode::kSnap);
       for (int64_t i = 0; i < g.size(); ++i) m->travel_m[i] = m->nav.PathMetres(int(i));
@@ -581,12 +618,17 @@ void Engine::Finish(std::vector<Candidate> candidates, StepPlan* plan, bool must
         ConfigMaps& cur = Maps(Current());
         BasePath l1 = PlanBasePath(cur.nav.costmap, start, h, bp);
         bp.seed += 7;
-        BasePath l2 = l1.solved ? PlanBasePath(m.nav.costmap, h, goal, bp) : BasePath{};
+        const Vec2 h2 = m.between_legs.empty() ? h : m.between_legs.back();
+        BasePath l2 = l1.solved ? PlanBasePath(m.nav.costmap, h2, goal, bp) : BasePath{};
         path.solved = l1.solved && l2.solved;
         path.status = l1.solved ? l2.status : l1.status;
         path.path_m = l1.path_m;
-        if (path.solved)
+        if (path.solved) {
+          if (!m.between_legs.empty()) {
+            path.path_m.insert(path.path_m.end(), m.between_legs.begin() + 1, m.between_legs.end());
+          }
           path.path_m.insert(path.path_m.end(), l2.path_m.begin() + 1, l2.path_m.end());
+        }
         path.escaped = l1.escaped;
         for (auto* l : {&l1, &l2})
           path.events.insert(path.events.end(), l->events.begin(), l->events.end());
@@ -620,6 +662,7 @@ void Engine::Finish(std::vector<Candidate> candidates, StepPlan* plan, bool must
         const Eigen::Vector2i hc = g.CellOf(Vec2(m.handle_pose->x, m.handle_pose->y));
         grid_len += CellChainLength(
             g, gpu::ExtractPath(cur.nav.paths, cur.nav.weights, g.Index(hc.x(), hc.y())));
+        grid_len += PolylineLength(m.between_legs);
       }
       plan->grid_path_length_m = grid_len;
       found = true;

@@ -36,7 +36,10 @@ struct ConfigMaps {
   std::string note;
   std::vector<double> travel_m;      // per cell, metres-equivalent; +inf unreachable
   std::vector<int> reachable;        // reachable cells inside a reachable surface region
-  std::optional<Pose2> handle_pose;  // detour only
+  std::optional<Pose2> handle_pose;  // detour only: where leg 1 ends
+  // Detour with closings first: the loop's route from the closing's pose to the approach of
+  // the object opened, in the state the closings leave (leg 2 starts at its end).
+  std::vector<Vec2> between_legs;
 };
 
 /// Eq. 1 priced in utility units by utility.h's ONE pricing function (ViewpointCost):
@@ -118,6 +121,12 @@ class Engine {
   /// clear of the motion); nullopt when the loop would find no grid route (it then drives
   /// straight).
   std::optional<Vec2> ApproachGoal(int object, double target);
+  /// The loop's route from `from` to the approach of the object c opens (its last moved
+  /// object), in the state c's closings leave; nullopt when the grid reaches no pose of it.
+  std::optional<GridRoute> ApproachAfterClosings(const Configuration& c, const Vec2& from);
+  /// Leg 1 (to the first moved object's approach) and leg 2 (on in the new configuration) of
+  /// m's travel; m->note says why there is none.
+  void DetourLegs(ConfigMaps* m, const Vec2& start);
   Candidate MakeCandidate(const ConfigMaps& m, int cell) const;
 
   const World& world_;

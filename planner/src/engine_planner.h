@@ -21,6 +21,12 @@
 namespace articover::planner::detail {
 
 using Clock = std::chrono::steady_clock;
+
+/// Grid routes from the base, by articulation; masks of cells clear of an object's motion, by
+/// (articulation, object, target): they depend on neither the base nor a goal.
+using RouteCache = std::map<std::vector<double>, GridRoutes>;
+using MaskCache = std::map<std::vector<double>, std::vector<uint8_t>>;
+
 constexpr double kInfD = std::numeric_limits<double>::infinity();
 
 class EnginePlanner : public Planner {
@@ -271,6 +277,12 @@ class EnginePlanner : public Planner {
   /// their motion (approach.h) drop the configuration. Equal configurations are kept once.
   void CloseWhatBlocksOpenings(std::vector<Configuration>* configs, StepPlan* plan);
   const std::vector<int>& CachedBlockers(const Configuration& c);
+  /// An opening the robot cannot approach clear of its motion (approach.h) cannot be executed
+  /// as planned: the loop falls back to the raw handle pose, where the opened object then
+  /// stands (an open cupboard door cuts the way to every pose clear of a dishwasher's door).
+  /// For each such single opening, each open object whose closing alone gives the approach
+  /// adds "X (closing K)" (mode "single+close", K closed first), once per articulation.
+  void CloseWhatBlocksApproaches(std::vector<Configuration>* configs, StepPlan* plan);
   std::optional<Configuration> OpenedAsFarAsItGoes(const Configuration& c,
                                                    const std::vector<int>& blockers,
                                                    const std::string& names, StepPlan* plan);
@@ -287,7 +299,7 @@ class EnginePlanner : public Planner {
   bool must_step_ = false;  // set by Candidates: Engine::Finish's must_step for this step
   // CloseWhatBlocksOpenings: where the base may stand to close an object, by (articulation,
   // object, target); pure functions of the key, so kept across steps.
-  std::map<std::vector<double>, std::vector<uint8_t>> clear_masks_;
+  MaskCache clear_masks_;
   std::map<std::vector<double>, std::vector<int>> blockers_;  // CachedBlockers
 };
 

@@ -56,7 +56,9 @@ struct Site {
 struct Sequence {
   std::vector<int> sites;
   std::map<int, double> targets;  // object -> where some step of the sequence moved it
-  double value = 0.0;
+  double value = 0.0;             // the sum of its steps' U
+  double score = 0.0;             // the sum of its steps' U, step k weighted lookahead_discount^k
+  double weight = 1.0;            // lookahead_discount^(steps)
   double gain_texels = 0.0;
   double cost = 0.0;
 };
@@ -126,6 +128,7 @@ std::vector<Site> Lookahead::MakeSites(StepPlan* plan) {
   std::vector<Configuration> configs = engine_.GreedyConfigurations();
   AddClosingConfigurations(&configs, plan);
   AddSiblingClosings(&configs);
+  CloseWhatBlocksApproaches(&configs, plan);
   CloseWhatBlocksOpenings(&configs, plan);
   std::vector<Site> sites;
   for (const Configuration& c : configs) {
@@ -448,11 +451,12 @@ Sequence Lookahead::Search(std::vector<Site>& sites, bool pocket_first) {
     Sequence q;
     q.sites = {i};
     for (int j : sites[i].config.moved) q.targets[j] = sites[i].config.articulation[size_t(j)];
-    q.value = sites[i].first_value;
+    q.value = q.score = sites[i].first_value;
+    q.weight = p.lookahead_discount;
     beam.push_back(q);
   }
   auto better = [](const Sequence& a, const Sequence& b) {
-    if (a.value != b.value) return a.value > b.value;
+    if (a.score != b.score) return a.score > b.score;
     return a.sites < b.sites;
   };
   for (int depth = 1; !beam.empty(); ++depth) {
@@ -496,6 +500,8 @@ Sequence Lookahead::Search(std::vector<Site>& sites, bool pocket_first) {
         n.sites.push_back(i);
         for (int j : s.config.moved) n.targets[j] = s.config.articulation[size_t(j)];
         n.value += v;
+        n.score += q.weight * v;
+        n.weight = q.weight * p.lookahead_discount;
         next.push_back(std::move(n));
       }
     }

@@ -126,6 +126,13 @@ TEST(ParamFields, ValidateNamesTheField) {
   p = PlannerParams{};
   p.openings = {};
   EXPECT_THROW(p.Validate(), InputError);
+  for (double d : {0.0, -0.5, 1.5}) {
+    p = PlannerParams{};
+    p.lookahead_discount = d;
+    EXPECT_THROW(p.Validate(), InputError) << d;
+  }
+  p.lookahead_discount = 1.0;
+  EXPECT_NO_THROW(p.Validate());
   p = PlannerParams{};
   p.max_incidence_deg = 90.5;
   EXPECT_THROW(p.Validate(), InputError);

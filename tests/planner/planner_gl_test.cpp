@@ -6,6 +6,7 @@
 
 #include "articover/gpu/context.h"
 #include "articover/gpu/info_gain.h"
+#include "articover/planner/approach.h"
 #include "articover/planner/planner.h"
 #include "articover/sim/loader.h"
 #include "articover/sim/physics.h"
@@ -264,6 +265,60 @@ TEST(PlannerGl, ClosesAnOpenObjectInTheWayOfAnOpening) {
     EXPECT_EQ(partial, 1);
     ExpectClosesThenOpens(step, w, left, right);
   }
+}
+
+// Beyond the paper: an open object in the way of an approach. The cupboard's door slides
+// along -Y; every pose to slide it from, clear of its motion and within the approach's reach,
+// lies on one of the two low boxes of an open sliding panel, on either side of the door's
+// track (the door's motion does not touch them). Closing the panel only moves its boxes
+// elsewhere: it neither "blocks the way" nor is it a sibling of the door. Opening the cupboard
+// as it is would leave the robot at the raw handle pose, in the door's track. lookahead
+// closes the panel first ("single+close", the closing first).
+TEST(PlannerGl, LookaheadClosesAnOpenObjectInTheWayOfAnApproach) {
+  auto ctx = gpu::GlContext::Create();
+  World w = testing::PlannerWorld();
+  w.reachable[0].region = AlignedBox2(Vec2(-3, -3), Vec2(3, 3));
+  w.robot.initial_pose = Pose2{-1.0, 1.0, 0.0};
+  const int cupboard = testing::AddCupboard(w, +1.0, "cupboard", 40.0, true, 0.0, -1.0);
+  Joint fixed;
+  fixed.name = "frame_joint";
+  fixed.type = JointType::kFixed;
+  fixed.parent_link = 0;
+  fixed.child_link = int(w.links.size());
+  w.joints.push_back(fixed);
+  Link frame;
+  frame.name = "frame";
+  frame.parent_joint = int(w.joints.size()) - 1;
+  w.links.push_back(frame);
+  // Open (p = 1): x in [0.3, 0.9] and [1.05, 1.7], y in [-1.3, -0.35]; closed 1.8 m along -X.
+  const int link = testing::AddSlider(w, "panel", Vec3::UnitX(), 1.8);
+  w.joints.back().parent_link = fixed.child_link;
+  testing::AddObstacle(w, testing::Box(Vec3(-1.5, -1.3, 0.0), Vec3(-0.9, -0.35, 0.2)), link);
+  testing::AddObstacle(w, testing::Box(Vec3(-0.75, -1.3, 0.0), Vec3(-0.1, -0.35, 0.2)), link);
+  const int panel = int(w.objects.size()) - 1;
+  WorldState s = WorldState::Initial(w);
+  s.articulation[size_t(panel)] = 1.0;
+  auto planner = MakePlanner("lookahead", w, ctx.get(), CoarseGlesParams());
+  const StepPlan step = planner->Plan(s, CoverageState::Empty(w));
+  ASSERT_FALSE(step.stop) << step.stop_reason;
+  int cut = 0, blocks = 0;
+  for (const std::string& e : step.events) {
+    cut += e == "cupboard: no approach clear of its motion while panel is open; closing it first";
+    blocks += e.rfind("open panel blocks the way", 0) == 0;
+  }
+  EXPECT_EQ(cut, 1);
+  EXPECT_EQ(blocks, 0);
+  ExpectClosesThenOpens(step, w, panel, cupboard);
+  // The route goes on from where the approach to the cupboard ends once the panel is closed,
+  // not from the panel's pose (which lies beyond the cupboard).
+  WorldState closed = s;
+  closed.articulation[size_t(panel)] = 0.0;
+  const std::optional<Pose2> pose = ManipulationPose(w, closed, cupboard);
+  ASSERT_TRUE(pose);
+  double nearest = 1e9;
+  for (const Vec2& v : step.path_m)
+    nearest = std::min(nearest, (v - Vec2(pose->x, pose->y)).norm());
+  EXPECT_LT(nearest, kSnapRadiusM);
 }
 
 // lookahead's event naming the best sequence of a step.

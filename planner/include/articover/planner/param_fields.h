@@ -36,6 +36,9 @@ void VisitFields(P& p, V&& v) {
         IntRange{1, 8});
   v.Int("lookahead_beam", p.lookahead_beam, "lookahead: sequences kept per depth",
         IntRange{1, 256});
+  v.Real("lookahead_discount", p.lookahead_discount,
+         "lookahead: weight of each later step's U when sequences are ranked",
+         RealRange{0.0, 1.0, true, false});
   v.Choice("lookahead_stop", p.lookahead_stop,
            "lookahead: horizon (sequence gain below cost) or utility",
            Choices{"horizon", "utility"});

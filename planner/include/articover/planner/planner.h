@@ -130,6 +130,10 @@ struct PlannerParams {
   /// (a configuration and its best confirmed view), searched with a beam of lookahead_beam.
   int lookahead_horizon = 3;
   int lookahead_beam = 16;
+  /// Sequences are ranked by the sum of their steps' U, step k (from 0) weighted by
+  /// lookahead_discount^k: below 1, of two orders of the same steps the one that gains first
+  /// ranks first. The stop rule uses the unweighted sum.
+  double lookahead_discount = 1.0;
   /// "horizon": stop when no sequence's predicted gain exceeds its cost; "utility": the paper's
   /// rule, stop when the first step's own U < 0 (with stop_on_negative_utility).
   std::string lookahead_stop = "horizon";
