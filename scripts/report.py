@@ -259,6 +259,10 @@ def write_html(data, out_dir, figures):
     if data["table"]:
         parts.append("<h2>Summary</h2>")
         parts.append(html_table(data["table_header"], data["table"]))
+    if data.get("reach_table"):
+        parts.append("<h2>Cost and simulated time to the coverable texels</h2>")
+        parts.append("<p>%s</p>" % html.escape(data.get("reach_note", "")))
+        parts.append(html_table(data["reach_table_header"], data["reach_table"]))
     if data["utility_table"]:
         parts.append("<h2>Heuristic quality</h2>")
         parts.append(html_table(["world", "object", "cells", "Spearman", "Pearson",

@@ -87,6 +87,8 @@ py::dict StepDict(Env& env, const StepRecord& r, const std::string& stop_reason)
       py::dict(py::arg("travel") = c.cost.travel, py::arg("articulation") = c.cost.articulation,
                py::arg("inflation") = c.cost.inflation, py::arg("total") = c.cost.total());
   d["cumulative_cost"] = r.cum_travel_cost + r.cum_articulation_cost + r.cum_inflation_cost;
+  d["cost_spent"] = r.cost_spent;
+  d["cumulative_spent_cost"] = r.cum_spent_cost;
   d["path_driven_m"] = r.path_driven_m;
   d["blocked"] = r.blocked;
   py::list moves;

@@ -114,6 +114,10 @@ class EnvRun(unittest.TestCase):
             self.assertGreater(res["cost"]["articulation"], 0.0)
             self.assertAlmostEqual(res["cost"]["total"], sum(
                 res["cost"][k] for k in ("travel", "articulation", "inflation")))
+            # What the simulation executed, priced by Eq. 1: the first step's is the sum so far.
+            self.assertGreater(res["cost_spent"], 0.0)
+            self.assertEqual(res["cumulative_spent_cost"], res["cost_spent"])
+            spent = res["cost_spent"]
             self.assertFalse(res["done"])
             obs = env.observe()
             self.assertEqual(obs["step"], 1)
@@ -128,6 +132,19 @@ class EnvRun(unittest.TestCase):
         self.assertEqual(m["steps_completed"], 2)
         rows = open(os.path.join(out, "steps.csv")).read().splitlines()
         self.assertEqual(len(rows), 3)
+        # The step's spent cost is the log's, recomputed from its drive and achieved opening.
+        world = m["world"]["effective"]
+        line = json.loads(open(os.path.join(out, "steps.jsonl")).read().splitlines()[1])
+        self.assertEqual(line["step"], 1)
+        ex = line["execution"]
+        self.assertEqual(ex["cost_spent"], spent)
+        driven = ex["path_driven_m"] + sum(mv["approach_driven_m"] for mv in ex["moves"])
+        art = 0.0
+        for mv in ex["moves"]:
+            c = world["objects"][mv["object"]]["cost"]
+            dp = abs(mv["p_achieved"] - mv["p_before"])
+            art += c["fixed"] + c["per_unit"] * dp if dp > 1e-9 else 0.0
+        self.assertAlmostEqual(spent, world["costs"]["travel_cost_per_m"] * driven + art, places=9)
         self.assertTrue(os.path.exists(os.path.join(out, "FINISHED")))
         with self.assertRaisesRegex(ValueError, "closed"):
             env.step({"viewpoint": INSIDE})

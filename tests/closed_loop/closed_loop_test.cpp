@@ -1,8 +1,10 @@
 // The closed loop (experiments/closed_loop.h) end to end on the cupboard world:
 //  - in process, with a scripted test planner (fixed steps; the loop's execution, logging,
-//    recount and "plan from the simulated state" contract, independent of any planner);
+//    recount and "plan from the simulated state" contract, independent of any planner; the
+//    spent cost, Eq. 1's prices of what the simulation executed);
 //  - through the `articover run` CLI with the real planner: the smoke test (door opened,
-//    coverage close to what the world allows), a run killed with SIGKILL mid-way, SIGTERM, and
+//    coverage close to what the world allows, a spent cost that differs from the planned
+//    one), a run killed with SIGKILL mid-way, SIGTERM, and
 //    byte-identical steps.csv for the same seed.
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -173,6 +175,47 @@ json CheckRunDirectory(const fs::path& dir, bool ended_by_itself = true) {
   return manifest;
 }
 
+// Checks a finished run's spent cost against a recomputation from its steps.jsonl: per step
+// travel_cost_per_m x the metres driven (the drive to the viewpoint and every approach, the
+// metres whose sum is cum_driven_m) plus each moved object's own articulation cost from p_before
+// to p_achieved; cum_spent_cost their running sum; steps.csv the same at its printed precision.
+// Returns how many planned steps spent another cost than the one their planner priced.
+int CheckSpentCost(const World& world, const fs::path& dir) {
+  const Table t = ReadCompleteCsv(dir / "steps.csv");
+  const std::vector<json> lines = ReadJsonl(dir / "steps.jsonl");
+  EXPECT_EQ(lines.size(), t.rows.size());
+  double cum = 0.0, driven_sum = 0.0;
+  int differs = 0;
+  for (size_t i = 0; i < lines.size() && i < t.rows.size(); ++i) {
+    SCOPED_TRACE("row " + std::to_string(i));
+    const json& ex = lines[i].at("execution");
+    double driven = ex.at("path_driven_m").get<double>(), articulation = 0.0;
+    for (const json& m : ex.at("moves")) {
+      driven += m.at("approach_driven_m").get<double>();
+      articulation += world.objects.at(m.at("object").get<size_t>())
+                          .cost(m.at("p_before").get<double>(), m.at("p_achieved").get<double>());
+    }
+    driven_sum += driven;
+    const double expect = world.costs.travel_cost_per_m * driven + articulation;
+    const double spent = ex.at("cost_spent").get<double>();
+    EXPECT_NEAR(spent, expect, 1e-9 * std::abs(expect));
+    cum += spent;
+    EXPECT_NEAR(ex.at("cum_spent_cost").get<double>(), cum, 1e-12 * cum);
+    EXPECT_NEAR(std::stod(t.at(i, "cost_spent")), spent, 5e-7);
+    EXPECT_NEAR(std::stod(t.at(i, "cum_spent_cost")), cum, 5e-7);
+    EXPECT_NEAR(std::stod(t.at(i, "cum_driven_m")), driven_sum, 1e-4);
+    if (lines[i].at("initial").get<bool>()) {
+      EXPECT_EQ(spent, 0.0);
+      continue;
+    }
+    const json& c = lines[i].at("plan").at("chosen").at("cost");
+    const double planned = c.at("travel").get<double>() + c.at("articulation").get<double>() +
+                           c.at("inflation").get<double>();
+    differs += std::abs(planned - spent) > 1e-6 ? 1 : 0;
+  }
+  return differs;
+}
+
 // The CLI with stdout/stderr to dir/cli.out and dir/cli.err.
 pid_t SpawnCli(const std::vector<std::string>& args, const fs::path& dir) {
   return articover::testing::Spawn(ARTICOVER_CLI, args, dir, "cli");
@@ -240,16 +283,19 @@ planner::StepPlan ScriptedStep(std::vector<int> objects, double p, Pose2 base, d
   return s;
 }
 
+// 1: open the sliding door and look into the cupboard from the front; 2: a "planned" straight
+// path through the cupboard, where the simulation stops the base. Both priced at 0.
+std::vector<planner::StepPlan> DoorThenBlockedDrive() {
+  return {
+      ScriptedStep({0}, 1.0, {0.0, -1.0, std::numbers::pi / 2}, 0.55, {{0.0, -1.5}, {0.0, -1.0}}),
+      ScriptedStep({}, 1.0, {0.0, 1.3, std::numbers::pi / 2}, 0.3, {{0.0, -1.0}, {0.0, 1.3}})};
+}
+
 TEST(ClosedLoop, ScriptedStepsExecuteObserveAndLog) {
   const World world = LoadWorld(kCupboard);
   auto gl = gpu::GlContext::Create();  // a GL test fails (never skips) without a context
   ScriptedPlanner planner;
-  // 1: open the sliding door and look into the cupboard from the front.
-  planner.script.push_back(
-      ScriptedStep({0}, 1.0, {0.0, -1.0, std::numbers::pi / 2}, 0.55, {{0.0, -1.5}, {0.0, -1.0}}));
-  // 2: a "planned" straight path through the cupboard: the simulation stops the base.
-  planner.script.push_back(
-      ScriptedStep({}, 1.0, {0.0, 1.3, std::numbers::pi / 2}, 0.3, {{0.0, -1.0}, {0.0, 1.3}}));
+  planner.script = DoorThenBlockedDrive();
 
   const fs::path out = TempDir("scripted");
   ClosedLoopOptions opt;
@@ -345,6 +391,41 @@ TEST(ClosedLoop, ScriptedStepsExecuteObserveAndLog) {
        {"step_000_camera.png", "step_001_top.png", "step_002_camera.png", "final_top.png"}) {
     EXPECT_TRUE(fs::exists(out / "snapshots" / f)) << f;
   }
+  fs::remove_all(out);
+}
+
+// The spent cost prices what the simulation did, whatever the planner priced: step 1's approach
+// to the door, its drive and the door's achieved opening; step 2's drive up to where the base
+// was stopped; the script priced nothing, so both differ from the planned cost.
+TEST(ClosedLoop, SpentCostPricesWhatTheSimulationExecuted) {
+  const World world = LoadWorld(kCupboard);
+  auto gl = gpu::GlContext::Create();
+  ScriptedPlanner planner;
+  planner.script = DoorThenBlockedDrive();
+  const fs::path out = TempDir("spent");
+  ClosedLoopOptions opt;
+  opt.out_dir = out;
+  opt.observation.width_px = 160;
+  opt.observation.height_px = 120;
+  opt.progress = false;
+  opt.planner_name = "scripted-test";
+  const ClosedLoopResult r = RunClosedLoop(world, *gl, planner, opt);
+  ASSERT_EQ(r.steps.size(), 3u);
+  EXPECT_EQ(CheckSpentCost(world, out), 2);
+  const StepRecord &s1 = r.steps[1], &s2 = r.steps[2];
+  ASSERT_EQ(s1.moves.size(), 1u);
+  EXPECT_GT(s1.approach_driven_m, 0.0);
+  EXPECT_GT(s2.path_driven_m, 0.0);
+  const double price = world.costs.travel_cost_per_m;
+  const double door = world.objects[0].cost(s1.moves[0].p_before, s1.moves[0].p_achieved);
+  EXPECT_GT(door, 0.0);
+  EXPECT_NEAR(s1.cost_spent, price * (s1.path_driven_m + s1.approach_driven_m) + door,
+              1e-9 * s1.cost_spent);
+  EXPECT_NEAR(s2.cost_spent, price * s2.path_driven_m, 1e-9 * s2.cost_spent);
+  EXPECT_EQ(r.steps[0].cost_spent, 0.0);
+  EXPECT_EQ(s1.cum_spent_cost, s1.cost_spent);
+  EXPECT_EQ(s2.cum_spent_cost, s1.cost_spent + s2.cost_spent);
+  EXPECT_NEAR(s2.cum_driven_m, s1.path_driven_m + s1.approach_driven_m + s2.path_driven_m, 1e-12);
   fs::remove_all(out);
 }
 
@@ -611,6 +692,17 @@ TEST(ClosedLoopCli, CupboardSmokeOpensTheDoorAndCovers) {
   }
   EXPECT_TRUE(opened) << "the sliding door was never opened";
 
+  // greedy-panorama prices the path from the base in the opened configuration, not the
+  // approach to the door that the loop drives first: the spent cost of that step differs.
+  const World world = LoadWorld(kCupboard);
+  EXPECT_GE(CheckSpentCost(world, run), 1);
+  bool approached = false;
+  for (size_t i = 0; i < steps.rows.size(); ++i) {
+    approached |=
+        !steps.at(i, "objects").empty() && std::stod(steps.at(i, "approach_driven_m")) > 0;
+  }
+  EXPECT_TRUE(approached) << "no step drove to the door first";
+
   // One observation model for the planner (160x120) and the observation (640x480): with the
   // simulation's noise off, the gain the planner confirmed is the gain the step observed,
   // within 2 % on every step that observes at least 200 texels (docs/observation.md).
@@ -627,7 +719,6 @@ TEST(ClosedLoopCli, CupboardSmokeOpensTheDoorAndCovers) {
   }
   EXPECT_GE(compared, 1);
 
-  const World world = LoadWorld(kCupboard);
   const int64_t total = world.TotalRoiTexels();
   const size_t last = steps.rows.size() - 1;
   const int64_t observed = std::stoll(steps.at(last, "observed_texels"));

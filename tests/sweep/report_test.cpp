@@ -6,9 +6,13 @@
 //  - the run options of a bare run's command line (--stop) name its group;
 //  - cost and simulated time to 50 / 80 / 90 % of the coverable texels count only the runs that
 //    reached each level;
+//  - the spent cost (cum_spent_cost) to those levels and at the end is reported beside the
+//    planned one, and logs without it are read;
 //  - heuristic-quality jobs are summarised per object kind.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -30,10 +34,11 @@ using nlohmann::json;
 const std::string kCupboard = std::string(ARTICOVER_SOURCE_DIR) + "/worlds/cupboard/cupboard.yaml";
 
 // A finished bare run folder: manifest, FINISHED, timings.csv and a steps.csv of (step,
-// coverage[, coverage of coverable]) rows with the cost columns the report needs.
+// coverage[, coverage of coverable]) rows with the cost columns the report needs: planned cost
+// = step, and with spent_column a spent cost (cum_spent_cost) of 1.5 x step.
 void WriteRun(const fs::path& dir, const std::string& planner, int seed,
               const std::vector<std::vector<double>>& rows, bool coverable_columns,
-              const std::vector<std::string>& extra_args = {}) {
+              const std::vector<std::string>& extra_args = {}, bool spent_column = false) {
   fs::create_directories(dir);
   json cmd = {"articover", "run", kCupboard, "--planner", planner, "--seed", std::to_string(seed)};
   for (const auto& a : extra_args) cmd.push_back(a);
@@ -47,14 +52,16 @@ void WriteRun(const fs::path& dir, const std::string& planner, int seed,
   WriteText(dir / "FINISHED", "finished\n");
   std::string csv = "step,sim_time_s,coverage,";
   if (coverable_columns) csv += "coverable_texels,coverage_of_coverable,";
-  csv += "cum_travel_cost,cum_articulation_cost,cum_inflation_cost,cum_driven_m\n";
+  csv += "cum_travel_cost,cum_articulation_cost,cum_inflation_cost,cum_driven_m";
+  csv += spent_column ? ",cost_spent,cum_spent_cost\n" : "\n";
   for (const auto& r : rows) {
     csv += std::to_string(int(r[0])) + "," + std::to_string(r[0] * 10.0) + "," +
            std::to_string(r[1]) + ",";
     if (coverable_columns) {
       csv += r.size() > 2 ? "4000," + std::to_string(r[2]) + "," : ",,";
     }
-    csv += std::to_string(r[0]) + ",0,0," + std::to_string(r[0]) + "\n";
+    csv += std::to_string(r[0]) + ",0,0," + std::to_string(r[0]);
+    csv += spent_column ? ",1.5," + std::to_string(1.5 * r[0]) + "\n" : "\n";
   }
   WriteText(dir / "steps.csv", csv);
   // Wall-clock times differ between runs and are not part of steps.csv.
@@ -174,6 +181,74 @@ TEST(Report, CostAndTimeToTheCoverableLevelsCountTheRunsThatReachThem) {
   EXPECT_EQ(SummaryRow(unknown / "report" / "summary.csv", "random")["reached_50_mean"], "");
   EXPECT_EQ(Slurp(unknown / "report" / "summary.md").find("Cost and simulated time"),
             std::string::npos);
+  // Logs without the spent cost: no spent columns, no spent values.
+  EXPECT_EQ(md.find("spent to"), std::string::npos) << md;
+  EXPECT_EQ(md.find("spent cost |"), std::string::npos) << md;
+  EXPECT_EQ(row["spent_to_50_mean"], "");
+  EXPECT_EQ(row["final_spent_cost_mean"], "");
+}
+
+// The spent cost (cum_spent_cost) to 50 / 80 / 90 % of the coverable texels is its value at the
+// first row that reaches the level, beside the planned cost of the same row; a log written
+// before the column has none (n/a), and the planned metrics stay as they were.
+TEST(Report, SpentCostToTheCoverableLevelsBesideThePlannedCost) {
+  const fs::path dir = FreshDir("report_spent");
+  // Row cost = step, spent = 1.5 x step, simulated time = 10 x step (WriteRun).
+  WriteRun(dir / "s1", "static", 1, {{0, 0.1, 0.2}, {1, 0.3, 0.55}, {2, 0.4, 0.85}, {3, 0.5, 0.92}},
+           true, {}, true);
+  WriteRun(dir / "s2", "static", 2, {{0, 0.1, 0.2}, {1, 0.3, 0.5}, {2, 0.4, 0.7}}, true, {}, true);
+  WriteRun(dir / "old", "random", 1, {{0, 0.1, 0.2}, {1, 0.3, 0.6}}, true);
+  const ReportResult r = Report(dir, dir / "report");
+  EXPECT_EQ(r.runs, 3);
+  EXPECT_TRUE(r.excluded.empty());
+  auto row = SummaryRow(dir / "report" / "summary.csv", "static");
+  EXPECT_NEAR(std::stod(row["spent_to_50_mean"]), 1.5, 1e-9);  // both runs at step 1
+  EXPECT_NEAR(std::stod(row["spent_to_80_mean"]), 3.0, 1e-9);  // s1 at step 2
+  EXPECT_NEAR(std::stod(row["spent_to_90_mean"]), 4.5, 1e-9);  // s1 at step 3
+  EXPECT_NEAR(std::stod(row["final_spent_cost_mean"]), 3.75, 1e-9);
+  EXPECT_NEAR(std::stod(row["cost_to_80_mean"]), 2.0, 1e-9);  // the planned cost, unchanged
+  EXPECT_NEAR(std::stod(row["total_cost_mean"]), 2.5, 1e-9);
+  auto old = SummaryRow(dir / "report" / "summary.csv", "random");
+  EXPECT_NEAR(std::stod(old["cost_to_50_mean"]), 1.0, 1e-9);
+  EXPECT_EQ(old["spent_to_50_mean"], "");
+  EXPECT_EQ(old["final_spent_cost_mean"], "");
+  // Per run: each run's own first row at the level.
+  for (const auto& rr : r.metrics) {
+    SCOPED_TRACE(rr.folder);
+    const double s80 = rr.values.at("spent_to_80");
+    if (rr.folder.find("s1") != std::string::npos) {
+      EXPECT_DOUBLE_EQ(s80, 3.0);
+      EXPECT_DOUBLE_EQ(rr.values.at("spent_to_50"), 1.5);
+    } else {
+      EXPECT_TRUE(std::isnan(s80));
+    }
+  }
+  const std::string md = Slurp(dir / "report" / "summary.md");
+  EXPECT_NE(md.find("| world | planner | params | cost to 50 % | cost to 80 % | cost to 90 % | "
+                    "spent to 50 % | spent to 80 % | spent to 90 % | time to 50 % |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| cupboard | static | default | 1.00 ± 0.00 (2/2) | 2.00 (1/2) | 3.00 (1/2) "
+                    "| 1.50 ± 0.00 (2/2) | 3.00 (1/2) | 4.50 (1/2) | 10 ± 0 (2/2) |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(
+      md.find("| cupboard | random | default | 1.00 (1/1) | — (0/1) | — (0/1) | n/a | — (0/1) "
+              "| — (0/1) | 10 (1/1) |"),
+      std::string::npos)
+      << md;
+  const std::string legend =
+      "cost: the Eq. 1 cost the planner priced for its steps; spent: Eq. 1's prices applied to "
+      "what the simulation executed (travel_cost_per_m per metre driven, approaches included, "
+      "plus each moved object's articulation cost to its achieved articulation)";
+  EXPECT_NE(md.find(legend), std::string::npos) << md;
+  EXPECT_NE(md.find("| articulation cost | spent cost |"), std::string::npos) << md;
+  // The HTML's data: the same table and its legend.
+  const json data = json::parse(Slurp(dir / "report" / "report_data.json"));
+  const auto header = data.at("reach_table_header").get<std::vector<std::string>>();
+  EXPECT_NE(std::find(header.begin(), header.end(), "spent to 80 %"), header.end());
+  EXPECT_EQ(data.at("reach_table").size(), 2u);
+  EXPECT_NE(data.at("reach_note").get<std::string>().find(legend), std::string::npos);
 }
 
 // Heuristic-quality jobs are summarised per object kind.

@@ -191,7 +191,7 @@ TEST_F(SweepTest, CompletesAndReportMatchesStepsCsv) {
 
   // Recompute the table from steps.csv.
   struct Final {
-    double coverage, steps, sim_time, travel, articulation, total;
+    double coverage, steps, sim_time, travel, articulation, total, spent;
     std::vector<double> x_cost, x_time, cov;
   };
   std::map<std::string, Final> fin;        // by folder
@@ -215,6 +215,7 @@ TEST_F(SweepTest, CompletesAndReportMatchesStepsCsv) {
     f.sim_time = std::stod(last[s.Col("sim_time_s")]);
     f.travel = std::stod(last[s.Col("cum_travel_cost")]);
     f.articulation = std::stod(last[s.Col("cum_articulation_cost")]);
+    f.spent = std::stod(last[s.Col("cum_spent_cost")]);
     f.total = f.x_cost.back();
     const std::string world = r[runs.Col("world")];
     max_cost[world] = std::max(max_cost[world], f.total);
@@ -247,6 +248,7 @@ TEST_F(SweepTest, CompletesAndReportMatchesStepsCsv) {
       v["travel_cost"].push_back(f.travel);
       v["articulation_cost"].push_back(f.articulation);
       v["total_cost"].push_back(f.total);
+      v["final_spent_cost"].push_back(f.spent);
       v["auc_cost"].push_back(auc(f.x_cost, f.cov, max_cost[world]));
     }
     ASSERT_EQ(v["final_coverage"].size(), 2u);

@@ -189,6 +189,8 @@ std::vector<std::string> CsvRowOf(const StepRecord& r) {
           Num(r.cum_articulation_cost, 6),
           Num(r.cum_inflation_cost, 6),
           Num(r.cum_driven_m, 4),
+          Num(r.cost_spent, 6),
+          Num(r.cum_spent_cost, 6),
           opt(c.utility, 6),
           p ? c.mode : "",
           r.blocked ? "1" : "0",
@@ -201,6 +203,16 @@ std::vector<std::string> TimingsRowOf(const StepRecord& r) {
   return {std::to_string(r.step),    Num(r.plan_wall_ms, 3),     Num(r.execute_wall_ms, 3),
           Num(r.observe_wall_ms, 3), Num(r.snapshot_wall_ms, 3), Num(r.step_wall_ms, 3),
           Joined(stages, ";")};
+}
+
+// The step's execution at Eq. 1's prices (StepRecord::cost_spent): the metres the simulation
+// drove and the articulations it achieved, whatever route or opening the planner priced.
+double SpentCost(const World& world, const StepRecord& r) {
+  double articulation = 0.0;
+  for (const ObjectMove& m : r.moves) {
+    articulation += world.objects[size_t(m.object)].cost(m.p_before, m.p_achieved);
+  }
+  return world.costs.travel_cost_per_m * (r.approach_driven_m + r.path_driven_m) + articulation;
 }
 
 // ---- resume (docs/reliability.md, "Resume") ----
@@ -393,6 +405,8 @@ json JsonOf(const World& world, const StepRecord& r) {
         {"path_source", r.path_source},
         {"path_executed_m", path},
         {"path_driven_m", r.path_driven_m},
+        {"cost_spent", r.cost_spent},
+        {"cum_spent_cost", r.cum_spent_cost},
         {"drive_reached", r.drive_reached},
         {"drive_blocked", r.drive_blocked},
         {"drive_blocked_by", r.drive_blocked_by},
@@ -586,6 +600,8 @@ const std::vector<std::string>& StepsCsvColumns() {
                                                     "cum_articulation_cost",
                                                     "cum_inflation_cost",
                                                     "cum_driven_m",
+                                                    "cost_spent",
+                                                    "cum_spent_cost",
                                                     "utility",
                                                     "mode",
                                                     "blocked",
@@ -801,7 +817,7 @@ class LoopRun {
   TopView top_;
   double mast_height_m_ = 0.0;
   std::vector<Vec2> trail_;
-  double cum_travel_ = 0, cum_art_ = 0, cum_infl_ = 0, cum_driven_ = 0;
+  double cum_travel_ = 0, cum_art_ = 0, cum_infl_ = 0, cum_driven_ = 0, cum_spent_ = 0;
   int64_t total_ = 0;
   // A step that observed fewer texels than this made no progress (max_no_gain_steps).
   double min_gain_texels_ = 0.0;
@@ -967,6 +983,7 @@ void LoopRun::Observe(StepRecord& rec) {
   rec.cum_travel_cost = cum_travel_;
   rec.cum_articulation_cost = cum_art_;
   rec.cum_inflation_cost = cum_infl_;
+  rec.cum_spent_cost = cum_spent_;
   result_.coverage_fraction = rec.coverage;
   result_.sim_time_s = rec.sim_time_s;
 }
@@ -1051,6 +1068,8 @@ void LoopRun::Execute(StepRecord& rec) {
   cum_travel_ += c.cost.travel;
   cum_art_ += c.cost.articulation;
   cum_infl_ += c.cost.inflation;
+  rec.cost_spent = SpentCost(world_, rec);
+  cum_spent_ += rec.cost_spent;
   rec.execute_wall_ms = MsSince(t_exec);
   for (const auto& e : rec.plan.events) rec.events.push_back("planner: " + e);
 }

@@ -68,6 +68,13 @@ Table LoadTable(const fs::path& p) {
 struct Curve {
   std::vector<double> step, coverage, sim_time, cost;
   std::vector<double> coverage_of_coverable;  // empty when the log has none (unknown, older)
+  std::vector<double> spent;                  // cum_spent_cost; empty in logs before it
+};
+
+// A markdown table's cells, as report_data.json carries them for the HTML.
+struct TableCells {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
 };
 
 struct RunData {
@@ -241,26 +248,35 @@ void ExternalPlannerOf(const json& manifest, RunData& r) {
 // The coverage-of-coverable levels at which reports state the cost and the simulated time.
 constexpr int kReachLevels[] = {50, 80, 90};
 
-// "cost_to_80", "time_to_80", "reached_80".
+// How the report tells the planned cost from the spent one (steps.csv's cum_spent_cost).
+constexpr const char* kCostLegend =
+    "cost: the Eq. 1 cost the planner priced for its steps; spent: Eq. 1's prices applied to "
+    "what the simulation executed (travel_cost_per_m per metre driven, approaches included, "
+    "plus each moved object's articulation cost to its achieved articulation)";
+
+// "cost_to_80", "spent_to_80", "time_to_80", "reached_80".
 std::string ReachName(const std::string& what, int level) {
   return what + (what == "reached" ? "_" : "_to_") + std::to_string(level);
 }
 
-// The cumulative cost and simulated time at the first step whose coverage of the coverable
-// texels reaches each level; NaN when the run never reached it (or its coverable count is
-// unknown), so that means are over the runs that reached it.
+// The cumulative planned cost, spent cost and simulated time at the first step whose coverage
+// of the coverable texels reaches each level; NaN when the run never reached it (or its
+// coverable count is unknown; the spent cost also in logs without it), so that means are over
+// the runs that reached it.
 void ReachMetrics(RunData& r) {
   const std::vector<double>& cc = r.curve.coverage_of_coverable;
   for (int level : kReachLevels) {
-    double cost = kNaN, time = kNaN;
+    double cost = kNaN, spent = kNaN, time = kNaN;
     for (size_t i = 0; i < cc.size(); ++i) {
       if (cc[i] >= level / 100.0 - 1e-12) {
         cost = r.curve.cost[i];
+        if (i < r.curve.spent.size()) spent = r.curve.spent[i];
         time = r.curve.sim_time[i];
         break;
       }
     }
     r.m.values[ReachName("cost", level)] = cost;
+    r.m.values[ReachName("spent", level)] = spent;
     r.m.values[ReachName("time", level)] = time;
     r.m.values[ReachName("reached", level)] = cc.empty() ? kNaN : (std::isfinite(cost) ? 1 : 0);
   }
@@ -280,10 +296,10 @@ bool LoadRun(RunData& r, std::string* why) {
     *why = "steps.csv lacks a column";
     return false;
   }
-  // Coverage of the coverable texels: only when every row has it (logs before the column, or
-  // of runs whose coverable count was unknown, leave it out).
-  const int c_cc = t.Col("coverage_of_coverable");
-  bool coverable = c_cc >= 0;
+  // Coverage of the coverable texels and the spent cost: only when every row has them (logs
+  // before the column, or of runs whose coverable count was unknown, leave them out).
+  const int c_cc = t.Col("coverage_of_coverable"), c_sp = t.Col("cum_spent_cost");
+  bool coverable = c_cc >= 0, spent = c_sp >= 0;
   for (size_t i = 0; i < t.rows.size(); ++i) {
     r.curve.step.push_back(t.Num(i, c_step));
     r.curve.coverage.push_back(t.Num(i, c_cov));
@@ -291,8 +307,11 @@ bool LoadRun(RunData& r, std::string* why) {
     r.curve.cost.push_back(t.Num(i, c_tr) + t.Num(i, c_ar) + t.Num(i, c_in));
     coverable = coverable && std::isfinite(t.Num(i, c_cc));
     if (coverable) r.curve.coverage_of_coverable.push_back(t.Num(i, c_cc));
+    spent = spent && std::isfinite(t.Num(i, c_sp));
+    if (spent) r.curve.spent.push_back(t.Num(i, c_sp));
   }
   if (!coverable) r.curve.coverage_of_coverable.clear();
+  if (!spent) r.curve.spent.clear();
   const size_t last = t.rows.size() - 1;
   auto& v = r.m.values;
   v["final_coverage"] = t.Num(last, c_cov);
@@ -309,6 +328,7 @@ bool LoadRun(RunData& r, std::string* why) {
   v["travel_cost"] = t.Num(last, c_tr);
   v["articulation_cost"] = t.Num(last, c_ar);
   v["total_cost"] = r.curve.cost.back();
+  v["final_spent_cost"] = spent ? r.curve.spent.back() : kNaN;
   v["driven_m"] = t.Num(last, c_dr);
   const Table tm = LoadTable(r.dir / "timings.csv");
   std::vector<double> plan;
@@ -486,30 +506,35 @@ std::vector<std::vector<std::string>> ReadCsvFile(const fs::path& path) {
 }
 
 const std::vector<std::string>& ReportMetricNames() {
-  static const std::vector<std::string> names = {"final_coverage",
-                                                 "final_coverage_of_coverable",
-                                                 "steps",
-                                                 "sim_time_s",
-                                                 "travel_cost",
-                                                 "articulation_cost",
-                                                 "total_cost",
-                                                 "driven_m",
-                                                 "plan_ms_per_step",
-                                                 "auc_cost",
-                                                 "auc_time",
-                                                 "cost_to_50",
-                                                 "cost_to_80",
-                                                 "cost_to_90",
-                                                 "time_to_50",
-                                                 "time_to_80",
-                                                 "time_to_90",
-                                                 "reached_50",
-                                                 "reached_80",
-                                                 "reached_90",
-                                                 "search_found",
-                                                 "search_step",
-                                                 "search_time_s",
-                                                 "search_cost"};
+  static const std::vector<std::string> names = {
+      "final_coverage",
+      "final_coverage_of_coverable",
+      "steps",
+      "sim_time_s",
+      "travel_cost",
+      "articulation_cost",
+      "total_cost",
+      "final_spent_cost",  // spent: what the simulation executed
+      "driven_m",
+      "plan_ms_per_step",
+      "auc_cost",
+      "auc_time",
+      "cost_to_50",
+      "cost_to_80",
+      "cost_to_90",
+      "spent_to_50",
+      "spent_to_80",
+      "spent_to_90",
+      "time_to_50",
+      "time_to_80",
+      "time_to_90",
+      "reached_50",
+      "reached_80",
+      "reached_90",
+      "search_found",
+      "search_step",
+      "search_time_s",
+      "search_cost"};
   return names;
 }
 
@@ -522,38 +547,71 @@ std::string GroupValue(const json& g, const std::string& n, int d) {
   return Num(v["mean"].get<double>(), d) + " ± " + Num(v["sd"].get<double>(), d);
 }
 
-// The cost and simulated time to 50 / 80 / 90 % of the coverable texels, per group: the means
-// are over the runs that reached the level, (k/n) says how many did.
-std::string ReachTableMd(const json& groups) {
+// What the reach table states per level: the planned cost, the spent cost where some log has
+// it, the simulated time.
+std::vector<std::string> ReachKinds(bool any_spent) {
+  if (any_spent) return {"cost", "spent", "time"};
+  return {"cost", "time"};
+}
+
+std::vector<std::string> ReachTableHeader(bool any_spent) {
+  std::vector<std::string> th = {"world", "planner", "params"};
+  for (const std::string& what : ReachKinds(any_spent)) {
+    for (int level : kReachLevels) th.push_back(what + " to " + std::to_string(level) + " %");
+  }
+  return th;
+}
+
+// One group's row: "mean ± sd (k/n)" per level, over the k runs that reached it.
+std::vector<std::string> ReachTableRow(const json& g, bool any_spent) {
+  const int n = g["runs"].get<int>();
+  std::vector<std::string> cells = {g["world"].get<std::string>(), g["planner"].get<std::string>(),
+                                    g["params"].get<std::string>()};
+  for (const std::string& what : ReachKinds(any_spent)) {
+    for (int level : kReachLevels) {
+      const json& reached = g[ReachName("reached", level)]["mean"];
+      const int k = reached.is_null() ? 0 : int(std::lround(reached.get<double>() * n));
+      const std::string name = ReachName(what, level);
+      const int digits = what == "time" ? 0 : 2;
+      // One run that reached the level has no spread to show; logs written before the spent
+      // cost have none to show.
+      const std::string count = " (" + std::to_string(k) + "/" + std::to_string(n) + ")";
+      cells.push_back(k == 0                      ? "—" + count
+                      : g[name]["mean"].is_null() ? std::string("n/a")
+                      : k == 1 ? Num(g[name]["mean"].get<double>(), digits) + count
+                               : GroupValue(g, name, digits) + count);
+    }
+  }
+  return cells;
+}
+
+// What the reach table states, with the two costs told apart where both are shown.
+std::string ReachNote(bool any_spent) {
+  std::string note = any_spent ? "Cumulative Eq. 1 cost, spent cost" : "Cumulative Eq. 1 cost";
+  note +=
+      " and simulated time [s] at the first step whose coverage of the coverable texels reaches "
+      "the level; mean ± sd over the runs that reached it, (k/n) how many of the group's runs "
+      "did.";
+  if (any_spent) note += std::string(" ") + kCostLegend + ".";
+  return note;
+}
+
+// The cost (planned and spent) and simulated time to 50 / 80 / 90 % of the coverable texels,
+// per group, its cells in `table`.
+std::string ReachTableMd(const json& groups, bool any_spent, TableCells& table) {
+  table.header = ReachTableHeader(any_spent);
+  const std::vector<std::string>& th = table.header;
   std::ostringstream md;
-  md << "## Cost and simulated time to the coverable texels\n\n"
-     << "Cumulative Eq. 1 cost and simulated time [s] at the first step whose coverage of the "
-        "coverable texels reaches the level; mean ± sd over the runs that reached it, (k/n) "
-        "how many of the group's runs did.\n\n"
-     << "| world | planner | params |";
-  for (int level : kReachLevels) md << " cost to " << level << " % |";
-  for (int level : kReachLevels) md << " time to " << level << " % |";
+  md << "## Cost and simulated time to the coverable texels\n\n" << ReachNote(any_spent) << "\n\n|";
+  for (const std::string& h : th) md << " " << h << " |";
   md << "\n|---|---|---|";
-  for (size_t i = 0; i < 2 * std::size(kReachLevels); ++i) md << "---:|";
+  for (size_t i = 3; i < th.size(); ++i) md << "---:|";
   md << "\n";
   for (const json& g : groups) {
     if (g["final_coverage_of_coverable"]["mean"].is_null()) continue;
-    const int n = g["runs"].get<int>();
-    md << "| " << g["world"].get<std::string>() << " | " << g["planner"].get<std::string>() << " | "
-       << g["params"].get<std::string>() << " |";
-    for (const char* what : {"cost", "time"}) {
-      for (int level : kReachLevels) {
-        const json& reached = g[ReachName("reached", level)]["mean"];
-        const int k = reached.is_null() ? 0 : int(std::lround(reached.get<double>() * n));
-        const std::string name = ReachName(what, level);
-        const int digits = std::string(what) == "cost" ? 2 : 0;
-        // One run that reached the level has no spread to show.
-        const std::string value = k == 0   ? "—"
-                                  : k == 1 ? Num(g[name]["mean"].get<double>(), digits)
-                                           : GroupValue(g, name, digits);
-        md << " " << value << " (" << k << "/" << n << ") |";
-      }
-    }
+    table.rows.push_back(ReachTableRow(g, any_spent));
+    md << "|";
+    for (const std::string& c : table.rows.back()) md << " " << c << " |";
     md << "\n";
   }
   md << "\n";
@@ -921,26 +979,22 @@ json CommonParams(const std::vector<RunData>& runs, const ParamKeys& keys) {
   return common;
 }
 
-// A markdown table's cells, as report_data.json carries them for the HTML.
-struct TableCells {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-};
-
-// The header of the groups' table; "coverage of coverable" only where some run knows it.
-std::vector<std::string> GroupTableHeader(bool any_coverable) {
+// The header of the groups' table; "coverage of coverable" and "spent cost" only where some
+// run knows them.
+std::vector<std::string> GroupTableHeader(bool any_coverable, bool any_spent) {
   std::vector<std::string> th = {"world",         "planner",          "params",
                                  "runs",          "final coverage",   "steps",
                                  "sim time [s]",  "travel cost",      "articulation cost",
                                  "plan ms/step",  "AUC cov-cost",     "AUC cov-time",
                                  "search: found", "search: time [s]", "search: steps"};
+  if (any_spent) th.insert(th.begin() + 9, "spent cost");
   if (any_coverable) th.insert(th.begin() + 5, "coverage of coverable");
   return th;
 }
 
 // One row of the groups' table. Identical runs (and a single run) have no spread to show:
 // their value alone; the runs column says which.
-std::vector<std::string> GroupTableRow(const json& g, bool any_coverable) {
+std::vector<std::string> GroupTableRow(const json& g, bool any_coverable, bool any_spent) {
   const auto& pm = GroupValue;
   const int n = g["runs"].get<int>();
   std::vector<std::string> cells = {
@@ -959,13 +1013,15 @@ std::vector<std::string> GroupTableRow(const json& g, bool any_coverable) {
       pm(g, "search_found", 2),
       pm(g, "search_time_s", 1),
       pm(g, "search_step", 2)};
+  if (any_spent) cells.insert(cells.begin() + 9, pm(g, "final_spent_cost", 3));
   if (any_coverable) cells.insert(cells.begin() + 5, pm(g, "final_coverage_of_coverable", 3));
   return cells;
 }
 
 // The groups' table (its cells in `table`), then a line per group whose seeds varied nothing.
-std::string GroupTableMd(const json& jgroups, bool any_coverable, TableCells& table) {
-  table.header = GroupTableHeader(any_coverable);
+std::string GroupTableMd(const json& jgroups, bool any_coverable, bool any_spent,
+                         TableCells& table) {
+  table.header = GroupTableHeader(any_coverable, any_spent);
   if (jgroups.empty()) return "";
   const std::vector<std::string>& th = table.header;
   std::ostringstream md;
@@ -975,7 +1031,7 @@ std::string GroupTableMd(const json& jgroups, bool any_coverable, TableCells& ta
   for (size_t i = 0; i < th.size(); ++i) md << (i < 3 ? "---|" : "---:|");
   md << "\n";
   for (const auto& g : jgroups) {
-    table.rows.push_back(GroupTableRow(g, any_coverable));
+    table.rows.push_back(GroupTableRow(g, any_coverable, any_spent));
     md << "|";
     for (const auto& c : table.rows.back()) md << " " << c << " |";
     md << "\n";
@@ -1040,10 +1096,12 @@ std::string FootnotesMd(const ReportOptions& o, const ReportResult& res,
                         std::vector<std::string> notes) {
   std::ostringstream md;
   md << "Definitions (docs/experiments.md): coverage = observed / total ROI texels (coverage of "
-        "coverable = observed / the coverable texels, where the runs know them); cost = the "
-        "chosen steps' planned Eq. 1 terms summed (travel + articulation + inflation); AUC = "
-        "area under coverage vs cumulative cost (resp. simulated time) up to the largest final "
-        "cost (time) among the runs of the same world, divided by it; object search: "
+        "coverable = observed / the coverable texels, where the runs know them); "
+     << kCostLegend
+     << "; the cost sums the chosen steps' travel, articulation and inflation terms, the spent "
+        "cost is steps.csv's cum_spent_cost (no inflation term); AUC = area under coverage vs "
+        "cumulative planned cost (resp. simulated time) up to the largest final cost (time) "
+        "among the runs of the same world, divided by it; object search: "
      << o.placements << " target placements per world on random ROI texels (seed " << o.search_seed
      << "), found = fraction seen before the run ended, time/steps = mean over found ones.\n";
   if (!res.excluded.empty()) {
@@ -1068,6 +1126,8 @@ struct Summary {
   std::string md;
   json common;
   TableCells table;                              // the groups' table
+  TableCells reach;                              // cost and time to the coverable levels
+  std::string reach_note;                        // what the reach table states
   std::vector<std::vector<std::string>> utable;  // the heuristic-quality table
 };
 
@@ -1075,9 +1135,11 @@ Summary SummaryMd(const ReportOptions& o, const ReportResult& res, const std::ve
                   const ParamKeys& keys, const json& jgroups, const JobsJson& jobs,
                   const std::vector<std::string>& notes) {
   Summary s;
-  bool any_coverable = false;
-  for (const auto& g : jgroups)
+  bool any_coverable = false, any_spent = false;
+  for (const auto& g : jgroups) {
     any_coverable |= !g["final_coverage_of_coverable"]["mean"].is_null();
+    any_spent |= !g["final_spent_cost"]["mean"].is_null();
+  }
   std::ostringstream md;
   md << "# articover report\n\n"
      << res.runs << " finished runs in " << res.groups << " groups (mean ± sd across seeds)";
@@ -1091,8 +1153,11 @@ Summary SummaryMd(const ReportOptions& o, const ReportResult& res, const std::ve
     }
     md << ".\n\n";
   }
-  md << GroupTableMd(jgroups, any_coverable, s.table);
-  if (any_coverable) md << ReachTableMd(jgroups);
+  md << GroupTableMd(jgroups, any_coverable, any_spent, s.table);
+  if (any_coverable) {
+    md << ReachTableMd(jgroups, any_spent, s.reach);
+    s.reach_note = ReachNote(any_spent);
+  }
   md << UtilityTableMd(jobs.utility, runs, s.utable);
   md << FootnotesMd(o, res, notes);
   s.md = md.str();
@@ -1149,18 +1214,23 @@ ReportResult MakeReport(const ReportOptions& o) {
   res.files.push_back("summary.md");
 
   // ---- data for the plots and the HTML ----
-  json data = {{"groups", jgroups},
-               {"runs", jobs.runs},
-               {"utility", jobs.utility},
-               {"varying", keys.varying},
-               {"common", s.common},
-               {"table_header", s.table.header},
-               {"table", s.table.rows},
-               {"utility_table", s.utable},
-               {"summary_md", s.md},
-               {"excluded", res.excluded},
-               {"duplicates", res.duplicates},
-               {"snapshots", Snapshots(runs)}};
+  json data = {
+      {"groups", jgroups},
+      {"runs", jobs.runs},
+      {"utility", jobs.utility},
+      {"varying", keys.varying},
+      {"common", s.common},
+      {"table_header", s.table.header},
+      {"table", s.table.rows},
+      {"reach_table_header", s.reach.header},
+      {"reach_table", s.reach.rows},
+      {"reach_note", s.reach_note},
+      {"utility_table", s.utable},
+      {"summary_md", s.md},
+      {"excluded", res.excluded},
+      {"duplicates", res.duplicates},
+      {"snapshots", Snapshots(runs)},
+  };
   WriteFileAtomic(out / "report_data.json", data.dump(1) + "\n");
   res.files.push_back("report_data.json");
   if (o.plots) {

@@ -142,7 +142,13 @@ struct StepRecord {
   // Cumulative planned cost terms of the chosen candidates (utility units, Eq. 1).
   double cum_travel_cost = 0.0, cum_articulation_cost = 0.0, cum_inflation_cost = 0.0;
   double cum_driven_m = 0.0;  // every metre the base drove so far (approaches included)
-  bool blocked = false;       // anything in the step was blocked
+  // What the simulation executed, at Eq. 1's prices, the same for every planner (a planner's
+  // terms above price its own idea of the route): travel_cost_per_m per metre driven in this
+  // step (approaches included) plus each moved object's articulation cost from p_before to
+  // p_achieved; no inflation term (that prices the planned viewpoint's clearance).
+  double cost_spent = 0.0;
+  double cum_spent_cost = 0.0;  // the sum of cost_spent so far
+  bool blocked = false;         // anything in the step was blocked
   std::vector<std::string> events;
   // Wall clock (timings.csv / steps.jsonl only; never in steps.csv).
   double plan_wall_ms = 0.0, execute_wall_ms = 0.0, observe_wall_ms = 0.0, snapshot_wall_ms = 0.0,
