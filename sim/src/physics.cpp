@@ -284,6 +284,7 @@ struct Simulation::Impl {
   void SetObjectPositions(const std::vector<double>& q);
   void PlaceRobot();
   void Step();
+  double GravityLoad(const Object& ob) const;
   double Q(int o) const {
     const Object& ob = objects[o];
     return ob.kind == Kind::kMultiBody ? static_cast<double>(ob.mb->getJointPos(ob.link)) : ob.q;
@@ -828,11 +829,35 @@ void Simulation::Impl::Step() {
       const double v =
           std::clamp(params.joint_gain_per_s * (ob.q_target - q), -ob.speed_limit, ob.speed_limit);
       ob.motor->setVelocityTarget(static_cast<btScalar>(v));
-      ob.mb->addJointTorque(ob.link, static_cast<btScalar>(-params.joint_damping * qd));
+      double hold = 0.0;
+      if (params.hold_part_weight) hold = -GravityLoad(ob);
+      ob.mb->addJointTorque(ob.link, static_cast<btScalar>(hold - params.joint_damping * qd));
     }
     dworld->stepSimulation(static_cast<btScalar>(dt_sub), 0, static_cast<btScalar>(dt_sub));
   }
   ++total_steps;
+}
+
+// Gravity's generalized force on ob's joint: the torque about a revolute axis, or the force
+// along a prismatic one, of the weights of its link and of the links it carries.
+double Simulation::Impl::GravityLoad(const Object& ob) const {
+  const btMultiBody& mb = *ob.mb;
+  const btMultibodyLink& joint_link = mb.getLink(ob.link);
+  const btVector3 g(0, 0, static_cast<btScalar>(-params.gravity_mps2));
+  const btVector3 pivot = mb.localPosToWorld(ob.link, -joint_link.m_dVector);
+  const btVector3 axis = ob.revolute ? mb.localDirToWorld(ob.link, joint_link.getAxisTop(0))
+                                     : mb.localDirToWorld(ob.link, joint_link.getAxisBottom(0));
+  double load = 0.0;
+  for (int k = 0; k < mb.getNumLinks(); ++k) {
+    int a = k;
+    while (a != -1 && a != ob.link) a = mb.getParent(a);
+    if (a != ob.link) continue;  // not carried by ob's joint
+    const btVector3 weight = mb.getLinkMass(k) * g;
+    load += ob.revolute
+                ? axis.dot((mb.localPosToWorld(k, btVector3(0, 0, 0)) - pivot).cross(weight))
+                : axis.dot(weight);
+  }
+  return load;
 }
 
 WorldState Simulation::Impl::State() const {
@@ -1226,6 +1251,15 @@ std::optional<HandleFrame> HandleFrameOf(const World& world, const WorldState& s
   f.h_W = X_WL[child] * h_C;
   const Vec3 v = (X_WL2[child] * h_C - f.h_W) / dp;  // d(handle)/dp
   f.n = Vec2(v.x(), v.y());
+  if (joint.type != JointType::kPrismatic && f.n.norm() < std::abs(v.z())) {
+    // A door about a horizontal hinge near its limit (a dishwasher's lowered door) moves its
+    // handle mostly vertically, and the handle's offset from the door's plane can turn that
+    // small horizontal part toward the carcass: the robot stands where the handle has gone.
+    WorldState closed = state;
+    closed.articulation[object] = 0.0;
+    const Vec3 d = f.h_W - LinkPoses(world, closed)[child] * h_C;
+    if (Vec2(d.x(), d.y()).norm() > 1e-3) f.n = Vec2(d.x(), d.y());
+  }
   if (f.n.norm() < 1e-6) return std::nullopt;
   f.n.normalize();
   if (joint.type == JointType::kRevolute || joint.type == JointType::kContinuous) {

@@ -78,7 +78,8 @@ TEST(RunLog, SimulationParamsJsonHasEveryDocumentedDefault) {
   EXPECT_DOUBLE_EQ(j.at("time_step_s").get<double>(), 1.0 / 240.0);
   EXPECT_DOUBLE_EQ(j.at("base_linear_speed_mps").get<double>(), 0.5);
   EXPECT_EQ(j.at("noise_seed").get<uint64_t>(), 0u);
-  EXPECT_EQ(j.size(), 36u);  // one entry per SimulationParams field
+  EXPECT_TRUE(j.at("hold_part_weight").get<bool>());
+  EXPECT_EQ(j.size(), 37u);  // one entry per SimulationParams field
 }
 
 // Run manifests name the revision the binary was built from, taken at build time (not at

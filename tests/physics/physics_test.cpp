@@ -426,6 +426,77 @@ TEST(PhysicsTest, ManipulationPoseClearsTheDoorSwing) {
   EXPECT_FALSE(ManipulationPose(w2, WorldState::Initial(w2), 7).has_value());
 }
 
+// A dishwasher's door: hinged at its foot about +x on the carcass front (y = 0, the carcass
+// behind at y > 0), lowered toward -y; the handle near its top, 28 mm in front of its face.
+int AddLoweringDoor(World& w) {
+  const int link = static_cast<int>(w.links.size());
+  w.links.push_back(MakeLink("flap", static_cast<int>(w.joints.size())));
+  Joint j;
+  j.name = "flap_hinge";
+  j.type = JointType::kRevolute;
+  j.parent_link = 0;
+  j.child_link = link;
+  j.X_PJ.translation() = Vec3(0.0, 0.0, 0.12);
+  j.axis = Vec3::UnitX();
+  j.lower = 0.0;
+  j.upper = 1.55;
+  w.joints.push_back(j);
+  AddBox(w, link, "flap_panel", Vec3(-0.3, -0.02, 0.0), Vec3(0.3, 0.0, 0.7));
+  ArticulatedObject o;
+  o.name = "flap";
+  o.joint = static_cast<int>(w.joints.size()) - 1;
+  o.q_closed = 0.0;
+  o.q_open = 1.55;
+  o.kind = "dishwasher";
+  o.handle_in_child = Vec3(0.0, -0.028, 0.68);
+  w.objects.push_back(o);
+  return static_cast<int>(w.objects.size()) - 1;
+}
+
+TEST(PhysicsTest, ALoweredDoorIsOperatedFromInFrontOfIt) {
+  World w = EmptyWorld();
+  const int flap = AddLoweringDoor(w);
+  WorldState s = WorldState::Initial(w);
+  // At every opening the robot stands in front of the handle (toward -y), reach away: fully
+  // lowered, the handle's last motion is downward and 14 mm toward the carcass, which must not
+  // put the robot behind the handle.
+  for (double p : {0.0, 0.5, 0.9, 1.0}) {
+    s.articulation[flap] = p;
+    const double q = 1.55 * p;
+    const double hy = -0.028 * std::cos(q) - 0.68 * std::sin(q);
+    const std::optional<Pose2> pose = ManipulationPose(w, s, flap);
+    ASSERT_TRUE(pose.has_value()) << p;
+    EXPECT_NEAR(pose->x, 0.0, 1e-9) << p;
+    EXPECT_NEAR(pose->y, hy - ManipulationParams{}.reach_m, 1e-6) << p;
+    EXPECT_NEAR(pose->yaw, std::numbers::pi / 2, 1e-9) << p;
+  }
+}
+
+TEST(PhysicsTest, TheRobotHoldsTheWeightOfADoorItLowersAndLifts) {
+  World w = EmptyWorld();
+  const int flap = AddLoweringDoor(w);
+  // The panel's estimated mass (density over its box, 2.5 kg) 0.35 m from the hinge weighs
+  // 8.7 N*m when lowered, more than the hinge's effort limit.
+  w.joints[size_t(w.objects[flap].joint)].effort = 5.0;
+  {
+    Simulation sim(w, WorldState::Initial(w));
+    ASSERT_TRUE(sim.MoveArticulation(flap, 1.0).reached);
+    const ExecutionResult half = sim.MoveArticulation(flap, 0.5);
+    EXPECT_TRUE(half.reached) << half.events.back();
+    const ExecutionResult shut = sim.MoveArticulation(flap, 0.0);
+    EXPECT_TRUE(shut.reached) << shut.events.back();
+    EXPECT_NEAR(shut.achieved_q, 0.0, SimulationParams{}.revolute_tolerance_rad + 1e-6);
+  }
+  // The joint's motor alone cannot lift it.
+  SimulationParams motor_only;
+  motor_only.hold_part_weight = false;
+  Simulation sim(w, WorldState::Initial(w), motor_only);
+  sim.MoveArticulation(flap, 1.0);
+  const ExecutionResult shut = sim.MoveArticulation(flap, 0.0);
+  EXPECT_FALSE(shut.reached);
+  EXPECT_EQ(shut.blocked_by, "stalled (effort limit)");
+}
+
 TEST(PhysicsTest, AnOpenDoorCanAlsoBeOperatedFromBeyondItsFreeEdge) {
   World w = EmptyWorld();
   const int door = AddDoor(w);

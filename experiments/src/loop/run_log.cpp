@@ -212,6 +212,7 @@ nlohmann::json ToJson(const SimulationParams& p) {
           {"default_prismatic_effort_N", p.default_prismatic_effort_N},
           {"joint_damping", p.joint_damping},
           {"joint_friction", p.joint_friction},
+          {"hold_part_weight", p.hold_part_weight},
           {"revolute_tolerance_rad", p.revolute_tolerance_rad},
           {"prismatic_tolerance_m", p.prismatic_tolerance_m},
           {"stall_speed_fraction", p.stall_speed_fraction},

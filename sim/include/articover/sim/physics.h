@@ -76,8 +76,13 @@ struct SimulationParams {
   double default_prismatic_speed_mps = 0.3;
   double default_revolute_effort_Nm = 20.0;  // when Joint::effort is 0 (not given)
   double default_prismatic_effort_N = 60.0;
-  double joint_damping = 0.5;            // N*m*s/rad (revolute) or N*s/m (prismatic)
-  double joint_friction = 0.2;           // N*m or N (Coulomb, via a zero-velocity motor)
+  double joint_damping = 0.5;   // N*m*s/rad (revolute) or N*s/m (prismatic)
+  double joint_friction = 0.2;  // N*m or N (Coulomb, via a zero-velocity motor)
+  // The robot holds the weight of what it moves, as a hand on the handle does: each joint's
+  // controller cancels gravity on the moving part (and what it carries), so the effort limit
+  // is what it pushes against obstacles with. Without it a lowered dishwasher door whose weight
+  // outweighs the hinge's effort limit cannot be closed, and a half-open flap sags.
+  bool hold_part_weight = true;
   double revolute_tolerance_rad = 0.01;  // target reached within this
   double prismatic_tolerance_m = 0.003;
   double stall_speed_fraction = 0.02;     // |qdot| < this * speed limit counts as not moving
@@ -181,7 +186,9 @@ class Simulation {
 
 /// A base pose from which the robot can operate object `object`: at reach_m from the handle
 /// (handle_in_child, else the centre of the child link's collision geometry) along the
-/// direction the handle moves when opening (away from the object's front), facing the handle.
+/// direction the handle moves when opening (away from the object's front), facing the handle;
+/// where the handle moves mostly vertically (a door about a horizontal hinge near its limit),
+/// along where it has moved since closed instead.
 /// For revolute objects the base is shifted sideways, away from the hinge, so its footprint
 /// clears the disc swept by the handle. nullopt if the handle does not move horizontally
 /// (e.g. a vertical lift), the object has no geometry and no handle, or the index is invalid.
