@@ -57,6 +57,31 @@ World EmptyWorld() {
 
 constexpr double kDoorWidth = 0.8, kDoorThickness = 0.04, kDoorUpper = 1.6, kDoorOpen = 1.5;
 
+// An articulated object on a new link, jointed to the world link at `at` about or along
+// `axis`, limits [0, upper], open at q_open; returns its index. Its link is the last one.
+int AddObject(World& w, const std::string& name, JointType type, const Vec3& at, const Vec3& axis,
+              double upper, double q_open, const std::string& kind) {
+  w.links.push_back(MakeLink(name, static_cast<int>(w.joints.size())));
+  Joint j;
+  j.name = name + "_joint";
+  j.type = type;
+  j.parent_link = 0;
+  j.child_link = static_cast<int>(w.links.size()) - 1;
+  j.X_PJ.translation() = at;
+  j.axis = axis;
+  j.lower = 0.0;
+  j.upper = upper;
+  w.joints.push_back(j);
+  ArticulatedObject o;
+  o.name = name;
+  o.joint = static_cast<int>(w.joints.size()) - 1;
+  o.q_closed = 0.0;
+  o.q_open = q_open;
+  o.kind = kind;
+  w.objects.push_back(o);
+  return static_cast<int>(w.objects.size()) - 1;
+}
+
 // A door hinged at the origin about +Z: panel x in [0, w], y in [0, t] in its own frame; it
 // swings toward +y. q_open = 1.5 rad, limits [0, 1.6].
 int AddDoor(World& w, const Vec3& hinge = Vec3::Zero()) {
@@ -429,28 +454,12 @@ TEST(PhysicsTest, ManipulationPoseClearsTheDoorSwing) {
 // A dishwasher's door: hinged at its foot about +x on the carcass front (y = 0, the carcass
 // behind at y > 0), lowered toward -y; the handle near its top, 28 mm in front of its face.
 int AddLoweringDoor(World& w) {
-  const int link = static_cast<int>(w.links.size());
-  w.links.push_back(MakeLink("flap", static_cast<int>(w.joints.size())));
-  Joint j;
-  j.name = "flap_hinge";
-  j.type = JointType::kRevolute;
-  j.parent_link = 0;
-  j.child_link = link;
-  j.X_PJ.translation() = Vec3(0.0, 0.0, 0.12);
-  j.axis = Vec3::UnitX();
-  j.lower = 0.0;
-  j.upper = 1.55;
-  w.joints.push_back(j);
-  AddBox(w, link, "flap_panel", Vec3(-0.3, -0.02, 0.0), Vec3(0.3, 0.0, 0.7));
-  ArticulatedObject o;
-  o.name = "flap";
-  o.joint = static_cast<int>(w.joints.size()) - 1;
-  o.q_closed = 0.0;
-  o.q_open = 1.55;
-  o.kind = "dishwasher";
-  o.handle_in_child = Vec3(0.0, -0.028, 0.68);
-  w.objects.push_back(o);
-  return static_cast<int>(w.objects.size()) - 1;
+  const int flap = AddObject(w, "flap", JointType::kRevolute, Vec3(0.0, 0.0, 0.12), Vec3::UnitX(),
+                             1.55, 1.55, "dishwasher");
+  AddBox(w, static_cast<int>(w.links.size()) - 1, "flap_panel", Vec3(-0.3, -0.02, 0.0),
+         Vec3(0.3, 0.0, 0.7));
+  w.objects[flap].handle_in_child = Vec3(0.0, -0.028, 0.68);
+  return flap;
 }
 
 TEST(PhysicsTest, ALoweredDoorIsOperatedFromInFrontOfIt) {
