@@ -829,8 +829,7 @@ void Simulation::Impl::Step() {
       const double v =
           std::clamp(params.joint_gain_per_s * (ob.q_target - q), -ob.speed_limit, ob.speed_limit);
       ob.motor->setVelocityTarget(static_cast<btScalar>(v));
-      double hold = 0.0;
-      if (params.hold_part_weight) hold = -GravityLoad(ob);
+      const double hold = params.hold_part_weight ? -GravityLoad(ob) : 0.0;
       ob.mb->addJointTorque(ob.link, static_cast<btScalar>(hold - params.joint_damping * qd));
     }
     dworld->stepSimulation(static_cast<btScalar>(dt_sub), 0, static_cast<btScalar>(dt_sub));
@@ -1254,7 +1253,8 @@ std::optional<HandleFrame> HandleFrameOf(const World& world, const WorldState& s
   if (joint.type != JointType::kPrismatic && f.n.norm() < std::abs(v.z())) {
     // A door about a horizontal hinge near its limit (a dishwasher's lowered door) moves its
     // handle mostly vertically, and the handle's offset from the door's plane can turn that
-    // small horizontal part toward the carcass: the robot stands where the handle has gone.
+    // small horizontal part toward the carcass. The side to stand on is where the handle has
+    // moved to since closed.
     WorldState closed = state;
     closed.articulation[object] = 0.0;
     const Vec3 d = f.h_W - LinkPoses(world, closed)[child] * h_C;
