@@ -1354,8 +1354,10 @@ BenchReport Runner::Run() {
   if (any_alg) {
     if (ctx_) {
       ctx_->MakeCurrent();
+      // The tiny sets' prices at 256², not smaller: at 64² a 9-tap pass took less than the
+      // synchronised 1x1 pass's jitter, and its price (pass minus sync) could come out 0.
       calibrator_ = std::make_unique<bench::Calibrator>(
-          o_.sizes.size() == 1 && o_.sizes[0] == "tiny" ? 64 : 512);
+          o_.sizes.size() == 1 && o_.sizes[0] == "tiny" ? 256 : 512);
       cal_ = calibrator_->Measure(7);
       Log("calibration: sync %.3f ms, %.2f / %.2f / %.2f ns/fragment (0 / 1 / 9 taps), %.1f "
           "ns/triangle, %.2f us/draw call%s",
