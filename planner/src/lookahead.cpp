@@ -59,6 +59,7 @@ struct Sequence {
   double value = 0.0;             // the sum of its steps' U
   double score = 0.0;             // the sum of its steps' U, step k weighted lookahead_discount^k
   double weight = 1.0;            // lookahead_discount^(steps)
+  bool last_resort = false;       // a plain view too small to start a sequence (SmallLook)
   double gain_texels = 0.0;
   double cost = 0.0;
 };
@@ -102,8 +103,8 @@ class Lookahead : public EnginePlanner {
   std::vector<std::pair<double, int>> MapRanking(ConfigMaps& m, StepPlan* plan);
   std::vector<Candidate> Confirmed(ConfigMaps& m, std::vector<std::pair<double, int>>* ranked,
                                    int skip, int count);
-  void KeepBest(Site& s, const std::vector<Candidate>& confirmed) const;
-  void RefineFirstStep(Site& s, StepPlan* plan);
+  void KeepBest(Site& s, const std::vector<Candidate>& confirmed, bool by_utility = false) const;
+  void RefineFirstStep(Site& s, bool by_utility, StepPlan* plan);
   void FallbackCells(ConfigMaps& m, Site& s);
   bool EstimatedBound(ConfigMaps& m, const Site& s, Candidate* bound);
   std::vector<std::pair<double, int>> CoarseRanking(ConfigMaps& m, const Site& s);
@@ -112,6 +113,7 @@ class Lookahead : public EnginePlanner {
   double StepValue(const Site& s, const Vec2& from, double paid) const;
   Sequence Search(std::vector<Site>& sites, bool pocket_first);
   Sequence SearchPocketsLast(std::vector<Site>& sites);
+  Sequence SmallLook(const std::vector<Site>& sites, const Sequence& best) const;
   bool RunsIntoEarlierSteps(const Sequence& q, const Site& s);
   std::string Describe(const Sequence& q, const std::vector<Site>& sites) const;
 
@@ -299,13 +301,15 @@ std::vector<Candidate> Lookahead::Confirmed(ConfigMaps& m,
   return out;
 }
 
-// A site's view: the one that shows most, at equal gain the one of higher utility.
-void Lookahead::KeepBest(Site& s, const std::vector<Candidate>& confirmed) const {
+// A site's view: the one that shows most, at equal gain the one of higher utility (by_utility:
+// the one of higher utility among those that gain something).
+void Lookahead::KeepBest(Site& s, const std::vector<Candidate>& confirmed, bool by_utility) const {
   for (const Candidate& c : confirmed) {
-    if (c.ig_confirmed > s.memo->best.ig_confirmed ||
-        (c.ig_confirmed == s.memo->best.ig_confirmed && c.utility > s.memo->best.utility)) {
-      s.memo->best = c;
-    }
+    const Candidate& b = s.memo->best;
+    const bool better = by_utility ? c.ig_confirmed > 0 && c.utility > b.utility
+                                   : c.ig_confirmed > b.ig_confirmed ||
+                                         (c.ig_confirmed == b.ig_confirmed && c.utility > b.utility);
+    if (better) s.memo->best = c;
   }
 }
 
@@ -313,12 +317,14 @@ void Lookahead::KeepBest(Site& s, const std::vector<Candidate>& confirmed) const
 // search ranks sites by kConfirmPerSite cells each, which orders them, but the view of the step
 // taken would be poorer than greedy's in the same configuration, and its rest would cost another
 // step. A better view is kept only if it leaves the robot free where the site's own view did.
-void Lookahead::RefineFirstStep(Site& s, StepPlan* plan) {
+// A step that must pay by itself (by_utility: the last resort, SmallLook) keeps the view of
+// highest utility instead.
+void Lookahead::RefineFirstStep(Site& s, bool by_utility, StepPlan* plan) {
   const int top = engine_.params().top_cells;
   if (!s.fresh || top <= kConfirmPerSite || int(s.ranked.size()) <= kConfirmPerSite) return;
   ConfigMaps& m = engine_.Maps(s.config);
   const SiteMemo before = *s.memo;
-  KeepBest(s, Confirmed(m, &s.ranked, kConfirmPerSite, top - kConfirmPerSite));
+  KeepBest(s, Confirmed(m, &s.ranked, kConfirmPerSite, top - kConfirmPerSite), by_utility);
   const Candidate& now = s.memo->best;
   if (now.base.x == before.best.base.x && now.base.y == before.best.base.y) return;
   // Another cell, even at equal gain, may wall the robot in where the site's own did not.
@@ -549,7 +555,28 @@ Sequence Lookahead::SearchPocketsLast(std::vector<Site>& sites) {
       double(sites[size_t(q.sites.front())].memo->best.ig_confirmed) > least) {
     return q;
   }
-  return Search(sites, true);
+  q = Search(sites, true);
+  return q.sites.empty() || q.value < 0.0 ? SmallLook(sites, q) : q;
+}
+
+// A plain view too small to start a sequence (kMinLookFraction) is the last resort: where no
+// sequence pays but it does, or where nothing else gains at all. These are the views greedy
+// takes once everything worth opening is open, of what earlier views saw only in part; taken
+// before that, they would put off the sequences' real steps.
+Sequence Lookahead::SmallLook(const std::vector<Site>& sites, const Sequence& best) const {
+  Sequence look = best;
+  double least = best.sites.empty() ? -kInfD : 0.0;
+  for (int i = 0; i < int(sites.size()); ++i) {
+    const Site& s = sites[size_t(i)];
+    if (!s.config.moved.empty() || s.memo->best.ig_confirmed <= 0) continue;
+    if (!std::isfinite(s.first_value) || s.first_value <= least) continue;
+    least = s.first_value;
+    look = Sequence{};
+    look.sites = {i};
+    look.value = look.score = s.first_value;
+    look.last_resort = true;
+  }
+  return look;
 }
 
 std::string Lookahead::Describe(const Sequence& q, const std::vector<Site>& sites) const {
@@ -615,6 +642,10 @@ std::vector<Candidate> Lookahead::Candidates(const WorldState&, StepPlan* plan) 
     return {};
   }
   plan->events.push_back(Describe(best, sites));
+  if (best.last_resort) {
+    plan->events.push_back(
+        "lookahead: no sequence pays; a plain view too small to start one is the last resort");
+  }
   const PlannerParams& p = engine_.params();
   const bool horizon = p.lookahead_stop == "horizon";
   if (p.stop_on_negative_utility && horizon && best.value < 0.0) {
@@ -624,7 +655,7 @@ std::vector<Candidate> Lookahead::Candidates(const WorldState&, StepPlan* plan) 
   // The horizon rule decided: the first step is taken even when its own U is negative.
   must_step_ = horizon || !p.stop_on_negative_utility;
   Site& first = sites[size_t(best.sites.front())];
-  RefineFirstStep(first, plan);
+  RefineFirstStep(first, best.last_resort, plan);
   ConfigMaps& m = engine_.Maps(first.config);
   const Candidate& b = first.memo->best;
   const Eigen::Vector2i c = m.nav.geometry.CellOf(Vec2(b.base.x, b.base.y));

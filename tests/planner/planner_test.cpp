@@ -395,6 +395,33 @@ TEST(Planner, LookaheadWithHorizonOneMakesGreedyPanoramasDecisions) {
   EXPECT_EQ(Decisions(w, "lookahead", one), greedy);
 }
 
+// A cupboard with a big ROI behind a door too expensive to open, and an open shelf whose ROI is
+// less than the 0.5 % of the ROI texels that a plain view must show to start a sequence. No
+// sequence pays; the plain view of the shelf does by itself, and greedy takes it. So does
+// lookahead, as its last step, instead of stopping with the shelf unseen.
+TEST(Planner, LookaheadTakesASmallPlainViewWhenNoSequencePays) {
+  World w = PlannerWorld();
+  AddCupboard(w, +1.0, "big", 100.0, true);
+  AddCupboard(w, -1.0, "shelf", 5.0, false);
+  w.objects[0].cost.fixed = 1e6;
+  ASSERT_LT(double(w.rois[1].texel_count), 0.005 * double(w.TotalRoiTexels()));
+  for (const std::string name : {"greedy-panorama", "lookahead"}) {
+    SCOPED_TRACE(name);
+    auto planner = MakePlanner(name, w, nullptr, FastParams());
+    const WorldState state = WorldState::Initial(w);
+    CoverageState seen = CoverageState::Empty(w);
+    const StepPlan s = planner->Plan(state, seen);
+    ASSERT_FALSE(s.stop) << s.stop_reason;
+    EXPECT_TRUE(s.chosen.objects.empty());
+    EXPECT_GT(s.chosen.ig_confirmed, 0);
+    EXPECT_LE(s.chosen.ig_confirmed, w.rois[1].texel_count);
+    EXPECT_GT(s.chosen.utility, 0.0);
+    seen.observed[1] = w.rois[1].texel_mask;
+    const StepPlan t = planner->Plan(After(state, s), seen);
+    EXPECT_TRUE(t.stop) << ToJson(t, w).dump(1);
+  }
+}
+
 TEST(Planner, LookaheadParametersAreValidated) {
   PlannerParams p = FastParams();
   p.lookahead_horizon = 0;
