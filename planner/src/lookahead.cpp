@@ -20,6 +20,7 @@
 #include <map>
 #include <memory>
 #include <numeric>
+#include <optional>
 #include <set>
 
 #include "articover/planner/approach.h"
@@ -59,7 +60,6 @@ struct Sequence {
   double value = 0.0;             // the sum of its steps' U
   double score = 0.0;             // the sum of its steps' U, step k weighted lookahead_discount^k
   double weight = 1.0;            // lookahead_discount^(steps)
-  bool last_resort = false;       // a plain view too small to start a sequence (SmallLook)
   double gain_texels = 0.0;
   double cost = 0.0;
 };
@@ -113,7 +113,8 @@ class Lookahead : public EnginePlanner {
   double StepValue(const Site& s, const Vec2& from, double paid) const;
   Sequence Search(std::vector<Site>& sites, bool pocket_first);
   Sequence SearchPocketsLast(std::vector<Site>& sites);
-  Sequence SmallLook(const std::vector<Site>& sites, const Sequence& best) const;
+  std::optional<Candidate> LastResort(std::vector<Site>& sites, StepPlan* plan);
+  Candidate AsStep(const Site& s);
   bool RunsIntoEarlierSteps(const Sequence& q, const Site& s);
   std::string Describe(const Sequence& q, const std::vector<Site>& sites) const;
 
@@ -555,28 +556,40 @@ Sequence Lookahead::SearchPocketsLast(std::vector<Site>& sites) {
       double(sites[size_t(q.sites.front())].memo->best.ig_confirmed) > least) {
     return q;
   }
-  q = Search(sites, true);
-  return q.sites.empty() || q.value < 0.0 ? SmallLook(sites, q) : q;
+  return Search(sites, true);
 }
 
-// A plain view too small to start a sequence (kMinLookFraction) is the last resort: where no
-// sequence pays but it does, or where nothing else gains at all. These are the views greedy
-// takes once everything worth opening is open, of what earlier views saw only in part; taken
-// before that, they would put off the sequences' real steps.
-Sequence Lookahead::SmallLook(const std::vector<Site>& sites, const Sequence& best) const {
-  Sequence look = best;
-  double least = best.sites.empty() ? -kInfD : 0.0;
-  for (int i = 0; i < int(sites.size()); ++i) {
-    const Site& s = sites[size_t(i)];
+// Where no sequence pays (or none gains at all), a plain view is the last resort: the best of
+// the "move nothing" site's (refined by utility) and greedy-panorama's own candidates for the
+// current configuration, if it pays by itself (gains anything, without the utility rule). These
+// are the views greedy takes once everything worth opening is open, of what earlier views saw
+// only in part; most show less than a sequence may start with (kMinLookFraction), and taken
+// earlier they would put off the sequences' real steps.
+std::optional<Candidate> Lookahead::LastResort(std::vector<Site>& sites, StepPlan* plan) {
+  std::optional<Candidate> look;
+  auto consider = [&](const Candidate& c) {
+    if (c.ig_confirmed > 0 && (!look || c.utility > look->utility)) look = c;
+  };
+  for (Site& s : sites) {
     if (!s.config.moved.empty() || s.memo->best.ig_confirmed <= 0) continue;
-    if (!std::isfinite(s.first_value) || s.first_value <= least) continue;
-    least = s.first_value;
-    look = Sequence{};
-    look.sites = {i};
-    look.value = look.score = s.first_value;
-    look.last_resort = true;
+    RefineFirstStep(s, true, plan);
+    if (std::isfinite(FirstStepValue(s))) consider(AsStep(s));
   }
+  for (const Candidate& c : PanoramaRankAndConfirm({engine_.Current()}, plan)) consider(c);
+  if (look && engine_.params().stop_on_negative_utility && look->utility <= 0.0) look.reset();
   return look;
+}
+
+// The site's best view as the step taken now: priced from the robot (its cell's path field).
+Candidate Lookahead::AsStep(const Site& s) {
+  ConfigMaps& m = engine_.Maps(s.config);
+  const Candidate& b = s.memo->best;
+  const Eigen::Vector2i c = m.nav.geometry.CellOf(Vec2(b.base.x, b.base.y));
+  Candidate step = engine_.AtPose(m, m.nav.geometry.Index(c.x(), c.y()), b.camera_height_m,
+                                  b.camera_yaw_rad, b.camera_pitch_rad, b.ig_confirmed);
+  step.base = b.base;
+  step.ig_estimated = b.ig_estimated;
+  return step;
 }
 
 std::string Lookahead::Describe(const Sequence& q, const std::vector<Site>& sites) const {
@@ -632,6 +645,18 @@ std::vector<Candidate> Lookahead::Candidates(const WorldState&, StepPlan* plan) 
   plan->events.push_back("lookahead: " + std::to_string(evaluated) + " of " +
                          std::to_string(sites.size()) + " sites evaluated this step, " +
                          std::to_string(confirmed) + " confirmed by Alg. 4");
+  if (!best.sites.empty()) plan->events.push_back(Describe(best, sites));
+  const PlannerParams& p = engine_.params();
+  const bool horizon = p.lookahead_stop == "horizon";
+  if (best.sites.empty() || (p.stop_on_negative_utility && horizon && best.value < 0.0)) {
+    if (std::optional<Candidate> look = LastResort(sites, plan)) {
+      plan->events.push_back(
+          "lookahead: no sequence pays; the last resort is a plain view of " +
+          std::to_string(look->ig_confirmed) + " texels, U " + std::to_string(look->utility));
+      must_step_ = !p.stop_on_negative_utility;
+      return {*look};
+    }
+  }
   if (best.sites.empty()) {
     // Nothing gains anything. Said here: without utility maps (no GL) Finish cannot tell
     // this from a world without a reachable cell.
@@ -641,13 +666,6 @@ std::vector<Candidate> Lookahead::Candidates(const WorldState&, StepPlan* plan) 
     }
     return {};
   }
-  plan->events.push_back(Describe(best, sites));
-  if (best.last_resort) {
-    plan->events.push_back(
-        "lookahead: no sequence pays; a plain view too small to start one is the last resort");
-  }
-  const PlannerParams& p = engine_.params();
-  const bool horizon = p.lookahead_stop == "horizon";
   if (p.stop_on_negative_utility && horizon && best.value < 0.0) {
     stop_reason_ = "predicted utility of every sequence below zero";
     return {};
@@ -655,15 +673,8 @@ std::vector<Candidate> Lookahead::Candidates(const WorldState&, StepPlan* plan) 
   // The horizon rule decided: the first step is taken even when its own U is negative.
   must_step_ = horizon || !p.stop_on_negative_utility;
   Site& first = sites[size_t(best.sites.front())];
-  RefineFirstStep(first, best.last_resort, plan);
-  ConfigMaps& m = engine_.Maps(first.config);
-  const Candidate& b = first.memo->best;
-  const Eigen::Vector2i c = m.nav.geometry.CellOf(Vec2(b.base.x, b.base.y));
-  Candidate chosen = engine_.AtPose(m, m.nav.geometry.Index(c.x(), c.y()), b.camera_height_m,
-                                    b.camera_yaw_rad, b.camera_pitch_rad, b.ig_confirmed);
-  chosen.base = b.base;
-  chosen.ig_estimated = b.ig_estimated;
-  return {chosen};
+  RefineFirstStep(first, false, plan);
+  return {AsStep(first)};
 }
 
 }  // namespace
