@@ -391,7 +391,7 @@ Candidate Engine::MakeCandidate(const ConfigMaps& m, int cell) const {
   return c;
 }
 
-double Engine::Estimate(ConfigMaps& m, int cell) {
+double Engine::Estimate(ConfigMaps& m, int cell, bool top) {
   SetIgState(*ig_coarse_, m, nullptr);
   const gpu::GridGeometry& g = nav_->geometry();
   const Vec2 p = g.CellCenter(cell % g.width, cell / g.width);
@@ -399,14 +399,14 @@ double Engine::Estimate(ConfigMaps& m, int cell) {
   gpu::OrientationSamples s = Orientations();
   s.yaw_samples = std::max(1, s.yaw_samples / 2);
   s.pitch_samples = std::max(1, (s.pitch_samples + 1) / 2);
-  const double z = hs[hs.size() / 2];
+  const double z = top ? hs.back() : hs[hs.size() / 2];
   const gpu::OrientationResult r = gpu::BestOrientation(*ig_coarse_, Vec3(p.x(), p.y(), z), s);
   plan_->ig_renders += s.yaw_samples * s.pitch_samples;
   // The coarse camera sees every texel at a quarter of the pixels: counts stay in texels.
   return double(r.gain);
 }
 
-std::vector<double> Engine::EstimateMany(ConfigMaps& m, const std::vector<int>& cells) {
+std::vector<double> Engine::EstimateMany(ConfigMaps& m, const std::vector<int>& cells, bool top) {
   if (!scorer_) return {};
   const auto t0 = Clock::now();
   if (scorer_state_ != m.state.articulation) {
@@ -415,7 +415,7 @@ std::vector<double> Engine::EstimateMany(ConfigMaps& m, const std::vector<int>& 
   }
   const gpu::GridGeometry& g = nav_->geometry();
   const std::vector<double> hs = Heights();
-  const double z = hs[hs.size() / 2];
+  const double z = top ? hs.back() : hs[hs.size() / 2];
   std::vector<Vec3> at;
   at.reserve(cells.size());
   for (int cell : cells) {

@@ -81,12 +81,14 @@ class Engine {
   std::vector<Candidate> ConfirmMany(const std::vector<std::pair<ConfigMaps*, int>>& items);
   /// The confirmed gain's IG, utility and base yaw (pan 0) of a candidate; counts it.
   void FinishConfirmed(Candidate* c, int64_t best_gain);
-  /// Cheap ranking estimate (coarse Alg. 4: low resolution, few orientations, mid height).
-  double Estimate(ConfigMaps& m, int cell);
+  /// Cheap ranking estimate (coarse Alg. 4: low resolution, few orientations, the middle
+  /// camera height; `top`: the highest).
+  double Estimate(ConfigMaps& m, int cell, bool top = false);
   /// The same ranking estimate for many cells from the id-cube scorer: the best orientation's
-  /// estimate at the middle camera height, one id cube per cell (kept between calls, so a
-  /// configuration ranked again costs little). Empty when there is no scorer.
-  std::vector<double> EstimateMany(ConfigMaps& m, const std::vector<int>& cells);
+  /// estimate at the middle camera height (`top`: the highest), one id cube per cell (kept
+  /// between calls, so a configuration ranked again costs little). Empty when there is no
+  /// scorer.
+  std::vector<double> EstimateMany(ConfigMaps& m, const std::vector<int>& cells, bool top = false);
   bool HasScorer() const { return scorer_ != nullptr; }
   /// A candidate for one explicit pose (random baseline), IG confirmed at that pose.
   Candidate AtPose(ConfigMaps& m, int cell, double height_m, double yaw_rad, double pitch_rad,

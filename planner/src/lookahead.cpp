@@ -307,9 +307,10 @@ std::vector<Candidate> Lookahead::Confirmed(ConfigMaps& m,
 void Lookahead::KeepBest(Site& s, const std::vector<Candidate>& confirmed, bool by_utility) const {
   for (const Candidate& c : confirmed) {
     const Candidate& b = s.memo->best;
-    const bool better = by_utility ? c.ig_confirmed > 0 && c.utility > b.utility
-                                   : c.ig_confirmed > b.ig_confirmed ||
-                                         (c.ig_confirmed == b.ig_confirmed && c.utility > b.utility);
+    const bool better = by_utility
+                            ? c.ig_confirmed > 0 && c.utility > b.utility
+                            : c.ig_confirmed > b.ig_confirmed ||
+                                  (c.ig_confirmed == b.ig_confirmed && c.utility > b.utility);
     if (better) s.memo->best = c;
   }
 }
@@ -366,7 +367,9 @@ void Lookahead::FallbackCells(ConfigMaps& m, Site& s) {
     for (const Vec2& p : near) close |= (c - p).norm() <= kNearObjectM;
     if (close) s.fallback_cells.push_back(cell);
   }
-  s.quick = engine_.EstimateMany(m, s.fallback_cells);
+  // "Move nothing" looks into what is open already, shelves and drawers facing up: best seen
+  // from the top camera height (the other sites' views were measured better at the middle).
+  s.quick = engine_.EstimateMany(m, s.fallback_cells, m.config.moved.empty());
 }
 
 // The site's bound from the id-cube estimates: the best utility over its fallback cells with
@@ -402,7 +405,7 @@ std::vector<std::pair<double, int>> Lookahead::CoarseRanking(ConfigMaps& m, cons
     cells = std::move(kept);
   }
   std::vector<double> ig;
-  for (int cell : cells) ig.push_back(engine_.Estimate(m, cell));
+  for (int cell : cells) ig.push_back(engine_.Estimate(m, cell, m.config.moved.empty()));
   std::vector<std::pair<double, int>> ranked;
   for (size_t k = 0; k < cells.size(); ++k) {
     if (ig[k] <= 0.0) continue;
@@ -650,9 +653,9 @@ std::vector<Candidate> Lookahead::Candidates(const WorldState&, StepPlan* plan) 
   const bool horizon = p.lookahead_stop == "horizon";
   if (best.sites.empty() || (p.stop_on_negative_utility && horizon && best.value < 0.0)) {
     if (std::optional<Candidate> look = LastResort(sites, plan)) {
-      plan->events.push_back(
-          "lookahead: no sequence pays; the last resort is a plain view of " +
-          std::to_string(look->ig_confirmed) + " texels, U " + std::to_string(look->utility));
+      plan->events.push_back("lookahead: no sequence pays; the last resort is a plain view of " +
+                             std::to_string(look->ig_confirmed) + " texels, U " +
+                             std::to_string(look->utility));
       must_step_ = !p.stop_on_negative_utility;
       return {*look};
     }

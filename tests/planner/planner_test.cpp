@@ -422,6 +422,29 @@ TEST(Planner, LookaheadTakesASmallPlainViewWhenNoSequencePays) {
   }
 }
 
+// An open shelf whose top (an ROI facing up) lies between the middle and the top camera
+// height: from the middle height it is out of sight, from the top one it is seen. The search
+// of the cells for "move nothing" ranks them at the top height, where the insides of what is
+// open (shelves, drawers: surfaces facing up) are seen best; ranked at the middle height, it
+// would find no view, and lookahead would stop with the shelf unseen.
+TEST(Planner, LookaheadRanksPlainViewsAtTheTopCameraHeight) {
+  World w = PlannerWorld();
+  w.reachable[0].z_min = 0.6;
+  w.reachable[0].z_max = 1.4;
+  testing::AddObstacle(w, testing::Box(Vec3(1.0, -0.3, 1.05), Vec3(1.4, 0.3, 1.09)), 0);
+  testing::AddRoi(w,
+                  testing::Quad(Vec3(1.0, -0.3, 1.1), Vec3(1.4, -0.3, 1.1), Vec3(1.4, 0.3, 1.1),
+                                Vec3(1.0, 0.3, 1.1)),
+                  20.0, "shelf_top", 0);
+  PlannerParams p = FastParams();
+  p.height_samples = 3;
+  const StepPlan s = PlanOnce(w, "lookahead", p);
+  ASSERT_FALSE(s.stop) << s.stop_reason << "\n" << ToJson(s, w).dump(1);
+  EXPECT_TRUE(s.chosen.objects.empty());
+  EXPECT_GT(s.chosen.ig_confirmed, 0);
+  EXPECT_DOUBLE_EQ(s.chosen.camera_height_m, 1.4);
+}
+
 TEST(Planner, LookaheadParametersAreValidated) {
   PlannerParams p = FastParams();
   p.lookahead_horizon = 0;
