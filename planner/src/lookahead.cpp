@@ -319,7 +319,7 @@ void Lookahead::KeepBest(Site& s, const std::vector<Candidate>& confirmed, bool 
 // search ranks sites by kConfirmPerSite cells each, which orders them, but the view of the step
 // taken would be poorer than greedy's in the same configuration, and its rest would cost another
 // step. A better view is kept only if it leaves the robot free where the site's own view did.
-// A step that must pay by itself (by_utility: the last resort, SmallLook) keeps the view of
+// A step that must pay by itself (by_utility: the last resort, LastResort) keeps the view of
 // highest utility instead.
 void Lookahead::RefineFirstStep(Site& s, bool by_utility, StepPlan* plan) {
   const int top = engine_.params().top_cells;
